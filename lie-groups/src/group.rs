@@ -1,0 +1,299 @@
+//! The [`LieGroup`] trait: one vocabulary for every group of the crate.
+
+use crate::{LieError, Metric, Real, SquareMatrix, TangentVector};
+use nalgebra::DMatrix;
+use num_traits::{One, Zero};
+use std::fmt::Debug;
+
+/// A matrix Lie group with closed-form exponential and logarithm.
+///
+/// Tangent vectors are coordinates in the Lie algebra (the vee form); `hat`
+/// maps them to algebra matrices and `vee` back. Perturbations are taken on
+/// the right, as in manif: `a (+) x = a exp(x)`, `b (-) a = log(a^-1 b)`.
+///
+/// Implementors provide the few methods the group's algebra needs; everything
+/// else (`between`, `distance`, `interpolate`, the adjoint, left Jacobians, the
+/// inverse Jacobians, checked maps) is derived, and may be overridden by a
+/// faster closed form.
+///
+/// # Laws
+///
+/// For all elements `a`, `b`, `c`, all tangents `x`, `y` and scalars `s`
+/// (equalities up to rounding), with `e = a.identity_like()`:
+///
+/// 1. associativity: `(a b) c = a (b c)`;
+/// 2. identity: `e a = a e = a`;
+/// 3. inverse: `a a^-1 = a^-1 a = e`;
+/// 4. `exp(log a) = a`;
+/// 5. `log(exp x) = x` for `x` inside the injectivity domain of `exp`;
+/// 6. `hat` is linear, `vee(hat x) = x`, and `matrix(exp x) = expm(hat x)`,
+///    the matrix exponential of the algebra element;
+/// 7. `matrix` is a homomorphism: `matrix(a b) = matrix(a) matrix(b)`;
+/// 8. adjoint: `a exp(x) a^-1 = exp(Ad_a x)`, and `hat(Ad_a x) = A hat(x) A^-1`
+///    with `A = matrix(a)`;
+/// 9. right Jacobian: `exp(x + d) = exp(x) exp(J_r(x) d + O(|d|^2))`; left
+///    Jacobian: `exp(x + d) = exp(J_l(x) d + O(|d|^2)) exp(x)`; the inverse
+///    Jacobians are their matrix inverses;
+/// 10. action: `act(a b, p) = act(a, act(b, p))` and `act(e, p) = p`;
+/// 11. metric: the hat basis is orthogonal in the Frobenius inner product, and
+///     `|hat x|_F^2 = sum_i frobenius_weight(i) x_i^2`;
+/// 12. distance `d(a, b) = |log(a^-1 b)|` is symmetric, zero exactly on
+///     `a = b`, and left-invariant: `d(g a, g b) = d(a, b)`.
+///
+/// [`testing::LawSuite`](crate::testing) checks every one of these laws
+/// (behind the `testing` feature).
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_groups::{LieGroup, SO3};
+/// use nalgebra::Vector3;
+///
+/// let a = SO3::exp(&Vector3::new(0.1, 0.2, 0.3));
+/// let b = SO3::exp(&Vector3::new(-0.4, 0.0, 0.5));
+/// let halfway = a.interpolate(&b, 0.5);
+/// assert_relative_eq!(a.distance(&halfway), 0.5 * a.distance(&b), epsilon = 1e-12);
+/// assert_relative_eq!(a.compose(&a.between(&b)).matrix(), b.matrix(), epsilon = 1e-12);
+/// ```
+pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
+    /// The scalar type (`f32` or `f64`).
+    type Scalar: Real;
+    /// Tangent vectors in coordinates.
+    type Tangent: TangentVector<Self::Scalar>;
+    /// The group's matrix representation, which is also the type of its
+    /// algebra elements.
+    type Matrix: SquareMatrix<Self::Scalar>;
+    /// Linear maps of the tangent space: adjoints and Jacobians.
+    type Jacobian: SquareMatrix<Self::Scalar>;
+    /// The points the group naturally acts on.
+    type Point: Clone + Debug + PartialEq;
+
+    // Required methods.
+
+    /// The manifold dimension (the number of tangent coordinates).
+    fn dim(&self) -> usize;
+    /// The group product `self * other`.
+    ///
+    /// # Panics
+    /// Only for groups of runtime size (`Power`), when the sizes differ.
+    fn compose(&self, other: &Self) -> Self;
+    /// The group inverse.
+    fn inverse(&self) -> Self;
+    /// The exponential map, in closed form. It does not check its input: a
+    /// non-finite tangent, or one whose exponential overflows, gives a
+    /// non-finite element; [`LieGroup::try_exp`] checks.
+    ///
+    /// # Panics
+    /// Only for groups of runtime size, when `x` fits no element.
+    fn exp(x: &Self::Tangent) -> Self;
+    /// The logarithm, in closed form, inverse of `exp` on its injectivity
+    /// domain.
+    fn log(&self) -> Self::Tangent;
+    /// The algebra matrix of tangent coordinates `x`.
+    ///
+    /// # Panics
+    /// Only for groups of runtime size, when `x` fits no element.
+    fn hat(x: &Self::Tangent) -> Self::Matrix;
+    /// The tangent coordinates of an algebra matrix (entries outside the
+    /// algebra's pattern are ignored).
+    ///
+    /// # Panics
+    /// Only for groups of runtime size, when `m` fits no element.
+    fn vee(m: &Self::Matrix) -> Self::Tangent;
+    /// The matrix of this element.
+    fn matrix(&self) -> Self::Matrix;
+    /// This element acting on a point.
+    ///
+    /// # Panics
+    /// Only for groups of runtime size, when the point's size differs.
+    fn act(&self, point: &Self::Point) -> Self::Point;
+    /// The right Jacobian `J_r(x)` of `exp`, in closed form.
+    ///
+    /// # Panics
+    /// Only for groups of runtime size, when `x` fits no element.
+    fn right_jacobian(x: &Self::Tangent) -> Self::Jacobian;
+    /// Checks that the element is valid: finite, and inside the group (for
+    /// example `V > 0` in G_A).
+    ///
+    /// # Errors
+    /// [`LieError`] naming the first invalid part.
+    fn validate(&self) -> Result<(), LieError>;
+
+    // Provided methods.
+
+    /// The identity element of the same size as `self`.
+    fn identity_like(&self) -> Self {
+        Self::exp(&Self::Tangent::zeros(self.dim()))
+    }
+
+    /// The Frobenius weight of tangent coordinate `coordinate`: `|hat(e_i)|_F^2`.
+    ///
+    /// # Panics
+    /// When `coordinate >= self.dim()`.
+    fn frobenius_weight(&self, coordinate: usize) -> Self::Scalar {
+        let mut basis = Self::Tangent::zeros(self.dim());
+        basis.as_mut_slice()[coordinate] = Self::Scalar::one();
+        let m = Self::hat(&basis).to_dmatrix();
+        m.norm_squared()
+    }
+
+    /// The adjoint matrix `Ad_a`, with `a exp(x) a^-1 = exp(Ad_a x)`.
+    ///
+    /// The default derives it from the matrix representation,
+    /// `Ad_a e_i = vee(A hat(e_i) A^-1)`; the groups of this crate override it
+    /// with closed forms.
+    fn adjoint(&self) -> Self::Jacobian {
+        let n = self.dim();
+        let a = self.matrix().to_dmatrix();
+        let a_inverse = self.inverse().matrix().to_dmatrix();
+        let mut adjoint = Self::Jacobian::zeros(n);
+        let mut basis = Self::Tangent::zeros(n);
+        for j in 0..n {
+            basis.as_mut_slice()[j] = Self::Scalar::one();
+            let conjugated: DMatrix<Self::Scalar> =
+                &a * Self::hat(&basis).to_dmatrix() * &a_inverse;
+            let column = Self::vee(&matrix_from_dmatrix::<Self>(&conjugated));
+            for (i, &value) in column.as_slice().iter().enumerate() {
+                adjoint.set_entry(i, j, value);
+            }
+            basis.as_mut_slice()[j] = Self::Scalar::zero();
+        }
+        adjoint
+    }
+
+    /// The left Jacobian `J_l(x) = J_r(-x)`.
+    ///
+    /// # Panics
+    /// As [`LieGroup::right_jacobian`].
+    fn left_jacobian(x: &Self::Tangent) -> Self::Jacobian {
+        Self::right_jacobian(&-x.clone())
+    }
+
+    /// The inverse of the right Jacobian.
+    ///
+    /// # Errors
+    /// [`LieError::SingularJacobian`] where `J_r(x)` is not invertible (SO(3)
+    /// at angles that are nonzero multiples of 2 pi).
+    fn right_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
+        invert_jacobian(Self::right_jacobian(x), "right")
+    }
+
+    /// The inverse of the left Jacobian, `J_l^-1(x) = J_r^-1(-x)`.
+    ///
+    /// # Errors
+    /// As [`LieGroup::right_jacobian_inverse`].
+    fn left_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
+        invert_jacobian(Self::left_jacobian(x), "left")
+    }
+
+    /// The relative element `self^-1 other`: what takes `self` to `other`.
+    fn between(&self, other: &Self) -> Self {
+        self.inverse().compose(other)
+    }
+
+    /// The geodesic distance of Eq. (6)-(7) of the paper: the Frobenius norm
+    /// of the algebra element `log(self^-1 other)`.
+    fn distance(&self, other: &Self) -> Self::Scalar {
+        self.distance_with(other, &Metric::frobenius())
+    }
+
+    /// The distance `|log(self^-1 other)|` in the given metric.
+    ///
+    /// # Panics
+    /// For a diagonal metric whose weight count does not divide `self.dim()`.
+    fn distance_with(&self, other: &Self, metric: &Metric<Self::Scalar>) -> Self::Scalar {
+        metric.norm(self, &self.between(other).log())
+    }
+
+    /// The group geodesic `self exp(t log(self^-1 other))`: `self` at `t = 0`,
+    /// `other` at `t = 1`, extrapolation for `t` outside `[0, 1]`.
+    fn interpolate(&self, other: &Self, t: Self::Scalar) -> Self {
+        self.compose(&Self::exp(&(self.between(other).log() * t)))
+    }
+
+    /// The exponential map, checked: the tangent must be finite and its
+    /// exponential a valid element.
+    ///
+    /// # Errors
+    /// [`LieError::NonFinite`] for a non-finite coordinate or an overflowing
+    /// result, [`LieError::NotPositive`] for an underflowing one (e.g. `e^v`
+    /// rounding to 0 in G_A), [`LieError::DimensionMismatch`] when `x` fits no
+    /// element of a runtime-sized group.
+    fn try_exp(x: &Self::Tangent) -> Result<Self, LieError> {
+        check_tangent_finite(x)?;
+        let element = Self::exp(x);
+        element.validate()?;
+        Ok(element)
+    }
+
+    /// The logarithm, checked: the element must be valid.
+    ///
+    /// # Errors
+    /// The element's [`LieGroup::validate`] error.
+    fn try_log(&self) -> Result<Self::Tangent, LieError> {
+        self.validate()?;
+        let x = self.log();
+        check_tangent_finite(&x)?;
+        Ok(x)
+    }
+}
+
+/// A Lie group whose dimension and matrix size are known at compile time.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::{FixedLieGroup, LieGroup, GT, SO3};
+/// assert_eq!(SO3::<f64>::DIM, 3);
+/// assert_eq!(GT::<f64>::DIM, 6);
+/// assert_eq!(SO3::<f64>::identity().matrix(), nalgebra::Matrix3::identity());
+/// ```
+pub trait FixedLieGroup: LieGroup {
+    /// The manifold dimension.
+    const DIM: usize;
+    /// The size of the square matrix representation.
+    const MATRIX_SIZE: usize;
+
+    /// The identity element.
+    fn identity() -> Self {
+        Self::exp(&Self::Tangent::zeros(Self::DIM))
+    }
+}
+
+fn invert_jacobian<J: SquareMatrix<T>, T: Real>(
+    jacobian: J,
+    which: &'static str,
+) -> Result<J, LieError> {
+    let inverse = jacobian
+        .try_inverse()
+        .ok_or(LieError::SingularJacobian { which })?;
+    let n = inverse.size();
+    let finite = (0..n).all(|i| (0..n).all(|j| inverse.entry(i, j).is_finite()));
+    if finite {
+        Ok(inverse)
+    } else {
+        Err(LieError::SingularJacobian { which })
+    }
+}
+
+fn check_tangent_finite<T: Real, V: TangentVector<T>>(x: &V) -> Result<(), LieError> {
+    match x.as_slice().iter().find(|c| !c.is_finite()) {
+        Some(c) => Err(LieError::NonFinite {
+            what: "tangent coordinate",
+            value: c.as_f64(),
+        }),
+        None => Ok(()),
+    }
+}
+
+fn matrix_from_dmatrix<G: LieGroup>(m: &DMatrix<G::Scalar>) -> G::Matrix {
+    let n = m.nrows();
+    let mut out = G::Matrix::zeros(n);
+    for i in 0..n {
+        for j in 0..n {
+            out.set_entry(i, j, m[(i, j)]);
+        }
+    }
+    out
+}

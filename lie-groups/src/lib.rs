@@ -1,0 +1,62 @@
+//! Closed-form Lie groups for 3D shape.
+//!
+//! The groups of *Lie Bodies* (Freifeld & Black, ECCV 2012) and the machinery
+//! to combine them, behind one trait, [`LieGroup`]:
+//!
+//! | type | group | tangent coordinates |
+//! |---|---|---|
+//! | [`SO3`] | rotations of R^3 | rotation vector `w` |
+//! | [`GA`] | `[[1, U], [0, V]]`, `V > 0` | `(u, v)` |
+//! | [`GS`] | positive scales | `log s` |
+//! | [`Product`] | `A x B`, nestable | `(x_A, x_B)` |
+//! | [`GT`] | SO(3) x G_A x G_S | `(w_x, w_y, w_z, u, v, log S)` |
+//! | [`Power`] | `G^N`, runtime `N` (a mesh: `GT^N_t`) | the factors' in turn |
+//!
+//! Every `exp` and `log` is closed form, with small-argument series only where
+//! the closed form is singular or cancels; thresholds are per scalar type
+//! ([`Real`]), and `f32` and `f64` both work. Distances use the paper's
+//! Frobenius metric by default ([`Metric`]).
+//!
+//! The `testing` feature exports the group-law suite and proptest strategies
+//! ([`testing`]), which run on every group of this crate and on a user's own.
+//!
+//! # Example
+//!
+//! ```
+//! use approx::assert_relative_eq;
+//! use lie_groups::{GT, LieGroup};
+//! use nalgebra::Vector6;
+//!
+//! let a = GT::exp(&Vector6::new(0.1, 0.2, 0.3, 0.1, -0.2, 0.05));
+//! let b = GT::exp(&Vector6::new(-0.3, 0.1, 0.0, 0.4, 0.2, -0.1));
+//! let path: Vec<GT> = (0..=4).map(|k| a.interpolate(&b, k as f64 / 4.0)).collect();
+//! assert_relative_eq!(path[4].matrix(), b.matrix(), epsilon = 1e-13);
+//! assert_relative_eq!(a.distance(&path[1]), a.distance(&b) / 4.0, epsilon = 1e-13);
+//! ```
+
+mod error;
+mod ga;
+mod group;
+mod gs;
+mod gt;
+mod linear;
+mod metric;
+mod power;
+mod product;
+mod real;
+mod so3;
+
+#[cfg(feature = "testing")]
+pub mod testing;
+
+pub use error::LieError;
+pub use ga::GA;
+pub use group::{FixedLieGroup, LieGroup};
+pub use gs::GS;
+pub use gt::GT;
+pub use linear::{SquareMatrix, TangentVector};
+pub use metric::Metric;
+pub use power::Power;
+pub use product::Product;
+pub use real::Real;
+pub use so3::SO3;

@@ -1,0 +1,544 @@
+//! SO(3), the rotations of R^3, stored as rotation matrices.
+
+use crate::error::check_finite;
+use crate::{FixedLieGroup, LieError, LieGroup, Real};
+use nalgebra::{Matrix3, Vector3};
+
+/// A rotation of R^3: an orthonormal 3x3 matrix with determinant +1.
+///
+/// Tangent coordinates are the rotation vector `w = theta n` (axis `n`,
+/// angle `theta`), with algebra element the skew matrix `[w]_x`. `exp` is
+/// Rodrigues' formula and `log` its atan2-based inverse, accurate to a few ulps
+/// at every angle (see `docs/math.md`).
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_groups::{LieGroup, SO3};
+/// use nalgebra::Vector3;
+/// use std::f64::consts::FRAC_PI_2;
+///
+/// let r = SO3::exp(&Vector3::new(0.0, 0.0, FRAC_PI_2));
+/// assert_relative_eq!(r.act(&Vector3::x()), Vector3::y(), epsilon = 1e-15);
+/// assert_relative_eq!(r.log(), Vector3::new(0.0, 0.0, FRAC_PI_2), epsilon = 1e-15);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SO3<T: Real = f64> {
+    matrix: Matrix3<T>,
+}
+
+/// # Construction
+impl<T: Real> SO3<T> {
+    /// The rotation with this matrix, checked: finite entries, orthonormal to
+    /// `T::ORTHONORMAL_TOLERANCE` in `|R^T R - I|_F`, and determinant +1. The
+    /// accepted matrix is projected onto the nearest rotation.
+    ///
+    /// # Errors
+    /// [`LieError::NonFinite`], [`LieError::NotOrthonormal`] or
+    /// [`LieError::NotProperRotation`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieError, SO3};
+    /// use nalgebra::Matrix3;
+    /// assert!(SO3::from_matrix(Matrix3::<f64>::identity()).is_ok());
+    /// let reflection = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, -1.0));
+    /// assert!(matches!(SO3::from_matrix(reflection), Err(LieError::NotProperRotation { .. })));
+    /// ```
+    pub fn from_matrix(matrix: Matrix3<T>) -> Result<Self, LieError> {
+        Self::from_matrix_with_tolerance(matrix, T::ORTHONORMAL_TOLERANCE)
+    }
+
+    /// As [`SO3::from_matrix`], with an explicit tolerance on `|R^T R - I|_F`.
+    ///
+    /// # Errors
+    /// As [`SO3::from_matrix`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::SO3;
+    /// use nalgebra::Matrix3;
+    /// let noisy = Matrix3::identity() * 1.001;
+    /// assert!(SO3::from_matrix(noisy).is_err());
+    /// let r = SO3::from_matrix_with_tolerance(noisy, 1e-2).unwrap();
+    /// assert!(r.orthogonality_error() < 1e-14);
+    /// ```
+    pub fn from_matrix_with_tolerance(matrix: Matrix3<T>, tolerance: T) -> Result<Self, LieError> {
+        for &entry in matrix.iter() {
+            check_finite("rotation matrix entry", entry)?;
+        }
+        let error = orthogonality_error(&matrix);
+        let within = error <= tolerance; // false for NaN, too
+        if !within {
+            return Err(LieError::NotOrthonormal {
+                error: error.as_f64(),
+                tolerance: tolerance.as_f64(),
+            });
+        }
+        let determinant = matrix.determinant();
+        if determinant <= T::zero() {
+            return Err(LieError::NotProperRotation {
+                determinant: determinant.as_f64(),
+            });
+        }
+        Ok(SO3 { matrix }.renormalized())
+    }
+
+    /// The rotation with this matrix, unchecked: the caller promises a rotation.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::SO3;
+    /// use nalgebra::Matrix3;
+    /// let r = SO3::from_matrix_unchecked(Matrix3::<f64>::identity());
+    /// assert_eq!(*r.as_matrix(), Matrix3::identity());
+    /// ```
+    pub fn from_matrix_unchecked(matrix: Matrix3<T>) -> Self {
+        SO3 { matrix }
+    }
+
+    /// The rotation by `angle` about `axis` (normalized here), checked.
+    ///
+    /// # Errors
+    /// [`LieError::NonFinite`] for non-finite input, [`LieError::NotPositive`]
+    /// for a zero axis.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::SO3;
+    /// use nalgebra::Vector3;
+    /// let r = SO3::from_axis_angle(&Vector3::new(0.0, 0.0, 2.0), 0.25).unwrap();
+    /// assert_relative_eq!(r.angle(), 0.25, epsilon = 1e-15);
+    /// ```
+    pub fn from_axis_angle(axis: &Vector3<T>, angle: T) -> Result<Self, LieError> {
+        for &c in axis.iter() {
+            check_finite("rotation axis coordinate", c)?;
+        }
+        check_finite("rotation angle", angle)?;
+        let length = scaled_norm(axis);
+        crate::error::check_positive("rotation axis length", length)?;
+        Ok(Self::exp(&(axis * (angle / length))))
+    }
+}
+
+/// # Properties and repair
+impl<T: Real> SO3<T> {
+    /// The rotation matrix.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, SO3};
+    /// assert_eq!(*SO3::<f64>::identity().as_matrix(), nalgebra::Matrix3::identity());
+    /// ```
+    pub fn as_matrix(&self) -> &Matrix3<T> {
+        &self.matrix
+    }
+
+    /// The rotation angle in `[0, pi]`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{LieGroup, SO3};
+    /// use nalgebra::Vector3;
+    /// assert_relative_eq!(SO3::exp(&Vector3::new(0.3, 0.0, 0.4)).angle(), 0.5, epsilon = 1e-15);
+    /// ```
+    pub fn angle(&self) -> T {
+        let (sine_axis, cosine) = sine_axis_and_cosine(&self.matrix);
+        angle_of(scaled_norm(&sine_axis), cosine)
+    }
+
+    /// `|R^T R - I|_F`, the drift of the matrix away from orthonormality.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, SO3};
+    /// assert_eq!(SO3::<f64>::identity().orthogonality_error(), 0.0);
+    /// ```
+    pub fn orthogonality_error(&self) -> T {
+        orthogonality_error(&self.matrix)
+    }
+
+    /// The nearest rotation (the orthonormal polar factor), by Newton's
+    /// iteration `R <- (R + R^-T) / 2`, which converges quadratically for the
+    /// small drift that long products accumulate.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::SO3;
+    /// use nalgebra::Matrix3;
+    /// let drifted = SO3::from_matrix_unchecked(Matrix3::<f64>::identity() * (1.0 + 1e-8));
+    /// assert!(drifted.renormalized().orthogonality_error() < 1e-15);
+    /// ```
+    #[must_use]
+    pub fn renormalized(&self) -> Self {
+        let mut matrix = self.matrix;
+        let target = T::EPSILON * T::constant(8.0);
+        for _ in 0..8 {
+            if orthogonality_error(&matrix) <= target {
+                break;
+            }
+            match matrix.try_inverse() {
+                Some(inverse) => matrix = (matrix + inverse.transpose()) * T::constant(0.5),
+                None => break,
+            }
+        }
+        SO3 { matrix }
+    }
+
+    /// Renormalizes in place when the drift exceeds `T::RENORMALIZE_DRIFT`;
+    /// returns whether it did.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::SO3;
+    /// use nalgebra::Matrix3;
+    /// let mut r = SO3::from_matrix_unchecked(Matrix3::<f64>::identity() * (1.0 + 1e-9));
+    /// assert!(r.renormalize_if_drifted());
+    /// assert!(!r.renormalize_if_drifted());
+    /// ```
+    pub fn renormalize_if_drifted(&mut self) -> bool {
+        if self.orthogonality_error() > T::RENORMALIZE_DRIFT {
+            *self = self.renormalized();
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// # The Jacobians' closed forms
+impl<T: Real> SO3<T> {
+    /// `J_r(w) = I - alpha [w]x + beta [w]x^2` and `J_l` with `+alpha`, where
+    /// `alpha = (1 - cos t)/t^2`, `beta = (t - sin t)/t^3`.
+    fn jacobian(w: &Vector3<T>, sign: T) -> Matrix3<T> {
+        let theta2 = w.norm_squared();
+        let theta = theta2.sqrt();
+        let alpha = one_minus_cos_over_square(theta);
+        let beta = if theta < T::JACOBIAN_SERIES_ANGLE {
+            series(
+                theta2,
+                &[
+                    1.0 / 6.0,
+                    -1.0 / 120.0,
+                    1.0 / 5040.0,
+                    -1.0 / 362_880.0,
+                    1.0 / 39_916_800.0,
+                ],
+            )
+        } else {
+            (theta - theta.sin()) / (theta2 * theta)
+        };
+        let skew = w.cross_matrix();
+        Matrix3::identity() + skew * (alpha * sign) + skew * skew * beta
+    }
+
+    /// `J_r^-1(w) = I + [w]x / 2 + gamma [w]x^2` (`-` for `J_l^-1`), with
+    /// `gamma = 1/t^2 - cos(t/2) / (2 t sin(t/2))`; an error where
+    /// `|gamma| t^2 > 1/sqrt(eps)` (within about `2 pi sqrt(eps)` of a nonzero
+    /// multiple of `2 pi`).
+    fn jacobian_inverse(
+        w: &Vector3<T>,
+        sign: T,
+        which: &'static str,
+    ) -> Result<Matrix3<T>, LieError> {
+        let theta2 = w.norm_squared();
+        let theta = theta2.sqrt();
+        let gamma = if theta < T::JACOBIAN_SERIES_ANGLE {
+            series(
+                theta2,
+                &[
+                    1.0 / 12.0,
+                    1.0 / 720.0,
+                    1.0 / 30_240.0,
+                    1.0 / 1_209_600.0,
+                    1.0 / 47_900_160.0,
+                ],
+            )
+        } else {
+            let (sin_half, cos_half) = (theta * T::constant(0.5)).sin_and_cos();
+            T::one() / theta2 - cos_half / (T::constant(2.0) * theta * sin_half)
+        };
+        // Near nonzero multiples of 2 pi, J is singular: refuse once |J^-1|
+        // would exceed 1/sqrt(eps), where its entries carry no correct digits.
+        let invertible = gamma.abs() * theta2 <= T::one() / T::EPSILON.sqrt(); // false for NaN
+        if !invertible {
+            return Err(LieError::SingularJacobian { which });
+        }
+        let skew = w.cross_matrix();
+        Ok(Matrix3::identity() + skew * (T::constant(0.5) * sign) + skew * skew * gamma)
+    }
+}
+
+impl<T: Real> LieGroup for SO3<T> {
+    type Scalar = T;
+    type Tangent = Vector3<T>;
+    type Matrix = Matrix3<T>;
+    type Jacobian = Matrix3<T>;
+    type Point = Vector3<T>;
+
+    #[inline]
+    fn dim(&self) -> usize {
+        3
+    }
+
+    #[inline]
+    fn identity_like(&self) -> Self {
+        Self::identity()
+    }
+
+    #[inline]
+    fn compose(&self, other: &Self) -> Self {
+        SO3 {
+            matrix: self.matrix * other.matrix,
+        }
+    }
+
+    #[inline]
+    fn inverse(&self) -> Self {
+        SO3 {
+            matrix: self.matrix.transpose(),
+        }
+    }
+
+    /// Rodrigues' formula `R = I + sin t [n]x + (1 - cos t) [n]x^2` with the
+    /// half-angle form `1 - cos t = 2 sin^2(t/2)` (no cancellation), and its
+    /// Taylor series below `T::SMALL_ANGLE`.
+    #[inline]
+    fn exp(w: &Vector3<T>) -> Self {
+        let theta2 = w.norm_squared();
+        let one = T::one();
+        if theta2 < T::SMALL_ANGLE * T::SMALL_ANGLE {
+            // R = I + a [w]x + b (w w^T - t^2 I), a = sin t / t, b = (1 - cos t)/t^2.
+            let a = one - theta2 / T::constant(6.0) + theta2 * theta2 / T::constant(120.0);
+            let b = T::constant(0.5) - theta2 / T::constant(24.0)
+                + theta2 * theta2 / T::constant(720.0);
+            return SO3 {
+                matrix: rodrigues(w, a, b, one - b * theta2),
+            };
+        }
+        let theta = if theta2.is_finite() {
+            theta2.sqrt()
+        } else {
+            scaled_norm(w)
+        };
+        let axis = w * (one / theta);
+        let (sin_half, cos_half) = (theta * T::constant(0.5)).sin_and_cos();
+        let sine = T::constant(2.0) * sin_half * cos_half;
+        let one_minus_cosine = T::constant(2.0) * sin_half * sin_half;
+        SO3 {
+            matrix: rodrigues(&axis, sine, one_minus_cosine, one - one_minus_cosine),
+        }
+    }
+
+    /// `theta = atan2(|s|, c)` from the skew part `s = sin(theta) n` and the
+    /// trace `c = cos(theta)`; the axis from the skew part while
+    /// `cos(theta) > -1/2`, from the symmetric part `(1 - c) n n^T` beyond.
+    /// At exactly `pi` (no skew part) the axis has its largest-magnitude
+    /// coordinate positive.
+    #[inline]
+    fn log(&self) -> Vector3<T> {
+        let (sine_axis, cosine) = sine_axis_and_cosine(&self.matrix);
+        let sine = sine_axis.norm();
+        if cosine > T::constant(-0.5) {
+            let theta_over_sine = if sine < T::SMALL_ANGLE {
+                // asin(s)/s = 1 + s^2/6 + 3 s^4/40 (here theta < pi/2).
+                let s2 = sine * sine;
+                T::one() + s2 / T::constant(6.0) + s2 * s2 * T::constant(3.0 / 40.0)
+            } else {
+                angle_of(sine, cosine) / sine
+            };
+            return sine_axis * theta_over_sine;
+        }
+        let theta = angle_of(sine, cosine);
+        let m = &self.matrix;
+        let diagonal = [m[(0, 0)] - cosine, m[(1, 1)] - cosine, m[(2, 2)] - cosine];
+        let k = if diagonal[0] >= diagonal[1] && diagonal[0] >= diagonal[2] {
+            0
+        } else if diagonal[1] >= diagonal[2] {
+            1
+        } else {
+            2
+        };
+        let half = T::constant(0.5);
+        let mut column = Vector3::new(
+            (m[(0, k)] + m[(k, 0)]) * half,
+            (m[(1, k)] + m[(k, 1)]) * half,
+            (m[(2, k)] + m[(k, 2)]) * half,
+        );
+        column[k] = diagonal[k];
+        let mut axis = column / column.norm();
+        if axis.dot(&sine_axis) < T::zero() {
+            axis = -axis;
+        }
+        axis * theta
+    }
+
+    #[inline]
+    fn hat(w: &Vector3<T>) -> Matrix3<T> {
+        w.cross_matrix()
+    }
+
+    #[inline]
+    fn vee(m: &Matrix3<T>) -> Vector3<T> {
+        skew_part(m)
+    }
+
+    #[inline]
+    fn matrix(&self) -> Matrix3<T> {
+        self.matrix
+    }
+
+    #[inline]
+    fn act(&self, point: &Vector3<T>) -> Vector3<T> {
+        self.matrix * point
+    }
+
+    fn right_jacobian(w: &Vector3<T>) -> Matrix3<T> {
+        Self::jacobian(w, -T::one())
+    }
+
+    fn left_jacobian(w: &Vector3<T>) -> Matrix3<T> {
+        Self::jacobian(w, T::one())
+    }
+
+    fn right_jacobian_inverse(w: &Vector3<T>) -> Result<Matrix3<T>, LieError> {
+        Self::jacobian_inverse(w, T::one(), "right")
+    }
+
+    fn left_jacobian_inverse(w: &Vector3<T>) -> Result<Matrix3<T>, LieError> {
+        Self::jacobian_inverse(w, -T::one(), "left")
+    }
+
+    #[inline]
+    fn adjoint(&self) -> Matrix3<T> {
+        self.matrix
+    }
+
+    #[inline]
+    fn frobenius_weight(&self, _coordinate: usize) -> T {
+        T::constant(2.0)
+    }
+
+    fn validate(&self) -> Result<(), LieError> {
+        for &entry in self.matrix.iter() {
+            check_finite("rotation matrix entry", entry)?;
+        }
+        let error = self.orthogonality_error();
+        if error > T::ORTHONORMAL_TOLERANCE {
+            return Err(LieError::NotOrthonormal {
+                error: error.as_f64(),
+                tolerance: T::ORTHONORMAL_TOLERANCE.as_f64(),
+            });
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> FixedLieGroup for SO3<T> {
+    const DIM: usize = 3;
+    const MATRIX_SIZE: usize = 3;
+
+    #[inline]
+    fn identity() -> Self {
+        SO3 {
+            matrix: Matrix3::identity(),
+        }
+    }
+}
+
+/// `atan2(sine, cosine)` for `sine >= 0`, by one `atan` of a ratio in
+/// `[-1, 1]` per octant (each within an ulp or two; glibc's `atan2` costs 1.6x
+/// as much). Cosine and sine need not be normalized.
+#[inline]
+fn angle_of<T: Real>(sine: T, cosine: T) -> T {
+    if cosine >= sine {
+        (sine / cosine).atan()
+    } else if cosine >= -sine {
+        T::frac_pi_2() - (cosine / sine).atan()
+    } else {
+        T::pi() + (sine / cosine).atan()
+    }
+}
+
+/// `R = c I + s [n]x + d n n^T`, written out (for a unit `n` this is
+/// Rodrigues' formula with `c = cos`, `s = sin`, `d = 1 - cos`).
+#[inline]
+fn rodrigues<T: Real>(n: &Vector3<T>, s: T, d: T, c: T) -> Matrix3<T> {
+    let (x, y, z) = (n[0], n[1], n[2]);
+    let (dx, dy, dz) = (d * x, d * y, d * z);
+    let (sx, sy, sz) = (s * x, s * y, s * z);
+    Matrix3::new(
+        c + dx * x,
+        dx * y - sz,
+        dx * z + sy,
+        dx * y + sz,
+        c + dy * y,
+        dy * z - sx,
+        dx * z - sy,
+        dy * z + sx,
+        c + dz * z,
+    )
+}
+
+/// The skew part `s = sin(theta) n` and `cos(theta) = (tr R - 1)/2`.
+#[inline]
+fn sine_axis_and_cosine<T: Real>(m: &Matrix3<T>) -> (Vector3<T>, T) {
+    let half = T::constant(0.5);
+    let cosine = (m[(0, 0)] + m[(1, 1)] + m[(2, 2)] - T::one()) * half;
+    (skew_part(m), cosine)
+}
+
+#[inline]
+fn skew_part<T: Real>(m: &Matrix3<T>) -> Vector3<T> {
+    let half = T::constant(0.5);
+    Vector3::new(
+        (m[(2, 1)] - m[(1, 2)]) * half,
+        (m[(0, 2)] - m[(2, 0)]) * half,
+        (m[(1, 0)] - m[(0, 1)]) * half,
+    )
+}
+
+fn orthogonality_error<T: Real>(m: &Matrix3<T>) -> T {
+    (m.transpose() * m - Matrix3::identity()).norm()
+}
+
+/// `|w|` without overflow or underflow of `|w|^2`.
+fn scaled_norm<T: Real>(w: &Vector3<T>) -> T {
+    let largest = w.amax();
+    if largest == T::zero() || !largest.is_finite() {
+        return largest;
+    }
+    (w / largest).norm() * largest
+}
+
+/// `(1 - cos t)/t^2 = (sin(t/2)/(t/2))^2 / 2`, with its series near 0.
+fn one_minus_cos_over_square<T: Real>(theta: T) -> T {
+    if theta < T::SMALL_ANGLE {
+        let t2 = theta * theta;
+        T::constant(0.5) - t2 / T::constant(24.0) + t2 * t2 / T::constant(720.0)
+    } else {
+        let half = theta * T::constant(0.5);
+        let ratio = half.sin() / half;
+        ratio * ratio * T::constant(0.5)
+    }
+}
+
+/// `sum_k coefficients[k] x^k`, by Horner's rule.
+pub(crate) fn series<T: Real>(x: T, coefficients: &[f64]) -> T {
+    coefficients
+        .iter()
+        .rev()
+        .fold(T::zero(), |acc, &c| acc * x + T::constant(c))
+}

@@ -1,0 +1,243 @@
+//! The samples a law suite draws for each group of the crate.
+
+use super::strategies;
+use crate::{FixedLieGroup, GA, GS, LieGroup, Power, Product, Real, SO3, TangentVector};
+use nalgebra::{SVector, Vector1, Vector2, Vector3};
+use proptest::prelude::*;
+
+/// How to sample a group for [`LawSuite::for_group`](super::LawSuite::for_group).
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::GA;
+/// use lie_groups::testing::Sampled;
+/// // v = 0, each side of the series thresholds, each side of |v| = 1, ...
+/// assert!(GA::<f64>::hard_tangents().len() > 20);
+/// ```
+pub trait Sampled: LieGroup + 'static {
+    /// Random elements spread over a bounded part of the group.
+    fn uniform() -> BoxedStrategy<Self>;
+    /// Points the group acts on.
+    fn points() -> BoxedStrategy<Self::Point>;
+    /// A point's coordinates, to compare points.
+    fn point_coordinates(point: &Self::Point) -> Vec<f64>;
+    /// The tangent dimension of the sampled elements.
+    fn sample_dim() -> usize;
+    /// Tangents at the numerically hard places of `exp` and `log`.
+    fn hard_tangents() -> Vec<Self::Tangent>;
+    /// Whether `x` is inside the injectivity domain of `exp`, so that
+    /// `log(exp x) = x` must hold.
+    fn in_injectivity_domain(_x: &Self::Tangent) -> bool {
+        true
+    }
+}
+
+fn unit(v: [f64; 3]) -> [f64; 3] {
+    let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    v.map(|c| c / n)
+}
+
+impl<T: Real> Sampled for SO3<T> {
+    fn uniform() -> BoxedStrategy<Self> {
+        strategies::so3()
+    }
+    fn points() -> BoxedStrategy<Vector3<T>> {
+        strategies::point3()
+    }
+    fn point_coordinates(point: &Vector3<T>) -> Vec<f64> {
+        point.iter().map(|c| c.as_f64()).collect()
+    }
+    fn sample_dim() -> usize {
+        3
+    }
+    /// Angles at 0, tiny, subnormal, each side of `T::SMALL_ANGLE` and of
+    /// `T::JACOBIAN_SERIES_ANGLE`, each side of the log's branch at `2 pi / 3`,
+    /// and within `1e-6`, `1e-9`, `1e-12` of `pi`, about several axes.
+    fn hard_tangents() -> Vec<Vector3<T>> {
+        let pi = std::f64::consts::PI;
+        let small = T::SMALL_ANGLE.as_f64();
+        let series = T::JACOBIAN_SERIES_ANGLE.as_f64();
+        let angles = [
+            0.0,
+            1e-310,
+            1e-200,
+            1e-12,
+            small * (1.0 - 1e-6),
+            small * (1.0 + 1e-6),
+            series * (1.0 - 1e-6),
+            series * (1.0 + 1e-6),
+            2.0 * pi / 3.0 - 1e-9,
+            2.0 * pi / 3.0 + 1e-9,
+            pi - 1e-6,
+            pi - 1e-9,
+            pi - 1e-12,
+            pi,
+        ];
+        let axes = [
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, -1.0],
+            unit([1.0, 2.0, 3.0]),
+            unit([-1.0, 1.0, -1.0]),
+            unit([1e-3, -1.0, 2e-3]),
+        ];
+        angles
+            .iter()
+            .flat_map(|&angle| {
+                axes.iter()
+                    .map(move |axis| Vector3::from(axis.map(|c| T::constant(c * angle))))
+            })
+            .collect()
+    }
+    /// `|w| < pi - sqrt(eps)`: at `pi` itself `w` and `-w` are both logs.
+    fn in_injectivity_domain(w: &Vector3<T>) -> bool {
+        w.norm() < T::pi() - T::EPSILON.sqrt()
+    }
+}
+
+impl<T: Real> Sampled for GA<T> {
+    fn uniform() -> BoxedStrategy<Self> {
+        strategies::ga()
+    }
+    fn points() -> BoxedStrategy<Vector2<T>> {
+        strategies::point2()
+    }
+    fn point_coordinates(point: &Vector2<T>) -> Vec<f64> {
+        point.iter().map(|c| c.as_f64()).collect()
+    }
+    fn sample_dim() -> usize {
+        2
+    }
+    /// `v` at 0, tiny, within `1e-9` of 0, each side of `T::SMALL_V` (in `v`
+    /// for exp, in `V - 1` for log), of `T::JACOBIAN_SERIES_V`, of `|v| = 1`
+    /// (exp's branch) and of `|V - 1| = 1/2` (log's branch).
+    fn hard_tangents() -> Vec<Vector2<T>> {
+        let small = T::SMALL_V.as_f64();
+        let series = T::JACOBIAN_SERIES_V.as_f64();
+        let mut vs = vec![0.0, 1e-310, 1e-12, 1e-9, 1.0 - 1e-12, 1.0 + 1e-12];
+        for side in [1.0 - 1e-3, 1.0 + 1e-3] {
+            vs.push(small * side);
+            vs.push((small * side).ln_1p());
+            vs.push((-small * side).ln_1p());
+        }
+        for side in [1.0 - 1e-6, 1.0 + 1e-6] {
+            vs.push(series * side);
+        }
+        for d in [0.5f64 - 1e-9, 0.5 + 1e-9] {
+            vs.push(d.ln_1p());
+            vs.push((-d).ln_1p());
+        }
+        let vs: Vec<f64> = vs.iter().flat_map(|&v| [v, -v]).collect();
+        vs.iter()
+            .flat_map(|&v| [0.0, 1.0, -3.0].map(|u| Vector2::new(T::constant(u), T::constant(v))))
+            .collect()
+    }
+}
+
+impl<T: Real> Sampled for GS<T> {
+    fn uniform() -> BoxedStrategy<Self> {
+        strategies::gs()
+    }
+    fn points() -> BoxedStrategy<T> {
+        strategies::scalar()
+    }
+    fn point_coordinates(point: &T) -> Vec<f64> {
+        vec![point.as_f64()]
+    }
+    fn sample_dim() -> usize {
+        1
+    }
+    /// Log-scales at 0, tiny, and large enough to be far from 1 but not overflow.
+    fn hard_tangents() -> Vec<Vector1<T>> {
+        let large = if T::EPSILON.as_f64() < 1e-10 {
+            300.0
+        } else {
+            40.0
+        };
+        [0.0, 1e-310, 1e-12, -1e-12, large, -large]
+            .map(|x| Vector1::new(T::constant(x)))
+            .to_vec()
+    }
+}
+
+impl<A, B, const D: usize, const M: usize> Sampled for Product<A, B, D, M>
+where
+    A: Sampled + FixedLieGroup,
+    B: Sampled + FixedLieGroup<Scalar = A::Scalar>,
+{
+    fn uniform() -> BoxedStrategy<Self> {
+        (A::uniform(), B::uniform())
+            .prop_map(|(a, b)| Product::new(a, b))
+            .boxed()
+    }
+    fn points() -> BoxedStrategy<Self::Point> {
+        (A::points(), B::points()).boxed()
+    }
+    fn point_coordinates(point: &Self::Point) -> Vec<f64> {
+        let mut c = A::point_coordinates(&point.0);
+        c.extend(B::point_coordinates(&point.1));
+        c
+    }
+    fn sample_dim() -> usize {
+        D
+    }
+    /// Each factor's hard tangents with the other factor at 0, and pairs of them.
+    fn hard_tangents() -> Vec<SVector<A::Scalar, D>> {
+        let (ha, hb) = (A::hard_tangents(), B::hard_tangents());
+        let (za, zb) = (A::Tangent::zeros(A::DIM), B::Tangent::zeros(B::DIM));
+        let join = |a: &A::Tangent, b: &B::Tangent| {
+            let mut c = a.as_slice().to_vec();
+            c.extend_from_slice(b.as_slice());
+            SVector::from_column_slice(&c)
+        };
+        let mut all: Vec<_> = ha.iter().map(|a| join(a, &zb)).collect();
+        all.extend(hb.iter().map(|b| join(&za, b)));
+        all.extend(ha.iter().zip(hb.iter().cycle()).map(|(a, b)| join(a, b)));
+        all
+    }
+    fn in_injectivity_domain(x: &Self::Tangent) -> bool {
+        let c = x.as_slice();
+        A::in_injectivity_domain(&A::Tangent::from_slice(&c[..A::DIM]))
+            && B::in_injectivity_domain(&B::Tangent::from_slice(&c[A::DIM..]))
+    }
+}
+
+/// The number of factors of the sampled powers.
+pub const SAMPLED_POWER_LEN: usize = 3;
+
+impl<G: Sampled + FixedLieGroup> Sampled for Power<G> {
+    fn uniform() -> BoxedStrategy<Self> {
+        strategies::power(G::uniform(), SAMPLED_POWER_LEN)
+    }
+    fn points() -> BoxedStrategy<Vec<G::Point>> {
+        proptest::collection::vec(G::points(), SAMPLED_POWER_LEN).boxed()
+    }
+    fn point_coordinates(points: &Vec<G::Point>) -> Vec<f64> {
+        points.iter().flat_map(G::point_coordinates).collect()
+    }
+    fn sample_dim() -> usize {
+        SAMPLED_POWER_LEN * G::DIM
+    }
+    /// Each of the factor's hard tangents in one factor, the others at 0 or
+    /// at another hard tangent.
+    fn hard_tangents() -> Vec<nalgebra::DVector<G::Scalar>> {
+        let hard = G::hard_tangents();
+        let zero = G::Tangent::zeros(G::DIM);
+        hard.iter()
+            .enumerate()
+            .map(|(i, h)| {
+                let other = &hard[(i * 7 + 3) % hard.len()];
+                let parts = [h, &zero, other];
+                let c: Vec<G::Scalar> = parts
+                    .iter()
+                    .flat_map(|p| p.as_slice().iter().copied())
+                    .collect();
+                nalgebra::DVector::from_vec(c)
+            })
+            .collect()
+    }
+    fn in_injectivity_domain(x: &nalgebra::DVector<G::Scalar>) -> bool {
+        (0..x.len() / G::DIM).all(|i| G::in_injectivity_domain(&Power::<G>::factor_tangent(x, i)))
+    }
+}

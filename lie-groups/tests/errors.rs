@@ -1,0 +1,207 @@
+//! Bad input gives typed errors that name what was wrong, never a panic or NaN.
+
+use lie_groups::{FixedLieGroup, GA, GS, GT, LieError, LieGroup, Power, SO3};
+use nalgebra::{DVector, Matrix3, Vector1, Vector2, Vector3, Vector6};
+
+#[test]
+fn so3_from_matrix_rejects_each_kind_of_bad_matrix() {
+    let mut nan = Matrix3::identity();
+    nan[(1, 2)] = f64::NAN;
+    assert!(matches!(
+        SO3::from_matrix(nan),
+        Err(LieError::NonFinite { .. })
+    ));
+    let mut infinite = Matrix3::identity();
+    infinite[(0, 0)] = f64::INFINITY;
+    assert!(matches!(
+        SO3::from_matrix(infinite),
+        Err(LieError::NonFinite { .. })
+    ));
+    let sheared = Matrix3::<f64>::new(1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+    match SO3::from_matrix(sheared) {
+        Err(LieError::NotOrthonormal { error, tolerance }) => {
+            assert!(error > 0.09 && tolerance == 1e-9);
+        }
+        other => panic!("{other:?}"),
+    }
+    let reflection = -Matrix3::<f64>::identity();
+    assert!(
+        matches!(SO3::from_matrix(reflection), Err(LieError::NotProperRotation { determinant }) if determinant == -1.0)
+    );
+    assert!(matches!(
+        SO3::from_matrix(Matrix3::<f64>::zeros()),
+        Err(LieError::NotOrthonormal { .. })
+    ));
+}
+
+#[test]
+fn so3_from_matrix_accepts_drift_within_tolerance_and_repairs_it() {
+    let r = SO3::exp(&Vector3::new(0.3, -1.0, 2.0)).matrix() * (1.0 + 1e-10);
+    let repaired = SO3::from_matrix(r).unwrap();
+    assert!(repaired.orthogonality_error() < 1e-15);
+    assert!(SO3::from_matrix(r * (1.0 + 1e-8)).is_err());
+}
+
+#[test]
+fn drifted_rotation_fails_validation_until_renormalized() {
+    let mut r =
+        SO3::from_matrix_unchecked(SO3::exp(&Vector3::new(0.3, -1.0, 2.0)).matrix() * (1.0 + 1e-6));
+    assert!(matches!(r.validate(), Err(LieError::NotOrthonormal { .. })));
+    assert!(r.try_log().is_err());
+    assert!(r.renormalize_if_drifted());
+    assert_eq!(r.validate(), Ok(()));
+}
+
+#[test]
+fn ga_and_gs_constructors_name_the_bad_entry() {
+    assert_eq!(
+        GA::new(1.0, 0.0).unwrap_err().to_string(),
+        "G_A entry V must be > 0 (found 0)"
+    );
+    assert!(
+        matches!(GA::new(1.0, -2.0), Err(LieError::NotPositive { value, .. }) if value == -2.0)
+    );
+    assert_eq!(
+        GA::new(f64::NAN, 1.0).unwrap_err().to_string(),
+        "G_A entry U is not finite (found NaN)"
+    );
+    assert!(matches!(
+        GA::new(1.0, f64::INFINITY),
+        Err(LieError::NonFinite { .. })
+    ));
+    assert!(matches!(GS::new(0.0), Err(LieError::NotPositive { .. })));
+    assert!(matches!(GS::new(-0.0), Err(LieError::NotPositive { .. })));
+    assert!(matches!(GS::new(f64::NAN), Err(LieError::NonFinite { .. })));
+    assert!(
+        GS::new(f64::MIN_POSITIVE / 4.0).is_ok(),
+        "a subnormal scale is still positive"
+    );
+}
+
+#[test]
+fn try_exp_rejects_non_finite_and_overflowing_tangents() {
+    assert!(matches!(
+        SO3::try_exp(&Vector3::new(f64::NAN, 0.0, 0.0)),
+        Err(LieError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        GA::try_exp(&Vector2::new(0.0, f64::INFINITY)),
+        Err(LieError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        GA::try_exp(&Vector2::new(1.0, 1000.0)),
+        Err(LieError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        GA::try_exp(&Vector2::new(1.0, -1000.0)),
+        Err(LieError::NotPositive { .. })
+    ));
+    assert!(matches!(
+        GS::try_exp(&Vector1::new(800.0)),
+        Err(LieError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        GS::try_exp(&Vector1::new(-800.0)),
+        Err(LieError::NotPositive { .. })
+    ));
+    // Large but representable: fine, and finite.
+    let a = GA::try_exp(&Vector2::new(1.0f64, 700.0)).unwrap();
+    assert!(a.u().is_finite() && a.v().is_finite());
+}
+
+#[test]
+fn huge_rotation_vectors_give_finite_rotations() {
+    // |w|^2 overflows above 1e154: the angle is then taken without squaring.
+    for scale in [1e150, 1e200, 1e300] {
+        let r = SO3::try_exp(&Vector3::new(scale, -scale, 0.5 * scale)).unwrap();
+        assert!(r.orthogonality_error() < 1e-14, "scale {scale:e}");
+    }
+    // An angle that does not fit in f64 has no rotation: a typed error.
+    let overflow = SO3::try_exp(&Vector3::new(f64::MAX, -f64::MAX, 0.0));
+    assert!(
+        matches!(overflow, Err(LieError::NonFinite { .. })),
+        "{overflow:?}"
+    );
+    let tiny = SO3::exp(&Vector3::new(1e-310, 0.0, -1e-310));
+    assert_eq!(tiny.validate(), Ok(()));
+    assert_eq!(tiny.log()[0], 1e-310);
+}
+
+#[test]
+fn try_log_rejects_invalid_elements() {
+    assert!(matches!(
+        GA::new_unchecked(1.0, -1.0).try_log(),
+        Err(LieError::NotPositive { .. })
+    ));
+    assert!(matches!(
+        GS::new_unchecked(f64::NAN).try_log(),
+        Err(LieError::NonFinite { .. })
+    ));
+    assert!(matches!(
+        SO3::from_matrix_unchecked(Matrix3::from_element(f64::NAN)).try_log(),
+        Err(LieError::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn power_errors_name_the_factor() {
+    let mut x = DVector::zeros(18);
+    x[6 + 4] = -1000.0; // factor 1: v = -1000, so V underflows to 0
+    match Power::<GT>::try_exp(&x) {
+        Err(LieError::InFactor { index, source }) => {
+            assert_eq!(index, 1);
+            assert!(matches!(*source, LieError::NotPositive { .. }));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        Power::<GT>::try_exp(&DVector::zeros(7)),
+        Err(LieError::DimensionMismatch { found: 7, .. })
+    ));
+    let bad = Power::new(vec![
+        GT::identity(),
+        GT::identity(),
+        GT::from_parts(SO3::identity(), GA::new_unchecked(0.0, 0.0), GS::identity()),
+    ]);
+    assert!(matches!(
+        bad.validate(),
+        Err(LieError::InFactor { index: 2, .. })
+    ));
+    assert_eq!(
+        bad.validate().unwrap_err().to_string(),
+        "factor 2: G_A entry V must be > 0 (found 0)"
+    );
+    assert!(
+        Power::<GT>::identity(2)
+            .try_compose(&Power::identity(3))
+            .is_err()
+    );
+    assert!(Power::<GT>::right_jacobian_inverse(&DVector::zeros(5)).is_err());
+}
+
+#[test]
+#[should_panic(expected = "different lengths")]
+fn composing_powers_of_different_lengths_panics() {
+    let _ = Power::<GT>::identity(2).compose(&Power::identity(3));
+}
+
+#[test]
+#[should_panic(expected = "multiple of the factor dimension")]
+fn exp_of_a_misfit_tangent_panics() {
+    let _ = Power::<GT>::exp(&DVector::zeros(7));
+}
+
+#[test]
+fn from_axis_angle_rejects_bad_axes() {
+    assert!(matches!(
+        SO3::from_axis_angle(&Vector3::zeros(), 1.0),
+        Err(LieError::NotPositive { .. })
+    ));
+    assert!(matches!(
+        SO3::from_axis_angle(&Vector3::new(1.0, 0.0, 0.0), f64::NAN),
+        Err(LieError::NonFinite { .. })
+    ));
+    let huge = SO3::from_axis_angle(&Vector3::new(1e300, 1e300, 0.0), 0.5).unwrap();
+    approx::assert_relative_eq!(huge.angle(), 0.5, epsilon = 1e-15);
+    let _ = Vector6::<f64>::zeros();
+}

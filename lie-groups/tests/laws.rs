@@ -1,0 +1,30 @@
+//! The group-law suite on every group of the crate, in f64 and f32.
+
+use lie_groups::testing::LawSuite;
+use lie_groups::{GA, GS, GT, Power, Product, SO3};
+
+macro_rules! law_tests {
+    ($($name:ident: $group:ty,)*) => {$(
+        #[test]
+        fn $name() {
+            if let Err(violation) = LawSuite::<$group>::for_group().run() {
+                panic!("{violation}");
+            }
+        }
+    )*};
+}
+
+law_tests! {
+    so3_f64: SO3<f64>,
+    so3_f32: SO3<f32>,
+    ga_f64: GA<f64>,
+    ga_f32: GA<f32>,
+    gs_f64: GS<f64>,
+    gs_f32: GS<f32>,
+    gt_f64: GT<f64>,
+    gt_f32: GT<f32>,
+    similarity_f64: Product<GA<f64>, GS<f64>, 3, 3>,
+    nested_gt_so3_f64: Product<GT<f64>, SO3<f64>, 9, 9>,
+    power_gt_f64: Power<GT<f64>>,
+    power_so3_f32: Power<SO3<f32>>,
+}
