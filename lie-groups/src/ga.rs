@@ -13,6 +13,11 @@ use nalgebra::{Matrix2, Matrix3, Vector2};
 /// each with its series at `v = 0` (`V = 1`). The group acts on the plane by
 /// its matrix: `(x, y) -> (x + U y, V y)`.
 ///
+/// The distance `d(a, b) = |log(a^-1 b)|` is symmetric and left-invariant
+/// here, but not right-invariant, and the triangle inequality fails (G_A has
+/// no bi-invariant metric; see the table in `docs/math.md`, checked in
+/// `tests/metric.rs`).
+///
 /// # Example
 ///
 /// ```

@@ -193,7 +193,9 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     }
 
     /// The geodesic distance of Eq. (6)-(7) of the paper: the Frobenius norm
-    /// of the algebra element `log(self^-1 other)`.
+    /// of the algebra element `log(self^-1 other)`. A true (bi-invariant)
+    /// metric on SO(3) and G_S; on G_A, and so on G_T, symmetric and
+    /// left-invariant but without the triangle inequality (`docs/math.md`).
     fn distance(&self, other: &Self) -> Self::Scalar {
         self.distance_with(other, &Metric::frobenius())
     }
