@@ -72,25 +72,72 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     // Required methods.
 
     /// The manifold dimension (the number of tangent coordinates).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GT, LieGroup, Power};
+    /// assert_eq!(Power::<GT>::identity(10).dim(), 60);
+    /// ```
     fn dim(&self) -> usize;
     /// The group product `self * other`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, LieGroup};
+    /// let ab = GA::new(1.0, 2.0)?.compose(&GA::new(3.0, 4.0)?);
+    /// assert_eq!((ab.u(), ab.v()), (3.0 + 1.0 * 4.0, 8.0));
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     ///
     /// # Panics
     /// Only for groups of runtime size (`Power`), when the sizes differ.
     fn compose(&self, other: &Self) -> Self;
     /// The group inverse.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup};
+    /// assert_eq!(GS::new(4.0)?.inverse().scale(), 0.25);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     fn inverse(&self) -> Self;
     /// The exponential map, in closed form. It does not check its input: a
     /// non-finite tangent, or one whose exponential overflows, gives a
     /// non-finite element; [`LieGroup::try_exp`] checks.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup};
+    /// assert_eq!(GS::exp(&nalgebra::Vector1::new(0.0)).scale(), 1.0);
+    /// ```
     ///
     /// # Panics
     /// Only for groups of runtime size, when `x` fits no element.
     fn exp(x: &Self::Tangent) -> Self;
     /// The logarithm, in closed form, inverse of `exp` on its injectivity
     /// domain.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{LieGroup, SO3};
+    /// let w = nalgebra::Vector3::new(0.0, 3.0, 0.0);
+    /// assert_relative_eq!(SO3::exp(&w).log(), w, epsilon = 1e-15);
+    /// ```
     fn log(&self) -> Self::Tangent;
     /// The algebra matrix of tangent coordinates `x`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, LieGroup};
+    /// assert_eq!(GA::hat(&nalgebra::Vector2::new(1.0, 2.0)), nalgebra::Matrix2::new(0.0, 1.0, 0.0, 2.0));
+    /// ```
     ///
     /// # Panics
     /// Only for groups of runtime size, when `x` fits no element.
@@ -98,23 +145,63 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// The tangent coordinates of an algebra matrix (entries outside the
     /// algebra's pattern are ignored).
     ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieGroup, SO3};
+    /// let w = nalgebra::Vector3::new(1.0, 2.0, 3.0);
+    /// assert_eq!(SO3::vee(&SO3::hat(&w)), w);
+    /// ```
+    ///
     /// # Panics
     /// Only for groups of runtime size, when `m` fits no element.
     fn vee(m: &Self::Matrix) -> Self::Tangent;
     /// The matrix of this element.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup};
+    /// assert_eq!(GS::new(2.0)?.matrix()[(0, 0)], 2.0);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     fn matrix(&self) -> Self::Matrix;
     /// This element acting on a point.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, LieGroup};
+    /// let a = GA::new(1.0, 2.0)?;
+    /// assert_eq!(a.act(&nalgebra::Vector2::new(0.0, 1.0)), nalgebra::Vector2::new(1.0, 2.0));
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     ///
     /// # Panics
     /// Only for groups of runtime size, when the point's size differs.
     fn act(&self, point: &Self::Point) -> Self::Point;
     /// The right Jacobian `J_r(x)` of `exp`, in closed form.
     ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieGroup, SO3};
+    /// assert_eq!(SO3::right_jacobian(&nalgebra::Vector3::<f64>::zeros()), nalgebra::Matrix3::identity());
+    /// ```
+    ///
     /// # Panics
     /// Only for groups of runtime size, when `x` fits no element.
     fn right_jacobian(x: &Self::Tangent) -> Self::Jacobian;
     /// Checks that the element is valid: finite, and inside the group (for
     /// example `V > 0` in G_A).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, LieGroup};
+    /// assert!(GA::new_unchecked(0.0, -1.0).validate().is_err());
+    /// assert!(GA::new_unchecked(0.0, 1.0).validate().is_ok());
+    /// ```
     ///
     /// # Errors
     /// [`LieError`] naming the first invalid part.
@@ -123,11 +210,27 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     // Provided methods.
 
     /// The identity element of the same size as `self`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GT, LieGroup, Power};
+    /// let mesh = Power::<GT>::exp(&nalgebra::DVector::from_element(18, 0.1));
+    /// assert_eq!(mesh.identity_like(), Power::identity(3));
+    /// ```
     fn identity_like(&self) -> Self {
         Self::exp(&Self::Tangent::zeros(self.dim()))
     }
 
     /// The Frobenius weight of tangent coordinate `coordinate`: `|hat(e_i)|_F^2`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, GT, LieGroup};
+    /// let weights: Vec<f64> = (0..6).map(|i| GT::identity().frobenius_weight(i)).collect();
+    /// assert_eq!(weights, [2.0, 2.0, 2.0, 1.0, 1.0, 1.0]);
+    /// ```
     ///
     /// # Panics
     /// When `coordinate >= self.dim()`.
@@ -143,6 +246,19 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// The default derives it from the matrix representation,
     /// `Ad_a e_i = vee(A hat(e_i) A^-1)`; the groups of this crate override it
     /// with closed forms.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GA, LieGroup};
+    /// use nalgebra::Vector2;
+    /// let a = GA::new(0.5, 2.0)?;
+    /// let x = Vector2::new(0.3, -0.1);
+    /// let conjugated = a.compose(&GA::exp(&x)).compose(&a.inverse());
+    /// assert_relative_eq!(conjugated.matrix(), GA::exp(&(a.adjoint() * x)).matrix(), epsilon = 1e-15);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     fn adjoint(&self) -> Self::Jacobian {
         let n = self.dim();
         let a = self.matrix().to_dmatrix();
@@ -164,6 +280,14 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
 
     /// The left Jacobian `J_l(x) = J_r(-x)`.
     ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieGroup, SO3};
+    /// let w = nalgebra::Vector3::new(0.1, 0.2, 0.3);
+    /// assert_eq!(SO3::left_jacobian(&w), SO3::right_jacobian(&-w));
+    /// ```
+    ///
     /// # Panics
     /// As [`LieGroup::right_jacobian`].
     fn left_jacobian(x: &Self::Tangent) -> Self::Jacobian {
@@ -171,6 +295,17 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     }
 
     /// The inverse of the right Jacobian.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GT, LieGroup};
+    /// let x = nalgebra::Vector6::new(0.1, 0.2, 0.3, 0.4, 0.5, 0.6);
+    /// let product = GT::right_jacobian_inverse(&x)? * GT::right_jacobian(&x);
+    /// assert_relative_eq!(product, nalgebra::Matrix6::identity(), epsilon = 1e-14);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     ///
     /// # Errors
     /// [`LieError::SingularJacobian`] where `J_r(x)` is not invertible (SO(3)
@@ -181,6 +316,16 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
 
     /// The inverse of the left Jacobian, `J_l^-1(x) = J_r^-1(-x)`.
     ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{LieGroup, SO3};
+    /// let w = nalgebra::Vector3::new(1.0, -2.0, 0.5);
+    /// assert_relative_eq!(SO3::left_jacobian_inverse(&w)?, SO3::right_jacobian_inverse(&-w)?, epsilon = 1e-15);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
+    ///
     /// # Errors
     /// As [`LieGroup::right_jacobian_inverse`].
     fn left_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
@@ -188,6 +333,16 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     }
 
     /// The relative element `self^-1 other`: what takes `self` to `other`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GA, LieGroup};
+    /// let (a, b) = (GA::new(1.0, 2.0)?, GA::new(-1.0, 0.5)?);
+    /// assert_relative_eq!(a.compose(&a.between(&b)).matrix(), b.matrix(), epsilon = 1e-15);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     fn between(&self, other: &Self) -> Self {
         self.inverse().compose(other)
     }
@@ -196,11 +351,29 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// of the algebra element `log(self^-1 other)`. A true (bi-invariant)
     /// metric on SO(3) and G_S; on G_A, and so on G_T, symmetric and
     /// left-invariant but without the triangle inequality (`docs/math.md`).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GS, LieGroup};
+    /// assert_relative_eq!(GS::new(1.0)?.distance(&GS::new(std::f64::consts::E)?), 1.0, epsilon = 1e-15);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     fn distance(&self, other: &Self) -> Self::Scalar {
         self.distance_with(other, &Metric::frobenius())
     }
 
     /// The distance `|log(self^-1 other)|` in the given metric.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{LieGroup, Metric, SO3};
+    /// let r = SO3::exp(&nalgebra::Vector3::new(0.0, 0.0, 0.5));
+    /// assert_relative_eq!(r.identity_like().distance_with(&r, &Metric::coordinate()), 0.5, epsilon = 1e-15);
+    /// ```
     ///
     /// # Panics
     /// For a diagonal metric whose weight count does not divide `self.dim()`.
@@ -210,6 +383,17 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
 
     /// The group geodesic `self exp(t log(self^-1 other))`: `self` at `t = 0`,
     /// `other` at `t = 1`, extrapolation for `t` outside `[0, 1]`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GS, LieGroup};
+    /// let (a, b) = (GS::new(1.0)?, GS::new(4.0)?);
+    /// assert_relative_eq!(a.interpolate(&b, 0.5).scale(), 2.0, epsilon = 1e-15);
+    /// assert_relative_eq!(a.interpolate(&b, 1.5).scale(), 8.0, epsilon = 1e-14);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     fn interpolate(&self, other: &Self, t: Self::Scalar) -> Self {
         self.compose(&Self::exp(&(self.between(other).log() * t)))
     }
@@ -222,6 +406,15 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// result, [`LieError::NotPositive`] for an underflowing one (e.g. `e^v`
     /// rounding to 0 in G_A), [`LieError::DimensionMismatch`] when `x` fits no
     /// element of a runtime-sized group.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, LieError, LieGroup};
+    /// use nalgebra::Vector2;
+    /// assert!(matches!(GA::try_exp(&Vector2::new(0.0, 1000.0)), Err(LieError::NonFinite { .. })));
+    /// assert!(GA::try_exp(&Vector2::new(0.0, 1.0)).is_ok());
+    /// ```
     fn try_exp(x: &Self::Tangent) -> Result<Self, LieError> {
         check_tangent_finite(x)?;
         let element = Self::exp(x);
@@ -230,6 +423,15 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     }
 
     /// The logarithm, checked: the element must be valid.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup};
+    /// assert!(GS::new_unchecked(-1.0).try_log().is_err());
+    /// assert_eq!(GS::new(1.0)?.try_log()?[0], 0.0);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
     ///
     /// # Errors
     /// The element's [`LieGroup::validate`] error.
@@ -258,6 +460,13 @@ pub trait FixedLieGroup: LieGroup {
     const MATRIX_SIZE: usize;
 
     /// The identity element.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, GA};
+    /// assert_eq!(GA::<f64>::identity(), GA::new(0.0, 1.0).unwrap());
+    /// ```
     fn identity() -> Self {
         Self::exp(&Self::Tangent::zeros(Self::DIM))
     }
