@@ -1,5 +1,56 @@
-//! Meshes, exact triangle deformations in G_T, least-squares reconstruction and
-//! the Lie Bodies shape model.
+//! Meshes, exact triangle deformations in G_T, least-squares reconstruction
+//! and the Euclidean baseline of *Lie Bodies* (Freifeld & Black, ECCV 2012).
 //!
-//! This crate is being built (see the project's open issues). It has no public
-//! items yet.
+//! - [`Mesh`] and [`io`]: triangle meshes, OBJ and PLY files, directories of
+//!   registered meshes.
+//! - [`CanonicalTriangle`], [`encode_triangle`], [`DeformationTemplate`]: the
+//!   deformation of each template triangle `X` to its target `Y` as the unique
+//!   `(R, A, S)` in G_T with `Y = R R_X^T A S R_X X` (Eq. 2), for a whole mesh
+//!   a point of `GT^N_t`, and back to 3x3 matrices.
+//! - [`Reconstructor`]: the least-squares mesh from per-triangle matrices,
+//!   factored once per template.
+//! - [`sumner_popovic_gradients`]: the Euclidean deformation gradients.
+//! - [`rms_edge_error`], [`mean_vertex_error`], [`LengthUnit`]: the paper's
+//!   error measures.
+//!
+//! # Example
+//!
+//! ```
+//! use approx::assert_relative_eq;
+//! use lie_shapes::{DeformationTemplate, Mesh, Reconstructor, rms_edge_error};
+//! use nalgebra::Vector3;
+//!
+//! let template = Mesh::new(
+//!     vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
+//!     vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]],
+//! )?;
+//! let target = template.with_vertices(
+//!     template.vertices().iter().map(|v| Vector3::new(2.0 * v.x, v.y + v.z, 0.5 * v.z)).collect(),
+//! )?;
+//! let encoded = DeformationTemplate::new(&template)?;
+//! let deformation = encoded.encode(&target)?;          // a point of GT^4
+//! let matrices = encoded.decode(&deformation)?;        // Q_t = R R_X^T A S R_X
+//! let rebuilt = Reconstructor::new(&template)?.reconstruct(&matrices)?;
+//! assert!(rms_edge_error(&rebuilt, &target)? < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod baseline;
+mod canonical;
+pub mod data;
+mod deformation;
+mod error;
+pub mod io;
+mod mesh;
+mod metrics;
+mod parallel;
+mod reconstruction;
+mod sparse;
+
+pub use baseline::sumner_popovic_gradients;
+pub use canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, Degeneracy};
+pub use deformation::{DeformationTemplate, deformation_matrix, encode_triangle};
+pub use error::{DeformationError, Location, MeshError, ReconstructionError};
+pub use mesh::Mesh;
+pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error};
+pub use reconstruction::Reconstructor;

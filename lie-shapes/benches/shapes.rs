@@ -1,0 +1,52 @@
+//! Encoding, decoding, Sumner-Popovic gradients, factorization and one
+//! reconstruction solve on the 26,756-triangle MakeHuman body (with a smooth
+//! non-rigid warp of it as the target). Needs the MakeHuman data
+//! (`LIE_SHAPES_DATA`); without it, says so and measures nothing.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use lie_shapes::{DeformationTemplate, Reconstructor, sumner_popovic_gradients};
+use std::hint::black_box;
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+fn shapes(c: &mut Criterion) {
+    let Some(body) = common::makehuman_body() else {
+        return;
+    };
+    let target = common::warped(&body);
+    let template = DeformationTemplate::new(&body).unwrap();
+    let deformation = template.encode(&target).unwrap();
+    let matrices = template.decode(&deformation).unwrap();
+    let solver = Reconstructor::new(&body).unwrap();
+    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut group = c.benchmark_group("makehuman_body_26756");
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(format!("encode/{threads}_threads"), |b| {
+            pool.install(|| b.iter(|| black_box(template.encode(black_box(&target)).unwrap())))
+        });
+        group.bench_function(format!("decode/{threads}_threads"), |b| {
+            pool.install(|| b.iter(|| black_box(template.decode(black_box(&deformation)).unwrap())))
+        });
+        group.bench_function(format!("sumner_popovic/{threads}_threads"), |b| {
+            pool.install(|| {
+                b.iter(|| black_box(sumner_popovic_gradients(&body, black_box(&target)).unwrap()))
+            })
+        });
+    }
+    group.sample_size(20);
+    group.bench_function("factorize", |b| {
+        b.iter(|| black_box(Reconstructor::new(black_box(&body)).unwrap()))
+    });
+    group.bench_function("solve_xyz", |b| {
+        b.iter(|| black_box(solver.reconstruct(black_box(&matrices)).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, shapes);
+criterion_main!(benches);

@@ -1,0 +1,164 @@
+//! The canonical position of a triangle (Definition 4 of the paper).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Below this `sin` of the angle between a triangle's edges (or this length
+/// of its first edge relative to its second) the triangle counts as
+/// degenerate: its frame would be determined by rounding alone.
+pub const DEGENERACY_TOLERANCE: f64 = 1e-12;
+
+/// A triangle in canonical position: the rotation `R_X` that puts its first
+/// edge on the positive x axis and its second edge in the upper half of the
+/// xy plane, and the canonical edge coordinates `R_X (x1 - x0) = (a, 0, 0)`,
+/// `R_X (x2 - x0) = (b, c, 0)` with `a > 0`, `c > 0`.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_shapes::CanonicalTriangle;
+/// use nalgebra::Vector3;
+///
+/// let edges = [Vector3::new(0.0, 2.0, 0.0), Vector3::new(0.0, 1.0, 3.0)];
+/// let canonical = CanonicalTriangle::new(edges).unwrap();
+/// assert_relative_eq!(canonical.rotation() * edges[0], Vector3::new(2.0, 0.0, 0.0), epsilon = 1e-15);
+/// assert_relative_eq!(canonical.rotation() * edges[1], Vector3::new(1.0, 3.0, 0.0), epsilon = 1e-15);
+/// assert_eq!((canonical.a(), canonical.b(), canonical.c()), (2.0, 1.0, 3.0));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CanonicalTriangle {
+    rotation: Matrix3<f64>,
+    a: f64,
+    b: f64,
+    c: f64,
+}
+
+/// Why a triangle has no canonical position.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Degeneracy {
+    /// A coordinate is NaN or infinite, or so large (above about 1e150)
+    /// that an edge's squared length overflows.
+    NonFinite,
+    /// The first edge has (relatively) zero length.
+    ZeroFirstEdge,
+    /// The edges are (nearly) collinear: zero area.
+    ZeroArea,
+}
+
+impl Degeneracy {
+    /// A short description, for error messages.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// assert_eq!(lie_shapes::Degeneracy::ZeroArea.describe(), "zero area");
+    /// ```
+    pub fn describe(self) -> &'static str {
+        match self {
+            Degeneracy::NonFinite => "non-finite coordinate, or one too large to square",
+            Degeneracy::ZeroFirstEdge => "zero-length first edge",
+            Degeneracy::ZeroArea => "zero area",
+        }
+    }
+}
+
+impl CanonicalTriangle {
+    /// The canonical position of the triangle with edges `(x1 - x0, x2 - x0)`,
+    /// in closed form by Gram-Schmidt: `r1 = e1/|e1|`, `r2` the unit part of
+    /// `e2` orthogonal to `r1` (orthogonalized twice, so that `R_X` is
+    /// orthonormal to rounding even for slivers), `r3 = r1 x r2` (the normal
+    /// `e1 x e2` direction). No product of two coordinates is formed, so any
+    /// scale whose squares are normal floating-point numbers (edges between
+    /// about 1e-150 and 1e150) keeps full precision.
+    ///
+    /// # Errors
+    /// The [`Degeneracy`] when an edge or the area vanishes relative to
+    /// [`DEGENERACY_TOLERANCE`], or a coordinate is not finite.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{CanonicalTriangle, Degeneracy};
+    /// use nalgebra::Vector3;
+    /// let collinear = [Vector3::x(), Vector3::x() * 2.0];
+    /// assert_eq!(CanonicalTriangle::new(collinear), Err(Degeneracy::ZeroArea));
+    /// ```
+    #[inline]
+    pub fn new([e1, e2]: [Vector3<f64>; 2]) -> Result<Self, Degeneracy> {
+        if !(e1.iter().chain(e2.iter()).all(|c| c.is_finite())) {
+            return Err(Degeneracy::NonFinite);
+        }
+        let a = e1.norm();
+        let length2 = e2.norm();
+        if !(a.is_finite() && length2.is_finite()) {
+            return Err(Degeneracy::NonFinite); // squares overflowed
+        }
+        if a <= DEGENERACY_TOLERANCE * length2 || a == 0.0 {
+            return Err(Degeneracy::ZeroFirstEdge);
+        }
+        let r1 = e1 / a;
+        let b = r1.dot(&e2);
+        let perpendicular = e2 - r1 * b;
+        let c = perpendicular.norm();
+        if c <= DEGENERACY_TOLERANCE * length2 {
+            return Err(Degeneracy::ZeroArea);
+        }
+        let r2 = perpendicular / c;
+        let r2 = r2 - r1 * r1.dot(&r2);
+        let r2 = r2 / r2.norm();
+        let r3 = r1.cross(&r2);
+        let rotation = Matrix3::from_rows(&[r1.transpose(), r2.transpose(), r3.transpose()]);
+        Ok(CanonicalTriangle { rotation, a, b, c })
+    }
+
+    /// The rotation `R_X` into canonical position.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::CanonicalTriangle;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let c = CanonicalTriangle::new([Vector3::x(), Vector3::y()]).unwrap();
+    /// assert_eq!(*c.rotation(), Matrix3::identity());
+    /// ```
+    pub fn rotation(&self) -> &Matrix3<f64> {
+        &self.rotation
+    }
+
+    /// The length `a` of the first edge.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let c = lie_shapes::CanonicalTriangle::new([nalgebra::Vector3::x() * 3.0, nalgebra::Vector3::y()]).unwrap();
+    /// assert_eq!(c.a(), 3.0);
+    /// ```
+    pub fn a(&self) -> f64 {
+        self.a
+    }
+
+    /// The canonical x coordinate `b` of the second edge.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let c = lie_shapes::CanonicalTriangle::new([nalgebra::Vector3::x(), nalgebra::Vector3::new(-1.0, 1.0, 0.0)]).unwrap();
+    /// assert_eq!(c.b(), -1.0);
+    /// ```
+    pub fn b(&self) -> f64 {
+        self.b
+    }
+
+    /// The canonical y coordinate `c > 0` of the second edge (twice the area
+    /// over `a`).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let c = lie_shapes::CanonicalTriangle::new([nalgebra::Vector3::x(), nalgebra::Vector3::new(-1.0, 2.0, 0.0)]).unwrap();
+    /// assert_eq!(c.c(), 2.0);
+    /// ```
+    pub fn c(&self) -> f64 {
+        self.c
+    }
+}

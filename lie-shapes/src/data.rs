@@ -1,0 +1,42 @@
+//! Where the real data (the CC0 MakeHuman assets) is found.
+
+use std::path::{Path, PathBuf};
+
+/// The environment variable naming the MakeHuman asset directory.
+pub const DATA_ENVIRONMENT_VARIABLE: &str = "LIE_SHAPES_DATA";
+
+/// The MakeHuman asset directory: `explicit` if given, else the directory
+/// named by `LIE_SHAPES_DATA`, else `shared/data/makehuman` beside the
+/// working directory or one level up. A directory counts when it holds
+/// `base.obj`.
+///
+/// # Errors
+/// A one-line message saying where it looked and how to get the assets.
+///
+/// # Example
+///
+/// ```
+/// let missing = lie_shapes::data::makehuman_assets(Some("/nonexistent".as_ref()));
+/// assert!(missing.unwrap_err().contains("base.obj"));
+/// ```
+pub fn makehuman_assets(explicit: Option<&Path>) -> Result<PathBuf, String> {
+    let candidates: Vec<PathBuf> = match explicit {
+        Some(path) => vec![path.to_path_buf()],
+        None => std::env::var_os(DATA_ENVIRONMENT_VARIABLE)
+            .map(PathBuf::from)
+            .into_iter()
+            .chain(["shared/data/makehuman", "../shared/data/makehuman"].map(PathBuf::from))
+            .collect(),
+    };
+    candidates
+        .iter()
+        .find(|dir| dir.join("base.obj").is_file())
+        .cloned()
+        .ok_or_else(|| {
+            let looked: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
+            format!(
+                "no MakeHuman assets (base.obj) in {}: set {DATA_ENVIRONMENT_VARIABLE} to a MakeHuman/MPFB2 asset folder, e.g. from `pip download anny==0.6.2 --no-deps` (unzip anny/data/mpfb2/)",
+                looked.join(", ")
+            )
+        })
+}

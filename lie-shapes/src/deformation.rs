@@ -1,0 +1,210 @@
+//! Exact triangle deformations in G_T (Section 3.2 of the paper).
+
+use crate::canonical::{CanonicalTriangle, Degeneracy};
+use crate::parallel::try_map;
+use crate::{DeformationError, Mesh};
+use lie_groups::{GA, GS, GT, LieGroup, Power, SO3};
+use nalgebra::Matrix3;
+
+/// The unique `(R, A, S)` in G_T with `Y = R R_X^T A S R_X X`, for template
+/// edges `X` in canonical position `template` and target edges `target`.
+///
+/// With the target's own canonical position `R_Y Y = [[a', b'], [0, c'], [0, 0]]`:
+/// `R = R_Y^T R_X`, `S = a'/a`, `U = (b'/S - b)/c`, `V = c'/(S c)`; `V > 0`
+/// because both triangles' `c` are positive (an orientation flip is a
+/// rotation by about `pi`, absorbed in `R`).
+///
+/// # Errors
+/// [`Degeneracy`] of the target triangle.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_shapes::{CanonicalTriangle, deformation_matrix, encode_triangle};
+/// use nalgebra::Vector3;
+///
+/// let x = [Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.3, 1.0, 0.2)];
+/// let y = [Vector3::new(0.0, 2.0, 1.0), Vector3::new(-1.0, 0.5, 0.0)];
+/// let template = CanonicalTriangle::new(x).unwrap();
+/// let g = encode_triangle(&template, y).unwrap();
+/// let q = deformation_matrix(&template, &g);
+/// assert_relative_eq!(q * x[0], y[0], epsilon = 1e-14);
+/// assert_relative_eq!(q * x[1], y[1], epsilon = 1e-14);
+/// ```
+#[inline]
+pub fn encode_triangle(
+    template: &CanonicalTriangle,
+    target: [nalgebra::Vector3<f64>; 2],
+) -> Result<GT, Degeneracy> {
+    let deformed = CanonicalTriangle::new(target)?;
+    let s = deformed.a() / template.a();
+    let u = (deformed.b() / s - template.b()) / template.c();
+    let v = deformed.c() / (s * template.c());
+    let rotation =
+        SO3::from_matrix_unchecked(deformed.rotation().transpose() * template.rotation());
+    Ok(GT::from_parts(
+        rotation,
+        GA::new_unchecked(u, v),
+        GS::new_unchecked(s),
+    ))
+}
+
+/// The 3x3 deformation matrix `Q = R R_X^T A S R_X` of an element of G_T
+/// for a template triangle: `Q X = Y` on the template's edges, and `Q`
+/// scales the template's normal by `S`.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::{FixedLieGroup, GT};
+/// use lie_shapes::{CanonicalTriangle, deformation_matrix};
+/// use nalgebra::{Matrix3, Vector3};
+/// let template = CanonicalTriangle::new([Vector3::x(), Vector3::y()]).unwrap();
+/// assert_eq!(deformation_matrix(&template, &GT::identity()), Matrix3::identity());
+/// ```
+#[inline]
+pub fn deformation_matrix(template: &CanonicalTriangle, g: &GT) -> Matrix3<f64> {
+    let r_x = template.rotation();
+    let back = g.rotation().as_matrix() * r_x.transpose();
+    back * (g.affine().matrix3() * g.scale().scale()) * r_x
+}
+
+/// A template mesh prepared for encoding: every triangle's canonical position,
+/// computed once.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_shapes::{DeformationTemplate, Mesh};
+/// use nalgebra::Vector3;
+///
+/// let template = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// let target = template.with_vertices(vec![Vector3::zeros(), Vector3::x() * 2.0, Vector3::new(0.5, 1.0, 0.0)])?;
+/// let prepared = DeformationTemplate::new(&template)?;
+/// let g = prepared.encode(&target)?;
+/// let q = prepared.decode(&g)?;
+/// assert_relative_eq!(q[0] * Vector3::y(), Vector3::new(0.5, 1.0, 0.0), epsilon = 1e-15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct DeformationTemplate {
+    mesh: Mesh,
+    canonical: Vec<CanonicalTriangle>,
+}
+
+impl DeformationTemplate {
+    /// Prepares a template mesh.
+    ///
+    /// # Errors
+    /// [`DeformationError::DegenerateTemplate`] naming the first triangle
+    /// without a canonical position (zero area or edge), or
+    /// [`DeformationError::NonFinite`].
+    pub fn new(mesh: &Mesh) -> Result<Self, DeformationError> {
+        let canonical = try_map(mesh.triangle_count(), |t| {
+            CanonicalTriangle::new(mesh.triangle_edges(t)).map_err(|d| template_error(t, d))
+        })?;
+        Ok(DeformationTemplate {
+            mesh: mesh.clone(),
+            canonical,
+        })
+    }
+
+    /// The template mesh.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// # use lie_shapes::{DeformationTemplate, Mesh};
+    /// # let mesh = Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]]).unwrap();
+    /// assert_eq!(DeformationTemplate::new(&mesh).unwrap().mesh(), &mesh);
+    /// ```
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Every triangle's canonical position.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// # use lie_shapes::{DeformationTemplate, Mesh};
+    /// # let mesh = Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]]).unwrap();
+    /// assert_eq!(DeformationTemplate::new(&mesh).unwrap().canonical()[0].a(), 1.0);
+    /// ```
+    pub fn canonical(&self) -> &[CanonicalTriangle] {
+        &self.canonical
+    }
+
+    /// The deformation from the template to `target`, a point of the mesh
+    /// group `GT^N_t` (parallel over triangles).
+    ///
+    /// # Errors
+    /// [`DeformationError::SizeMismatch`] when `target`'s topology differs,
+    /// [`DeformationError::DegenerateTarget`] naming the first degenerate
+    /// target triangle (`S` or `V` would be 0, its log infinite).
+    pub fn encode(&self, target: &Mesh) -> Result<Power<GT>, DeformationError> {
+        if !self.mesh.same_topology(target) {
+            return Err(DeformationError::SizeMismatch {
+                what: "target mesh (same vertex count and triangles as the template)",
+                expected: self.mesh.triangle_count(),
+                found: target.triangle_count(),
+            });
+        }
+        let factors = try_map(self.canonical.len(), |t| {
+            encode_triangle(&self.canonical[t], target.triangle_edges(t))
+                .map_err(|d| target_error(t, d))
+        })?;
+        Ok(Power::new(factors))
+    }
+
+    /// The per-triangle matrices `Q_t = R R_X^T A S R_X` of a mesh deformation
+    /// (parallel over triangles).
+    ///
+    /// # Errors
+    /// [`DeformationError::SizeMismatch`] when the factor count differs from
+    /// the template's triangle count.
+    pub fn decode(&self, deformation: &Power<GT>) -> Result<Vec<Matrix3<f64>>, DeformationError> {
+        if deformation.len() != self.canonical.len() {
+            return Err(DeformationError::SizeMismatch {
+                what: "deformation factors (one per template triangle)",
+                expected: self.canonical.len(),
+                found: deformation.len(),
+            });
+        }
+        let factors = deformation.factors();
+        try_map(factors.len(), |t| {
+            Ok(deformation_matrix(&self.canonical[t], &factors[t]))
+        })
+    }
+
+    /// The encoded deformation's tangent at the identity, `log` of
+    /// [`DeformationTemplate::encode`] (what statistics work on).
+    ///
+    /// # Errors
+    /// As [`DeformationTemplate::encode`].
+    pub fn encode_log(&self, target: &Mesh) -> Result<nalgebra::DVector<f64>, DeformationError> {
+        Ok(self.encode(target)?.log())
+    }
+}
+
+fn template_error(triangle: usize, degeneracy: Degeneracy) -> DeformationError {
+    match degeneracy {
+        Degeneracy::NonFinite => DeformationError::NonFinite { triangle },
+        d => DeformationError::DegenerateTemplate {
+            triangle,
+            reason: d.describe(),
+        },
+    }
+}
+
+fn target_error(triangle: usize, degeneracy: Degeneracy) -> DeformationError {
+    match degeneracy {
+        Degeneracy::NonFinite => DeformationError::NonFinite { triangle },
+        d => DeformationError::DegenerateTarget {
+            triangle,
+            reason: d.describe(),
+        },
+    }
+}

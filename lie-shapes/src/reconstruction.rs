@@ -1,0 +1,340 @@
+//! Least-squares mesh reconstruction from per-triangle deformations
+//! (Section 3.1 of the paper).
+
+use crate::sparse::SpdFactor;
+use crate::{Mesh, ReconstructionError};
+use faer::Mat;
+use nalgebra::{Matrix3, Vector3};
+
+/// Finds vertex positions whose edges best match deformed template edges,
+/// with the sparse normal matrix factored once per template.
+///
+/// For per-triangle matrices `Q_t` it minimizes, over the vertices `v`,
+/// `sum_t sum_(i, j) |(v_j - v_i) - Q_t (x_j - x_i)|^2` over the three
+/// edges `(i, j)` of each triangle `t` (`x` the template). The normal matrix
+/// is the mesh's edge Laplacian: it depends on the topology alone, so it is
+/// factored here once (faer's sparse Cholesky, with its fill-reducing
+/// ordering) and reused for every mesh and all three coordinates.
+///
+/// **Translation rule.** Edges fix a mesh up to a translation of each
+/// connected component. The solver pins one vertex per component, then
+/// moves every component so that its centroid is the template component's
+/// centroid (so a one-piece mesh is centred where the template is);
+/// [`Reconstructor::reconstruct_at`] moves the result's centroid to a
+/// given point instead, keeping components' offsets.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_shapes::{Mesh, Reconstructor};
+/// use nalgebra::{Matrix3, Vector3};
+///
+/// let template = Mesh::new(
+///     vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
+///     vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]],
+/// )?;
+/// let solver = Reconstructor::new(&template)?;
+/// let doubled = solver.reconstruct(&vec![Matrix3::identity() * 2.0; 4])?;
+/// let c = template.centroid();
+/// for (v, x) in doubled.vertices().iter().zip(template.vertices()) {
+///     assert_relative_eq!(v - c, (x - c) * 2.0, epsilon = 1e-12);
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Reconstructor {
+    template: Mesh,
+    /// The reduced index of each vertex, or `None` for a pinned one.
+    reduced: Vec<Option<usize>>,
+    /// Each vertex's connected component.
+    component: Vec<usize>,
+    /// The template centroid of each component.
+    template_centroids: Vec<Vector3<f64>>,
+    factor: SpdFactor,
+}
+
+impl Reconstructor {
+    /// Sets up and factors the normal matrix of a template's topology.
+    ///
+    /// # Errors
+    /// [`ReconstructionError::Factorization`] if the factorization fails
+    /// (it cannot for a valid mesh: the pinned Laplacian is positive definite).
+    pub fn new(template: &Mesh) -> Result<Self, ReconstructionError> {
+        let n = template.vertex_count();
+        let component = components(template);
+        let component_count = component.iter().max().map_or(0, |&c| c + 1);
+        // Pin the first vertex of each component; vertices used by no
+        // triangle form components of their own and are pinned too.
+        let mut pinned = vec![false; component_count];
+        let mut reduced = vec![None; n];
+        let mut size = 0;
+        for v in 0..n {
+            if pinned[component[v]] {
+                reduced[v] = Some(size);
+                size += 1;
+            } else {
+                pinned[component[v]] = true;
+            }
+        }
+        let mut lower = Vec::with_capacity(template.triangle_count() * 9);
+        for &triangle in template.triangles() {
+            for (i, j) in triangle_edges(triangle) {
+                for (a, b, value) in [(i, i, 1.0), (j, j, 1.0), (i, j, -1.0)] {
+                    if let (Some(ra), Some(rb)) = (reduced[a], reduced[b]) {
+                        lower.push((ra.max(rb), ra.min(rb), value));
+                    }
+                }
+            }
+        }
+        let factor = SpdFactor::new(size, &lower)?;
+        let mut sums = vec![(Vector3::zeros(), 0usize); component_count];
+        for (v, x) in template.vertices().iter().enumerate() {
+            sums[component[v]].0 += x;
+            sums[component[v]].1 += 1;
+        }
+        let template_centroids = sums.iter().map(|(s, k)| s / *k as f64).collect();
+        Ok(Reconstructor {
+            template: template.clone(),
+            reduced,
+            component,
+            template_centroids,
+            factor,
+        })
+    }
+
+    /// The template mesh.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// # use lie_shapes::{Mesh, Reconstructor};
+    /// # let mesh = Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]]).unwrap();
+    /// assert_eq!(Reconstructor::new(&mesh).unwrap().template(), &mesh);
+    /// ```
+    pub fn template(&self) -> &Mesh {
+        &self.template
+    }
+
+    /// The least-squares mesh for per-triangle matrices `Q_t`, placed by the
+    /// translation rule (each component's centroid at the template's).
+    ///
+    /// # Errors
+    /// [`ReconstructionError::SizeMismatch`] unless there is one matrix per
+    /// triangle, [`ReconstructionError::NonFinite`] naming a triangle whose
+    /// matrix is not finite.
+    pub fn reconstruct(&self, deformations: &[Matrix3<f64>]) -> Result<Mesh, ReconstructionError> {
+        let vertices = self.solve(deformations)?;
+        self.finish(vertices, None)
+    }
+
+    /// As [`Reconstructor::reconstruct`], then translated so that the mesh's
+    /// centroid is `centroid`.
+    ///
+    /// # Errors
+    /// As [`Reconstructor::reconstruct`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_shapes::{Mesh, Reconstructor};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let mesh = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+    /// let at = Reconstructor::new(&mesh)?.reconstruct_at(&[Matrix3::identity()], Vector3::new(5.0, 0.0, 0.0))?;
+    /// assert_relative_eq!(at.centroid(), Vector3::new(5.0, 0.0, 0.0), epsilon = 1e-14);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn reconstruct_at(
+        &self,
+        deformations: &[Matrix3<f64>],
+        centroid: Vector3<f64>,
+    ) -> Result<Mesh, ReconstructionError> {
+        let vertices = self.solve(deformations)?;
+        self.finish(vertices, Some(centroid))
+    }
+
+    /// The least-squares mesh whose triangle-edge targets are given directly:
+    /// `targets[t]` holds the wanted vectors of triangle `t`'s edges
+    /// `(v1 - v0, v2 - v1, v0 - v2)`.
+    ///
+    /// # Errors
+    /// As [`Reconstructor::reconstruct`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_shapes::{Mesh, Reconstructor};
+    /// use nalgebra::Vector3;
+    /// let mesh = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+    /// let edges = [[Vector3::x() * 2.0, Vector3::new(-2.0, 1.0, 0.0), -Vector3::y()]];
+    /// let out = Reconstructor::new(&mesh)?.reconstruct_from_edges(&edges)?;
+    /// assert_relative_eq!(out.vertices()[1] - out.vertices()[0], Vector3::x() * 2.0, epsilon = 1e-14);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn reconstruct_from_edges(
+        &self,
+        targets: &[[Vector3<f64>; 3]],
+    ) -> Result<Mesh, ReconstructionError> {
+        let vertices = self.solve_edges(targets)?;
+        self.finish(vertices, None)
+    }
+
+    /// Solves with edge targets `Q_t` times the template's edges.
+    fn solve(
+        &self,
+        deformations: &[Matrix3<f64>],
+    ) -> Result<Vec<Vector3<f64>>, ReconstructionError> {
+        check_count(
+            "deformation matrices (one per triangle)",
+            self.template.triangle_count(),
+            deformations.len(),
+        )?;
+        if let Some(t) = deformations
+            .iter()
+            .position(|q| !q.iter().all(|c| c.is_finite()))
+        {
+            return Err(ReconstructionError::NonFinite { triangle: t });
+        }
+        let targets: Vec<[Vector3<f64>; 3]> = (0..deformations.len())
+            .map(|t| triangle_edge_vectors(&self.template, t).map(|e| deformations[t] * e))
+            .collect();
+        self.solve_edges(&targets)
+    }
+
+    fn solve_edges(
+        &self,
+        targets: &[[Vector3<f64>; 3]],
+    ) -> Result<Vec<Vector3<f64>>, ReconstructionError> {
+        check_count(
+            "edge targets (one triple per triangle)",
+            self.template.triangle_count(),
+            targets.len(),
+        )?;
+        if let Some(t) = targets
+            .iter()
+            .position(|e| !e.iter().flatten().all(|c| c.is_finite()))
+        {
+            return Err(ReconstructionError::NonFinite { triangle: t });
+        }
+        let size = self.reduced.iter().flatten().count();
+        let mut rhs = Mat::<f64>::zeros(size, 3);
+        for (&triangle, target) in self.template.triangles().iter().zip(targets) {
+            for ((i, j), d) in triangle_edges(triangle).into_iter().zip(target) {
+                // d/dv of |v_j - v_i - d|^2: +d at j, -d at i.
+                for k in 0..3 {
+                    if let Some(rj) = self.reduced[j] {
+                        rhs[(rj, k)] += d[k];
+                    }
+                    if let Some(ri) = self.reduced[i] {
+                        rhs[(ri, k)] -= d[k];
+                    }
+                }
+            }
+        }
+        self.factor.solve_in_place(&mut rhs);
+        Ok(self
+            .reduced
+            .iter()
+            .map(|r| {
+                r.map_or(Vector3::zeros(), |r| {
+                    Vector3::new(rhs[(r, 0)], rhs[(r, 1)], rhs[(r, 2)])
+                })
+            })
+            .collect())
+    }
+
+    /// Applies the translation rule and builds the mesh.
+    fn finish(
+        &self,
+        mut vertices: Vec<Vector3<f64>>,
+        centroid: Option<Vector3<f64>>,
+    ) -> Result<Mesh, ReconstructionError> {
+        let count = self.template_centroids.len();
+        let mut sums = vec![(Vector3::zeros(), 0usize); count];
+        for (v, p) in vertices.iter().enumerate() {
+            sums[self.component[v]].0 += p;
+            sums[self.component[v]].1 += 1;
+        }
+        let shifts: Vec<Vector3<f64>> = sums
+            .iter()
+            .zip(&self.template_centroids)
+            .map(|((s, k), target)| target - s / *k as f64)
+            .collect();
+        for (v, p) in vertices.iter_mut().enumerate() {
+            *p += shifts[self.component[v]];
+        }
+        if let Some(centroid) = centroid {
+            let mean = vertices.iter().sum::<Vector3<f64>>() / vertices.len() as f64;
+            vertices.iter_mut().for_each(|p| *p += centroid - mean);
+        }
+        self.template
+            .with_vertices(vertices)
+            .map_err(|_| ReconstructionError::NonFinite { triangle: 0 })
+    }
+}
+
+/// The directed edges `(v0, v1), (v1, v2), (v2, v0)` of a triangle.
+fn triangle_edges([a, b, c]: [u32; 3]) -> [(usize, usize); 3] {
+    [
+        (a as usize, b as usize),
+        (b as usize, c as usize),
+        (c as usize, a as usize),
+    ]
+}
+
+/// The template's edge vectors of triangle `t`, in [`triangle_edges`] order.
+fn triangle_edge_vectors(mesh: &Mesh, t: usize) -> [Vector3<f64>; 3] {
+    let [a, b, c] = mesh.triangle_vertices(t);
+    [b - a, c - b, a - c]
+}
+
+fn check_count(
+    what: &'static str,
+    expected: usize,
+    found: usize,
+) -> Result<(), ReconstructionError> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(ReconstructionError::SizeMismatch {
+            what,
+            expected,
+            found,
+        })
+    }
+}
+
+/// The connected component of each vertex (union-find over triangle edges).
+fn components(mesh: &Mesh) -> Vec<usize> {
+    let n = mesh.vertex_count();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut v: usize) -> usize {
+        while parent[v] != v {
+            parent[v] = parent[parent[v]];
+            v = parent[v];
+        }
+        v
+    }
+    for &[a, b, c] in mesh.triangles() {
+        for (i, j) in [(a, b), (b, c)] {
+            let (ri, rj) = (root(&mut parent, i as usize), root(&mut parent, j as usize));
+            if ri != rj {
+                parent[ri.max(rj)] = ri.min(rj);
+            }
+        }
+    }
+    let mut label = vec![usize::MAX; n];
+    let mut next = 0;
+    (0..n)
+        .map(|v| {
+            let r = root(&mut parent, v);
+            if label[r] == usize::MAX {
+                label[r] = next;
+                next += 1;
+            }
+            label[r]
+        })
+        .collect()
+}

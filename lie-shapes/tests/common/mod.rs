@@ -1,0 +1,55 @@
+//! Shared helpers of the integration tests: the real MakeHuman body.
+
+#![allow(dead_code)]
+
+use lie_shapes::Mesh;
+use lie_shapes::io::{ObjOptions, read_obj_with};
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+/// The MakeHuman asset directory, or `None` (with a clear message) when it is
+/// missing. With `LIE_SHAPES_REQUIRE_DATA=1` (as `.ci/run` sets) a missing
+/// directory fails the test instead.
+pub fn makehuman_dir() -> Option<PathBuf> {
+    let workspace = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let explicit = std::env::var_os("LIE_SHAPES_DATA").map(PathBuf::from);
+    let default = workspace.join("../shared/data/makehuman");
+    let dir = explicit.unwrap_or(default);
+    match lie_shapes::data::makehuman_assets(Some(&dir)) {
+        Ok(dir) => Some(dir),
+        Err(message) => {
+            if std::env::var("LIE_SHAPES_REQUIRE_DATA").as_deref() == Ok("1") {
+                panic!("MakeHuman data required but missing: {message}");
+            }
+            eprintln!("SKIPPED: this test needs the MakeHuman data: {message}");
+            None
+        }
+    }
+}
+
+/// The MakeHuman hm08 body: group `body` of `base.obj`, quads triangulated.
+pub fn makehuman_body() -> Option<Mesh> {
+    let dir = makehuman_dir()?;
+    let options = ObjOptions {
+        group: Some("body".into()),
+    };
+    Some(read_obj_with(&dir.join("base.obj"), &options).expect("base.obj reads"))
+}
+
+/// A smooth, non-rigid warp of a mesh: bends, stretches, shears and turns it.
+pub fn warped(mesh: &Mesh) -> Mesh {
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 2.0);
+    let vertices = mesh
+        .vertices()
+        .iter()
+        .map(|p| {
+            let q = Vector3::new(
+                p.x * (1.0 + 0.1 * (p.y).sin()),
+                p.y + 0.05 * p.x * p.x,
+                p.z * (1.0 + 0.2 * (p.x).cos()) + 0.1 * p.y,
+            );
+            rotation * q * 1.3
+        })
+        .collect();
+    mesh.with_vertices(vertices).expect("finite warp")
+}

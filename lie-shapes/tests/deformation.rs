@@ -1,0 +1,230 @@
+//! Exact triangle deformations: round trips at the hard places, and errors.
+
+mod common;
+
+use approx::assert_relative_eq;
+use lie_groups::{GA, GS, GT, LieGroup, SO3};
+use lie_shapes::{
+    CanonicalTriangle, DeformationError, DeformationTemplate, Degeneracy, Mesh, deformation_matrix,
+    encode_triangle,
+};
+use nalgebra::{Matrix3, Vector3, Vector6};
+use proptest::prelude::*;
+
+fn vector(scale: f64) -> impl Strategy<Value = Vector3<f64>> {
+    proptest::array::uniform3(-1.0f64..1.0).prop_map(move |v| Vector3::from(v) * scale)
+}
+
+/// Relative round-trip error of encode then decode on one triangle pair.
+fn round_trip_error(x: [Vector3<f64>; 2], y: [Vector3<f64>; 2]) -> f64 {
+    let template = CanonicalTriangle::new(x).expect("template");
+    let g = encode_triangle(&template, y).expect("target");
+    let q = deformation_matrix(&template, &g);
+    let scale = y[0].norm().max(y[1].norm());
+    ((q * x[0] - y[0]).norm()).max((q * x[1] - y[1]).norm()) / scale
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn random_triangles_round_trip(x0 in vector(1.0), x1 in vector(1.0), y0 in vector(2.0), y1 in vector(2.0)) {
+        prop_assume!(x0.cross(&x1).norm() > 1e-3 && y0.cross(&y1).norm() > 1e-3);
+        prop_assert!(round_trip_error([x0, x1], [y0, y1]) < 1e-12);
+    }
+
+    #[test]
+    fn tiny_and_huge_scales_round_trip(x0 in vector(1.0), x1 in vector(1.0), exponent in -140i32..140) {
+        prop_assume!(x0.cross(&x1).norm() > 1e-3);
+        let s = 10f64.powi(exponent);
+        let y = [Vector3::new(x1.y, -x0.z, x0.x) * s, Vector3::new(x0.z, x1.x, -x1.y) * s];
+        prop_assume!(y[0].cross(&y[1]).norm() > 1e-3 * s * s);
+        prop_assert!(round_trip_error([x0, x1], y) < 1e-12);
+    }
+
+    #[test]
+    fn sliver_targets_round_trip_exactly(x0 in vector(1.0), x1 in vector(1.0), thinness in 1e-12f64..1e-2) {
+        prop_assume!(x0.norm() > 0.1 && x1.norm() > 0.1 && x0.cross(&x1).norm() > 1e-2);
+        let target = [x1, x1 * 0.3 + x0 * thinness];
+        prop_assert!(round_trip_error([x0, x1], target) < 1e-12);
+    }
+
+    #[test]
+    fn sliver_templates_round_trip_as_well_as_their_conditioning_allows(
+        x0 in vector(1.0), x1 in vector(1.0), thinness in 1e-9f64..1e-2,
+    ) {
+        prop_assume!(x0.norm() > 0.1 && x1.norm() > 0.1 && x0.cross(&x1).norm() > 1e-2);
+        // A template of width `thinness` has a condition number of about
+        // 1/thinness: any Q mapping it onto a fat triangle has |Q| of that
+        // order, and Q X carries rounding of eps |Q| |X|.
+        let sliver = [x0, x0 * 0.5 + x1 * thinness];
+        let error = round_trip_error(sliver, [x0, x1]);
+        let conditioning = f64::EPSILON / thinness;
+        prop_assert!(error < 1e-13_f64.max(100.0 * conditioning), "error {error:e} at thinness {thinness:e}");
+    }
+
+    #[test]
+    fn encoding_is_the_unique_inverse_of_decoding(w in vector(1.75), u in -3.0f64..3.0, v in -2.0f64..2.0, s in -2.0f64..2.0,
+                                               x0 in vector(1.0), x1 in vector(1.0)) {
+        prop_assume!(x0.cross(&x1).norm() > 1e-2 && w.norm() < 3.1);
+        let template = CanonicalTriangle::new([x0, x1]).unwrap();
+        let g = GT::exp(&Vector6::new(w.x, w.y, w.z, u, v, s));
+        let q = deformation_matrix(&template, &g);
+        let back = encode_triangle(&template, [q * x0, q * x1]).unwrap();
+        prop_assert!(back.distance(&g) < 1e-10, "distance {}", back.distance(&g));
+    }
+}
+
+#[test]
+fn orientation_flips_and_rotations_near_pi_round_trip() {
+    let x = [Vector3::new(1.0, 0.2, 0.0), Vector3::new(0.1, 1.0, 0.3)];
+    // Mirror the target through a plane: its normal flips relative to the template.
+    let mirror = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
+    let flipped = [mirror * x[0] * 0.8, mirror * x[1] * 1.1];
+    assert!(round_trip_error(x, flipped) < 1e-12);
+    let template = CanonicalTriangle::new(x).unwrap();
+    let swapped = [x[1], x[0]]; // the same triangle, traversed the other way
+    let g = encode_triangle(&template, swapped).unwrap();
+    assert!(g.rotation().angle() > 1.0, "a flip is a large rotation");
+    for delta in [0.0, 1e-6, 1e-9, 1e-12] {
+        let r =
+            SO3::exp(&(Vector3::new(0.3, -0.5, 1.0).normalize() * (std::f64::consts::PI - delta)));
+        let y = [r.act(&x[0]), r.act(&x[1])];
+        let g = encode_triangle(&template, y).unwrap();
+        assert!(round_trip_error(x, y) < 1e-12, "delta {delta}");
+        assert_relative_eq!(g.rotation().matrix(), r.matrix(), epsilon = 1e-12);
+        assert_relative_eq!(g.scale().scale(), 1.0, epsilon = 1e-14);
+        assert_relative_eq!(g.affine().v(), 1.0, epsilon = 1e-14);
+    }
+}
+
+#[test]
+fn a_rigid_motion_is_pure_rotation_and_a_scaling_pure_scale() {
+    let x = [Vector3::new(1.0, 0.2, 0.0), Vector3::new(0.1, 1.0, 0.3)];
+    let template = CanonicalTriangle::new(x).unwrap();
+    let r = SO3::exp(&Vector3::new(0.4, -0.2, 0.9));
+    let g = encode_triangle(&template, [r.act(&x[0]) * 2.5, r.act(&x[1]) * 2.5]).unwrap();
+    assert_relative_eq!(g.rotation().matrix(), r.matrix(), epsilon = 1e-14);
+    assert_relative_eq!(g.scale().scale(), 2.5, epsilon = 1e-14);
+    assert_relative_eq!(
+        g.affine().matrix(),
+        GA::new(0.0, 1.0).unwrap().matrix(),
+        epsilon = 1e-14
+    );
+    let _ = GS::new(1.0);
+}
+
+#[test]
+fn degenerate_triangles_are_errors_never_nan() {
+    let x = [Vector3::x(), Vector3::y()];
+    assert_eq!(
+        CanonicalTriangle::new([Vector3::zeros(), Vector3::y()]),
+        Err(Degeneracy::ZeroFirstEdge)
+    );
+    assert_eq!(
+        CanonicalTriangle::new([Vector3::x(), Vector3::x() * -3.0]),
+        Err(Degeneracy::ZeroArea)
+    );
+    assert_eq!(
+        CanonicalTriangle::new([Vector3::x(), Vector3::new(1.0, 1e-13, 0.0)]),
+        Err(Degeneracy::ZeroArea)
+    );
+    assert!(CanonicalTriangle::new([Vector3::x(), Vector3::new(1.0, 1e-11, 0.0)]).is_ok());
+    assert_eq!(
+        CanonicalTriangle::new([Vector3::new(f64::NAN, 0.0, 0.0), Vector3::y()]),
+        Err(Degeneracy::NonFinite)
+    );
+    let template = CanonicalTriangle::new(x).unwrap();
+    assert_eq!(
+        encode_triangle(&template, [Vector3::zeros(), Vector3::y()]),
+        Err(Degeneracy::ZeroFirstEdge)
+    );
+    assert_eq!(
+        encode_triangle(&template, [Vector3::x(), Vector3::x()]),
+        Err(Degeneracy::ZeroArea)
+    );
+    assert_eq!(
+        encode_triangle(
+            &template,
+            [Vector3::x(), Vector3::new(f64::INFINITY, 0.0, 0.0)]
+        ),
+        Err(Degeneracy::NonFinite)
+    );
+}
+
+fn strip() -> Mesh {
+    Mesh::new(
+        vec![
+            Vector3::zeros(),
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::new(1.0, 1.0, 0.2),
+            Vector3::new(2.0, 0.5, 0.0),
+        ],
+        vec![[0, 1, 2], [1, 3, 2], [1, 4, 3]],
+    )
+    .unwrap()
+}
+
+#[test]
+fn mesh_errors_name_the_triangle() {
+    let mesh = strip();
+    let mut vertices = mesh.vertices().to_vec();
+    vertices[3] = vertices[1]; // triangle 1 loses its area... and 2 its first edge
+    let collapsed = mesh.with_vertices(vertices.clone()).unwrap();
+    let template = DeformationTemplate::new(&mesh).unwrap();
+    assert_eq!(
+        template.encode(&collapsed).unwrap_err(),
+        DeformationError::DegenerateTarget {
+            triangle: 1,
+            reason: "zero-length first edge"
+        }
+    );
+    assert!(matches!(
+        DeformationTemplate::new(&collapsed).unwrap_err(),
+        DeformationError::DegenerateTemplate { triangle: 1, .. }
+    ));
+    let err = template
+        .encode(&Mesh::new(vertices[..3].to_vec(), vec![[0, 1, 2]]).unwrap())
+        .unwrap_err();
+    assert!(matches!(err, DeformationError::SizeMismatch { .. }));
+    assert!(matches!(
+        template
+            .decode(&lie_groups::Power::identity(2))
+            .unwrap_err(),
+        DeformationError::SizeMismatch {
+            expected: 3,
+            found: 2,
+            ..
+        }
+    ));
+    assert_eq!(
+        template.encode(&collapsed).unwrap_err().to_string(),
+        "target triangle 1 is degenerate (zero-length first edge)"
+    );
+}
+
+#[test]
+fn the_makehuman_body_round_trips_exactly() {
+    let Some(body) = common::makehuman_body() else {
+        return;
+    };
+    let target = common::warped(&body);
+    let template = DeformationTemplate::new(&body).unwrap();
+    let deformation = template.encode(&target).unwrap();
+    assert_eq!(deformation.len(), 26_756);
+    let matrices = template.decode(&deformation).unwrap();
+    let mut worst: f64 = 0.0;
+    for (t, q) in matrices.iter().enumerate() {
+        let [x0, x1] = body.triangle_edges(t);
+        let [y0, y1] = target.triangle_edges(t);
+        let scale = y0.norm().max(y1.norm());
+        worst = worst
+            .max((q * x0 - y0).norm() / scale)
+            .max((q * x1 - y1).norm() / scale);
+    }
+    assert!(worst < 1e-12, "worst relative edge error {worst:e}");
+    // The identity deformation of the body is the identity of GT^N.
+    let identity = template.encode(&body).unwrap();
+    assert!(identity.distance(&lie_groups::Power::identity(26_756)) < 1e-9);
+}
