@@ -241,6 +241,43 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
         m.norm_squared()
     }
 
+    /// The coordinate ranges of the group's independent factors: one range
+    /// for a simple group, the flattened factors of a [`Product`](crate::Product)
+    /// (three for G_T), one range per element of a [`Power`](crate::Power)
+    /// (per triangle of a mesh). Statistics measure convergence per factor.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, GT, LieGroup, Power};
+    /// assert_eq!(GT::<f64>::identity().factor_ranges(), vec![0..3, 3..5, 5..6]);
+    /// assert_eq!(Power::<GT>::identity(2).factor_ranges(), vec![0..6, 6..12]);
+    /// ```
+    #[allow(clippy::single_range_in_vec_init)] // one factor's range, as intended
+    fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
+        vec![0..self.dim()]
+    }
+
+    /// How far this element is from the cut locus of `log` (where `log` stops
+    /// being unique), with the factor that is closest: `None` for groups whose
+    /// `exp` is a bijection (G_A, G_S). For SO(3) it is `pi - angle`, so a
+    /// relative rotation with a small margin is about half a turn: `w` and
+    /// `-w` nearly both qualify as its log.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, LieGroup, SO3};
+    /// let r = SO3::exp(&nalgebra::Vector3::new(0.0, 0.0, 3.0));
+    /// let (factor, margin) = r.log_margin().unwrap();
+    /// assert_eq!(factor, 0);
+    /// approx::assert_relative_eq!(margin, std::f64::consts::PI - 3.0, epsilon = 1e-14);
+    /// assert_eq!(GA::new(1.0, 2.0).unwrap().log_margin(), None);
+    /// ```
+    fn log_margin(&self) -> Option<(usize, Self::Scalar)> {
+        None
+    }
+
     /// The adjoint matrix `Ad_a`, with `a exp(x) a^-1 = exp(Ad_a x)`.
     ///
     /// The default derives it from the matrix representation,
@@ -332,6 +369,25 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
         invert_jacobian(Self::left_jacobian(x), "left")
     }
 
+    /// `log(self other)` in one pass: the same as `self.compose(other).log()`,
+    /// but power groups compute it factor by factor without building the
+    /// product (statistics call it once per sample and iteration).
+    ///
+    /// # Panics
+    /// As [`LieGroup::compose`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GT, LieGroup, Power};
+    /// let x = nalgebra::DVector::from_fn(12, |i, _| 0.01 * i as f64);
+    /// let (a, b) = (Power::<GT>::exp(&x), Power::<GT>::exp(&(x.clone() * -0.5)));
+    /// assert_eq!(a.compose_log(&b), a.compose(&b).log());
+    /// ```
+    fn compose_log(&self, other: &Self) -> Self::Tangent {
+        self.compose(other).log()
+    }
+
     /// The relative element `self^-1 other`: what takes `self` to `other`.
     ///
     /// # Example
@@ -378,7 +434,7 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// # Panics
     /// For a diagonal metric whose weight count does not divide `self.dim()`.
     fn distance_with(&self, other: &Self, metric: &Metric<Self::Scalar>) -> Self::Scalar {
-        metric.norm(self, &self.between(other).log())
+        metric.norm(self, &self.inverse().compose_log(other))
     }
 
     /// The group geodesic `self exp(t log(self^-1 other))`: `self` at `t = 0`,

@@ -11,6 +11,7 @@
 //! | [`Product`] | `A x B`, nestable | `(x_A, x_B)` |
 //! | [`GT`] | SO(3) x G_A x G_S | `(w_x, w_y, w_z, u, v, log S)` |
 //! | [`Power`] | `G^N`, runtime `N` (a mesh: `GT^N_t`) | the factors' in turn |
+//! | [`Rn`] | R^n under addition (plain vectors) | the vector |
 //!
 //! Every `exp` and `log` is closed form, with small-argument series only where
 //! the closed form is singular or cancels; thresholds are per scalar type
@@ -44,6 +45,7 @@ mod metric;
 mod power;
 mod product;
 mod real;
+mod rn;
 mod so3;
 
 #[cfg(feature = "testing")]
@@ -59,4 +61,5 @@ pub use metric::Metric;
 pub use power::Power;
 pub use product::Product;
 pub use real::Real;
+pub use rn::Rn;
 pub use so3::SO3;

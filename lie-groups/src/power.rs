@@ -232,6 +232,19 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
         }
     }
 
+    fn compose_log(&self, other: &Self) -> DVector<G::Scalar> {
+        assert_eq!(
+            self.len(),
+            other.len(),
+            "composing powers of different lengths"
+        );
+        let mut x = DVector::zeros(self.dim());
+        for_each_chunk(x.as_mut_slice(), G::DIM, |i, chunk| {
+            chunk.copy_from_slice(self.factors[i].compose(&other.factors[i]).log().as_slice());
+        });
+        x
+    }
+
     fn log(&self) -> DVector<G::Scalar> {
         let mut x = DVector::zeros(self.dim());
         for_each_chunk(x.as_mut_slice(), G::DIM, |i, chunk| {
@@ -331,6 +344,23 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
             .iter()
             .enumerate()
             .try_for_each(|(i, g)| g.validate().map_err(|e| e.in_factor(i)))
+    }
+
+    fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
+        (0..self.len())
+            .map(|i| i * G::DIM..(i + 1) * G::DIM)
+            .collect()
+    }
+
+    fn log_margin(&self) -> Option<(usize, G::Scalar)> {
+        self.factors
+            .iter()
+            .enumerate()
+            .filter_map(|(i, g)| g.log_margin().map(|(_, m)| (i, m)))
+            .fold(None, |worst, (i, m)| match worst {
+                Some((_, w)) if w <= m => worst,
+                _ => Some((i, m)),
+            })
     }
 
     /// Checked per factor: an error names the factor (the triangle of a mesh).

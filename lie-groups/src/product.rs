@@ -231,6 +231,26 @@ where
         self.first.validate()?;
         self.second.validate()
     }
+
+    fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
+        let mut ranges = self.first.factor_ranges();
+        ranges.extend(
+            self.second
+                .factor_ranges()
+                .into_iter()
+                .map(|r| r.start + A::DIM..r.end + A::DIM),
+        );
+        ranges
+    }
+
+    fn log_margin(&self) -> Option<(usize, Self::Scalar)> {
+        let first_count = self.first.factor_ranges().len();
+        let second = self.second.log_margin().map(|(i, m)| (i + first_count, m));
+        match (self.first.log_margin(), second) {
+            (Some(a), Some(b)) => Some(if b.1 < a.1 { b } else { a }),
+            (a, b) => a.or(b),
+        }
+    }
 }
 
 impl<A, B, const D: usize, const M: usize> FixedLieGroup for Product<A, B, D, M>

@@ -431,6 +431,10 @@ impl<T: Real> LieGroup for SO3<T> {
         T::constant(2.0)
     }
 
+    fn log_margin(&self) -> Option<(usize, T)> {
+        Some((0, T::pi() - self.angle()))
+    }
+
     fn validate(&self) -> Result<(), LieError> {
         for &entry in self.matrix.iter() {
             check_finite("rotation matrix entry", entry)?;

@@ -1,7 +1,7 @@
 //! The group-law suite on every group of the crate, in f64 and f32.
 
 use lie_groups::testing::LawSuite;
-use lie_groups::{GA, GS, GT, Power, Product, SO3};
+use lie_groups::{GA, GS, GT, Power, Product, Rn, SO3};
 
 macro_rules! law_tests {
     ($($name:ident: $group:ty,)*) => {$(
@@ -27,4 +27,7 @@ law_tests! {
     nested_gt_so3_f64: Product<GT<f64>, SO3<f64>, 9, 9>,
     power_gt_f64: Power<GT<f64>>,
     power_so3_f32: Power<SO3<f32>>,
+    power_gt_f32: Power<GT<f32>>,
+    rn_f64: Rn<f64>,
+    rn_f32: Rn<f32>,
 }

@@ -1,5 +1,43 @@
-//! Statistics on Lie groups, generic over [`lie_groups::LieGroup`].
+//! Statistics on Lie groups, generic over [`lie_groups::LieGroup`]: they
+//! serve SO(3) alone, G_T, the mesh group `GT^N`, plain vectors
+//! ([`lie_groups::Rn`], where they are the Euclidean ones), or a user's group.
 //!
-//! This crate is being built: the Karcher mean, principal geodesic analysis and
-//! geodesic paths land here (see the project's open issues). It has no public
-//! items yet.
+//! - [`karcher_mean`]: the interior mean, converged per factor (per
+//!   triangle of a mesh); [`approximate_mean`], the paper's
+//!   `exp(mean log)`; [`ga_mean`] and [`gs_mean`] in closed form.
+//! - [`Pga`]: principal geodesic analysis (PCA in the tangent space at the
+//!   mean, in the metric of the distances), with projection and synthesis.
+//! - [`geodesic_path`], [`pairwise_distances`], [`total_variance`].
+//!
+//! # Example
+//!
+//! ```
+//! use approx::assert_relative_eq;
+//! use lie_groups::{GT, LieGroup};
+//! use lie_stats::{karcher_mean, total_variance, MeanOptions};
+//! use nalgebra::Vector6;
+//!
+//! let a = GT::exp(&Vector6::<f64>::new(0.1, 0.2, 0.0, 0.3, -0.1, 0.2));
+//! let b = GT::exp(&Vector6::new(-0.3, 0.0, 0.4, -0.2, 0.3, 0.0));
+//! let mean = karcher_mean(&[a, b], None, &MeanOptions::default())?.mean;
+//! // Two points: the mean is the midpoint of their geodesic.
+//! assert_relative_eq!(mean.matrix(), a.interpolate(&b, 0.5).matrix(), epsilon = 1e-10);
+//! let spread = total_variance(&mean, &[a, b], &lie_groups::Metric::frobenius());
+//! assert_relative_eq!(spread, (a.distance(&b) / 2.0).powi(2), epsilon = 1e-10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod closed_form;
+mod error;
+mod mean;
+mod paths;
+mod pga;
+
+pub use closed_form::{ga_mean, gs_mean};
+pub use error::StatsError;
+pub use mean::{
+    MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, SpreadWarning, approximate_mean,
+    karcher_mean,
+};
+pub use paths::{geodesic_path, pairwise_distances, total_variance};
+pub use pga::{ComponentCount, Pga, PgaOptions};

@@ -14,7 +14,7 @@ use proptest::test_runner::{Config, TestCaseError, TestError, TestRunner};
 /// `|lhs - rhs| <= relative * max(1, |lhs|, |rhs|)`, scaled further by the
 /// condition numbers `|A| |A^-1|` of the elements involved where rounding
 /// is amplified by them. Jacobians are compared with central finite
-/// differences of step `step` to `jacobian`.
+/// differences of step `step * max(1, max_i |x_i|)` to `jacobian`.
 ///
 /// # Example
 ///
@@ -393,7 +393,12 @@ where
     }
 
     fn check_jacobians(&self, x: &G::Tangent) -> Result<(), TestCaseError> {
-        let step = self.tolerance.step;
+        // The step scales with the tangent, so that huge tangents still move.
+        let largest = x
+            .as_slice()
+            .iter()
+            .fold(1.0f64, |m, c| m.max(c.as_f64().abs()));
+        let step = self.tolerance.step * largest;
         let n = x.dim();
         let h = G::Scalar::constant(step);
         let base = G::exp(x);

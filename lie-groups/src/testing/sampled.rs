@@ -1,7 +1,7 @@
 //! The samples a law suite draws for each group of the crate.
 
 use super::strategies;
-use crate::{FixedLieGroup, GA, GS, LieGroup, Power, Product, Real, SO3, TangentVector};
+use crate::{FixedLieGroup, GA, GS, LieGroup, Power, Product, Real, Rn, SO3, TangentVector};
 use nalgebra::{SVector, Vector1, Vector2, Vector3};
 use proptest::prelude::*;
 
@@ -239,5 +239,37 @@ impl<G: Sampled + FixedLieGroup> Sampled for Power<G> {
     }
     fn in_injectivity_domain(x: &nalgebra::DVector<G::Scalar>) -> bool {
         (0..x.len() / G::DIM).all(|i| G::in_injectivity_domain(&Power::<G>::factor_tangent(x, i)))
+    }
+}
+
+/// The dimension of the sampled vectors of [`Rn`].
+pub const SAMPLED_RN_DIM: usize = 4;
+
+impl<T: Real> Sampled for Rn<T> {
+    fn uniform() -> BoxedStrategy<Self> {
+        proptest::collection::vec(-10.0f64..10.0, SAMPLED_RN_DIM)
+            .prop_map(|c| {
+                Rn::new(nalgebra::DVector::from_iterator(
+                    c.len(),
+                    c.into_iter().map(T::constant),
+                ))
+            })
+            .boxed()
+    }
+    fn points() -> BoxedStrategy<nalgebra::DVector<T>> {
+        Self::uniform().prop_map(Rn::into_vector).boxed()
+    }
+    fn point_coordinates(point: &nalgebra::DVector<T>) -> Vec<f64> {
+        point.iter().map(|c| c.as_f64()).collect()
+    }
+    fn sample_dim() -> usize {
+        SAMPLED_RN_DIM
+    }
+    /// Zero, tiny and huge coordinates.
+    fn hard_tangents() -> Vec<nalgebra::DVector<T>> {
+        [0.0, 1e-300, 1e-12, 1e12]
+            .iter()
+            .map(|&x| nalgebra::DVector::from_element(SAMPLED_RN_DIM, T::constant(x)))
+            .collect()
     }
 }

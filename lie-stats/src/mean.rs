@@ -1,0 +1,323 @@
+//! The interior (Karcher) mean: `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
+
+use crate::StatsError;
+use lie_groups::{LieGroup, Metric, Real, TangentVector};
+use nalgebra::{ComplexField, RealField};
+use num_traits::{One, Zero};
+
+/// Where the mean iteration starts.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum MeanStart<G> {
+    /// The first sample (the default: it moves with the data, so the mean of
+    /// `g p_i` is exactly `g` times the mean of `p_i`).
+    #[default]
+    FirstSample,
+    /// The closed-form approximation `exp(sum_i w_i log p_i)` of the paper
+    /// (good for data near the identity; for data far from it, `log p_i` may
+    /// wrap and the start land far from the mean).
+    ExpOfMeanLog,
+    /// A given element.
+    Given(G),
+}
+
+/// The options of [`karcher_mean`].
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::SO3;
+/// use lie_stats::MeanOptions;
+/// let options = MeanOptions::<SO3> { tolerance: 1e-12, ..MeanOptions::default() };
+/// assert_eq!(options.max_iterations, 100);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeanOptions<G: LieGroup> {
+    /// The start of the iteration.
+    pub start: MeanStart<G>,
+    /// Converged when every factor's update norm (in `metric`) is at most this.
+    pub tolerance: G::Scalar,
+    /// The most iterations before [`StatsError::NotConverged`].
+    pub max_iterations: usize,
+    /// The metric of the update norms (the same as the distances').
+    pub metric: Metric<G::Scalar>,
+    /// Report samples whose relative element from the mean is within this of
+    /// the cut locus of `log` (for SO(3): rotated by `pi - margin` or more
+    /// from the mean). Default `pi/2`: data within a ball of radius below
+    /// `pi/2` about the mean has a unique mean; beyond, it may not.
+    pub spread_margin: G::Scalar,
+}
+
+impl<G: LieGroup> Default for MeanOptions<G> {
+    fn default() -> Self {
+        MeanOptions {
+            start: MeanStart::default(),
+            tolerance: G::Scalar::constant(1e-10),
+            max_iterations: 100,
+            metric: Metric::frobenius(),
+            spread_margin: G::Scalar::frac_pi_2(),
+        }
+    }
+}
+
+/// A sample that lies far from the mean: its relative element is within the
+/// spread margin of the cut locus of `log`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpreadWarning {
+    /// The sample.
+    pub sample: usize,
+    /// The factor (triangle) concerned.
+    pub factor: usize,
+    /// Its distance to the cut locus (for SO(3), `pi` minus the angle).
+    pub margin: f64,
+}
+
+/// How many spread warnings a result keeps (the count is always complete).
+pub const MAX_SPREAD_WARNINGS: usize = 100;
+
+/// A converged mean.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeanResult<G: LieGroup> {
+    /// The mean.
+    pub mean: G,
+    /// Iterations run.
+    pub iterations: usize,
+    /// Each factor's last update norm.
+    pub factor_updates: Vec<G::Scalar>,
+    /// The largest of them, and its factor.
+    pub worst_update: (usize, G::Scalar),
+    /// The first [`MAX_SPREAD_WARNINGS`] samples far from the mean.
+    pub spread_warnings: Vec<SpreadWarning>,
+    /// How many samples were far from the mean in some factor (each warning
+    /// names the factor closest to the cut locus).
+    pub spread_warning_count: usize,
+}
+
+/// The weights normalized to sum 1 (uniform when `None`), checked.
+pub(crate) fn normalized_weights<G: LieGroup>(
+    count: usize,
+    weights: Option<&[G::Scalar]>,
+) -> Result<Vec<G::Scalar>, StatsError<G>> {
+    let Some(weights) = weights else {
+        return Ok(vec![
+            G::Scalar::one() / G::Scalar::constant(count as f64);
+            count
+        ]);
+    };
+    if weights.len() != count {
+        return Err(StatsError::WeightCount {
+            expected: count,
+            found: weights.len(),
+        });
+    }
+    if let Some((index, w)) = weights
+        .iter()
+        .enumerate()
+        .find(|(_, w)| !(w.is_finite() && **w >= G::Scalar::zero()))
+    {
+        return Err(StatsError::BadWeight {
+            index,
+            value: w.as_f64(),
+        });
+    }
+    let sum = weights.iter().fold(G::Scalar::zero(), |a, &w| a + w);
+    if sum <= G::Scalar::zero() {
+        return Err(StatsError::ZeroWeights);
+    }
+    Ok(weights.iter().map(|&w| w / sum).collect())
+}
+
+/// Checks that samples are valid and of one size.
+pub(crate) fn check_samples<G: LieGroup>(samples: &[G]) -> Result<(), StatsError<G>> {
+    let first = samples.first().ok_or(StatsError::Empty)?;
+    for (index, sample) in samples.iter().enumerate() {
+        if sample.dim() != first.dim() {
+            return Err(StatsError::DimensionMismatch {
+                index,
+                expected: first.dim(),
+                found: sample.dim(),
+            });
+        }
+        sample
+            .validate()
+            .map_err(|source| StatsError::InvalidSample { index, source })?;
+    }
+    Ok(())
+}
+
+/// The weighted sum `sum_i w_i log(base^-1 p_i)`, accumulated in place.
+fn weighted_log_sum<G: LieGroup>(base: &G, samples: &[G], weights: &[G::Scalar]) -> G::Tangent {
+    let base_inverse = base.inverse();
+    let mut sum = G::Tangent::zeros(base.dim());
+    for (p, &w) in samples.iter().zip(weights) {
+        let x = base_inverse.compose_log(p);
+        for (s, &c) in sum.as_mut_slice().iter_mut().zip(x.as_slice()) {
+            *s += w * c;
+        }
+    }
+    sum
+}
+
+/// The paper's closed-form approximation of the mean, `exp(sum_i w_i log p_i)`
+/// (exact on abelian groups such as G_S and R^n).
+///
+/// # Errors
+/// [`StatsError`] for no samples, invalid samples or bad weights.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_groups::GS;
+/// let samples = [GS::new(1.0)?, GS::new(4.0)?];
+/// assert_relative_eq!(lie_stats::approximate_mean(&samples, None)?.scale(), 2.0, epsilon = 1e-15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn approximate_mean<G: LieGroup>(
+    samples: &[G],
+    weights: Option<&[G::Scalar]>,
+) -> Result<G, StatsError<G>> {
+    check_samples(samples)?;
+    let weights = normalized_weights::<G>(samples.len(), weights)?;
+    let identity = samples[0].identity_like();
+    Ok(G::exp(&weighted_log_sum(&identity, samples, &weights)))
+}
+
+/// The interior (Karcher) mean of weighted samples (Section 3.4 of the paper,
+/// after Fletcher et al.): the fixed point of
+/// `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
+///
+/// On SO(3) and G_S this is the Riemannian Frechet mean of the bi-invariant
+/// metric; on G_A (and so on G_T) it is the group's exponential barycenter,
+/// the bi-invariant group mean (`sum_i w_i log(mu^-1 p_i) = 0`). On product
+/// and power groups the update is factor by factor (exp and log are), and
+/// convergence is judged per factor: every factor's (every triangle's) update
+/// norm must reach `options.tolerance` on its own, never one tolerance
+/// spread over the dimension.
+///
+/// # Errors
+/// [`StatsError::Empty`], [`StatsError::InvalidSample`],
+/// [`StatsError::DimensionMismatch`], the weight errors, and
+/// [`StatsError::NotConverged`] with the last estimate.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_groups::{LieGroup, SO3};
+/// use lie_stats::{karcher_mean, MeanOptions};
+/// use nalgebra::Vector3;
+///
+/// let samples: Vec<SO3> = [0.1, 0.2, 0.6].iter().map(|&t| SO3::exp(&Vector3::new(0.0, 0.0, t))).collect();
+/// let result = karcher_mean(&samples, None, &MeanOptions::default())?;
+/// assert_relative_eq!(result.mean.log()[2], 0.3, epsilon = 1e-12);
+/// assert!(result.worst_update.1 <= 1e-10);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn karcher_mean<G: LieGroup>(
+    samples: &[G],
+    weights: Option<&[G::Scalar]>,
+    options: &MeanOptions<G>,
+) -> Result<MeanResult<G>, StatsError<G>> {
+    check_samples(samples)?;
+    let weights = normalized_weights::<G>(samples.len(), weights)?;
+    let tolerance = options.tolerance;
+    if !(tolerance.is_finite() && tolerance >= G::Scalar::zero()) {
+        return Err(StatsError::InvalidOption(format!(
+            "tolerance {tolerance} must be finite and >= 0"
+        )));
+    }
+    let mut mean = match &options.start {
+        MeanStart::FirstSample => samples[0].clone(),
+        MeanStart::ExpOfMeanLog => G::exp(&weighted_log_sum(
+            &samples[0].identity_like(),
+            samples,
+            &weights,
+        )),
+        MeanStart::Given(start) => {
+            if start.dim() != samples[0].dim() {
+                return Err(StatsError::InvalidOption(
+                    "the given start differs in dimension from the samples".into(),
+                ));
+            }
+            start.clone()
+        }
+    };
+    let ranges = mean.factor_ranges();
+    let mut factor_updates = vec![G::Scalar::zero(); ranges.len()];
+    for iteration in 1..=options.max_iterations {
+        let update = weighted_log_sum(&mean, samples, &weights);
+        let coordinates = update.as_slice();
+        for (norm, range) in factor_updates.iter_mut().zip(&ranges) {
+            let squared = range.clone().fold(G::Scalar::zero(), |acc, i| {
+                acc + options.metric.weight(&mean, i) * coordinates[i] * coordinates[i]
+            });
+            *norm = squared.sqrt();
+        }
+        mean = mean.compose(&G::exp(&update));
+        let worst = worst_of(&factor_updates);
+        if !worst.1.is_finite() {
+            return Err(StatsError::InvalidInput(format!(
+                "the mean diverged (factor {} is not finite)",
+                worst.0
+            )));
+        }
+        if worst.1 <= tolerance {
+            let (spread_warnings, spread_warning_count) =
+                spread(&mean, samples, options.spread_margin);
+            return Ok(MeanResult {
+                mean,
+                iterations: iteration,
+                factor_updates,
+                worst_update: worst,
+                spread_warnings,
+                spread_warning_count,
+            });
+        }
+    }
+    let (worst_factor, worst_update) = worst_of(&factor_updates);
+    Err(StatsError::NotConverged {
+        estimate: Box::new(mean),
+        iterations: options.max_iterations,
+        worst_update: worst_update.as_f64(),
+        worst_factor,
+    })
+}
+
+fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {
+    norms
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, T::zero()), |worst, (i, n)| {
+            if n > worst.1 || !n.is_finite() {
+                (i, n)
+            } else {
+                worst
+            }
+        })
+}
+
+/// The samples whose relative element from the mean is within `margin` of
+/// the cut locus, factor by factor.
+fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
+    let mean_inverse = mean.inverse();
+    let mut warnings = Vec::new();
+    let mut count = 0;
+    for (sample, p) in samples.iter().enumerate() {
+        let relative = mean_inverse.compose(p);
+        let Some((factor, closest)) = relative.log_margin() else {
+            continue;
+        };
+        if closest <= margin {
+            count += 1;
+            if warnings.len() < MAX_SPREAD_WARNINGS {
+                warnings.push(SpreadWarning {
+                    sample,
+                    factor,
+                    margin: closest.as_f64(),
+                });
+            }
+        }
+    }
+    (warnings, count)
+}

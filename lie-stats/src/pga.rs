@@ -1,0 +1,356 @@
+//! Principal geodesic analysis, linearized: PCA of the samples' tangents at
+//! the mean, in the metric's inner product.
+
+use crate::mean::check_samples;
+use crate::{MeanOptions, StatsError, karcher_mean};
+use faer::Mat;
+use lie_groups::{LieGroup, Metric, Real, TangentVector};
+use nalgebra::ComplexField;
+
+/// How many principal directions to keep.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum ComponentCount {
+    /// All with nonzero variance.
+    #[default]
+    All,
+    /// Exactly this many.
+    Count(usize),
+    /// The fewest whose variances sum to at least this fraction (in `(0, 1]`)
+    /// of the total.
+    VarianceFraction(f64),
+}
+
+/// The options of [`Pga::fit`].
+///
+/// # Example
+///
+/// ```
+/// use lie_stats::{ComponentCount, PgaOptions};
+/// let options = PgaOptions::<lie_groups::GT> { components: ComponentCount::Count(10), ..PgaOptions::default() };
+/// assert!(options.mean.is_none());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct PgaOptions<G: LieGroup> {
+    /// How many directions to keep.
+    pub components: ComponentCount,
+    /// The inner product (the same as the distances'; default Frobenius).
+    pub metric: Metric<G::Scalar>,
+    /// The mean to analyse about; `None`: the Karcher mean of the samples.
+    pub mean: Option<G>,
+    /// The options of that Karcher mean.
+    pub mean_options: MeanOptions<G>,
+}
+
+impl<G: LieGroup> Default for PgaOptions<G> {
+    fn default() -> Self {
+        PgaOptions {
+            components: ComponentCount::All,
+            metric: Metric::frobenius(),
+            mean: None,
+            mean_options: MeanOptions::default(),
+        }
+    }
+}
+
+/// A fitted principal geodesic analysis: the mean `mu`, orthonormal (in the
+/// metric) tangent directions `V_k` at `mu` with their variances, and the maps
+/// between samples and coefficients. Synthesis is `mu exp(sum_k a_k V_k)`
+/// (not `exp(log mu + sum_k a_k V_k)`, which differs on non-abelian groups).
+///
+/// The variance is the population one, `(1/n) sum_i <x_i, V_k>^2` with
+/// `x_i = log(mu^-1 p_i)`, so that the eigenvalues sum to the total variance
+/// `(1/n) sum_i d(mu, p_i)^2`. On [`lie_groups::Rn`] this is PCA.
+///
+/// # Example
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use lie_groups::{LieGroup, SO3};
+/// use lie_stats::{Pga, PgaOptions};
+/// use nalgebra::Vector3;
+///
+/// let samples: Vec<SO3> = [-0.2, -0.1, 0.1, 0.2]
+///     .iter()
+///     .map(|&t| SO3::exp(&Vector3::new(t, 0.5 * t, 0.0)))
+///     .collect();
+/// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+/// assert_eq!(pga.eigenvalues().len(), 1); // one direction carries all variance
+/// let a = pga.project(&samples[3])?;
+/// assert_relative_eq!(pga.synthesize(&a)?.matrix(), samples[3].matrix(), epsilon = 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pga<G: LieGroup> {
+    mean: G,
+    metric: Metric<G::Scalar>,
+    components: Vec<G::Tangent>,
+    eigenvalues: Vec<G::Scalar>,
+    total_variance: G::Scalar,
+}
+
+impl<G: LieGroup> Pga<G> {
+    /// Fits the analysis: the mean (computed or given), the tangents
+    /// `log(mu^-1 p_i)`, and the eigen-decomposition of their covariance in
+    /// the metric, by the dual (Gram-matrix, `n x n`) route when the
+    /// dimension exceeds the sample count and the primal (`d x d`) one
+    /// otherwise. Deterministic: each direction's largest-magnitude
+    /// (metric-scaled) coordinate is positive.
+    ///
+    /// # Errors
+    /// [`StatsError::TooFewSamples`] below two samples, the sample and mean
+    /// errors of [`karcher_mean`], [`StatsError::TooManyComponents`] when
+    /// more directions are requested than have nonzero variance,
+    /// [`StatsError::InvalidOption`] for a variance fraction outside `(0, 1]`.
+    pub fn fit(samples: &[G], options: &PgaOptions<G>) -> Result<Self, StatsError<G>> {
+        if samples.len() < 2 {
+            return Err(StatsError::TooFewSamples {
+                needed: 2,
+                found: samples.len(),
+            });
+        }
+        check_samples(samples)?;
+        if let ComponentCount::VarianceFraction(f) = options.components
+            && !(f > 0.0 && f <= 1.0)
+        {
+            return Err(StatsError::InvalidOption(format!(
+                "variance fraction {f} is not in (0, 1]"
+            )));
+        }
+        let mean = match &options.mean {
+            Some(mean) if mean.dim() != samples[0].dim() => {
+                return Err(StatsError::InvalidOption(
+                    "the given mean differs in dimension from the samples".into(),
+                ));
+            }
+            Some(mean) => mean.clone(),
+            None => karcher_mean(samples, None, &options.mean_options)?.mean,
+        };
+        let (n, d) = (samples.len(), mean.dim());
+        let scale: Vec<f64> = (0..d)
+            .map(|j| options.metric.weight(&mean, j).as_f64().sqrt())
+            .collect();
+        // Rows: metric-whitened tangents over sqrt(n), so that Y^T Y is the covariance.
+        let mean_inverse = mean.inverse();
+        let mut y = Mat::<f64>::zeros(n, d);
+        let root_n = (n as f64).sqrt();
+        for (i, p) in samples.iter().enumerate() {
+            let x = mean_inverse.compose_log(p);
+            for (j, c) in x.as_slice().iter().enumerate() {
+                y[(i, j)] = scale[j] * c.as_f64() / root_n;
+            }
+        }
+        let total: f64 = (0..d)
+            .map(|j| (0..n).map(|i| y[(i, j)] * y[(i, j)]).sum::<f64>())
+            .sum();
+        let decomposition = Decomposition::new(&y)?;
+        let values = &decomposition.values;
+        // Numerical rank: directions with variance above rounding.
+        let largest = values.first().copied().unwrap_or(0.0);
+        let rank = values
+            .iter()
+            .take_while(|&&v| v > largest * 1e-12 * (n.max(d) as f64) && v > 0.0)
+            .count();
+        let keep = match options.components {
+            ComponentCount::All => rank,
+            ComponentCount::Count(k) if k > rank => {
+                return Err(StatsError::TooManyComponents {
+                    requested: k,
+                    available: rank,
+                });
+            }
+            ComponentCount::Count(k) => k,
+            ComponentCount::VarianceFraction(f) => {
+                let mut sum = 0.0;
+                values[..rank]
+                    .iter()
+                    .position(|&v| {
+                        sum += v;
+                        sum >= f * total * (1.0 - 1e-12)
+                    })
+                    .map_or(rank, |k| k + 1)
+            }
+        };
+        let directions = decomposition.directions(&y, keep);
+        drop(y); // the whitened data is the largest buffer: free it before the tangents are built
+        let components = (0..keep)
+            .map(|k| {
+                let coordinates: Vec<G::Scalar> = (0..d)
+                    .map(|j| G::Scalar::constant(directions[(j, k)] / scale[j]))
+                    .collect();
+                G::Tangent::from_slice(&coordinates)
+            })
+            .collect();
+        Ok(Pga {
+            mean,
+            metric: options.metric.clone(),
+            components,
+            eigenvalues: values[..keep]
+                .iter()
+                .map(|&v| G::Scalar::constant(v))
+                .collect(),
+            total_variance: G::Scalar::constant(total),
+        })
+    }
+
+    /// The mean `mu`.
+    pub fn mean(&self) -> &G {
+        &self.mean
+    }
+
+    /// The principal directions `V_k` (tangents at `mu`, orthonormal in the metric).
+    pub fn components(&self) -> &[G::Tangent] {
+        &self.components
+    }
+
+    /// The variance along each direction, decreasing.
+    pub fn eigenvalues(&self) -> &[G::Scalar] {
+        &self.eigenvalues
+    }
+
+    /// The standard deviation along each direction, `sqrt` of its variance.
+    pub fn standard_deviations(&self) -> Vec<G::Scalar> {
+        self.eigenvalues.iter().map(|v| v.sqrt()).collect()
+    }
+
+    /// The total variance `(1/n) sum_i d(mu, p_i)^2` of the fitted samples.
+    pub fn total_variance(&self) -> G::Scalar {
+        self.total_variance
+    }
+
+    /// Each direction's share of the total variance.
+    pub fn explained_variance_ratios(&self) -> Vec<G::Scalar> {
+        self.eigenvalues
+            .iter()
+            .map(|&v| v / self.total_variance)
+            .collect()
+    }
+
+    /// The coefficients `a_k = <log(mu^-1 p), V_k>` of an element.
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidSample`] for an invalid element,
+    /// [`StatsError::DimensionMismatch`] for one of another size.
+    pub fn project(&self, element: &G) -> Result<Vec<G::Scalar>, StatsError<G>> {
+        if element.dim() != self.mean.dim() {
+            return Err(StatsError::DimensionMismatch {
+                index: 0,
+                expected: self.mean.dim(),
+                found: element.dim(),
+            });
+        }
+        element
+            .validate()
+            .map_err(|source| StatsError::InvalidSample { index: 0, source })?;
+        let x = self.mean.between(element).log();
+        Ok(self
+            .components
+            .iter()
+            .map(|v| self.metric.inner(&self.mean, &x, v))
+            .collect())
+    }
+
+    /// The element `mu exp(sum_k a_k V_k)` for the first `a.len()` directions.
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] for more coefficients than directions or
+    /// a non-finite one.
+    pub fn synthesize(&self, coefficients: &[G::Scalar]) -> Result<G, StatsError<G>> {
+        if coefficients.len() > self.components.len() {
+            return Err(StatsError::InvalidInput(format!(
+                "{} coefficients for {} directions",
+                coefficients.len(),
+                self.components.len()
+            )));
+        }
+        if let Some(k) = coefficients.iter().position(|a| !a.is_finite()) {
+            return Err(StatsError::InvalidInput(format!(
+                "coefficient {k} is not finite"
+            )));
+        }
+        let x = coefficients
+            .iter()
+            .zip(&self.components)
+            .fold(G::Tangent::zeros(self.mean.dim()), |sum, (&a, v)| {
+                sum + v.clone() * a
+            });
+        Ok(self.mean.compose(&G::exp(&x)))
+    }
+
+    /// The element rebuilt from its first `k` coefficients.
+    ///
+    /// # Errors
+    /// As [`Pga::project`] and [`Pga::synthesize`].
+    pub fn reconstruct(&self, element: &G, k: usize) -> Result<G, StatsError<G>> {
+        let coefficients = self.project(element)?;
+        self.synthesize(&coefficients[..k.min(coefficients.len())])
+    }
+}
+
+/// The eigen-decomposition of `Y^T Y`, by the route that factors the smaller
+/// of `Y^T Y` (primal) and `Y Y^T` (dual).
+struct Decomposition {
+    /// Eigenvalues, decreasing, clamped at 0.
+    values: Vec<f64>,
+    /// Eigenvectors of the factored matrix, column `k` for `values[k]`.
+    vectors: Mat<f64>,
+    dual: bool,
+}
+
+impl Decomposition {
+    fn new<G: std::fmt::Debug>(y: &Mat<f64>) -> Result<Self, StatsError<G>> {
+        let dual = y.ncols() > y.nrows();
+        let matrix = if dual {
+            y.as_ref() * y.as_ref().transpose()
+        } else {
+            y.as_ref().transpose() * y.as_ref()
+        };
+        let eigen = matrix
+            .self_adjoint_eigen(faer::Side::Lower)
+            .map_err(|_| StatsError::Eigendecomposition)?;
+        let size = matrix.nrows();
+        let (s, u) = (eigen.S().column_vector(), eigen.U());
+        // faer sorts increasing: reverse into decreasing order.
+        let values = (0..size).rev().map(|k| s[k].max(0.0)).collect();
+        let vectors = Mat::from_fn(size, size, |i, k| u[(i, size - 1 - k)]);
+        Ok(Decomposition {
+            values,
+            vectors,
+            dual,
+        })
+    }
+
+    /// The first `count` unit eigenvectors of `Y^T Y` as columns, sign-fixed
+    /// (largest-magnitude entry positive): in the dual route
+    /// `u_k = Y^T a_k / sqrt(lambda_k)`, one matrix product for all.
+    fn directions(&self, y: &Mat<f64>, count: usize) -> Mat<f64> {
+        let d = y.ncols();
+        let mut columns = if self.dual {
+            y.as_ref().transpose() * self.vectors.as_ref().subcols(0, count)
+        } else {
+            self.vectors.as_ref().subcols(0, count).to_owned()
+        };
+        for k in 0..count {
+            let norm = if self.dual {
+                self.values[k].sqrt()
+            } else {
+                1.0
+            };
+            let largest = (0..d).map(|j| columns[(j, k)]).fold(0.0f64, |best, c| {
+                if c.abs() > best.abs() * (1.0 + 1e-12) {
+                    c
+                } else {
+                    best
+                }
+            });
+            let factor = if largest < 0.0 {
+                -1.0 / norm
+            } else {
+                1.0 / norm
+            };
+            for j in 0..d {
+                columns[(j, k)] *= factor;
+            }
+        }
+        columns
+    }
+}
