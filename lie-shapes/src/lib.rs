@@ -41,6 +41,7 @@ pub mod data;
 mod deformation;
 mod error;
 pub mod io;
+pub mod makehuman;
 mod mesh;
 mod metrics;
 mod parallel;

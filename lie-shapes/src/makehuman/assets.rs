@@ -1,0 +1,261 @@
+//! Reading the base mesh and the targets.
+
+use super::{BODY_VERTICES, BodyParameters};
+use crate::io::{ObjOptions, read_obj_with};
+use crate::{Mesh, MeshError};
+use nalgebra::Vector3;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// What went wrong reading MakeHuman assets or building a body.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum MakeHumanError {
+    /// The directory holds no base mesh in either layout.
+    #[error("{}: no base.obj or 3dobjs/base.obj (not a MakeHuman or MPFB2 asset folder)", dir.display())]
+    NotAnAssetFolder {
+        /// The directory.
+        dir: PathBuf,
+    },
+    /// The base mesh could not be read.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// A target file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A target or parameter file is malformed.
+    #[error("{}, line {line}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A macro target's name has a token that no parameter weighs.
+    #[error("{}: unknown token '{token}' in the target name", path.display())]
+    UnknownToken {
+        /// The target file.
+        path: PathBuf,
+        /// The token.
+        token: String,
+    },
+    /// A parameter is out of its range.
+    #[error("body {body}: {message}")]
+    BadParameter {
+        /// The body's row.
+        body: usize,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// A target: sparse offsets of body vertices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Target {
+    /// Body vertex indices.
+    pub indices: Vec<u32>,
+    /// Their offsets, in decimetres.
+    pub offsets: Vec<Vector3<f64>>,
+}
+
+impl Target {
+    /// Parses `index dx dy dz` lines (`#` comments); indices past the body are skipped.
+    ///
+    /// # Errors
+    /// [`MakeHumanError::Parse`] naming the line.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::makehuman::Target;
+    /// let t = Target::parse("# c\n3 0.1 0 -0.5\n99999 1 1 1\n", "t.target".as_ref()).unwrap();
+    /// assert_eq!(t.indices, vec![3]);
+    /// ```
+    pub fn parse(text: &str, path: &Path) -> Result<Target, MakeHumanError> {
+        let mut target = Target { indices: Vec::new(), offsets: Vec::new() };
+        for (number, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let error = |message: String| MakeHumanError::Parse { path: path.to_path_buf(), line: number + 1, message };
+            let fields: Vec<&str> = line.split_whitespace().collect();
+            if fields.len() != 4 {
+                return Err(error(format!("expected 'index dx dy dz', found {} fields", fields.len())));
+            }
+            let index: u64 = fields[0].parse().map_err(|_| error(format!("'{}' is not a vertex index", fields[0])))?;
+            let mut offset = Vector3::zeros();
+            for k in 0..3 {
+                let value: f64 = fields[k + 1]
+                    .parse()
+                    .map_err(|_| error(format!("'{}' is not a number", fields[k + 1])))?;
+                if !value.is_finite() {
+                    return Err(error(format!("offset '{}' is not finite", fields[k + 1])));
+                }
+                offset[k] = value;
+            }
+            if (index as usize) < BODY_VERTICES {
+                target.indices.push(index as u32);
+                target.offsets.push(offset);
+            }
+        }
+        Ok(target)
+    }
+
+    /// Reads a `.target` or gzipped `.target.gz` file.
+    ///
+    /// # Errors
+    /// [`MakeHumanError::Io`] or [`MakeHumanError::Parse`].
+    pub fn read(path: &Path) -> Result<Target, MakeHumanError> {
+        let io = |source| MakeHumanError::Io { path: path.to_path_buf(), source };
+        let bytes = std::fs::read(path).map_err(io)?;
+        let mut text = String::new();
+        if path.extension().is_some_and(|e| e == "gz") {
+            flate2::read::GzDecoder::new(&bytes[..]).read_to_string(&mut text).map_err(io)?;
+        } else {
+            text = String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
+        }
+        Target::parse(&text, path)
+    }
+
+    fn add_to(&self, vertices: &mut [Vector3<f64>], weight: f64) {
+        for (&i, d) in self.indices.iter().zip(&self.offsets) {
+            vertices[i as usize] += d * weight;
+        }
+    }
+}
+
+/// The loaded assets: the body mesh and every macro and measurement target.
+#[derive(Clone, Debug)]
+pub struct Assets {
+    base: Mesh,
+    macro_targets: Vec<(Vec<String>, Target)>,
+    measures: Vec<(String, Target, Target)>,
+}
+
+fn name_of(path: &Path) -> String {
+    let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
+    file.strip_suffix(".target.gz").or_else(|| file.strip_suffix(".target")).unwrap_or(file).to_string()
+}
+
+fn target_files(dir: &Path, recursive: bool) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else { return files };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.is_dir() && recursive {
+            files.extend(target_files(&path, true));
+        } else if path.to_str().is_some_and(|p| p.ends_with(".target.gz") || p.ends_with(".target")) {
+            files.push(path);
+        }
+    }
+    files.sort();
+    files
+}
+
+impl Assets {
+    /// Loads a MakeHuman or MPFB2 asset folder: the `body` group of the base
+    /// mesh (quads triangulated: 26,756 triangles), the macro targets
+    /// (`targets/macrodetails/**` and the cup-size and firmness targets of
+    /// `targets/breast/`) and, where present, the measurement modifiers of
+    /// `targets/measure/`.
+    ///
+    /// # Errors
+    /// [`MakeHumanError`] naming the file that failed, or
+    /// [`MakeHumanError::UnknownToken`] for a macro target no parameter weighs.
+    pub fn load(dir: &Path) -> Result<Assets, MakeHumanError> {
+        let base_path = [dir.join("base.obj"), dir.join("3dobjs/base.obj")]
+            .into_iter()
+            .find(|p| p.is_file())
+            .ok_or_else(|| MakeHumanError::NotAnAssetFolder { dir: dir.to_path_buf() })?;
+        let base = read_obj_with(&base_path, &ObjOptions { group: Some("body".into()) })?;
+        let targets = dir.join("targets");
+        let mut files = target_files(&targets.join("macrodetails"), true);
+        files.extend(target_files(&targets.join("breast"), false).into_iter().filter(|f| {
+            let name = name_of(f);
+            name.contains("cup") || name.contains("firmness")
+        }));
+        let mut macro_targets = Vec::with_capacity(files.len());
+        for file in &files {
+            let tokens: Vec<String> = name_of(file).split('-').map(str::to_string).collect();
+            if let Some(token) = tokens.iter().find(|t| !BodyParameters::weighs(t)) {
+                return Err(MakeHumanError::UnknownToken { path: file.clone(), token: token.clone() });
+            }
+            macro_targets.push((tokens, Target::read(file)?));
+        }
+        let mut measures = Vec::new();
+        let measure_files = target_files(&targets.join("measure"), false);
+        for incr in measure_files.iter().filter(|f| name_of(f).ends_with("-incr")) {
+            let name = name_of(incr).trim_end_matches("-incr").to_string();
+            let decr = incr.with_file_name(incr.file_name().and_then(|f| f.to_str()).unwrap_or("").replace("-incr", "-decr"));
+            measures.push((name, Target::read(incr)?, Target::read(&decr)?));
+        }
+        measures.sort_by(|a, b| a.0.cmp(&b.0));
+        Ok(Assets { base, macro_targets, measures })
+    }
+
+    /// The base body mesh.
+    pub fn base(&self) -> &Mesh {
+        &self.base
+    }
+
+    /// The number of macro targets.
+    pub fn macro_target_count(&self) -> usize {
+        self.macro_targets.len()
+    }
+
+    /// The measurement modifiers' names (`measure-NAME`), sorted; empty for MPFB2.
+    pub fn measure_names(&self) -> Vec<String> {
+        self.measures.iter().map(|m| m.0.clone()).collect()
+    }
+
+    /// The body for one set of parameters (`body` names it in errors).
+    ///
+    /// # Errors
+    /// [`MakeHumanError::BadParameter`] for a parameter outside its range or a
+    /// measurement modifier the assets lack.
+    pub fn body(&self, parameters: &BodyParameters, body: usize) -> Result<Mesh, MakeHumanError> {
+        parameters.check(body)?;
+        let mut vertices = self.base.vertices().to_vec();
+        for (tokens, target) in &self.macro_targets {
+            let weight: f64 = tokens.iter().map(|t| parameters.token_weight(t).unwrap_or(0.0)).product();
+            if weight != 0.0 {
+                target.add_to(&mut vertices, weight);
+            }
+        }
+        for (name, value) in &parameters.measures {
+            if *value == 0.0 {
+                continue;
+            }
+            let (_, incr, decr) = self.measures.iter().find(|m| &m.0 == name).ok_or_else(|| MakeHumanError::BadParameter {
+                body,
+                message: format!("the assets have no measurement modifier '{name}'"),
+            })?;
+            (if *value > 0.0 { incr } else { decr }).add_to(&mut vertices, value.abs());
+        }
+        Ok(self.base.with_vertices(vertices)?)
+    }
+
+    /// The bodies of a parameter table, in parallel.
+    ///
+    /// # Errors
+    /// As [`Assets::body`], for the first failing body.
+    pub fn population(&self, parameters: &[BodyParameters]) -> Result<Vec<Mesh>, MakeHumanError> {
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            parameters.par_iter().enumerate().map(|(i, p)| self.body(p, i)).collect()
+        }
+        #[cfg(not(feature = "parallel"))]
+        parameters.iter().enumerate().map(|(i, p)| self.body(p, i)).collect()
+    }
+}

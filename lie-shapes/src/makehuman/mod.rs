@@ -1,0 +1,20 @@
+//! A MakeHuman (hm08) body population synthesizer, a port of the reference
+//! `makehuman_population.py` shipped with the CC0 assets (that script is the
+//! specification; `tests/makehuman.rs` checks this port against its stored
+//! bodies).
+//!
+//! A body is the base mesh's `body` group plus a weighted sum of macro
+//! targets, plus the measurement modifiers. A macro target's weight is the
+//! product, over the dash-separated tokens of its file name, of the weight of
+//! that token (see [`BodyParameters::token_weight`]). Both asset layouts are
+//! read: MakeHuman's (`base.obj`, `targets/`) and MPFB2's (`3dobjs/base.obj`,
+//! `targets/`, no `measure/` folder).
+
+mod assets;
+mod parameters;
+
+pub use assets::{Assets, MakeHumanError, Target};
+pub use parameters::{BodyParameters, parse_parameters, read_parameters, sample_parameters, write_parameters};
+
+/// The vertices of the base mesh that form the body (group `body`).
+pub const BODY_VERTICES: usize = 13_380;
