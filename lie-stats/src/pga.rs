@@ -6,6 +6,7 @@ use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::Mat;
 use lie_groups::{LieGroup, Metric, Real, TangentVector};
 use nalgebra::ComplexField;
+use num_traits::Zero;
 
 /// How many principal directions to keep.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -190,6 +191,32 @@ impl<G: LieGroup> Pga<G> {
                 .collect(),
             total_variance: G::Scalar::constant(total),
         })
+    }
+
+    /// An analysis from its parts (e.g. as stored by a saved model), checked.
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] when counts or sizes disagree, a value is
+    /// not finite, or a variance is negative.
+    pub fn from_parts(
+        mean: G,
+        metric: Metric<G::Scalar>,
+        components: Vec<G::Tangent>,
+        eigenvalues: Vec<G::Scalar>,
+        total_variance: G::Scalar,
+    ) -> Result<Self, StatsError<G>> {
+        let invalid = |m: &str| Err(StatsError::InvalidInput(m.to_string()));
+        if components.len() != eigenvalues.len() {
+            return invalid("one eigenvalue per component is needed");
+        }
+        if components.iter().any(|c| c.dim() != mean.dim() || !c.is_finite()) {
+            return invalid("a component is not a finite tangent of the mean's dimension");
+        }
+        if eigenvalues.iter().chain([&total_variance]).any(|v| !(v.is_finite() && *v >= G::Scalar::zero())) {
+            return invalid("variances must be finite and >= 0");
+        }
+        mean.validate().map_err(|source| StatsError::InvalidSample { index: 0, source })?;
+        Ok(Pga { mean, metric, components, eigenvalues, total_variance })
     }
 
     /// The mean `mu`.

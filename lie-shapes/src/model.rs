@@ -1,0 +1,289 @@
+//! The shape model: template, mean and principal directions of a set of
+//! registered meshes, in the Lie encoding or a Euclidean one, with the same
+//! reconstruction for all.
+
+use crate::{DeformationError, DeformationTemplate, Mesh, MeshError, ReconstructionError, Reconstructor, sumner_popovic_gradients};
+use lie_groups::{GT, LieGroup, Metric, Power, Rn};
+use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, StatsError};
+use nalgebra::{DVector, Matrix3};
+use thiserror::Error;
+
+/// How meshes are represented for the statistics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// Lie Bodies: `(R, A, S)` per triangle, a point of `GT^N_t`; Karcher mean
+    /// and principal geodesic analysis.
+    Lie,
+    /// Sumner-Popovic deformation gradients as 3x3 matrices; arithmetic mean
+    /// and PCA in `R^(9 N_t)`.
+    SumnerPopovic,
+    /// The Lie-encoded matrices `R R_X^T A S R_X` in `R^(9 N_t)`, with PCA (the
+    /// paper's "middle" comparison).
+    LieMatrices,
+}
+
+impl Encoding {
+    /// A short name, for reports and file headers.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// assert_eq!(lie_shapes::Encoding::Lie.name(), "PGA (Lie)");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            Encoding::Lie => "PGA (Lie)",
+            Encoding::SumnerPopovic => "PCA (Sumner-Popovic)",
+            Encoding::LieMatrices => "PCA (Lie matrices)",
+        }
+    }
+}
+
+/// What went wrong fitting or using a shape model.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// A mesh is invalid or differs from the template.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// A deformation could not be encoded.
+    #[error("mesh {mesh}: {source}")]
+    Deformation {
+        /// The mesh's index.
+        mesh: usize,
+        /// The error.
+        #[source]
+        source: DeformationError,
+    },
+    /// The reconstruction failed.
+    #[error(transparent)]
+    Reconstruction(#[from] ReconstructionError),
+    /// The statistics failed.
+    #[error("statistics: {0}")]
+    Statistics(String),
+    /// A saved model is unreadable.
+    #[error("{0}")]
+    File(String),
+}
+
+impl<G: std::fmt::Debug> From<StatsError<G>> for ModelError {
+    fn from(e: StatsError<G>) -> Self {
+        ModelError::Statistics(e.to_string())
+    }
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum Statistics {
+    Lie(Pga<Power<GT>>),
+    Euclidean(Pga<Rn>),
+}
+
+/// A statistical shape model of registered meshes.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{Encoding, Mesh, ShapeModel};
+/// use lie_stats::ComponentCount;
+/// use nalgebra::Vector3;
+///
+/// let template = Mesh::new(
+///     vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
+///     vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]],
+/// )?;
+/// let meshes: Vec<Mesh> = (0..5)
+///     .map(|k| template.with_vertices(template.vertices().iter().map(|v| v * (1.0 + 0.1 * k as f64)).collect()))
+///     .collect::<Result<_, _>>()?;
+/// let model = ShapeModel::fit(&template, &meshes, Encoding::Lie, ComponentCount::All)?;
+/// let rebuilt = model.reconstruct(&meshes[3], model.component_count())?;
+/// assert!(lie_shapes::rms_edge_error(&rebuilt, &meshes[3])? < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct ShapeModel {
+    pub(crate) encoding: Encoding,
+    pub(crate) deformation: DeformationTemplate,
+    pub(crate) reconstructor: Reconstructor,
+    pub(crate) statistics: Statistics,
+}
+
+fn pga_options<G: LieGroup<Scalar = f64>>(components: ComponentCount) -> PgaOptions<G> {
+    PgaOptions { components, metric: Metric::frobenius(), mean: None, mean_options: MeanOptions::default() }
+}
+
+/// The 3x3 matrices of a mesh in a Euclidean encoding, flattened row-major.
+fn matrices_vector(matrices: &[Matrix3<f64>]) -> DVector<f64> {
+    DVector::from_iterator(matrices.len() * 9, matrices.iter().flat_map(|q| q.transpose().iter().copied().collect::<Vec<_>>()))
+}
+
+fn vector_matrices(x: &DVector<f64>) -> Vec<Matrix3<f64>> {
+    x.as_slice().chunks_exact(9).map(Matrix3::from_row_slice).collect()
+}
+
+impl ShapeModel {
+    /// Fits a model: encodes every mesh against the template, computes the mean
+    /// (Karcher in `GT^N_t`, arithmetic in `R^(9 N_t)`) and the principal
+    /// directions (PGA, or PCA by the same code on `Rn`).
+    ///
+    /// # Errors
+    /// [`ModelError`] naming the mesh that could not be encoded, or the
+    /// statistics' error (fewer than two meshes, too many components).
+    pub fn fit(template: &Mesh, meshes: &[Mesh], encoding: Encoding, components: ComponentCount) -> Result<Self, ModelError> {
+        let deformation = DeformationTemplate::new(template).map_err(|source| ModelError::Deformation { mesh: usize::MAX, source })?;
+        let reconstructor = Reconstructor::new(template)?;
+        let statistics = match encoding {
+            Encoding::Lie => {
+                let samples = meshes
+                    .iter()
+                    .enumerate()
+                    .map(|(mesh, m)| deformation.encode(m).map_err(|source| ModelError::Deformation { mesh, source }))
+                    .collect::<Result<Vec<_>, _>>()?;
+                Statistics::Lie(Pga::fit(&samples, &pga_options(components))?)
+            }
+            _ => {
+                let samples = meshes
+                    .iter()
+                    .enumerate()
+                    .map(|(mesh, m)| Self::euclidean_vector(encoding, &deformation, m).map(Rn::new).map_err(|source| ModelError::Deformation { mesh, source }))
+                    .collect::<Result<Vec<_>, _>>()?;
+                Statistics::Euclidean(Pga::fit(&samples, &pga_options(components))?)
+            }
+        };
+        Ok(ShapeModel { encoding, deformation, reconstructor, statistics })
+    }
+
+    fn euclidean_vector(encoding: Encoding, deformation: &DeformationTemplate, mesh: &Mesh) -> Result<DVector<f64>, DeformationError> {
+        let matrices = match encoding {
+            Encoding::SumnerPopovic => sumner_popovic_gradients(deformation.mesh(), mesh)?,
+            _ => deformation.decode(&deformation.encode(mesh)?)?,
+        };
+        Ok(matrices_vector(&matrices))
+    }
+
+    /// The encoding.
+    pub fn encoding(&self) -> Encoding {
+        self.encoding
+    }
+
+    /// The template mesh.
+    pub fn template(&self) -> &Mesh {
+        self.deformation.mesh()
+    }
+
+    /// The number of principal directions.
+    pub fn component_count(&self) -> usize {
+        match &self.statistics {
+            Statistics::Lie(p) => p.components().len(),
+            Statistics::Euclidean(p) => p.components().len(),
+        }
+    }
+
+    /// The variance along each direction, decreasing.
+    pub fn eigenvalues(&self) -> Vec<f64> {
+        match &self.statistics {
+            Statistics::Lie(p) => p.eigenvalues().to_vec(),
+            Statistics::Euclidean(p) => p.eigenvalues().to_vec(),
+        }
+    }
+
+    /// The total variance of the fitted meshes in this encoding's space.
+    pub fn total_variance(&self) -> f64 {
+        match &self.statistics {
+            Statistics::Lie(p) => p.total_variance(),
+            Statistics::Euclidean(p) => p.total_variance(),
+        }
+    }
+
+    /// The coefficients of a mesh on the principal directions.
+    ///
+    /// # Errors
+    /// [`ModelError::Deformation`] when the mesh cannot be encoded.
+    pub fn project(&self, mesh: &Mesh) -> Result<Vec<f64>, ModelError> {
+        let wrap = |source| ModelError::Deformation { mesh: 0, source };
+        match &self.statistics {
+            Statistics::Lie(p) => Ok(p.project(&self.deformation.encode(mesh).map_err(wrap)?)?),
+            Statistics::Euclidean(p) => Ok(p.project(&Rn::new(Self::euclidean_vector(self.encoding, &self.deformation, mesh).map_err(wrap)?))?),
+        }
+    }
+
+    /// The per-triangle matrices `Q_t` of coefficients (`mu exp(sum a_k V_k)`
+    /// decoded, or the mean matrices plus `sum a_k V_k`).
+    ///
+    /// # Errors
+    /// [`ModelError::Statistics`] for more coefficients than directions or a
+    /// non-finite one.
+    pub fn matrices(&self, coefficients: &[f64]) -> Result<Vec<Matrix3<f64>>, ModelError> {
+        match &self.statistics {
+            Statistics::Lie(p) => {
+                let g = p.synthesize(coefficients)?;
+                self.deformation.decode(&g).map_err(|source| ModelError::Deformation { mesh: 0, source })
+            }
+            Statistics::Euclidean(p) => Ok(vector_matrices(p.synthesize(coefficients)?.vector())),
+        }
+    }
+
+    /// The mesh of coefficients: [`ShapeModel::matrices`], then the
+    /// least-squares reconstruction (centred on the template's centroid).
+    ///
+    /// # Errors
+    /// As [`ShapeModel::matrices`], and the reconstruction's.
+    pub fn synthesize(&self, coefficients: &[f64]) -> Result<Mesh, ModelError> {
+        Ok(self.reconstructor.reconstruct(&self.matrices(coefficients)?)?)
+    }
+
+    /// A mesh rebuilt from its first `k` coefficients.
+    ///
+    /// # Errors
+    /// As [`ShapeModel::project`] and [`ShapeModel::synthesize`].
+    pub fn reconstruct(&self, mesh: &Mesh, k: usize) -> Result<Mesh, ModelError> {
+        let coefficients = self.project(mesh)?;
+        self.synthesize(&coefficients[..k.min(coefficients.len())])
+    }
+
+    /// The mean shape (all coefficients zero).
+    ///
+    /// # Errors
+    /// The reconstruction's.
+    pub fn mean_mesh(&self) -> Result<Mesh, ModelError> {
+        self.synthesize(&[])
+    }
+
+    /// The standard deviation along each direction.
+    pub fn standard_deviations(&self) -> Vec<f64> {
+        self.eigenvalues().iter().map(|v| v.sqrt()).collect()
+    }
+}
+
+/// The geodesic distance between two meshes of the template's topology: the
+/// distance of their Lie encodings in `GT^N_t`.
+///
+/// # Errors
+/// [`ModelError::Deformation`] when a mesh cannot be encoded.
+pub fn geodesic_distance(template: &DeformationTemplate, a: &Mesh, b: &Mesh) -> Result<f64, ModelError> {
+    let wrap = |mesh| move |source| ModelError::Deformation { mesh, source };
+    Ok(template.encode(a).map_err(wrap(0))?.distance(&template.encode(b).map_err(wrap(1))?))
+}
+
+/// The geodesic interpolation (and, outside `[0, 1]`, extrapolation) between
+/// two meshes, `a exp(t log(a^-1 b))` in `GT^N_t`, as meshes.
+///
+/// # Errors
+/// As [`geodesic_distance`], and the reconstruction's.
+pub fn interpolate_meshes(
+    template: &DeformationTemplate,
+    reconstructor: &Reconstructor,
+    a: &Mesh,
+    b: &Mesh,
+    ts: &[f64],
+) -> Result<Vec<Mesh>, ModelError> {
+    let wrap = |mesh| move |source| ModelError::Deformation { mesh, source };
+    let (ga, gb) = (template.encode(a).map_err(wrap(0))?, template.encode(b).map_err(wrap(1))?);
+    lie_stats::geodesic_path(&ga, &gb, ts)
+        .iter()
+        .map(|g| {
+            let q = template.decode(g).map_err(wrap(0))?;
+            let centroid = a.centroid(); // keep the first mesh's placement
+            Ok(reconstructor.reconstruct_at(&q, centroid)?)
+        })
+        .collect()
+}
