@@ -80,8 +80,27 @@ fn check_same_topology(a: &Mesh, b: &Mesh) -> Result<(), MeshError> {
 /// ```
 pub fn rms_edge_error(a: &Mesh, b: &Mesh) -> Result<f64, MeshError> {
     check_same_topology(a, b)?;
+    Ok(rms_edge_error_on(&a.edges(), a, b))
+}
+
+/// [`rms_edge_error`] over given edges (e.g. `a.edges()` computed once for
+/// many meshes of one topology).
+///
+/// # Panics
+/// When an edge's index is out of range for either mesh.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{Mesh, rms_edge_error, rms_edge_error_on};
+/// use nalgebra::Vector3;
+/// let a = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// let b = a.with_vertices(vec![Vector3::zeros(), Vector3::x() * 2.0, Vector3::y()])?;
+/// assert_eq!(rms_edge_error_on(&a.edges(), &a, &b), rms_edge_error(&a, &b)?);
+/// # Ok::<(), lie_shapes::MeshError>(())
+/// ```
+pub fn rms_edge_error_on(edges: &[(u32, u32)], a: &Mesh, b: &Mesh) -> f64 {
     let (va, vb) = (a.vertices(), b.vertices());
-    let edges = a.edges();
     let sum: f64 = edges
         .iter()
         .map(|&(i, j)| {
@@ -89,7 +108,7 @@ pub fn rms_edge_error(a: &Mesh, b: &Mesh) -> Result<f64, MeshError> {
             ((va[j] - va[i]) - (vb[j] - vb[i])).norm_squared()
         })
         .sum();
-    Ok((sum / edges.len() as f64).sqrt())
+    (sum / edges.len().max(1) as f64).sqrt()
 }
 
 /// The mean distance between corresponding vertices.

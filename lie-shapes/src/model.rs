@@ -2,7 +2,10 @@
 //! registered meshes, in the Lie encoding or a Euclidean one, with the same
 //! reconstruction for all.
 
-use crate::{DeformationError, DeformationTemplate, Mesh, MeshError, ReconstructionError, Reconstructor, sumner_popovic_gradients};
+use crate::{
+    DeformationError, DeformationTemplate, Mesh, MeshError, ReconstructionError, Reconstructor,
+    sumner_popovic_gradients,
+};
 use lie_groups::{GT, LieGroup, Metric, Power, Rn};
 use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, StatsError};
 use nalgebra::{DVector, Matrix3};
@@ -108,16 +111,29 @@ pub struct ShapeModel {
 }
 
 fn pga_options<G: LieGroup<Scalar = f64>>(components: ComponentCount) -> PgaOptions<G> {
-    PgaOptions { components, metric: Metric::frobenius(), mean: None, mean_options: MeanOptions::default() }
+    PgaOptions {
+        components,
+        metric: Metric::frobenius(),
+        mean: None,
+        mean_options: MeanOptions::default(),
+    }
 }
 
 /// The 3x3 matrices of a mesh in a Euclidean encoding, flattened row-major.
 fn matrices_vector(matrices: &[Matrix3<f64>]) -> DVector<f64> {
-    DVector::from_iterator(matrices.len() * 9, matrices.iter().flat_map(|q| q.transpose().iter().copied().collect::<Vec<_>>()))
+    DVector::from_iterator(
+        matrices.len() * 9,
+        matrices
+            .iter()
+            .flat_map(|q| q.transpose().iter().copied().collect::<Vec<_>>()),
+    )
 }
 
 fn vector_matrices(x: &DVector<f64>) -> Vec<Matrix3<f64>> {
-    x.as_slice().chunks_exact(9).map(Matrix3::from_row_slice).collect()
+    x.as_slice()
+        .chunks_exact(9)
+        .map(Matrix3::from_row_slice)
+        .collect()
 }
 
 impl ShapeModel {
@@ -128,31 +144,66 @@ impl ShapeModel {
     /// # Errors
     /// [`ModelError`] naming the mesh that could not be encoded, or the
     /// statistics' error (fewer than two meshes, too many components).
-    pub fn fit(template: &Mesh, meshes: &[Mesh], encoding: Encoding, components: ComponentCount) -> Result<Self, ModelError> {
-        let deformation = DeformationTemplate::new(template).map_err(|source| ModelError::Deformation { mesh: usize::MAX, source })?;
+    pub fn fit(
+        template: &Mesh,
+        meshes: &[Mesh],
+        encoding: Encoding,
+        components: ComponentCount,
+    ) -> Result<Self, ModelError> {
+        let deformation =
+            DeformationTemplate::new(template).map_err(|source| ModelError::Deformation {
+                mesh: usize::MAX,
+                source,
+            })?;
         let reconstructor = Reconstructor::new(template)?;
         let statistics = match encoding {
             Encoding::Lie => {
                 let samples = meshes
                     .iter()
                     .enumerate()
-                    .map(|(mesh, m)| deformation.encode(m).map_err(|source| ModelError::Deformation { mesh, source }))
+                    .map(|(mesh, m)| {
+                        deformation
+                            .encode(m)
+                            .map_err(|source| ModelError::Deformation { mesh, source })
+                    })
                     .collect::<Result<Vec<_>, _>>()?;
-                Statistics::Lie(Pga::fit(&samples, &pga_options(components))?)
+                // Each triangle's mean converges on its own (far faster on meshes).
+                let mean =
+                    lie_stats::karcher_mean_of_power(&samples, None, &MeanOptions::default())?.mean;
+                Statistics::Lie(Pga::fit(
+                    &samples,
+                    &PgaOptions {
+                        mean: Some(mean),
+                        ..pga_options(components)
+                    },
+                )?)
             }
             _ => {
                 let samples = meshes
                     .iter()
                     .enumerate()
-                    .map(|(mesh, m)| Self::euclidean_vector(encoding, &deformation, m).map(Rn::new).map_err(|source| ModelError::Deformation { mesh, source }))
+                    .map(|(mesh, m)| {
+                        Self::euclidean_vector(encoding, &deformation, m)
+                            .map(Rn::new)
+                            .map_err(|source| ModelError::Deformation { mesh, source })
+                    })
                     .collect::<Result<Vec<_>, _>>()?;
                 Statistics::Euclidean(Pga::fit(&samples, &pga_options(components))?)
             }
         };
-        Ok(ShapeModel { encoding, deformation, reconstructor, statistics })
+        Ok(ShapeModel {
+            encoding,
+            deformation,
+            reconstructor,
+            statistics,
+        })
     }
 
-    fn euclidean_vector(encoding: Encoding, deformation: &DeformationTemplate, mesh: &Mesh) -> Result<DVector<f64>, DeformationError> {
+    fn euclidean_vector(
+        encoding: Encoding,
+        deformation: &DeformationTemplate,
+        mesh: &Mesh,
+    ) -> Result<DVector<f64>, DeformationError> {
         let matrices = match encoding {
             Encoding::SumnerPopovic => sumner_popovic_gradients(deformation.mesh(), mesh)?,
             _ => deformation.decode(&deformation.encode(mesh)?)?,
@@ -202,8 +253,102 @@ impl ShapeModel {
         let wrap = |source| ModelError::Deformation { mesh: 0, source };
         match &self.statistics {
             Statistics::Lie(p) => Ok(p.project(&self.deformation.encode(mesh).map_err(wrap)?)?),
-            Statistics::Euclidean(p) => Ok(p.project(&Rn::new(Self::euclidean_vector(self.encoding, &self.deformation, mesh).map_err(wrap)?))?),
+            Statistics::Euclidean(p) => Ok(p.project(&Rn::new(
+                Self::euclidean_vector(self.encoding, &self.deformation, mesh).map_err(wrap)?,
+            ))?),
         }
+    }
+
+    /// The coefficients of many meshes (batched matrix products; the same
+    /// numbers as [`ShapeModel::project`] of each).
+    ///
+    /// # Errors
+    /// [`ModelError::Deformation`] naming the first mesh that cannot be encoded.
+    pub fn project_many(&self, meshes: &[Mesh]) -> Result<Vec<Vec<f64>>, ModelError> {
+        use rayon::prelude::*;
+        let wrap = |mesh| move |source| ModelError::Deformation { mesh, source };
+        let mut out = Vec::with_capacity(meshes.len());
+        match &self.statistics {
+            Statistics::Lie(p) => {
+                let batch = p.batch();
+                for (b, chunk) in meshes.chunks(64).enumerate() {
+                    let encoded = chunk
+                        .par_iter()
+                        .enumerate()
+                        .map(|(i, m)| self.deformation.encode(m).map_err(wrap(b * 64 + i)))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    out.extend(batch.project(&encoded)?);
+                }
+            }
+            Statistics::Euclidean(p) => {
+                let batch = p.batch();
+                for (b, chunk) in meshes.chunks(64).enumerate() {
+                    let encoded = chunk
+                        .par_iter()
+                        .enumerate()
+                        .map(|(i, m)| {
+                            Self::euclidean_vector(self.encoding, &self.deformation, m)
+                                .map(Rn::new)
+                                .map_err(wrap(b * 64 + i))
+                        })
+                        .collect::<Result<Vec<_>, _>>()?;
+                    out.extend(batch.project(&encoded)?);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The meshes of many coefficient lists (batched: [`ShapeModel::synthesize`]
+    /// of each), reconstructed in parallel.
+    ///
+    /// # Errors
+    /// As [`ShapeModel::synthesize`].
+    pub fn synthesize_many(&self, coefficients: &[&[f64]]) -> Result<Vec<Mesh>, ModelError> {
+        use rayon::prelude::*;
+        let reconstruct =
+            |q: &Vec<Matrix3<f64>>| self.reconstructor.reconstruct(q).map_err(ModelError::from);
+        let decode = |g: &Power<GT>| {
+            self.deformation
+                .decode(g)
+                .map_err(|source| ModelError::Deformation { mesh: 0, source })
+        };
+        let mut out = Vec::with_capacity(coefficients.len());
+        match &self.statistics {
+            Statistics::Lie(p) => {
+                let batch = p.batch();
+                for chunk in coefficients.chunks(64) {
+                    let matrices = batch
+                        .synthesize(chunk)?
+                        .par_iter()
+                        .map(decode)
+                        .collect::<Result<Vec<_>, _>>()?;
+                    out.extend(
+                        matrices
+                            .par_iter()
+                            .map(reconstruct)
+                            .collect::<Result<Vec<_>, _>>()?,
+                    );
+                }
+            }
+            Statistics::Euclidean(p) => {
+                let batch = p.batch();
+                for chunk in coefficients.chunks(64) {
+                    let matrices: Vec<Vec<Matrix3<f64>>> = batch
+                        .synthesize(chunk)?
+                        .iter()
+                        .map(|x| vector_matrices(x.vector()))
+                        .collect();
+                    out.extend(
+                        matrices
+                            .par_iter()
+                            .map(reconstruct)
+                            .collect::<Result<Vec<_>, _>>()?,
+                    );
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// The per-triangle matrices `Q_t` of coefficients (`mu exp(sum a_k V_k)`
@@ -216,7 +361,9 @@ impl ShapeModel {
         match &self.statistics {
             Statistics::Lie(p) => {
                 let g = p.synthesize(coefficients)?;
-                self.deformation.decode(&g).map_err(|source| ModelError::Deformation { mesh: 0, source })
+                self.deformation
+                    .decode(&g)
+                    .map_err(|source| ModelError::Deformation { mesh: 0, source })
             }
             Statistics::Euclidean(p) => Ok(vector_matrices(p.synthesize(coefficients)?.vector())),
         }
@@ -228,7 +375,9 @@ impl ShapeModel {
     /// # Errors
     /// As [`ShapeModel::matrices`], and the reconstruction's.
     pub fn synthesize(&self, coefficients: &[f64]) -> Result<Mesh, ModelError> {
-        Ok(self.reconstructor.reconstruct(&self.matrices(coefficients)?)?)
+        Ok(self
+            .reconstructor
+            .reconstruct(&self.matrices(coefficients)?)?)
     }
 
     /// A mesh rebuilt from its first `k` coefficients.
@@ -259,9 +408,16 @@ impl ShapeModel {
 ///
 /// # Errors
 /// [`ModelError::Deformation`] when a mesh cannot be encoded.
-pub fn geodesic_distance(template: &DeformationTemplate, a: &Mesh, b: &Mesh) -> Result<f64, ModelError> {
+pub fn geodesic_distance(
+    template: &DeformationTemplate,
+    a: &Mesh,
+    b: &Mesh,
+) -> Result<f64, ModelError> {
     let wrap = |mesh| move |source| ModelError::Deformation { mesh, source };
-    Ok(template.encode(a).map_err(wrap(0))?.distance(&template.encode(b).map_err(wrap(1))?))
+    Ok(template
+        .encode(a)
+        .map_err(wrap(0))?
+        .distance(&template.encode(b).map_err(wrap(1))?))
 }
 
 /// The geodesic interpolation (and, outside `[0, 1]`, extrapolation) between
@@ -277,7 +433,10 @@ pub fn interpolate_meshes(
     ts: &[f64],
 ) -> Result<Vec<Mesh>, ModelError> {
     let wrap = |mesh| move |source| ModelError::Deformation { mesh, source };
-    let (ga, gb) = (template.encode(a).map_err(wrap(0))?, template.encode(b).map_err(wrap(1))?);
+    let (ga, gb) = (
+        template.encode(a).map_err(wrap(0))?,
+        template.encode(b).map_err(wrap(1))?,
+    );
     lie_stats::geodesic_path(&ga, &gb, ts)
         .iter()
         .map(|g| {

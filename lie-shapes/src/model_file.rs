@@ -28,7 +28,9 @@ const MAGIC: &[u8; 8] = b"LIESHAPE";
 const VERSION: u32 = 1;
 
 fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 struct Writer(Vec<u8>);
@@ -51,23 +53,42 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn take(&mut self, n: usize) -> Result<&[u8], ModelError> {
-        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
-            ModelError::File(format!("model file truncated: {n} bytes needed at byte {}, {} present", self.at, self.bytes.len()))
-        })?;
+        let end = self
+            .at
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or_else(|| {
+                ModelError::File(format!(
+                    "model file truncated: {n} bytes needed at byte {}, {} present",
+                    self.at,
+                    self.bytes.len()
+                ))
+            })?;
         let slice = &self.bytes[self.at..end];
         self.at = end;
         Ok(slice)
     }
     fn u64(&mut self) -> Result<usize, ModelError> {
         let v = u64::from_le_bytes(self.take(8)?.try_into().unwrap_or([0; 8]));
-        usize::try_from(v).map_err(|_| ModelError::File(format!("size {v} does not fit this machine")))
+        usize::try_from(v)
+            .map_err(|_| ModelError::File(format!("size {v} does not fit this machine")))
     }
     /// `count` f64 values, after checking that they are present.
     fn f64s(&mut self, count: usize) -> Result<Vec<f64>, ModelError> {
-        let bytes = self.take(count.checked_mul(8).ok_or_else(|| ModelError::File("size overflow".into()))?)?;
-        let values: Vec<f64> = bytes.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect();
+        let bytes = self.take(
+            count
+                .checked_mul(8)
+                .ok_or_else(|| ModelError::File("size overflow".into()))?,
+        )?;
+        let values: Vec<f64> = bytes
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+            .collect();
         if values.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::File(format!("a non-finite number near byte {}", self.at)));
+            return Err(ModelError::File(format!(
+                "a non-finite number near byte {}",
+                self.at
+            )));
         }
         Ok(values)
     }
@@ -132,17 +153,26 @@ impl ShapeModel {
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelError> {
         let bad = |m: String| ModelError::File(m);
         if bytes.len() < MAGIC.len() + 4 + 8 || &bytes[..8] != MAGIC {
-            return Err(bad("not a lie-shapes model file (no LIESHAPE header)".into()));
+            return Err(bad(
+                "not a lie-shapes model file (no LIESHAPE header)".into()
+            ));
         }
         let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or([0; 4]));
         if version != VERSION {
-            return Err(bad(format!("model file version {version}; this program reads version {VERSION}")));
+            return Err(bad(format!(
+                "model file version {version}; this program reads version {VERSION}"
+            )));
         }
         let (body, tail) = bytes.split_at(bytes.len() - 8);
         if fnv1a(body) != u64::from_le_bytes(tail.try_into().unwrap_or([0; 8])) {
-            return Err(bad("model file corrupted (checksum mismatch) or truncated".into()));
+            return Err(bad(
+                "model file corrupted (checksum mismatch) or truncated".into()
+            ));
         }
-        let mut r = Reader { bytes: body, at: 12 };
+        let mut r = Reader {
+            bytes: body,
+            at: 12,
+        };
         let encoding = match r.take(1)?[0] {
             0 => Encoding::Lie,
             1 => Encoding::SumnerPopovic,
@@ -150,17 +180,38 @@ impl ShapeModel {
             other => return Err(bad(format!("unknown encoding {other}"))),
         };
         let (n, m) = (r.u64()?, r.u64()?);
-        let coordinates = r.f64s(n.checked_mul(3).ok_or_else(|| bad("size overflow".into()))?)?;
-        let index_bytes = r.take(m.checked_mul(12).ok_or_else(|| bad("size overflow".into()))?)?;
-        let indices: Vec<u32> = index_bytes.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap_or([0; 4]))).collect();
+        let coordinates = r.f64s(
+            n.checked_mul(3)
+                .ok_or_else(|| bad("size overflow".into()))?,
+        )?;
+        let index_bytes = r.take(
+            m.checked_mul(12)
+                .ok_or_else(|| bad("size overflow".into()))?,
+        )?;
+        let indices: Vec<u32> = index_bytes
+            .chunks_exact(4)
+            .map(|c| u32::from_le_bytes(c.try_into().unwrap_or([0; 4])))
+            .collect();
         let template = Mesh::new(
-            coordinates.chunks_exact(3).map(|c| Vector3::new(c[0], c[1], c[2])).collect(),
-            indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+            coordinates
+                .chunks_exact(3)
+                .map(|c| Vector3::new(c[0], c[1], c[2]))
+                .collect(),
+            indices
+                .chunks_exact(3)
+                .map(|c| [c[0], c[1], c[2]])
+                .collect(),
         )?;
         let (d, k) = (r.u64()?, r.u64()?);
-        let expected_d = if encoding == Encoding::Lie { 6 * m } else { 9 * m };
+        let expected_d = if encoding == Encoding::Lie {
+            6 * m
+        } else {
+            9 * m
+        };
         if d != expected_d {
-            return Err(bad(format!("tangent dimension {d} does not match {m} triangles")));
+            return Err(bad(format!(
+                "tangent dimension {d} does not match {m} triangles"
+            )));
         }
         let total = r.f64s(1)?[0];
         let eigenvalues = r.f64s(k)?;
@@ -169,25 +220,55 @@ impl ShapeModel {
             let factors = mean
                 .chunks_exact(12)
                 .map(|c| {
-                    let rotation = SO3::from_matrix(Matrix3::from_row_slice(&c[..9])).map_err(|e| bad(format!("mean rotation: {e}")))?;
-                    let affine = GA::new(c[9], c[10]).map_err(|e| bad(format!("mean affine part: {e}")))?;
+                    let rotation = SO3::from_matrix(Matrix3::from_row_slice(&c[..9]))
+                        .map_err(|e| bad(format!("mean rotation: {e}")))?;
+                    let affine =
+                        GA::new(c[9], c[10]).map_err(|e| bad(format!("mean affine part: {e}")))?;
                     let scale = GS::new(c[11]).map_err(|e| bad(format!("mean scale: {e}")))?;
                     Ok(GT::from_parts(rotation, affine, scale))
                 })
                 .collect::<Result<Vec<_>, ModelError>>()?;
-            let components = (0..k).map(|_| r.f64s(d).map(DVector::from_vec)).collect::<Result<Vec<_>, _>>()?;
-            Statistics::Lie(Pga::from_parts(Power::new(factors), Metric::frobenius(), components, eigenvalues, total)?)
+            let components = (0..k)
+                .map(|_| r.f64s(d).map(DVector::from_vec))
+                .collect::<Result<Vec<_>, _>>()?;
+            Statistics::Lie(Pga::from_parts(
+                Power::new(factors),
+                Metric::frobenius(),
+                components,
+                eigenvalues,
+                total,
+            )?)
         } else {
             let mean = Rn::new(DVector::from_vec(r.f64s(d)?));
-            let components = (0..k).map(|_| r.f64s(d).map(DVector::from_vec)).collect::<Result<Vec<_>, _>>()?;
-            Statistics::Euclidean(Pga::from_parts(mean, Metric::frobenius(), components, eigenvalues, total)?)
+            let components = (0..k)
+                .map(|_| r.f64s(d).map(DVector::from_vec))
+                .collect::<Result<Vec<_>, _>>()?;
+            Statistics::Euclidean(Pga::from_parts(
+                mean,
+                Metric::frobenius(),
+                components,
+                eigenvalues,
+                total,
+            )?)
         };
         if r.at != body.len() {
-            return Err(bad(format!("{} unexpected bytes at the end", body.len() - r.at)));
+            return Err(bad(format!(
+                "{} unexpected bytes at the end",
+                body.len() - r.at
+            )));
         }
-        let deformation = DeformationTemplate::new(&template).map_err(|source| ModelError::Deformation { mesh: usize::MAX, source })?;
+        let deformation =
+            DeformationTemplate::new(&template).map_err(|source| ModelError::Deformation {
+                mesh: usize::MAX,
+                source,
+            })?;
         let reconstructor = Reconstructor::new(&template)?;
-        Ok(ShapeModel { encoding, deformation, reconstructor, statistics })
+        Ok(ShapeModel {
+            encoding,
+            deformation,
+            reconstructor,
+            statistics,
+        })
     }
 
     /// Saves the model (through a temporary file, then a rename: no

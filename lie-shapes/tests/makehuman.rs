@@ -2,34 +2,60 @@
 
 mod common;
 
-use lie_shapes::makehuman::{Assets, BodyParameters, MakeHumanError, Target, read_parameters, sample_parameters};
+use lie_shapes::makehuman::{
+    Assets, BodyParameters, MakeHumanError, Target, read_parameters, sample_parameters,
+};
 use nalgebra::Vector3;
 
 fn vector(value: &serde_json::Value) -> Vector3<f64> {
     let a = value.as_array().expect("array");
-    Vector3::new(a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap())
+    Vector3::new(
+        a[0].as_f64().unwrap(),
+        a[1].as_f64().unwrap(),
+        a[2].as_f64().unwrap(),
+    )
 }
 
 #[test]
 fn bodies_match_the_reference_synthesizer() {
-    let Some(dir) = common::makehuman_dir() else { return };
+    let Some(dir) = common::makehuman_dir() else {
+        return;
+    };
     let assets = Assets::load(&dir).unwrap();
-    assert_eq!(assets.macro_target_count(), 348 + 216, "macro targets and cup/firmness targets");
+    assert_eq!(
+        assets.macro_target_count(),
+        348 + 216,
+        "macro targets and cup/firmness targets"
+    );
     assert_eq!(assets.measure_names().len(), 20);
     let table = read_parameters(&dir.join("reference/population-500-params.csv")).unwrap();
     assert_eq!(table.len(), 500);
-    let expected: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("reference/expected-bodies.json")).unwrap()).unwrap();
+    let expected: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("reference/expected-bodies.json")).unwrap(),
+    )
+    .unwrap();
     let mut worst: f64 = 0.0;
     for body in expected["bodies"].as_array().unwrap() {
         let id = body["id"].as_u64().unwrap() as usize;
         let mesh = assets.body(&table[id], id).unwrap();
         let v = mesh.vertices();
-        let (low, high) = v.iter().fold((v[0], v[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        for (got, key) in [(mesh.centroid(), "mean"), (low, "min"), (high, "max"), (v[0], "vertex_0"), (v[6000], "vertex_6000")] {
+        let (low, high) = v
+            .iter()
+            .fold((v[0], v[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        for (got, key) in [
+            (mesh.centroid(), "mean"),
+            (low, "min"),
+            (high, "max"),
+            (v[0], "vertex_0"),
+            (v[6000], "vertex_6000"),
+        ] {
             let error = (got - vector(&body[key])).amax();
             worst = worst.max(error);
-            assert!(error < 1e-4, "body {id} {key}: {got} vs {}", vector(&body[key]));
+            assert!(
+                error < 1e-4,
+                "body {id} {key}: {got} vs {}",
+                vector(&body[key])
+            );
         }
     }
     eprintln!("largest difference from the reference: {worst:e} dm");
@@ -37,30 +63,80 @@ fn bodies_match_the_reference_synthesizer() {
 
 #[test]
 fn sampled_populations_are_plausible_adults() {
-    let Some(dir) = common::makehuman_dir() else { return };
+    let Some(dir) = common::makehuman_dir() else {
+        return;
+    };
     let assets = Assets::load(&dir).unwrap();
     let table = sample_parameters(40, 3, &assets.measure_names());
     let bodies = assets.population(&table).unwrap();
     for (p, body) in table.iter().zip(&bodies) {
         let ys: Vec<f64> = body.vertices().iter().map(|v| v.y).collect();
-        let height_cm = (ys.iter().cloned().fold(f64::MIN, f64::max) - ys.iter().cloned().fold(f64::MAX, f64::min)) * 10.0;
-        assert!((140.0..210.0).contains(&height_cm), "height {height_cm} cm for {p:?}");
+        let height_cm = (ys.iter().cloned().fold(f64::MIN, f64::max)
+            - ys.iter().cloned().fold(f64::MAX, f64::min))
+            * 10.0;
+        assert!(
+            (140.0..210.0).contains(&height_cm),
+            "height {height_cm} cm for {p:?}"
+        );
     }
 }
 
 #[test]
 fn bad_parameters_and_targets_are_typed_errors() {
-    let Some(dir) = common::makehuman_dir() else { return };
+    let Some(dir) = common::makehuman_dir() else {
+        return;
+    };
     let assets = Assets::load(&dir).unwrap();
     let mut p = BodyParameters::average();
     p.weight = 1.5;
-    assert!(matches!(assets.body(&p, 7), Err(MakeHumanError::BadParameter { body: 7, .. })));
+    assert!(matches!(
+        assets.body(&p, 7),
+        Err(MakeHumanError::BadParameter { body: 7, .. })
+    ));
     let mut p = BodyParameters::average();
     p.measures.push(("measure-nonsense".into(), 0.5));
-    assert!(assets.body(&p, 0).unwrap_err().to_string().contains("measure-nonsense"));
+    assert!(
+        assets
+            .body(&p, 0)
+            .unwrap_err()
+            .to_string()
+            .contains("measure-nonsense")
+    );
     let err = Target::parse("1 2 3\n", "x.target".as_ref()).unwrap_err();
-    assert_eq!(err.to_string(), "x.target, line 1: expected 'index dx dy dz', found 3 fields");
+    assert_eq!(
+        err.to_string(),
+        "x.target, line 1: expected 'index dx dy dz', found 3 fields"
+    );
     assert!(Target::parse("1 2 3 nan\n", "x.target".as_ref()).is_err());
     assert!(Target::parse("-1 2 3 4\n", "x.target".as_ref()).is_err());
-    assert!(matches!(Assets::load("/nonexistent".as_ref()), Err(MakeHumanError::NotAnAssetFolder { .. })));
+    assert!(matches!(
+        Assets::load("/nonexistent".as_ref()),
+        Err(MakeHumanError::NotAnAssetFolder { .. })
+    ));
+}
+
+#[test]
+fn measurements_of_the_base_body_are_anatomical() {
+    let Some(body) = common::makehuman_body() else {
+        return;
+    };
+    let landmarks = lie_shapes::Landmarks::from_template(&body);
+    let m = landmarks.measure(&body);
+    let cm: Vec<f64> = m.values.iter().map(|v| v * 10.0).collect();
+    eprintln!(
+        "base body (cm): {:?}",
+        lie_shapes::MEASUREMENT_NAMES
+            .iter()
+            .zip(&cm)
+            .collect::<Vec<_>>()
+    );
+    assert!((150.0..200.0).contains(&cm[0]), "stature {}", cm[0]);
+    assert!(
+        cm[2] > 0.3 * cm[0] && cm[2] < 0.6 * cm[0],
+        "crotch height {}",
+        cm[2]
+    );
+    for (name, girth) in lie_shapes::MEASUREMENT_NAMES[4..].iter().zip(&cm[4..]) {
+        assert!((50.0..140.0).contains(girth), "{name} {girth}");
+    }
 }

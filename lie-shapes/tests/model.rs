@@ -7,8 +7,28 @@ use lie_stats::ComponentCount;
 use nalgebra::Vector3;
 
 fn octahedron() -> Mesh {
-    let v = vec![Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y(), Vector3::z(), -Vector3::z()];
-    Mesh::new(v, vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]]).unwrap()
+    let v = vec![
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+        -Vector3::z(),
+    ];
+    Mesh::new(
+        v,
+        vec![
+            [0, 2, 4],
+            [2, 1, 4],
+            [1, 3, 4],
+            [3, 0, 4],
+            [2, 0, 5],
+            [1, 2, 5],
+            [3, 1, 5],
+            [0, 3, 5],
+        ],
+    )
+    .unwrap()
 }
 
 fn family(n: usize) -> Vec<Mesh> {
@@ -17,8 +37,19 @@ fn family(n: usize) -> Vec<Mesh> {
         .map(|k| {
             let a = k as f64 / n as f64;
             let r = nalgebra::Rotation3::from_euler_angles(0.3 * a, -0.2 * a, 0.5 * a);
-            t.with_vertices(t.vertices().iter().map(|v| r * Vector3::new(v.x * (1.0 + a), v.y, v.z * (1.0 - 0.4 * a * a) + 0.1 * a * v.x)).collect())
-                .unwrap()
+            t.with_vertices(
+                t.vertices()
+                    .iter()
+                    .map(|v| {
+                        r * Vector3::new(
+                            v.x * (1.0 + a),
+                            v.y,
+                            v.z * (1.0 - 0.4 * a * a) + 0.1 * a * v.x,
+                        )
+                    })
+                    .collect(),
+            )
+            .unwrap()
         })
         .collect()
 }
@@ -26,19 +57,35 @@ fn family(n: usize) -> Vec<Mesh> {
 #[test]
 fn every_encoding_fits_and_reconstructs_with_all_components() {
     let meshes = family(12);
-    for encoding in [Encoding::Lie, Encoding::SumnerPopovic, Encoding::LieMatrices] {
+    for encoding in [
+        Encoding::Lie,
+        Encoding::SumnerPopovic,
+        Encoding::LieMatrices,
+    ] {
         let model = ShapeModel::fit(&octahedron(), &meshes, encoding, ComponentCount::All).unwrap();
         for m in &meshes {
             let rebuilt = model.reconstruct(m, model.component_count()).unwrap();
             let e = rms_edge_error(&rebuilt, m).unwrap();
             // This one-parameter family's tail variances fall below the numerical
             // rank (1e-12 of the largest), so "all" directions leave ~1e-6.
-            assert!(e < 1e-5, "{encoding:?}: {e:e} with {} components", model.component_count());
+            assert!(
+                e < 1e-5,
+                "{encoding:?}: {e:e} with {} components",
+                model.component_count()
+            );
         }
         let errors: Vec<f64> = (0..=model.component_count())
-            .map(|k| meshes.iter().map(|m| rms_edge_error(&model.reconstruct(m, k).unwrap(), m).unwrap()).sum::<f64>())
+            .map(|k| {
+                meshes
+                    .iter()
+                    .map(|m| rms_edge_error(&model.reconstruct(m, k).unwrap(), m).unwrap())
+                    .sum::<f64>()
+            })
             .collect();
-        assert!(errors[0] > errors[errors.len() - 1], "{encoding:?}: {errors:?}");
+        assert!(
+            errors[0] > errors[errors.len() - 1],
+            "{encoding:?}: {errors:?}"
+        );
     }
 }
 
@@ -48,14 +95,21 @@ fn saved_models_load_back_identically() {
     let dir = std::env::temp_dir().join(format!("lie-shapes-model-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
-        let model = ShapeModel::fit(&octahedron(), &meshes, encoding, ComponentCount::Count(3)).unwrap();
+        let model =
+            ShapeModel::fit(&octahedron(), &meshes, encoding, ComponentCount::Count(3)).unwrap();
         let path = dir.join("model.lsm");
         model.save(&path).unwrap();
         let back = ShapeModel::load(&path).unwrap();
         assert_eq!(back.encoding(), encoding);
         assert_eq!(back.eigenvalues(), model.eigenvalues());
-        assert_eq!(back.project(&meshes[5]).unwrap(), model.project(&meshes[5]).unwrap());
-        assert_eq!(back.synthesize(&[0.1, -0.2]).unwrap(), model.synthesize(&[0.1, -0.2]).unwrap());
+        assert_eq!(
+            back.project(&meshes[5]).unwrap(),
+            model.project(&meshes[5]).unwrap()
+        );
+        assert_eq!(
+            back.synthesize(&[0.1, -0.2]).unwrap(),
+            model.synthesize(&[0.1, -0.2]).unwrap()
+        );
         assert!(!dir.join("model.lsm.tmp").exists());
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -63,31 +117,78 @@ fn saved_models_load_back_identically() {
 
 #[test]
 fn truncated_and_corrupted_model_files_are_typed_errors() {
-    let model = ShapeModel::fit(&octahedron(), &family(6), Encoding::Lie, ComponentCount::Count(2)).unwrap();
+    let model = ShapeModel::fit(
+        &octahedron(),
+        &family(6),
+        Encoding::Lie,
+        ComponentCount::Count(2),
+    )
+    .unwrap();
     let bytes = model.to_bytes();
     for cut in 0..bytes.len() {
-        assert!(matches!(ShapeModel::from_bytes(&bytes[..cut]), Err(ModelError::File(_))), "cut at {cut}");
+        assert!(
+            matches!(
+                ShapeModel::from_bytes(&bytes[..cut]),
+                Err(ModelError::File(_))
+            ),
+            "cut at {cut}"
+        );
     }
     for position in (0..bytes.len()).step_by(7) {
         let mut flipped = bytes.clone();
         flipped[position] ^= 0x10;
-        assert!(ShapeModel::from_bytes(&flipped).is_err(), "bit flip at {position}");
+        assert!(
+            ShapeModel::from_bytes(&flipped).is_err(),
+            "bit flip at {position}"
+        );
     }
     let mut future = bytes.clone();
     future[8] = 9;
-    assert!(ShapeModel::from_bytes(&future).unwrap_err().to_string().contains("version 9"));
-    assert!(ShapeModel::from_bytes(b"not a model at all").unwrap_err().to_string().contains("LIESHAPE"));
+    assert!(
+        ShapeModel::from_bytes(&future)
+            .unwrap_err()
+            .to_string()
+            .contains("version 9")
+    );
+    assert!(
+        ShapeModel::from_bytes(b"not a model at all")
+            .unwrap_err()
+            .to_string()
+            .contains("LIESHAPE")
+    );
     assert!(ShapeModel::load("/nonexistent/model.lsm".as_ref()).is_err());
 }
 
 #[test]
 fn bad_input_is_a_typed_error() {
     let meshes = family(4);
-    assert!(ShapeModel::fit(&octahedron(), &meshes[..1], Encoding::Lie, ComponentCount::All).is_err());
-    assert!(ShapeModel::fit(&octahedron(), &meshes, Encoding::Lie, ComponentCount::Count(99)).is_err());
-    let model = ShapeModel::fit(&octahedron(), &meshes, Encoding::Lie, ComponentCount::All).unwrap();
+    assert!(
+        ShapeModel::fit(
+            &octahedron(),
+            &meshes[..1],
+            Encoding::Lie,
+            ComponentCount::All
+        )
+        .is_err()
+    );
+    assert!(
+        ShapeModel::fit(
+            &octahedron(),
+            &meshes,
+            Encoding::Lie,
+            ComponentCount::Count(99)
+        )
+        .is_err()
+    );
+    let model =
+        ShapeModel::fit(&octahedron(), &meshes, Encoding::Lie, ComponentCount::All).unwrap();
     assert!(model.synthesize(&[f64::NAN]).is_err());
     assert!(model.synthesize(&vec![0.0; 99]).is_err());
-    let flat = octahedron().with_vertices(vec![Vector3::zeros(); 6]).unwrap();
-    assert!(matches!(model.project(&flat), Err(ModelError::Deformation { .. })));
+    let flat = octahedron()
+        .with_vertices(vec![Vector3::zeros(); 6])
+        .unwrap();
+    assert!(matches!(
+        model.project(&flat),
+        Err(ModelError::Deformation { .. })
+    ));
 }

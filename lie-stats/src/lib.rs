@@ -37,7 +37,7 @@ pub use closed_form::{ga_mean, gs_mean};
 pub use error::StatsError;
 pub use mean::{
     MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, SpreadWarning, approximate_mean,
-    karcher_mean,
+    karcher_mean, karcher_mean_of_power,
 };
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
-pub use pga::{ComponentCount, Pga, PgaOptions};
+pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};

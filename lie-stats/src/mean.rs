@@ -321,3 +321,113 @@ fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<Sprea
     }
     (warnings, count)
 }
+
+/// The Karcher mean of samples of a power group `G^N` (a mesh group `GT^N_t`),
+/// with each factor's iteration run on its own, in parallel: every factor
+/// (triangle) iterates only until its own update reaches the tolerance, so the
+/// work is the sum of the factors' iteration counts rather than the largest
+/// times `N`. The result is the same as [`karcher_mean`]'s to the tolerance.
+///
+/// # Errors
+/// As [`karcher_mean`]; [`StatsError::NotConverged`] names the first factor
+/// that did not converge and carries every factor's last estimate.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::{GT, LieGroup, Power};
+/// use lie_stats::{karcher_mean, karcher_mean_of_power, MeanOptions};
+/// let samples: Vec<Power<GT>> = (0..4)
+///     .map(|i| Power::exp(&nalgebra::DVector::from_fn(12, |j, _| 0.05 * ((i * 7 + j) % 5) as f64)))
+///     .collect();
+/// let per_factor = karcher_mean_of_power(&samples, None, &MeanOptions::default())?.mean;
+/// let joint = karcher_mean(&samples, None, &MeanOptions::default())?.mean;
+/// assert!(per_factor.distance(&joint) < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
+    samples: &[lie_groups::Power<G>],
+    weights: Option<&[T]>,
+    options: &MeanOptions<lie_groups::Power<G>>,
+) -> Result<MeanResult<lie_groups::Power<G>>, StatsError<lie_groups::Power<G>>> {
+    use lie_groups::Power;
+    check_samples(samples)?;
+    let weights = normalized_weights::<Power<G>>(samples.len(), weights)?;
+    let factors = samples[0].len();
+    let factor_options = |t: usize| MeanOptions::<G> {
+        start: match &options.start {
+            MeanStart::Given(g) => MeanStart::Given(g.factors()[t].clone()),
+            MeanStart::ExpOfMeanLog => MeanStart::ExpOfMeanLog,
+            MeanStart::FirstSample => MeanStart::FirstSample,
+        },
+        tolerance: options.tolerance,
+        max_iterations: options.max_iterations,
+        metric: options.metric.clone(),
+        spread_margin: options.spread_margin,
+    };
+    let one = |t: usize| {
+        let column: Vec<G> = samples.iter().map(|s| s.factors()[t].clone()).collect();
+        karcher_mean(&column, Some(&weights), &factor_options(t))
+    };
+    #[cfg(feature = "parallel")]
+    let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
+        use rayon::prelude::*;
+        (0..factors)
+            .into_par_iter()
+            .with_min_len(64)
+            .map(one)
+            .collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let results: Vec<Result<MeanResult<G>, StatsError<G>>> = (0..factors).map(one).collect();
+    let mut means = Vec::with_capacity(factors);
+    let mut updates = Vec::with_capacity(factors);
+    let mut iterations = 0;
+    let mut warnings = Vec::new();
+    let mut warning_count = 0;
+    let mut failure: Option<(usize, usize, f64)> = None;
+    for (t, result) in results.into_iter().enumerate() {
+        match result {
+            Ok(r) => {
+                iterations = iterations.max(r.iterations);
+                updates.push(r.worst_update.1);
+                warning_count += r.spread_warning_count;
+                for w in r.spread_warnings {
+                    if warnings.len() < MAX_SPREAD_WARNINGS {
+                        warnings.push(SpreadWarning { factor: t, ..w });
+                    }
+                }
+                means.push(r.mean);
+            }
+            Err(StatsError::NotConverged {
+                estimate,
+                iterations: its,
+                worst_update,
+                ..
+            }) => {
+                failure.get_or_insert((t, its, worst_update));
+                updates.push(T::constant(worst_update));
+                means.push(*estimate);
+            }
+            Err(other) => return Err(StatsError::InvalidInput(format!("factor {t}: {other}"))),
+        }
+    }
+    let mean = Power::new(means);
+    if let Some((worst_factor, iterations, worst_update)) = failure {
+        return Err(StatsError::NotConverged {
+            estimate: Box::new(mean),
+            iterations,
+            worst_update,
+            worst_factor,
+        });
+    }
+    let worst = worst_of(&updates);
+    Ok(MeanResult {
+        mean,
+        iterations,
+        factor_updates: updates,
+        worst_update: worst,
+        spread_warnings: warnings,
+        spread_warning_count: warning_count,
+    })
+}

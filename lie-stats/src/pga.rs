@@ -209,14 +209,28 @@ impl<G: LieGroup> Pga<G> {
         if components.len() != eigenvalues.len() {
             return invalid("one eigenvalue per component is needed");
         }
-        if components.iter().any(|c| c.dim() != mean.dim() || !c.is_finite()) {
+        if components
+            .iter()
+            .any(|c| c.dim() != mean.dim() || !c.is_finite())
+        {
             return invalid("a component is not a finite tangent of the mean's dimension");
         }
-        if eigenvalues.iter().chain([&total_variance]).any(|v| !(v.is_finite() && *v >= G::Scalar::zero())) {
+        if eigenvalues
+            .iter()
+            .chain([&total_variance])
+            .any(|v| !(v.is_finite() && *v >= G::Scalar::zero()))
+        {
             return invalid("variances must be finite and >= 0");
         }
-        mean.validate().map_err(|source| StatsError::InvalidSample { index: 0, source })?;
-        Ok(Pga { mean, metric, components, eigenvalues, total_variance })
+        mean.validate()
+            .map_err(|source| StatsError::InvalidSample { index: 0, source })?;
+        Ok(Pga {
+            mean,
+            metric,
+            components,
+            eigenvalues,
+            total_variance,
+        })
     }
 
     /// The mean `mu`.
@@ -274,6 +288,27 @@ impl<G: LieGroup> Pga<G> {
             .iter()
             .map(|v| self.metric.inner(&self.mean, &x, v))
             .collect())
+    }
+
+    /// The directions as matrices, built once, for projecting and
+    /// synthesizing many elements by matrix products (the same numbers as
+    /// [`Pga::project`] and [`Pga::synthesize`] of each, far faster for many
+    /// elements of a large group: the directions are read once per block of
+    /// elements instead of once per element).
+    pub fn batch(&self) -> PgaBatch<'_, G> {
+        let (d, k) = (self.mean.dim(), self.components.len());
+        let weights: Vec<f64> = (0..d)
+            .map(|j| self.metric.weight(&self.mean, j).as_f64())
+            .collect();
+        let directions =
+            Mat::<f64>::from_fn(d, k, |j, c| self.components[c].as_slice()[j].as_f64());
+        let weighted = Mat::<f64>::from_fn(d, k, |j, c| weights[j] * directions[(j, c)]);
+        PgaBatch {
+            pga: self,
+            directions,
+            weighted,
+            mean_inverse: self.mean.inverse(),
+        }
     }
 
     /// The element `mu exp(sum_k a_k V_k)` for the first `a.len()` directions.
@@ -379,5 +414,99 @@ impl Decomposition {
             }
         }
         columns
+    }
+}
+
+/// A fitted analysis with its directions as matrices: see [`Pga::batch`].
+pub struct PgaBatch<'a, G: LieGroup> {
+    pga: &'a Pga<G>,
+    directions: Mat<f64>,
+    weighted: Mat<f64>,
+    mean_inverse: G,
+}
+
+/// Elements per matrix product.
+const BLOCK: usize = 64;
+
+impl<G: LieGroup> PgaBatch<'_, G> {
+    /// The coefficients of each element.
+    ///
+    /// # Errors
+    /// As [`Pga::project`], naming the element's index.
+    pub fn project(&self, elements: &[G]) -> Result<Vec<Vec<G::Scalar>>, StatsError<G>> {
+        let (d, k) = (self.directions.nrows(), self.directions.ncols());
+        let mut out = Vec::with_capacity(elements.len());
+        for (b, block) in elements.chunks(BLOCK).enumerate() {
+            let mut x = Mat::<f64>::zeros(block.len(), d);
+            for (i, element) in block.iter().enumerate() {
+                let index = b * BLOCK + i;
+                if element.dim() != d {
+                    return Err(StatsError::DimensionMismatch {
+                        index,
+                        expected: d,
+                        found: element.dim(),
+                    });
+                }
+                element
+                    .validate()
+                    .map_err(|source| StatsError::InvalidSample { index, source })?;
+                for (j, c) in self
+                    .mean_inverse
+                    .compose_log(element)
+                    .as_slice()
+                    .iter()
+                    .enumerate()
+                {
+                    x[(i, j)] = c.as_f64();
+                }
+            }
+            let coefficients = x.as_ref() * self.weighted.as_ref();
+            out.extend((0..block.len()).map(|i| {
+                (0..k)
+                    .map(|c| G::Scalar::constant(coefficients[(i, c)]))
+                    .collect()
+            }));
+        }
+        Ok(out)
+    }
+
+    /// The elements `mu exp(sum_k a_k V_k)` of each coefficient list (each
+    /// may be shorter than the number of directions).
+    ///
+    /// # Errors
+    /// As [`Pga::synthesize`].
+    pub fn synthesize(&self, coefficients: &[&[G::Scalar]]) -> Result<Vec<G>, StatsError<G>> {
+        let (d, k) = (self.directions.nrows(), self.directions.ncols());
+        let mut out = Vec::with_capacity(coefficients.len());
+        for block in coefficients.chunks(BLOCK) {
+            let mut a = Mat::<f64>::zeros(k, block.len());
+            for (i, c) in block.iter().enumerate() {
+                if c.len() > k {
+                    return Err(StatsError::InvalidInput(format!(
+                        "{} coefficients for {k} directions",
+                        c.len()
+                    )));
+                }
+                for (j, v) in c.iter().enumerate() {
+                    if !v.is_finite() {
+                        return Err(StatsError::InvalidInput(format!(
+                            "coefficient {j} is not finite"
+                        )));
+                    }
+                    a[(j, i)] = v.as_f64();
+                }
+            }
+            let x = self.directions.as_ref() * a.as_ref();
+            for i in 0..block.len() {
+                let tangent: Vec<G::Scalar> =
+                    (0..d).map(|j| G::Scalar::constant(x[(j, i)])).collect();
+                out.push(
+                    self.pga
+                        .mean
+                        .compose(&G::exp(&G::Tangent::from_slice(&tangent))),
+                );
+            }
+        }
+        Ok(out)
     }
 }

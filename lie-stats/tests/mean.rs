@@ -258,3 +258,30 @@ fn bad_input_is_a_typed_error() {
     assert!(approximate_mean::<GS>(&[], None).is_err());
     let _ = (Vector2::<f64>::zeros(), Vector6::<f64>::zeros());
 }
+
+#[test]
+fn the_per_factor_mean_of_a_power_equals_the_joint_one() {
+    use lie_stats::karcher_mean_of_power;
+    let samples: Vec<Power<GT>> = (0..9)
+        .map(|i| {
+            Power::exp(&DVector::from_fn(30, |j, _| {
+                0.4 * (((i * 17 + j * 5) % 13) as f64 / 13.0 - 0.5)
+            }))
+        })
+        .collect();
+    let joint = karcher_mean(&samples, None, &MeanOptions::default()).unwrap();
+    let per_factor = karcher_mean_of_power(&samples, None, &MeanOptions::default()).unwrap();
+    assert!(joint.mean.distance(&per_factor.mean) < 1e-9);
+    assert_eq!(per_factor.factor_updates.len(), 5);
+    assert!(per_factor.factor_updates.iter().all(|&u| u <= 1e-10));
+    let err = karcher_mean_of_power(
+        &samples,
+        None,
+        &MeanOptions {
+            max_iterations: 1,
+            ..MeanOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(err, StatsError::NotConverged { .. }));
+}

@@ -223,3 +223,34 @@ fn bad_input_is_a_typed_error() {
     assert!(pga.project(&nan).is_err());
     let _ = <Vector3<f64> as TangentVector<f64>>::zeros(3);
 }
+
+#[test]
+fn batches_give_each_projection_and_synthesis() {
+    let samples: Vec<Power<GT>> = (0..70)
+        .map(|i| {
+            Power::exp(&DVector::from_fn(18, |j, _| {
+                0.3 * (((i * 13 + j * 7) % 11) as f64 / 11.0 - 0.5)
+            }))
+        })
+        .collect();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let batch = pga.batch();
+    let many = batch.project(&samples).unwrap();
+    for (p, c) in samples.iter().zip(&many) {
+        let one = pga.project(p).unwrap();
+        for (a, b) in one.iter().zip(c) {
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+    }
+    let bad = Power::<GT>::identity(2);
+    assert!(matches!(
+        batch.project(&[samples[0].clone(), bad]),
+        Err(StatsError::DimensionMismatch { index: 1, .. })
+    ));
+    let refs: Vec<&[f64]> = many.iter().map(|c| &c[..3]).collect();
+    let synthesized = batch.synthesize(&refs).unwrap();
+    for (c, g) in many.iter().zip(&synthesized) {
+        assert!(pga.synthesize(&c[..3]).unwrap().distance(g) < 1e-12);
+    }
+    assert!(batch.synthesize(&[&[f64::NAN][..]]).is_err());
+}

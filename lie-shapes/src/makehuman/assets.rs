@@ -81,18 +81,30 @@ impl Target {
     /// assert_eq!(t.indices, vec![3]);
     /// ```
     pub fn parse(text: &str, path: &Path) -> Result<Target, MakeHumanError> {
-        let mut target = Target { indices: Vec::new(), offsets: Vec::new() };
+        let mut target = Target {
+            indices: Vec::new(),
+            offsets: Vec::new(),
+        };
         for (number, line) in text.lines().enumerate() {
             let line = line.trim();
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
-            let error = |message: String| MakeHumanError::Parse { path: path.to_path_buf(), line: number + 1, message };
+            let error = |message: String| MakeHumanError::Parse {
+                path: path.to_path_buf(),
+                line: number + 1,
+                message,
+            };
             let fields: Vec<&str> = line.split_whitespace().collect();
             if fields.len() != 4 {
-                return Err(error(format!("expected 'index dx dy dz', found {} fields", fields.len())));
+                return Err(error(format!(
+                    "expected 'index dx dy dz', found {} fields",
+                    fields.len()
+                )));
             }
-            let index: u64 = fields[0].parse().map_err(|_| error(format!("'{}' is not a vertex index", fields[0])))?;
+            let index: u64 = fields[0]
+                .parse()
+                .map_err(|_| error(format!("'{}' is not a vertex index", fields[0])))?;
             let mut offset = Vector3::zeros();
             for k in 0..3 {
                 let value: f64 = fields[k + 1]
@@ -116,13 +128,19 @@ impl Target {
     /// # Errors
     /// [`MakeHumanError::Io`] or [`MakeHumanError::Parse`].
     pub fn read(path: &Path) -> Result<Target, MakeHumanError> {
-        let io = |source| MakeHumanError::Io { path: path.to_path_buf(), source };
+        let io = |source| MakeHumanError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
         let bytes = std::fs::read(path).map_err(io)?;
         let mut text = String::new();
         if path.extension().is_some_and(|e| e == "gz") {
-            flate2::read::GzDecoder::new(&bytes[..]).read_to_string(&mut text).map_err(io)?;
+            flate2::read::GzDecoder::new(&bytes[..])
+                .read_to_string(&mut text)
+                .map_err(io)?;
         } else {
-            text = String::from_utf8(bytes).map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
+            text = String::from_utf8(bytes)
+                .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
         }
         Target::parse(&text, path)
     }
@@ -144,17 +162,25 @@ pub struct Assets {
 
 fn name_of(path: &Path) -> String {
     let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
-    file.strip_suffix(".target.gz").or_else(|| file.strip_suffix(".target")).unwrap_or(file).to_string()
+    file.strip_suffix(".target.gz")
+        .or_else(|| file.strip_suffix(".target"))
+        .unwrap_or(file)
+        .to_string()
 }
 
 fn target_files(dir: &Path, recursive: bool) -> Vec<PathBuf> {
     let mut files = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir) else { return files };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return files;
+    };
     for entry in entries.flatten() {
         let path = entry.path();
         if path.is_dir() && recursive {
             files.extend(target_files(&path, true));
-        } else if path.to_str().is_some_and(|p| p.ends_with(".target.gz") || p.ends_with(".target")) {
+        } else if path
+            .to_str()
+            .is_some_and(|p| p.ends_with(".target.gz") || p.ends_with(".target"))
+        {
             files.push(path);
         }
     }
@@ -176,31 +202,57 @@ impl Assets {
         let base_path = [dir.join("base.obj"), dir.join("3dobjs/base.obj")]
             .into_iter()
             .find(|p| p.is_file())
-            .ok_or_else(|| MakeHumanError::NotAnAssetFolder { dir: dir.to_path_buf() })?;
-        let base = read_obj_with(&base_path, &ObjOptions { group: Some("body".into()) })?;
+            .ok_or_else(|| MakeHumanError::NotAnAssetFolder {
+                dir: dir.to_path_buf(),
+            })?;
+        let base = read_obj_with(
+            &base_path,
+            &ObjOptions {
+                group: Some("body".into()),
+            },
+        )?;
         let targets = dir.join("targets");
         let mut files = target_files(&targets.join("macrodetails"), true);
-        files.extend(target_files(&targets.join("breast"), false).into_iter().filter(|f| {
-            let name = name_of(f);
-            name.contains("cup") || name.contains("firmness")
-        }));
+        files.extend(
+            target_files(&targets.join("breast"), false)
+                .into_iter()
+                .filter(|f| {
+                    let name = name_of(f);
+                    name.contains("cup") || name.contains("firmness")
+                }),
+        );
         let mut macro_targets = Vec::with_capacity(files.len());
         for file in &files {
             let tokens: Vec<String> = name_of(file).split('-').map(str::to_string).collect();
             if let Some(token) = tokens.iter().find(|t| !BodyParameters::weighs(t)) {
-                return Err(MakeHumanError::UnknownToken { path: file.clone(), token: token.clone() });
+                return Err(MakeHumanError::UnknownToken {
+                    path: file.clone(),
+                    token: token.clone(),
+                });
             }
             macro_targets.push((tokens, Target::read(file)?));
         }
         let mut measures = Vec::new();
         let measure_files = target_files(&targets.join("measure"), false);
-        for incr in measure_files.iter().filter(|f| name_of(f).ends_with("-incr")) {
+        for incr in measure_files
+            .iter()
+            .filter(|f| name_of(f).ends_with("-incr"))
+        {
             let name = name_of(incr).trim_end_matches("-incr").to_string();
-            let decr = incr.with_file_name(incr.file_name().and_then(|f| f.to_str()).unwrap_or("").replace("-incr", "-decr"));
+            let decr = incr.with_file_name(
+                incr.file_name()
+                    .and_then(|f| f.to_str())
+                    .unwrap_or("")
+                    .replace("-incr", "-decr"),
+            );
             measures.push((name, Target::read(incr)?, Target::read(&decr)?));
         }
         measures.sort_by(|a, b| a.0.cmp(&b.0));
-        Ok(Assets { base, macro_targets, measures })
+        Ok(Assets {
+            base,
+            macro_targets,
+            measures,
+        })
     }
 
     /// The base body mesh.
@@ -227,7 +279,10 @@ impl Assets {
         parameters.check(body)?;
         let mut vertices = self.base.vertices().to_vec();
         for (tokens, target) in &self.macro_targets {
-            let weight: f64 = tokens.iter().map(|t| parameters.token_weight(t).unwrap_or(0.0)).product();
+            let weight: f64 = tokens
+                .iter()
+                .map(|t| parameters.token_weight(t).unwrap_or(0.0))
+                .product();
             if weight != 0.0 {
                 target.add_to(&mut vertices, weight);
             }
@@ -236,9 +291,11 @@ impl Assets {
             if *value == 0.0 {
                 continue;
             }
-            let (_, incr, decr) = self.measures.iter().find(|m| &m.0 == name).ok_or_else(|| MakeHumanError::BadParameter {
-                body,
-                message: format!("the assets have no measurement modifier '{name}'"),
+            let (_, incr, decr) = self.measures.iter().find(|m| &m.0 == name).ok_or_else(|| {
+                MakeHumanError::BadParameter {
+                    body,
+                    message: format!("the assets have no measurement modifier '{name}'"),
+                }
             })?;
             (if *value > 0.0 { incr } else { decr }).add_to(&mut vertices, value.abs());
         }
@@ -253,9 +310,17 @@ impl Assets {
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
-            parameters.par_iter().enumerate().map(|(i, p)| self.body(p, i)).collect()
+            parameters
+                .par_iter()
+                .enumerate()
+                .map(|(i, p)| self.body(p, i))
+                .collect()
         }
         #[cfg(not(feature = "parallel"))]
-        parameters.iter().enumerate().map(|(i, p)| self.body(p, i)).collect()
+        parameters
+            .iter()
+            .enumerate()
+            .map(|(i, p)| self.body(p, i))
+            .collect()
     }
 }

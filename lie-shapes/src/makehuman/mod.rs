@@ -14,7 +14,9 @@ mod assets;
 mod parameters;
 
 pub use assets::{Assets, MakeHumanError, Target};
-pub use parameters::{BodyParameters, parse_parameters, read_parameters, sample_parameters, write_parameters};
+pub use parameters::{
+    BodyParameters, parse_parameters, read_parameters, sample_parameters, write_parameters,
+};
 
 /// The vertices of the base mesh that form the body (group `body`).
 pub const BODY_VERTICES: usize = 13_380;

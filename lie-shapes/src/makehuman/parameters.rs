@@ -56,16 +56,48 @@ const TENTS: [(&str, [&str; 3]); 6] = [
     ("muscle", ["minmuscle", "averagemuscle", "maxmuscle"]),
     ("weight", ["minweight", "averageweight", "maxweight"]),
     ("cupsize", ["mincup", "averagecup", "maxcup"]),
-    ("firmness", ["minfirmness", "averagefirmness", "maxfirmness"]),
+    (
+        "firmness",
+        ["minfirmness", "averagefirmness", "maxfirmness"],
+    ),
     ("height", ["minheight", "averageheight", "maxheight"]),
-    ("proportions", ["uncommonproportions", "regularproportions", "idealproportions"]),
+    (
+        "proportions",
+        [
+            "uncommonproportions",
+            "regularproportions",
+            "idealproportions",
+        ],
+    ),
 ];
 
-const FIXED_TOKENS: [&str; 10] = ["universal", "female", "male", "baby", "child", "young", "old", "african", "asian", "caucasian"];
+const FIXED_TOKENS: [&str; 10] = [
+    "universal",
+    "female",
+    "male",
+    "baby",
+    "child",
+    "young",
+    "old",
+    "african",
+    "asian",
+    "caucasian",
+];
 
 /// The macro columns of the CSV table, in order.
 const COLUMNS: [&str; 12] = [
-    "gender", "age", "years", "muscle", "weight", "height", "proportions", "cupsize", "firmness", "african", "asian", "caucasian",
+    "gender",
+    "age",
+    "years",
+    "muscle",
+    "weight",
+    "height",
+    "proportions",
+    "cupsize",
+    "firmness",
+    "african",
+    "asian",
+    "caucasian",
 ];
 
 impl BodyParameters {
@@ -119,7 +151,9 @@ impl BodyParameters {
             "male" => self.gender,
             "baby" if a < 0.5 => (1.0 - a / 0.1875).max(0.0),
             "young" if a < 0.5 => ((a - 0.1875) / (0.5 - 0.1875)).max(0.0),
-            "child" if a < 0.5 => ((a / 0.1875).min(1.0) - ((a - 0.1875) / (0.5 - 0.1875)).max(0.0)).max(0.0),
+            "child" if a < 0.5 => {
+                ((a / 0.1875).min(1.0) - ((a - 0.1875) / (0.5 - 0.1875)).max(0.0)).max(0.0)
+            }
             "old" if a < 0.5 => 0.0,
             "baby" | "child" => 0.0,
             "young" => 2.0 - 2.0 * a,
@@ -128,7 +162,8 @@ impl BodyParameters {
             "asian" => self.asian / races,
             "caucasian" => self.caucasian / races,
             _ => {
-                let (variable, anchors) = TENTS.iter().find(|(_, anchors)| anchors.contains(&token))?;
+                let (variable, anchors) =
+                    TENTS.iter().find(|(_, anchors)| anchors.contains(&token))?;
                 let k = anchors.iter().position(|t| *t == token)?;
                 tent(self.tent_value(variable))[k]
             }
@@ -156,7 +191,9 @@ impl BodyParameters {
         }
         let races = [self.african, self.asian, self.caucasian];
         if races.iter().any(|r| !(r.is_finite() && *r >= 0.0)) || races.iter().sum::<f64>() <= 0.0 {
-            return bad(format!("race weights {races:?} must be >= 0 with a positive sum"));
+            return bad(format!(
+                "race weights {races:?} must be >= 0 with a positive sum"
+            ));
         }
         for (name, value) in &self.measures {
             if !(-1.0..=1.0).contains(value) {
@@ -193,7 +230,11 @@ impl Stream {
 }
 
 fn years_to_age(years: f64) -> f64 {
-    if years < 25.0 { (years - 1.0) / (2.0 * 24.0) } else { 0.5 + (years - 25.0) / (2.0 * 65.0) }
+    if years < 25.0 {
+        (years - 1.0) / (2.0 * 24.0)
+    } else {
+        0.5 + (years - 25.0) / (2.0 * 65.0)
+    }
 }
 
 /// Samples `n` adult bodies as the reference does: half women, half men,
@@ -234,7 +275,10 @@ pub fn sample_parameters(n: usize, seed: u64, measure_names: &[String]) -> Vec<B
                 african: race[0] / total,
                 asian: race[1] / total,
                 caucasian: race[2] / total,
-                measures: measure_names.iter().map(|m| (m.clone(), (0.25 * s.normal()).clamp(-1.0, 1.0))).collect(),
+                measures: measure_names
+                    .iter()
+                    .map(|m| (m.clone(), (0.25 * s.normal()).clamp(-1.0, 1.0)))
+                    .collect(),
             }
         })
         .collect()
@@ -247,7 +291,10 @@ pub fn sample_parameters(n: usize, seed: u64, measure_names: &[String]) -> Vec<B
 /// [`MakeHumanError::Io`], or [`MakeHumanError::Parse`] naming the line for a
 /// missing column, a wrong field count or a malformed number.
 pub fn read_parameters(path: &Path) -> Result<Vec<BodyParameters>, MakeHumanError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MakeHumanError::Io { path: path.to_path_buf(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| MakeHumanError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse_parameters(&text, path)
 }
 
@@ -268,28 +315,57 @@ pub fn read_parameters(path: &Path) -> Result<Vec<BodyParameters>, MakeHumanErro
 /// # Ok::<(), lie_shapes::makehuman::MakeHumanError>(())
 /// ```
 pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, MakeHumanError> {
-    let error = |line: usize, message: String| MakeHumanError::Parse { path: path.to_path_buf(), line, message };
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines.next().ok_or_else(|| error(1, "the table is empty".into()))?;
+    let error = |line: usize, message: String| MakeHumanError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines
+        .next()
+        .ok_or_else(|| error(1, "the table is empty".into()))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     let position = |column: &str| names.iter().position(|n| *n == column);
     let mut macro_positions = [0usize; 12];
     for (k, column) in COLUMNS.iter().enumerate() {
-        macro_positions[k] = position(column).ok_or_else(|| error(1, format!("missing column '{column}'")))?;
+        macro_positions[k] =
+            position(column).ok_or_else(|| error(1, format!("missing column '{column}'")))?;
     }
-    let measure_positions: Vec<(String, usize)> =
-        names.iter().enumerate().filter(|(_, n)| n.starts_with("measure-")).map(|(i, n)| (n.to_string(), i)).collect();
+    let measure_positions: Vec<(String, usize)> = names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.starts_with("measure-"))
+        .map(|(i, n)| (n.to_string(), i))
+        .collect();
     let mut table = Vec::new();
     for (number, line) in lines {
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         if fields.len() != names.len() {
-            return Err(error(number + 1, format!("{} fields, the header has {}", fields.len(), names.len())));
+            return Err(error(
+                number + 1,
+                format!("{} fields, the header has {}", fields.len(), names.len()),
+            ));
         }
         let value = |i: usize| -> Result<f64, MakeHumanError> {
-            let v: f64 = fields[i].parse().map_err(|_| error(number + 1, format!("'{}' ({}) is not a number", fields[i], names[i])))?;
-            if v.is_finite() { Ok(v) } else { Err(error(number + 1, format!("{} is not finite", names[i]))) }
+            let v: f64 = fields[i].parse().map_err(|_| {
+                error(
+                    number + 1,
+                    format!("'{}' ({}) is not a number", fields[i], names[i]),
+                )
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(error(number + 1, format!("{} is not finite", names[i])))
+            }
         };
-        let m: Vec<f64> = macro_positions.iter().map(|&i| value(i)).collect::<Result<_, _>>()?;
+        let m: Vec<f64> = macro_positions
+            .iter()
+            .map(|&i| value(i))
+            .collect::<Result<_, _>>()?;
         table.push(BodyParameters {
             gender: m[0],
             age: m[1],
@@ -303,7 +379,10 @@ pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, 
             african: m[9],
             asian: m[10],
             caucasian: m[11],
-            measures: measure_positions.iter().map(|(n, i)| value(*i).map(|v| (n.clone(), v))).collect::<Result<_, _>>()?,
+            measures: measure_positions
+                .iter()
+                .map(|(n, i)| value(*i).map(|v| (n.clone(), v)))
+                .collect::<Result<_, _>>()?,
         });
     }
     Ok(table)
@@ -338,7 +417,20 @@ pub fn write_parameters(path: &Path, table: &[BodyParameters]) -> Result<(), Mak
     }
     out.push('\n');
     for (id, p) in table.iter().enumerate() {
-        let values = [p.gender, p.age, p.years, p.muscle, p.weight, p.height, p.proportions, p.cupsize, p.firmness, p.african, p.asian, p.caucasian];
+        let values = [
+            p.gender,
+            p.age,
+            p.years,
+            p.muscle,
+            p.weight,
+            p.height,
+            p.proportions,
+            p.cupsize,
+            p.firmness,
+            p.african,
+            p.asian,
+            p.caucasian,
+        ];
         let _ = write!(out, "{id}");
         for v in values.iter().chain(p.measures.iter().map(|(_, v)| v)) {
             let _ = write!(out, ",{v:.6}");
@@ -347,6 +439,9 @@ pub fn write_parameters(path: &Path, table: &[BodyParameters]) -> Result<(), Mak
     }
     crate::io::write_atomically(path, out.as_bytes()).map_err(|e| match e {
         crate::MeshError::Io { path, source } => MakeHumanError::Io { path, source },
-        other => MakeHumanError::Io { path: path.to_path_buf(), source: std::io::Error::other(other.to_string()) },
+        other => MakeHumanError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(other.to_string()),
+        },
     })
 }
