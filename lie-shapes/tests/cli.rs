@@ -1,0 +1,138 @@
+//! The `lie-bodies` program's subcommands, run as a user would.
+
+use lie_shapes::{Mesh, io};
+use nalgebra::Vector3;
+use std::path::Path;
+use std::process::Command;
+
+fn lie_bodies(args: &[&str]) -> (bool, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_lie-bodies"))
+        .args(args)
+        .env_remove("LIE_SHAPES_DATA")
+        .output()
+        .unwrap();
+    (
+        output.status.success(),
+        String::from_utf8_lossy(&output.stdout).into(),
+        String::from_utf8_lossy(&output.stderr).into(),
+    )
+}
+
+fn octahedron(stretch: f64) -> Mesh {
+    let v = vec![
+        Vector3::x() * stretch,
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y() * (1.0 + 0.3 * stretch),
+        Vector3::z(),
+        -Vector3::z(),
+    ];
+    Mesh::new(
+        v,
+        vec![
+            [0, 2, 4],
+            [2, 1, 4],
+            [1, 3, 4],
+            [3, 0, 4],
+            [2, 0, 5],
+            [1, 2, 5],
+            [3, 1, 5],
+            [0, 3, 5],
+        ],
+    )
+    .unwrap()
+}
+
+#[test]
+fn missing_assets_are_one_line_and_a_failure() {
+    let dir = std::env::temp_dir().join(format!("lie-bodies-cli-empty-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (ok, _, err) = lie_bodies(&[
+        "reproduce",
+        "--data",
+        dir.to_str().unwrap(),
+        "--bodies",
+        "10",
+    ]);
+    assert!(!ok);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("pip download anny==0.6.2"), "{err}");
+}
+
+#[test]
+fn fit_project_synthesize_distance_interpolate() {
+    let dir = std::env::temp_dir().join(format!("lie-bodies-cli-{}", std::process::id()));
+    let meshes = dir.join("meshes");
+    std::fs::create_dir_all(&meshes).unwrap();
+    for k in 0..6 {
+        io::write_mesh(
+            &meshes.join(format!("m{k}.obj")),
+            &octahedron(1.0 + 0.2 * k as f64),
+        )
+        .unwrap();
+    }
+    let model = dir.join("model.lsm");
+    let p = |path: &Path| path.to_str().unwrap().to_string();
+    let (ok, out, err) = lie_bodies(&["fit", &p(&meshes), "--components", "2", "-o", &p(&model)]);
+    assert!(ok, "{err}");
+    assert!(out.contains("2 components"), "{out}");
+    let (ok, out, err) =
+        lie_bodies(&["project", "--model", &p(&model), &p(&meshes.join("m3.obj"))]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        out.trim().rsplit(": ").next().unwrap().split(',').count(),
+        2,
+        "{out}"
+    );
+    let synthesized = dir.join("new.ply");
+    let (ok, _, err) = lie_bodies(&[
+        "synthesize",
+        "--model",
+        &p(&model),
+        "--coefficients",
+        "0.1,-0.05",
+        "-o",
+        &p(&synthesized),
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(io::read_mesh(&synthesized).unwrap().triangle_count(), 8);
+    let (ok, out, _) = lie_bodies(&[
+        "distance",
+        &p(&meshes.join("m0.obj")),
+        &p(&meshes.join("m5.obj")),
+    ]);
+    assert!(ok);
+    assert!(out.trim().parse::<f64>().unwrap() > 0.1);
+    let path = dir.join("path");
+    let (ok, out, err) = lie_bodies(&[
+        "interpolate",
+        &p(&meshes.join("m0.obj")),
+        &p(&meshes.join("m5.obj")),
+        "--steps",
+        "4",
+        "--extrapolate",
+        "0.5",
+        "-o",
+        &p(&path),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.starts_with("4 meshes"), "{out}");
+    let (ok, _, err) = lie_bodies(&[
+        "synthesize",
+        "--model",
+        &p(&model),
+        "--coefficients",
+        "x",
+        "-o",
+        &p(&synthesized),
+    ]);
+    assert!(!ok && err.contains("'x' is not a number"), "{err}");
+    let (ok, _, err) = lie_bodies(&[
+        "project",
+        "--model",
+        &p(&meshes.join("m0.obj")),
+        &p(&meshes.join("m0.obj")),
+    ]);
+    assert!(!ok && err.contains("LIESHAPE"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
