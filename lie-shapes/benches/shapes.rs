@@ -1,10 +1,12 @@
-//! Encoding, decoding, Sumner-Popovic gradients, factorization and one
+//! Encoding, decoding, Sumner-Popovic and regularized gradients, factorizations and one
 //! reconstruction solve on the 26,756-triangle MakeHuman body (with a smooth
 //! non-rigid warp of it as the target). Needs the MakeHuman data
 //! (`LIE_SHAPES_DATA`); without it, says so and measures nothing.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use lie_shapes::{DeformationTemplate, Reconstructor, sumner_popovic_gradients};
+use lie_shapes::{
+    DeformationTemplate, Reconstructor, RegularizedGradients, sumner_popovic_gradients,
+};
 use std::hint::black_box;
 
 #[path = "../tests/common/mod.rs"]
@@ -38,7 +40,14 @@ fn shapes(c: &mut Criterion) {
             })
         });
     }
+    let smooth = RegularizedGradients::new(&body).unwrap();
+    group.bench_function("regularized_gradients", |b| {
+        b.iter(|| black_box(smooth.gradients(black_box(&target)).unwrap()))
+    });
     group.sample_size(20);
+    group.bench_function("regularized_factorize", |b| {
+        b.iter(|| black_box(RegularizedGradients::new(black_box(&body)).unwrap()))
+    });
     group.bench_function("factorize", |b| {
         b.iter(|| black_box(Reconstructor::new(black_box(&body)).unwrap()))
     });

@@ -1,6 +1,6 @@
 //! The Euclidean baseline: Sumner-Popovic deformation gradients.
 
-use crate::canonical::DEGENERACY_TOLERANCE;
+use crate::canonical::area_normal;
 use crate::parallel::try_map;
 use crate::{DeformationError, Mesh};
 use nalgebra::{Matrix3, Vector3};
@@ -9,17 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 /// virtual vertex along the normal, `n = (e1 x e2)/sqrt(|e1 x e2|)` (the
 /// scaling of Sumner & Popovic 2004, which makes `n` scale like an edge).
 fn frame([e1, e2]: [Vector3<f64>; 2]) -> Option<Matrix3<f64>> {
-    let cross = e1.cross(&e2);
-    let length = cross.norm();
-    let finite = e1.iter().chain(e2.iter()).all(|c| c.is_finite());
-    let scale = e1.norm() * e2.norm();
-    if !finite
-        || !length.is_finite()
-        || !scale.is_finite()
-        || length <= DEGENERACY_TOLERANCE * scale
-    {
-        return None;
-    }
+    let (cross, length) = area_normal(&e1, &e2)?;
     Some(Matrix3::from_columns(&[e1, e2, cross / length.sqrt()]))
 }
 

@@ -7,6 +7,17 @@ use nalgebra::{Matrix3, Vector3};
 /// degenerate: its frame would be determined by rounding alone.
 pub const DEGENERACY_TOLERANCE: f64 = 1e-12;
 
+/// The edges' cross product `e1 x e2` and its length, or `None` when a
+/// coordinate is not finite or the triangle is degenerate (the sine of the
+/// edges' angle at most [`DEGENERACY_TOLERANCE`]).
+pub(crate) fn area_normal(e1: &Vector3<f64>, e2: &Vector3<f64>) -> Option<(Vector3<f64>, f64)> {
+    let cross = e1.cross(e2);
+    let length = cross.norm();
+    let scale = e1.norm() * e2.norm();
+    let valid = length.is_finite() && scale.is_finite() && length > DEGENERACY_TOLERANCE * scale;
+    valid.then_some((cross, length))
+}
+
 /// A triangle in canonical position: the rotation `R_X` that puts its first
 /// edge on the positive x axis and its second edge in the upper half of the
 /// xy plane, and the canonical edge coordinates `R_X (x1 - x0) = (a, 0, 0)`,

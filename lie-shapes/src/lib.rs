@@ -9,7 +9,8 @@
 //!   a point of `GT^N_t`, and back to 3x3 matrices.
 //! - [`Reconstructor`]: the least-squares mesh from per-triangle matrices,
 //!   factored once per template.
-//! - [`sumner_popovic_gradients`]: the Euclidean deformation gradients.
+//! - [`sumner_popovic_gradients`] and [`RegularizedGradients`]: the Euclidean
+//!   baselines (Sumner-Popovic's, and the paper's smoothness-regularized one).
 //! - [`rms_edge_error`], [`mean_vertex_error`], [`LengthUnit`]: the paper's
 //!   error measures.
 //!
@@ -52,6 +53,7 @@ mod parallel;
 mod plot;
 mod reconstruction;
 mod regression;
+mod regularized;
 mod render;
 pub mod reproduce;
 mod sparse;
@@ -68,4 +70,5 @@ pub use model::{Encoding, ModelError, ShapeModel, geodesic_distance, interpolate
 pub use plot::{Series, line_chart};
 pub use reconstruction::Reconstructor;
 pub use regression::{fit_linear, predict_linear};
+pub use regularized::{RegularizedError, RegularizedGradients, SMOOTHNESS_RIDGE};
 pub use render::{View, bounds_of, render, sheet};

@@ -4,7 +4,7 @@
 
 use crate::{
     DeformationError, DeformationTemplate, Mesh, MeshError, ReconstructionError, Reconstructor,
-    sumner_popovic_gradients,
+    RegularizedGradients, sumner_popovic_gradients,
 };
 use lie_groups::{GT, LieGroup, Metric, Power, Rn};
 use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, StatsError};
@@ -20,6 +20,9 @@ pub enum Encoding {
     /// Sumner-Popovic deformation gradients as 3x3 matrices; arithmetic mean
     /// and PCA in `R^(9 N_t)`.
     SumnerPopovic,
+    /// The paper's Euclidean baseline: smoothness-regularized 3x3 matrices
+    /// ([`crate::RegularizedGradients`]); arithmetic mean and PCA.
+    Regularized,
     /// The Lie-encoded matrices `R R_X^T A S R_X` in `R^(9 N_t)`, with PCA (the
     /// paper's "middle" comparison).
     LieMatrices,
@@ -37,6 +40,7 @@ impl Encoding {
         match self {
             Encoding::Lie => "PGA (Lie)",
             Encoding::SumnerPopovic => "PCA (Sumner-Popovic)",
+            Encoding::Regularized => "PCA (regularized)",
             Encoding::LieMatrices => "PCA (Lie matrices)",
         }
     }
@@ -107,6 +111,7 @@ pub struct ShapeModel {
     pub(crate) encoding: Encoding,
     pub(crate) deformation: DeformationTemplate,
     pub(crate) reconstructor: Reconstructor,
+    pub(crate) regularized: Option<RegularizedGradients>,
     pub(crate) statistics: Statistics,
 }
 
@@ -156,6 +161,7 @@ impl ShapeModel {
                 source,
             })?;
         let reconstructor = Reconstructor::new(template)?;
+        let regularized = Self::regularized_for(encoding, template)?;
         let statistics = match encoding {
             Encoding::Lie => {
                 let samples = meshes
@@ -183,7 +189,7 @@ impl ShapeModel {
                     .iter()
                     .enumerate()
                     .map(|(mesh, m)| {
-                        Self::euclidean_vector(encoding, &deformation, m)
+                        Self::euclidean_vector(encoding, &deformation, regularized.as_ref(), m)
                             .map(Rn::new)
                             .map_err(|source| ModelError::Deformation { mesh, source })
                     })
@@ -195,17 +201,39 @@ impl ShapeModel {
             encoding,
             deformation,
             reconstructor,
+            regularized,
             statistics,
         })
+    }
+
+    /// The regularized-gradient solver, for that encoding only.
+    pub(crate) fn regularized_for(
+        encoding: Encoding,
+        template: &Mesh,
+    ) -> Result<Option<RegularizedGradients>, ModelError> {
+        if encoding != Encoding::Regularized {
+            return Ok(None);
+        }
+        RegularizedGradients::new(template)
+            .map(Some)
+            .map_err(|e| match e {
+                crate::RegularizedError::Deformation(source) => ModelError::Deformation {
+                    mesh: usize::MAX,
+                    source,
+                },
+                crate::RegularizedError::Factorization(e) => ModelError::Reconstruction(e),
+            })
     }
 
     fn euclidean_vector(
         encoding: Encoding,
         deformation: &DeformationTemplate,
+        regularized: Option<&RegularizedGradients>,
         mesh: &Mesh,
     ) -> Result<DVector<f64>, DeformationError> {
-        let matrices = match encoding {
-            Encoding::SumnerPopovic => sumner_popovic_gradients(deformation.mesh(), mesh)?,
+        let matrices = match (encoding, regularized) {
+            (Encoding::SumnerPopovic, _) => sumner_popovic_gradients(deformation.mesh(), mesh)?,
+            (Encoding::Regularized, Some(solver)) => solver.gradients(mesh)?,
             _ => deformation.decode(&deformation.encode(mesh)?)?,
         };
         Ok(matrices_vector(&matrices))
@@ -254,7 +282,13 @@ impl ShapeModel {
         match &self.statistics {
             Statistics::Lie(p) => Ok(p.project(&self.deformation.encode(mesh).map_err(wrap)?)?),
             Statistics::Euclidean(p) => Ok(p.project(&Rn::new(
-                Self::euclidean_vector(self.encoding, &self.deformation, mesh).map_err(wrap)?,
+                Self::euclidean_vector(
+                    self.encoding,
+                    &self.deformation,
+                    self.regularized.as_ref(),
+                    mesh,
+                )
+                .map_err(wrap)?,
             ))?),
         }
     }
@@ -287,9 +321,14 @@ impl ShapeModel {
                         .par_iter()
                         .enumerate()
                         .map(|(i, m)| {
-                            Self::euclidean_vector(self.encoding, &self.deformation, m)
-                                .map(Rn::new)
-                                .map_err(wrap(b * 64 + i))
+                            Self::euclidean_vector(
+                                self.encoding,
+                                &self.deformation,
+                                self.regularized.as_ref(),
+                                m,
+                            )
+                            .map(Rn::new)
+                            .map_err(wrap(b * 64 + i))
                         })
                         .collect::<Result<Vec<_>, _>>()?;
                     out.extend(batch.project(&encoded)?);

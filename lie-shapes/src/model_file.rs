@@ -4,7 +4,7 @@
 //! |---|---|
 //! | magic `LIESHAPE` | 8 |
 //! | version (`u32`, 1) | 4 |
-//! | encoding (`u8`: 0 Lie, 1 Sumner-Popovic, 2 Lie matrices) | 1 |
+//! | encoding (`u8`: 0 Lie, 1 Sumner-Popovic, 2 Lie matrices, 3 regularized) | 1 |
 //! | vertex count `n`, triangle count `m` (`u64` each) | 16 |
 //! | template vertices (`3n f64`), triangles (`3m u32`) | `24n + 12m` |
 //! | tangent dimension `d`, component count `k` (`u64` each) | 16 |
@@ -103,6 +103,7 @@ impl ShapeModel {
             Encoding::Lie => 0,
             Encoding::SumnerPopovic => 1,
             Encoding::LieMatrices => 2,
+            Encoding::Regularized => 3,
         });
         let template = self.template();
         w.u64(template.vertex_count());
@@ -177,6 +178,7 @@ impl ShapeModel {
             0 => Encoding::Lie,
             1 => Encoding::SumnerPopovic,
             2 => Encoding::LieMatrices,
+            3 => Encoding::Regularized,
             other => return Err(bad(format!("unknown encoding {other}"))),
         };
         let (n, m) = (r.u64()?, r.u64()?);
@@ -263,10 +265,12 @@ impl ShapeModel {
                 source,
             })?;
         let reconstructor = Reconstructor::new(&template)?;
+        let regularized = ShapeModel::regularized_for(encoding, &template)?;
         Ok(ShapeModel {
             encoding,
             deformation,
             reconstructor,
+            regularized,
             statistics,
         })
     }

@@ -52,7 +52,7 @@ impl Default for ReproduceOptions {
             out: PathBuf::from("lie-bodies-out"),
             test_fraction: 0.5,
             components: vec![5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 100],
-            table_bodies: 200,
+            table_bodies: 100,
             regression_components: 40,
             sigmas: 3.0,
             command: String::new(),
@@ -81,8 +81,9 @@ pub enum ReproduceError {
 /// The headline numbers of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReproduceSummary {
-    /// Total variance of the Sumner-Popovic matrices over that of the Lie ones.
-    pub variance_ratio: f64,
+    /// Total variance of each Euclidean encoding's matrices over that of the
+    /// Lie-encoded ones: regularized (the paper's 1.68), then Sumner-Popovic.
+    pub variance_ratios: Vec<(Encoding, f64)>,
     /// Table 1: per component count, mean edge RMS (mm) per method, training then held out.
     pub table: Vec<(usize, Vec<(f64, f64)>)>,
     /// The report's path.
@@ -93,11 +94,15 @@ pub struct ReproduceSummary {
     pub peak_memory_mb: Option<f64>,
 }
 
-const METHODS: [Encoding; 3] = [
+/// The compared methods: the paper's Euclidean baseline first, PGA last.
+const METHODS: [Encoding; 4] = [
+    Encoding::Regularized,
     Encoding::SumnerPopovic,
     Encoding::LieMatrices,
     Encoding::Lie,
 ];
+/// Where PGA (Lie) is in [`METHODS`].
+const PGA: usize = 3;
 
 fn bar(length: usize, message: &str) -> ProgressBar {
     let bar = ProgressBar::new(length as u64);
@@ -234,7 +239,22 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         },
         "variance of Sumner-Popovic",
     )?;
-    let variance_ratio = sp_variance / lie_variance;
+    let smooth = crate::RegularizedGradients::new(&template)
+        .map_err(|e| ReproduceError::Option(e.to_string()))?;
+    let regularized_variance = total_variance(
+        n,
+        &|i| {
+            smooth
+                .gradients(&bodies[i])
+                .map_err(|source| ModelError::Deformation { mesh: i, source })
+        },
+        "variance of regularized",
+    )?;
+    let variance_ratios = vec![
+        (Encoding::Regularized, regularized_variance / lie_variance),
+        (Encoding::SumnerPopovic, sp_variance / lie_variance),
+    ];
+    drop(smooth);
     clock.lap("variance comparison");
 
     // 2. Models on the training bodies.
@@ -369,7 +389,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     clock.lap("Figure 6");
 
     // 5. Figure 4: the mean and +-sigmas along the first five Lie directions.
-    let lie = &models[2];
+    let lie = &models[PGA];
     let sd = lie.standard_deviations();
     let mean_mesh = lie.mean_mesh()?;
     crate::io::write_obj(&out.join("meshes/mean.obj"), &mean_mesh)?;
@@ -471,6 +491,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
             n_train: train.len(),
             lie_variance,
             sp_variance,
+            regularized_variance,
             table: &table,
             splits: (splits[0].len(), splits[1].len()),
             errors: &errors,
@@ -486,7 +507,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         },
     )?;
     Ok(ReproduceSummary {
-        variance_ratio,
+        variance_ratios,
         table: table.clone(),
         report,
         timings: clock.stages,
@@ -499,6 +520,7 @@ struct ReportData<'a> {
     n_train: usize,
     lie_variance: f64,
     sp_variance: f64,
+    regularized_variance: f64,
     table: &'a [(usize, Vec<(f64, f64)>)],
     splits: (usize, usize),
     errors: &'a [Vec<Vec<f64>>],
@@ -534,6 +556,11 @@ fn write_report(options: &ReproduceOptions, d: &ReportData<'_>) -> Result<PathBu
     );
     let _ = writeln!(
         r,
+        "| regularized (Balan), the paper's Euclidean baseline | {:.6} |",
+        d.regularized_variance
+    );
+    let _ = writeln!(
+        r,
         "| Sumner-Popovic gradients (Euclidean) | {:.6} |",
         d.sp_variance
     );
@@ -542,16 +569,19 @@ fn write_report(options: &ReproduceOptions, d: &ReportData<'_>) -> Result<PathBu
         "| Lie-encoded `R R_X^T A S R_X` | {:.6} |",
         d.lie_variance
     );
-    let ratio = d.sp_variance / d.lie_variance;
+    let ratio = d.regularized_variance / d.lie_variance;
+    let sp_ratio = d.sp_variance / d.lie_variance;
     let _ = writeln!(
         r,
-        "\nRatio Euclidean / Lie: **{ratio:.3}** (the paper, against its regularized Euclidean baseline on CAESAR scans: 1.68)."
+        "\nRatio Euclidean / Lie: **{ratio:.3}** for the regularized baseline (the paper, on CAESAR scans: 1.68), {sp_ratio:.3} for Sumner-Popovic."
     );
-    if ratio < 1.0 {
-        let _ = writeln!(
-            r,
-            "Here the Euclidean (Sumner-Popovic) matrices vary *less* than the Lie ones: the paper's claim does not hold against this baseline on this data."
-        );
+    for (name, value) in [("regularized", ratio), ("Sumner-Popovic", sp_ratio)] {
+        if value < 1.0 {
+            let _ = writeln!(
+                r,
+                "The {name} matrices vary *less* than the Lie ones here: against that baseline the paper's claim does not hold on this data."
+            );
+        }
     }
     let _ = writeln!(
         r,
@@ -580,13 +610,13 @@ fn write_report(options: &ReproduceOptions, d: &ReportData<'_>) -> Result<PathBu
     }
     let (pga_wins, total) = d.table.iter().fold((0, 0), |(w, t), (_, row)| {
         (
-            w + usize::from(row[2].0 < row[0].0) + usize::from(row[2].1 < row[0].1),
+            w + usize::from(row[PGA].0 < row[0].0) + usize::from(row[PGA].1 < row[0].1),
             t + 2,
         )
     });
     let _ = writeln!(
         r,
-        "\nPGA (Lie) has the lower error than PCA (Sumner-Popovic) in {pga_wins} of {total} cells.\n"
+        "\nPGA (Lie) has the lower error than PCA (regularized, the paper's baseline) in {pga_wins} of {total} cells.\n"
     );
     let _ = writeln!(r, "![Table 1](table1.png)\n");
     let _ = writeln!(

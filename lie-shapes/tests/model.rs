@@ -94,7 +94,11 @@ fn saved_models_load_back_identically() {
     let meshes = family(8);
     let dir = std::env::temp_dir().join(format!("lie-shapes-model-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+    for encoding in [
+        Encoding::Lie,
+        Encoding::SumnerPopovic,
+        Encoding::Regularized,
+    ] {
         let model =
             ShapeModel::fit(&octahedron(), &meshes, encoding, ComponentCount::Count(3)).unwrap();
         let path = dir.join("model.lsm");

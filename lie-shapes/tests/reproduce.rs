@@ -23,17 +23,23 @@ fn a_small_reproduction_writes_every_output() {
         ..ReproduceOptions::default()
     };
     let summary = reproduce(&options).unwrap();
-    assert!(summary.variance_ratio.is_finite() && summary.variance_ratio > 0.0);
+    assert_eq!(summary.variance_ratios.len(), 2);
+    assert!(
+        summary
+            .variance_ratios
+            .iter()
+            .all(|(_, r)| r.is_finite() && *r > 0.0)
+    );
     assert_eq!(summary.table.len(), 3);
     for (_, row) in &summary.table {
-        assert_eq!(row.len(), 3);
+        assert_eq!(row.len(), 4);
         assert!(
             row.iter()
                 .all(|(a, b)| a.is_finite() && b.is_finite() && *a >= 0.0)
         );
     }
     // More components reconstruct the training bodies better.
-    assert!(summary.table[2].1[2].0 < summary.table[0].1[2].0);
+    assert!(summary.table[2].1[3].0 < summary.table[0].1[3].0);
     for file in [
         "report.md",
         "population.csv",

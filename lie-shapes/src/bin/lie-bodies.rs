@@ -29,6 +29,8 @@ enum EncodingArg {
     Lie,
     /// Sumner-Popovic deformation gradients, PCA.
     SumnerPopovic,
+    /// Smoothness-regularized 3x3 deformations (the paper's baseline), PCA.
+    Regularized,
     /// The Lie-encoded 3x3 matrices, PCA.
     LieMatrices,
 }
@@ -38,6 +40,7 @@ impl From<EncodingArg> for Encoding {
         match e {
             EncodingArg::Lie => Encoding::Lie,
             EncodingArg::SumnerPopovic => Encoding::SumnerPopovic,
+            EncodingArg::Regularized => Encoding::Regularized,
             EncodingArg::LieMatrices => Encoding::LieMatrices,
         }
     }
@@ -63,7 +66,7 @@ enum Command {
         #[arg(long, default_value_t = 0.5)]
         test_fraction: f64,
         /// Bodies per split on which Table 1 is measured (0: all).
-        #[arg(long, default_value_t = 200)]
+        #[arg(long, default_value_t = 100)]
         table_bodies: usize,
     },
     /// Fits a shape model to a directory of registered meshes (the first, or --template, is the template).
@@ -192,16 +195,18 @@ fn run(cli: Cli) -> Result<(), String> {
                 ..ReproduceOptions::default()
             };
             let summary = reproduce(&options).map_err(|e| text(&e))?;
-            println!(
-                "variance ratio (Sumner-Popovic / Lie): {:.3}",
-                summary.variance_ratio
-            );
+            for (encoding, ratio) in &summary.variance_ratios {
+                println!(
+                    "variance ratio ({} / Lie matrices): {ratio:.3}",
+                    encoding.name()
+                );
+            }
             for (k, row) in &summary.table {
                 let cells: Vec<String> =
                     row.iter().map(|(a, b)| format!("{a:.2}/{b:.2}")).collect();
                 println!(
-                    "k = {k:3}: edge RMS mm (train/held out) SP {} | Lie matrices {} | PGA {}",
-                    cells[0], cells[1], cells[2]
+                    "k = {k:3}: edge RMS mm (train/held out) regularized {} | SP {} | Lie matrices {} | PGA {}",
+                    cells[0], cells[1], cells[2], cells[3]
                 );
             }
             let total: f64 = summary.timings.iter().map(|t| t.1).sum();
