@@ -14,33 +14,15 @@ const INPUTS: usize = 16_000;
 /// Triangles of the paper's mesh.
 const PAPER_TRIANGLES: usize = 16_218;
 
-/// splitmix64: deterministic inputs without a random-number dependency.
-struct Numbers(u64);
-
-impl Numbers {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in `[-1, 1]`.
-    fn signed(&mut self) -> f64 {
-        2.0 * self.next() - 1.0
-    }
-}
-
 /// Tangents with rotation angles up to pi and |u|, |v|, |log s| up to 3.
 fn tangents<const D: usize>(n: usize, seed: u64) -> Vec<SVector<f64, D>> {
-    let mut numbers = Numbers(seed);
+    let mut numbers = lie_groups::testing::SplitMix64(seed);
     (0..n)
         .map(|_| {
-            let mut x = SVector::<f64, D>::from_fn(|_, _| 3.0 * numbers.signed());
+            let mut x = SVector::<f64, D>::from_fn(|_, _| 3.0 * numbers.next_signed());
             if D >= 3 {
                 let w = Vector3::new(x[0], x[1], x[2]);
-                let scaled = w.normalize() * (std::f64::consts::PI * numbers.next());
+                let scaled = w.normalize() * (std::f64::consts::PI * numbers.next_f64());
                 x.fixed_rows_mut::<3>(0).copy_from(&scaled);
             }
             x

@@ -10,21 +10,10 @@ use std::time::Instant;
 
 const SAMPLES: usize = 16_000;
 
-/// splitmix64 numbers in `[0, 1)`.
-fn numbers(seed: u64) -> impl FnMut() -> f64 {
-    let mut state = seed;
-    move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// G_T tangents: rotation angles up to pi, |u|, |v|, |log s| up to 3.
 fn gt_tangents() -> Vec<Vector6<f64>> {
-    let mut next = numbers(7);
+    let mut numbers = lie_groups::testing::SplitMix64(7);
+    let mut next = move || numbers.next_f64();
     (0..SAMPLES)
         .map(|_| {
             let axis = nalgebra::Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();

@@ -1,7 +1,9 @@
 //! The `lie-bodies` program's subcommands, run as a user would.
 
-use lie_shapes::{Mesh, io};
-use nalgebra::Vector3;
+mod common;
+
+use common::octahedron;
+use lie_shapes::io;
 use std::path::Path;
 use std::process::Command;
 
@@ -16,31 +18,6 @@ fn lie_bodies(args: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&output.stdout).into(),
         String::from_utf8_lossy(&output.stderr).into(),
     )
-}
-
-fn octahedron(stretch: f64) -> Mesh {
-    let v = vec![
-        Vector3::x() * stretch,
-        -Vector3::x(),
-        Vector3::y(),
-        -Vector3::y() * (1.0 + 0.3 * stretch),
-        Vector3::z(),
-        -Vector3::z(),
-    ];
-    Mesh::new(
-        v,
-        vec![
-            [0, 2, 4],
-            [2, 1, 4],
-            [1, 3, 4],
-            [3, 0, 4],
-            [2, 0, 5],
-            [1, 2, 5],
-            [3, 1, 5],
-            [0, 3, 5],
-        ],
-    )
-    .unwrap()
 }
 
 #[test]

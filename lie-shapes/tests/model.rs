@@ -2,37 +2,13 @@
 
 mod common;
 
+use common::octahedron;
 use lie_shapes::{Encoding, Mesh, ModelError, ShapeModel, rms_edge_error};
 use lie_stats::ComponentCount;
 use nalgebra::Vector3;
 
-fn octahedron() -> Mesh {
-    let v = vec![
-        Vector3::x(),
-        -Vector3::x(),
-        Vector3::y(),
-        -Vector3::y(),
-        Vector3::z(),
-        -Vector3::z(),
-    ];
-    Mesh::new(
-        v,
-        vec![
-            [0, 2, 4],
-            [2, 1, 4],
-            [1, 3, 4],
-            [3, 0, 4],
-            [2, 0, 5],
-            [1, 2, 5],
-            [3, 1, 5],
-            [0, 3, 5],
-        ],
-    )
-    .unwrap()
-}
-
 fn family(n: usize) -> Vec<Mesh> {
-    let t = octahedron();
+    let t = octahedron(1.0);
     (0..n)
         .map(|k| {
             let a = k as f64 / n as f64;
@@ -62,7 +38,8 @@ fn every_encoding_fits_and_reconstructs_with_all_components() {
         Encoding::SumnerPopovic,
         Encoding::LieMatrices,
     ] {
-        let model = ShapeModel::fit(&octahedron(), &meshes, encoding, ComponentCount::All).unwrap();
+        let model =
+            ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
         for m in &meshes {
             let rebuilt = model.reconstruct(m, model.component_count()).unwrap();
             let e = rms_edge_error(&rebuilt, m).unwrap();
@@ -99,8 +76,13 @@ fn saved_models_load_back_identically() {
         Encoding::SumnerPopovic,
         Encoding::Regularized,
     ] {
-        let model =
-            ShapeModel::fit(&octahedron(), &meshes, encoding, ComponentCount::Count(3)).unwrap();
+        let model = ShapeModel::fit(
+            &octahedron(1.0),
+            &meshes,
+            encoding,
+            ComponentCount::Count(3),
+        )
+        .unwrap();
         let path = dir.join("model.lsm");
         model.save(&path).unwrap();
         let back = ShapeModel::load(&path).unwrap();
@@ -122,7 +104,7 @@ fn saved_models_load_back_identically() {
 #[test]
 fn truncated_and_corrupted_model_files_are_typed_errors() {
     let model = ShapeModel::fit(
-        &octahedron(),
+        &octahedron(1.0),
         &family(6),
         Encoding::Lie,
         ComponentCount::Count(2),
@@ -168,7 +150,7 @@ fn bad_input_is_a_typed_error() {
     let meshes = family(4);
     assert!(
         ShapeModel::fit(
-            &octahedron(),
+            &octahedron(1.0),
             &meshes[..1],
             Encoding::Lie,
             ComponentCount::All
@@ -177,18 +159,23 @@ fn bad_input_is_a_typed_error() {
     );
     assert!(
         ShapeModel::fit(
-            &octahedron(),
+            &octahedron(1.0),
             &meshes,
             Encoding::Lie,
             ComponentCount::Count(99)
         )
         .is_err()
     );
-    let model =
-        ShapeModel::fit(&octahedron(), &meshes, Encoding::Lie, ComponentCount::All).unwrap();
+    let model = ShapeModel::fit(
+        &octahedron(1.0),
+        &meshes,
+        Encoding::Lie,
+        ComponentCount::All,
+    )
+    .unwrap();
     assert!(model.synthesize(&[f64::NAN]).is_err());
     assert!(model.synthesize(&vec![0.0; 99]).is_err());
-    let flat = octahedron()
+    let flat = octahedron(1.0)
         .with_vertices(vec![Vector3::zeros(); 6])
         .unwrap();
     assert!(matches!(

@@ -58,27 +58,7 @@ fn the_makehuman_body_regularized_exactly_and_smoothly() {
 
 #[test]
 fn a_rigid_motion_of_a_closed_mesh_gives_the_rotation() {
-    let template = Mesh::new(
-        vec![
-            Vector3::x(),
-            -Vector3::x(),
-            Vector3::y(),
-            -Vector3::y(),
-            Vector3::z(),
-            -Vector3::z(),
-        ],
-        vec![
-            [0, 2, 4],
-            [2, 1, 4],
-            [1, 3, 4],
-            [3, 0, 4],
-            [2, 0, 5],
-            [1, 2, 5],
-            [3, 1, 5],
-            [0, 3, 5],
-        ],
-    )
-    .unwrap();
+    let template = common::octahedron(1.0);
     let r = Rotation3::from_euler_angles(0.1, 0.2, 0.3);
     let target = template
         .with_vertices(template.vertices().iter().map(|v| r * v * 2.0).collect())

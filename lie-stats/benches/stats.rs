@@ -14,21 +14,10 @@ const TRIANGLES: usize = 26_756;
 const SAMPLES: usize = 500;
 const DIRECTIONS: usize = 30;
 
-/// splitmix64 numbers in `[-1, 1)`.
-fn numbers(seed: u64) -> impl FnMut() -> f64 {
-    let mut state = seed;
-    move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        2.0 * (((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64) - 1.0
-    }
-}
-
 fn population() -> Vec<Power<GT>> {
     let d = 6 * TRIANGLES;
-    let mut next = numbers(11);
+    let mut numbers = lie_groups::testing::SplitMix64(11);
+    let mut next = move || numbers.next_signed();
     let directions: Vec<DVector<f64>> = (0..DIRECTIONS)
         .map(|k| {
             DVector::from_fn(d, |i, _| {

@@ -23,3 +23,33 @@ pub mod strategies;
 
 pub use laws::{LawSuite, LawViolation, Tolerance};
 pub use sampled::Sampled;
+
+/// A tiny deterministic generator (SplitMix64) for benchmarks and examples
+/// that need many distinct inputs without a random-number dependency.
+///
+/// # Example
+///
+/// ```
+/// let mut numbers = lie_groups::testing::SplitMix64(7);
+/// let x = numbers.next_f64();
+/// assert!((0.0..1.0).contains(&x));
+/// assert_eq!(lie_groups::testing::SplitMix64(7).next_f64(), x);
+/// ```
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next number, uniform in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The next number, uniform in `[-1, 1)`.
+    pub fn next_signed(&mut self) -> f64 {
+        2.0 * self.next_f64() - 1.0
+    }
+}

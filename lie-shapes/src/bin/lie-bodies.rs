@@ -172,6 +172,27 @@ fn find_assets(explicit: Option<PathBuf>) -> Result<PathBuf, String> {
         .ok_or_else(|| HOW_TO_GET_ASSETS.to_string())
 }
 
+/// Two meshes, the template (the first unless given) and its prepared encoder.
+fn read_pair(
+    a: &std::path::Path,
+    b: &std::path::Path,
+    template: Option<&std::path::Path>,
+) -> Result<
+    (
+        lie_shapes::Mesh,
+        lie_shapes::Mesh,
+        lie_shapes::Mesh,
+        DeformationTemplate,
+    ),
+    String,
+> {
+    let read = |p: &std::path::Path| io::read_mesh(p).map_err(|e| e.to_string());
+    let (ma, mb) = (read(a)?, read(b)?);
+    let t = template.map_or(Ok(ma.clone()), read)?;
+    let prepared = DeformationTemplate::new(&t).map_err(|e| e.to_string())?;
+    Ok((ma, mb, t, prepared))
+}
+
 fn run(cli: Cli) -> Result<(), String> {
     let text = |e: &dyn std::fmt::Display| e.to_string();
     match cli.command {
@@ -283,14 +304,7 @@ fn run(cli: Cli) -> Result<(), String> {
             println!("{}", output.display());
         }
         Command::Distance { a, b, template } => {
-            let (ma, mb) = (
-                io::read_mesh(&a).map_err(|e| text(&e))?,
-                io::read_mesh(&b).map_err(|e| text(&e))?,
-            );
-            let t = template
-                .map_or(Ok(ma.clone()), |t| io::read_mesh(&t))
-                .map_err(|e| text(&e))?;
-            let prepared = DeformationTemplate::new(&t).map_err(|e| text(&e))?;
+            let (ma, mb, _, prepared) = read_pair(&a, &b, template.as_deref())?;
             println!(
                 "{}",
                 geodesic_distance(&prepared, &ma, &mb).map_err(|e| text(&e))?
@@ -307,14 +321,7 @@ fn run(cli: Cli) -> Result<(), String> {
             if steps < 2 {
                 return Err("--steps needs at least 2".into());
             }
-            let (ma, mb) = (
-                io::read_mesh(&a).map_err(|e| text(&e))?,
-                io::read_mesh(&b).map_err(|e| text(&e))?,
-            );
-            let t = template
-                .map_or(Ok(ma.clone()), |t| io::read_mesh(&t))
-                .map_err(|e| text(&e))?;
-            let prepared = DeformationTemplate::new(&t).map_err(|e| text(&e))?;
+            let (ma, mb, t, prepared) = read_pair(&a, &b, template.as_deref())?;
             let solver = Reconstructor::new(&t).map_err(|e| text(&e))?;
             let ts: Vec<f64> = (0..steps)
                 .map(|i| -extrapolate + (1.0 + 2.0 * extrapolate) * i as f64 / (steps - 1) as f64)

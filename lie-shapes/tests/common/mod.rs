@@ -53,3 +53,27 @@ pub fn warped(mesh: &Mesh) -> Mesh {
         .collect();
     mesh.with_vertices(vertices).expect("finite warp")
 }
+
+/// An octahedron (a small closed mesh) with its +x vertex at `stretch` and
+/// its -y vertex at `1 + 0.3 (stretch - 1)` (`octahedron(1.0)` is regular).
+pub fn octahedron(stretch: f64) -> Mesh {
+    let vertices = vec![
+        Vector3::x() * stretch,
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y() * (1.0 + 0.3 * (stretch - 1.0)),
+        Vector3::z(),
+        -Vector3::z(),
+    ];
+    let triangles = vec![
+        [0, 2, 4],
+        [2, 1, 4],
+        [1, 3, 4],
+        [3, 0, 4],
+        [2, 0, 5],
+        [1, 2, 5],
+        [3, 1, 5],
+        [0, 3, 5],
+    ];
+    Mesh::new(vertices, triangles).expect("a valid octahedron")
+}
