@@ -234,31 +234,98 @@ impl<G: LieGroup> Pga<G> {
     }
 
     /// The mean `mu`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup, Metric};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert!((pga.mean().scale() - 1.0).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn mean(&self) -> &G {
         &self.mean
     }
 
     /// The principal directions `V_k` (tangents at `mu`, orthonormal in the metric).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup, Metric};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert_eq!(pga.components().len(), 1);
+    /// assert!((pga.components()[0][0].abs() - 1.0).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn components(&self) -> &[G::Tangent] {
         &self.components
     }
 
     /// The variance along each direction, decreasing.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup, Metric};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert!((pga.eigenvalues()[0] - 2.0 * 2f64.ln().powi(2) / 3.0).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn eigenvalues(&self) -> &[G::Scalar] {
         &self.eigenvalues
     }
 
     /// The standard deviation along each direction, `sqrt` of its variance.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup, Metric};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert!((pga.standard_deviations()[0].powi(2) - pga.eigenvalues()[0]).abs() < 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn standard_deviations(&self) -> Vec<G::Scalar> {
         self.eigenvalues.iter().map(|v| v.sqrt()).collect()
     }
 
     /// The total variance `(1/n) sum_i d(mu, p_i)^2` of the fitted samples.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup, Metric};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert!((pga.total_variance() - pga.eigenvalues()[0]).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn total_variance(&self) -> G::Scalar {
         self.total_variance
     }
 
     /// Each direction's share of the total variance.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup, Metric};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert!((pga.explained_variance_ratios()[0] - 1.0).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn explained_variance_ratios(&self) -> Vec<G::Scalar> {
         self.eigenvalues
             .iter()
