@@ -2,10 +2,26 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-/// Below this `sin` of the angle between a triangle's edges (or this length
-/// of its first edge relative to its second) the triangle counts as
-/// degenerate: its frame would be determined by rounding alone.
+/// Below this width relative to its longest edge (the height over the first
+/// edge, or the first edge's length relative to the second) a triangle
+/// counts as degenerate: its frame would be determined by rounding alone.
 pub const DEGENERACY_TOLERANCE: f64 = 1e-12;
+
+/// Edges (and heights) shorter than this are degenerate: near the subnormal
+/// range (below 2.2e-308) coordinates carry too few significant bits for a
+/// frame.
+pub const SMALLEST_EDGE: f64 = 1e-290;
+
+/// `|v|`, rescaled by its largest coordinate where `|v|^2` would lose
+/// precision (below about 1e-140 or above 1e140); the plain norm elsewhere.
+fn robust_norm(v: &Vector3<f64>) -> f64 {
+    let largest = v.amax();
+    if (1e-140..=1e140).contains(&largest) || largest == 0.0 || !largest.is_finite() {
+        v.norm()
+    } else {
+        (v / largest).norm() * largest
+    }
+}
 
 /// The edges' cross product `e1 x e2` and its length, or `None` when a
 /// coordinate is not finite or the triangle is degenerate (the sine of the
@@ -47,13 +63,15 @@ pub struct CanonicalTriangle {
 /// Why a triangle has no canonical position.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Degeneracy {
-    /// A coordinate is NaN or infinite, or so large (above about 1e150)
-    /// that an edge's squared length overflows.
+    /// A coordinate is NaN or infinite.
     NonFinite,
     /// The first edge has (relatively) zero length.
     ZeroFirstEdge,
     /// The edges are (nearly) collinear: zero area.
     ZeroArea,
+    /// The deformation's scale or stretch is outside the floating-point
+    /// range (target and template differ by more than about 1e300 in size).
+    OutOfRange,
 }
 
 impl Degeneracy {
@@ -66,9 +84,10 @@ impl Degeneracy {
     /// ```
     pub fn describe(self) -> &'static str {
         match self {
-            Degeneracy::NonFinite => "non-finite coordinate, or one too large to square",
+            Degeneracy::NonFinite => "non-finite coordinate",
             Degeneracy::ZeroFirstEdge => "zero-length first edge",
             Degeneracy::ZeroArea => "zero area",
+            Degeneracy::OutOfRange => "scale outside the floating-point range",
         }
     }
 }
@@ -78,9 +97,9 @@ impl CanonicalTriangle {
     /// in closed form by Gram-Schmidt: `r1 = e1/|e1|`, `r2` the unit part of
     /// `e2` orthogonal to `r1` (orthogonalized twice, so that `R_X` is
     /// orthonormal to rounding even for slivers), `r3 = r1 x r2` (the normal
-    /// `e1 x e2` direction). No product of two coordinates is formed, so any
-    /// scale whose squares are normal floating-point numbers (edges between
-    /// about 1e-150 and 1e150) keeps full precision.
+    /// `e1 x e2` direction). Lengths are taken with rescaling where squares
+    /// would underflow or overflow, so every finite scale keeps full
+    /// precision (edges of 1e-300 and of 1e300 alike).
     ///
     /// # Errors
     /// The [`Degeneracy`] when an edge or the area vanishes relative to
@@ -99,19 +118,21 @@ impl CanonicalTriangle {
         if !(e1.iter().chain(e2.iter()).all(|c| c.is_finite())) {
             return Err(Degeneracy::NonFinite);
         }
-        let a = e1.norm();
-        let length2 = e2.norm();
+        let a = robust_norm(&e1);
+        let length2 = robust_norm(&e2);
         if !(a.is_finite() && length2.is_finite()) {
-            return Err(Degeneracy::NonFinite); // squares overflowed
+            return Err(Degeneracy::NonFinite); // |e| itself overflows (coordinates near f64::MAX)
         }
-        if a <= DEGENERACY_TOLERANCE * length2 || a == 0.0 {
+        // Edges near the subnormal range have lost significant bits: degenerate too.
+        if a <= DEGENERACY_TOLERANCE * length2 || a < SMALLEST_EDGE {
             return Err(Degeneracy::ZeroFirstEdge);
         }
         let r1 = e1 / a;
         let b = r1.dot(&e2);
         let perpendicular = e2 - r1 * b;
-        let c = perpendicular.norm();
-        if c <= DEGENERACY_TOLERANCE * length2 {
+        let c = robust_norm(&perpendicular);
+        // Thin relative to the longest edge: its frame is rounding alone.
+        if c <= DEGENERACY_TOLERANCE * a.max(length2) || c < SMALLEST_EDGE {
             return Err(Degeneracy::ZeroArea);
         }
         let r2 = perpendicular / c;

@@ -15,7 +15,9 @@ use nalgebra::Matrix3;
 /// rotation by about `pi`, absorbed in `R`).
 ///
 /// # Errors
-/// [`Degeneracy`] of the target triangle.
+/// [`Degeneracy`] of the target triangle, or [`Degeneracy::OutOfRange`] when
+/// the size ratio `S` or the stretch `V` is not a normal floating-point
+/// number (the two triangles differ by more than about 1e300 in size).
 ///
 /// # Example
 ///
@@ -39,8 +41,15 @@ pub fn encode_triangle(
 ) -> Result<GT, Degeneracy> {
     let deformed = CanonicalTriangle::new(target)?;
     let s = deformed.a() / template.a();
-    let u = (deformed.b() / s - template.b()) / template.c();
-    let v = deformed.c() / (s * template.c());
+    // Through the scale-free shapes (b/a, c/a) of both triangles, so that no
+    // intermediate under- or overflows when the two differ hugely in size.
+    let (beta, gamma) = (template.b() / template.a(), template.c() / template.a());
+    let (beta_target, gamma_target) = (deformed.b() / deformed.a(), deformed.c() / deformed.a());
+    let u = (beta_target - beta) / gamma;
+    let v = gamma_target / gamma;
+    if !(s.is_normal() && u.is_finite() && v.is_normal() && v > 0.0) {
+        return Err(Degeneracy::OutOfRange);
+    }
     let rotation =
         SO3::from_matrix_unchecked(deformed.rotation().transpose() * template.rotation());
     Ok(GT::from_parts(
@@ -52,7 +61,9 @@ pub fn encode_triangle(
 
 /// The 3x3 deformation matrix `Q = R R_X^T A S R_X` of an element of G_T
 /// for a template triangle: `Q X = Y` on the template's edges, and `Q`
-/// scales the template's normal by `S`.
+/// scales the template's normal by `S`. Its entries are of the order of
+/// `S (1 + |U| + V)`: beyond about 1e308 they overflow to infinity
+/// ([`DeformationTemplate::decode`] reports that as an error).
 ///
 /// # Example
 ///
@@ -164,7 +175,8 @@ impl DeformationTemplate {
     ///
     /// # Errors
     /// [`DeformationError::SizeMismatch`] when the factor count differs from
-    /// the template's triangle count.
+    /// the template's triangle count, [`DeformationError::NonFinite`] naming a
+    /// triangle whose matrix overflows (or whose element is not finite).
     pub fn decode(&self, deformation: &Power<GT>) -> Result<Vec<Matrix3<f64>>, DeformationError> {
         if deformation.len() != self.canonical.len() {
             return Err(DeformationError::SizeMismatch {

@@ -59,7 +59,7 @@ pub mod reproduce;
 mod sparse;
 
 pub use baseline::sumner_popovic_gradients;
-pub use canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, Degeneracy};
+pub use canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, Degeneracy, SMALLEST_EDGE};
 pub use canvas::{Canvas, Colour};
 pub use deformation::{DeformationTemplate, deformation_matrix, encode_triangle};
 pub use error::{DeformationError, Location, MeshError, ReconstructionError};

@@ -20,8 +20,11 @@ fn round_trip_error(x: [Vector3<f64>; 2], y: [Vector3<f64>; 2]) -> f64 {
     let template = CanonicalTriangle::new(x).expect("template");
     let g = encode_triangle(&template, y).expect("target");
     let q = deformation_matrix(&template, &g);
-    let scale = y[0].norm().max(y[1].norm());
-    ((q * x[0] - y[0]).norm()).max((q * x[1] - y[1]).norm()) / scale
+    // Relative to the largest coordinate first, so that no square overflows at 1e300.
+    let scale = y[0].amax().max(y[1].amax());
+    ((q * x[0] - y[0]) / scale)
+        .norm()
+        .max(((q * x[1] - y[1]) / scale).norm())
 }
 
 proptest! {
@@ -34,11 +37,12 @@ proptest! {
     }
 
     #[test]
-    fn tiny_and_huge_scales_round_trip(x0 in vector(1.0), x1 in vector(1.0), exponent in -140i32..140) {
+    fn tiny_and_huge_scales_round_trip(x0 in vector(1.0), x1 in vector(1.0), exponent in -280i32..300) {
         prop_assume!(x0.cross(&x1).norm() > 1e-3);
         let s = 10f64.powi(exponent);
-        let y = [Vector3::new(x1.y, -x0.z, x0.x) * s, Vector3::new(x0.z, x1.x, -x1.y) * s];
-        prop_assume!(y[0].cross(&y[1]).norm() > 1e-3 * s * s);
+        let unit = [Vector3::new(x1.y, -x0.z, x0.x), Vector3::new(x0.z, x1.x, -x1.y)];
+        prop_assume!(unit[0].cross(&unit[1]).norm() > 1e-3);
+        let y = [unit[0] * s, unit[1] * s];
         prop_assert!(round_trip_error([x0, x1], y) < 1e-12);
     }
 
@@ -227,4 +231,69 @@ fn the_makehuman_body_round_trips_exactly() {
     // The identity deformation of the body is the identity of GT^N.
     let identity = template.encode(&body).unwrap();
     assert!(identity.distance(&lie_groups::Power::identity(26_756)) < 1e-9);
+}
+
+/// Found by the `deformation` fuzz target: a template of edges about
+/// 3.4e-161 long (squared lengths underflow to subnormals) encoded to a
+/// non-orthonormal rotation before lengths were rescaled.
+#[test]
+fn fuzz_regression_tiny_template_gives_a_valid_rotation() {
+    use lie_groups::LieGroup;
+    // The crash input, as hex.
+    let hex = "0a0500000000000005009e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e000000000000";
+    let input: Vec<u8> = (0..hex.len())
+        .step_by(2)
+        .map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap())
+        .collect();
+    let x: Vec<f64> = input
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    let at = |i: usize| x.get(i).copied().unwrap_or(1.0);
+    let template = [
+        Vector3::new(at(0), at(1), at(2)),
+        Vector3::new(at(3), at(4), at(5)),
+    ];
+    let target = [
+        Vector3::new(at(6), at(7), at(8)),
+        Vector3::new(at(9), at(10), at(11)),
+    ];
+    match CanonicalTriangle::new(template) {
+        Ok(canonical) => {
+            let r = canonical.rotation();
+            assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-14);
+            if let Ok(g) = encode_triangle(&canonical, target) {
+                assert_eq!(g.validate(), Ok(()));
+            }
+        }
+        Err(d) => assert_ne!(d, Degeneracy::NonFinite),
+    }
+}
+
+/// Found by the `deformation` fuzz target: a target 1e-267 times the
+/// template's size made `V = c'/(S c)` overflow to infinity.
+#[test]
+fn fuzz_regression_hugely_different_sizes_stay_finite_or_are_errors() {
+    let x = [Vector3::new(1.0, 0.2, 0.0), Vector3::new(0.1, 1.0, 0.3)];
+    let template = CanonicalTriangle::new(x).unwrap();
+    for scale in [1e-267, 1e-285, 1e267, 1e300] {
+        let g = encode_triangle(&template, [x[0] * scale, x[1] * scale]).unwrap();
+        assert_relative_eq!(g.affine().v(), 1.0, epsilon = 1e-12);
+        assert_relative_eq!(g.affine().u(), 0.0, epsilon = 1e-12);
+        assert_relative_eq!(g.scale().scale() / scale, 1.0, epsilon = 1e-12);
+    }
+    let tiny = CanonicalTriangle::new([x[0] * 1e-285, x[1] * 1e-285]).unwrap();
+    assert_eq!(
+        encode_triangle(&tiny, [x[0] * 1e300, x[1] * 1e300]),
+        Err(Degeneracy::OutOfRange)
+    );
+    // Found by the fuzz target as well: subnormal edges (1e-321) are degenerate.
+    let subnormal = [
+        Vector3::new(1.107e-321, 4.7e-322, 0.0),
+        Vector3::new(0.0, 0.0, 2.396_052_4e-317),
+    ];
+    assert_eq!(
+        CanonicalTriangle::new(subnormal),
+        Err(Degeneracy::ZeroFirstEdge)
+    );
 }
