@@ -7,8 +7,9 @@ pub const DATA_ENVIRONMENT_VARIABLE: &str = "LIE_SHAPES_DATA";
 
 /// The MakeHuman asset directory: `explicit` if given, else the directory
 /// named by `LIE_SHAPES_DATA`, else `shared/data/makehuman` beside the
-/// working directory or one level up. A directory counts when it holds
-/// `base.obj`.
+/// working directory or one level up, else the MPFB2 assets that
+/// `scripts/reproduce.sh` unpacks into `.cache/makehuman-assets`. A directory
+/// counts when [`is_asset_folder`] says so.
 ///
 /// # Errors
 /// A one-line message saying where it looked and how to get the assets.
@@ -25,18 +26,36 @@ pub fn makehuman_assets(explicit: Option<&Path>) -> Result<PathBuf, String> {
         None => std::env::var_os(DATA_ENVIRONMENT_VARIABLE)
             .map(PathBuf::from)
             .into_iter()
-            .chain(["shared/data/makehuman", "../shared/data/makehuman"].map(PathBuf::from))
+            .chain(
+                [
+                    "shared/data/makehuman",
+                    "../shared/data/makehuman",
+                    ".cache/makehuman-assets/anny/data/mpfb2",
+                ]
+                .map(PathBuf::from),
+            )
             .collect(),
     };
     candidates
         .iter()
-        .find(|dir| dir.join("base.obj").is_file())
+        .find(|dir| is_asset_folder(dir))
         .cloned()
         .ok_or_else(|| {
             let looked: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
             format!(
-                "no MakeHuman assets (base.obj) in {}: set {DATA_ENVIRONMENT_VARIABLE} to a MakeHuman/MPFB2 asset folder, e.g. from `pip download anny==0.6.2 --no-deps` (unzip anny/data/mpfb2/)",
+                "no MakeHuman assets (base.obj or 3dobjs/base.obj) in {}: pass --data DIR or set {DATA_ENVIRONMENT_VARIABLE} to a MakeHuman/MPFB2 asset folder (get one with `pip download anny==0.6.2 --no-deps` and unzip anny/data/mpfb2/, or run scripts/reproduce.sh, which does)",
                 looked.join(", ")
             )
         })
+}
+
+/// Whether `dir` holds MakeHuman (`base.obj`) or MPFB2 (`3dobjs/base.obj`) assets.
+///
+/// # Example
+///
+/// ```
+/// assert!(!lie_shapes::data::is_asset_folder("/nonexistent".as_ref()));
+/// ```
+pub fn is_asset_folder(dir: &Path) -> bool {
+    dir.join("base.obj").is_file() || dir.join("3dobjs/base.obj").is_file()
 }

@@ -14,7 +14,7 @@ use lie_stats::ComponentCount;
 use nalgebra::Matrix3;
 use rayon::prelude::*;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 use thiserror::Error;
 
@@ -693,9 +693,4 @@ fn write_report(options: &ReproduceOptions, d: &ReportData<'_>) -> Result<PathBu
     let path = options.out.join("report.md");
     crate::io::write_atomically(&path, r.as_bytes())?;
     Ok(path)
-}
-
-/// Whether `dir` holds MakeHuman or MPFB2 assets.
-pub fn is_asset_folder(dir: &Path) -> bool {
-    dir.join("base.obj").is_file() || dir.join("3dobjs/base.obj").is_file()
 }

@@ -3,7 +3,7 @@
 
 use clap::{Parser, Subcommand, ValueEnum};
 use lie_shapes::makehuman::{Assets, sample_parameters, write_parameters};
-use lie_shapes::reproduce::{ReproduceOptions, is_asset_folder, reproduce};
+use lie_shapes::reproduce::{ReproduceOptions, reproduce};
 use lie_shapes::{
     DeformationTemplate, Encoding, Reconstructor, ShapeModel, geodesic_distance,
     interpolate_meshes, io,
@@ -152,24 +152,8 @@ enum Command {
     },
 }
 
-const HOW_TO_GET_ASSETS: &str = "no MakeHuman assets found: pass --data DIR or set LIE_SHAPES_DATA to a MakeHuman/MPFB2 asset folder (get one with `pip download anny==0.6.2 --no-deps` and unzip anny/data/mpfb2/, or run scripts/reproduce.sh, which does)";
-
 fn find_assets(explicit: Option<PathBuf>) -> Result<PathBuf, String> {
-    let candidates: Vec<PathBuf> = match explicit {
-        Some(p) => vec![p],
-        None => std::env::var_os("LIE_SHAPES_DATA")
-            .map(PathBuf::from)
-            .into_iter()
-            .chain([
-                PathBuf::from("../shared/data/makehuman"),
-                PathBuf::from(".cache/makehuman-assets/anny/data/mpfb2"),
-            ])
-            .collect(),
-    };
-    candidates
-        .into_iter()
-        .find(|p| is_asset_folder(p))
-        .ok_or_else(|| HOW_TO_GET_ASSETS.to_string())
+    lie_shapes::data::makehuman_assets(explicit.as_deref())
 }
 
 /// Two meshes, the template (the first unless given) and its prepared encoder.
