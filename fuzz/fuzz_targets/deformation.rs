@@ -3,16 +3,17 @@
 
 #![no_main]
 
+#[path = "numbers.rs"]
+mod numbers;
+
 use libfuzzer_sys::fuzz_target;
 use lie_groups::LieGroup;
 use lie_shapes::{CanonicalTriangle, deformation_matrix, encode_triangle};
 use nalgebra::Vector3;
+use numbers::numbers;
 
 fuzz_target!(|data: &[u8]| {
-    let x: Vec<f64> = data
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-        .collect();
+    let x = numbers(data);
     let at = |i: usize| x.get(i).copied().unwrap_or(1.0);
     let template = [
         Vector3::new(at(0), at(1), at(2)),

@@ -4,15 +4,13 @@
 
 #![no_main]
 
+#[path = "numbers.rs"]
+mod numbers;
+
 use libfuzzer_sys::fuzz_target;
 use lie_groups::{GA, GS, GT, LieGroup, SO3};
 use nalgebra::{Matrix3, Vector2, Vector3, Vector6};
-
-fn numbers(data: &[u8]) -> Vec<f64> {
-    data.chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-        .collect()
-}
+use numbers::numbers;
 
 fuzz_target!(|data: &[u8]| {
     let x = numbers(data);

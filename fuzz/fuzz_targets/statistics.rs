@@ -3,16 +3,17 @@
 
 #![no_main]
 
+#[path = "numbers.rs"]
+mod numbers;
+
 use libfuzzer_sys::fuzz_target;
 use lie_groups::{GT, LieGroup};
 use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, karcher_mean};
 use nalgebra::Vector6;
+use numbers::numbers;
 
 fuzz_target!(|data: &[u8]| {
-    let x: Vec<f64> = data
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
-        .collect();
+    let x = numbers(data);
     let samples: Vec<GT> = x
         .chunks_exact(6)
         .take(8)
