@@ -1,5 +1,6 @@
-//! The Karcher mean and PGA on small arbitrary sample sets: they return
-//! within their iteration limits, with a result or a typed error.
+//! The means, paths and PGA on small arbitrary sample sets and weights: they
+//! return within their iteration limits, with a typed error or a result that
+//! is valid and finite (never a NaN).
 
 #![no_main]
 
@@ -7,8 +8,11 @@
 mod numbers;
 
 use libfuzzer_sys::fuzz_target;
-use lie_groups::{GT, LieGroup};
-use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, karcher_mean};
+use lie_groups::{GA, GS, GT, LieGroup, Metric, Power};
+use lie_stats::{
+    ComponentCount, MeanOptions, Pga, PgaOptions, approximate_mean, ga_mean, geodesic_path,
+    gs_mean, karcher_mean, karcher_mean_of_power, pairwise_distances, total_variance,
+};
 use nalgebra::Vector6;
 use numbers::numbers;
 
@@ -19,20 +23,84 @@ fuzz_target!(|data: &[u8]| {
         .take(8)
         .filter_map(|c| GT::try_exp(&Vector6::from_column_slice(c)).ok())
         .collect();
+    // The numbers after the samples, as weights (often bad ones).
+    let weights: Vec<f64> = x
+        .iter()
+        .skip(6 * samples.len())
+        .take(samples.len())
+        .copied()
+        .collect();
+    let weights = (weights.len() == samples.len()).then_some(&weights[..]);
     let options = MeanOptions {
         max_iterations: 20,
         ..MeanOptions::default()
     };
-    let _ = karcher_mean(&samples, None, &options);
+    if let Ok(result) = karcher_mean(&samples, weights, &options) {
+        assert!(
+            result.mean.validate().is_ok(),
+            "Karcher mean {:?}",
+            result.mean
+        );
+        assert!(result.worst_update.1.is_finite());
+    }
+    if let Ok(mean) = approximate_mean(&samples, weights) {
+        assert!(mean.validate().is_ok(), "approximate mean {mean:?}");
+    }
+    let ga: Vec<GA> = samples.iter().map(|g| g.first().second().clone()).collect();
+    let gs: Vec<GS> = samples.iter().map(|g| g.second().clone()).collect();
+    if let Ok(mean) = ga_mean(&ga, weights) {
+        assert!(mean.validate().is_ok(), "G_A mean {mean:?}");
+    }
+    if let Ok(mean) = gs_mean(&gs, weights) {
+        assert!(mean.validate().is_ok(), "G_S mean {mean:?}");
+    }
+    if samples.len() >= 2 {
+        let ts: Vec<f64> = x.iter().take(4).copied().collect();
+        if let Ok(path) = geodesic_path(&samples[0], &samples[1], &ts) {
+            assert!(path.iter().all(|p| p.validate().is_ok()));
+        }
+        if let Ok(d) = pairwise_distances(&samples, &Metric::frobenius()) {
+            assert!(d.iter().all(|v| v.is_finite()));
+        }
+        if let Ok(v) = total_variance(&samples[0], &samples, &Metric::frobenius()) {
+            assert!(v.is_finite());
+        }
+        // Two-factor powers: the per-factor mean.
+        let powers: Vec<Power<GT>> = samples
+            .chunks_exact(2)
+            .map(|pair| Power::new(pair.to_vec()))
+            .collect();
+        let power_options = MeanOptions {
+            max_iterations: 20,
+            ..MeanOptions::default()
+        };
+        if let Ok(result) = karcher_mean_of_power(&powers, None, &power_options) {
+            assert!(result.mean.validate().is_ok());
+        }
+    }
     let pga = PgaOptions {
         components: ComponentCount::All,
         mean_options: options,
         ..PgaOptions::default()
     };
     if let Ok(fit) = Pga::fit(&samples, &pga) {
+        assert!(fit.mean().validate().is_ok());
+        assert!(fit.eigenvalues().iter().all(|v| v.is_finite() && *v >= 0.0));
+        assert!(
+            fit.components()
+                .iter()
+                .all(|c| c.iter().all(|v| v.is_finite()))
+        );
         for p in &samples {
-            let _ = fit.project(p);
+            if let Ok(coefficients) = fit.project(p) {
+                assert!(coefficients.iter().all(|a| a.is_finite()));
+                if let Ok(back) = fit.synthesize(&coefficients) {
+                    assert!(back.validate().is_ok());
+                }
+            }
         }
-        let _ = fit.synthesize(&[1.0]);
+        if let Ok(g) = fit.synthesize(&[x.first().copied().unwrap_or(1.0)]) {
+            assert!(g.validate().is_ok());
+        }
     }
 });

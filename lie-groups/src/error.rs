@@ -111,3 +111,16 @@ pub(crate) fn check_positive<T: crate::Real>(what: &'static str, value: T) -> Re
         })
     }
 }
+
+/// The first non-finite coordinate of a tangent, as an error.
+pub(crate) fn check_tangent_finite<T: crate::Real, V: crate::TangentVector<T>>(
+    x: &V,
+) -> Result<(), LieError> {
+    match x.as_slice().iter().find(|c| !c.is_finite()) {
+        Some(c) => Err(LieError::NonFinite {
+            what: "tangent coordinate",
+            value: c.as_f64(),
+        }),
+        None => Ok(()),
+    }
+}

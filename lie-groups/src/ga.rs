@@ -1,6 +1,6 @@
 //! G_A, the group of 2x2 matrices `[[1, U], [0, V]]` with `V > 0`.
 
-use crate::error::{check_finite, check_positive};
+use crate::error::{check_finite, check_positive, check_tangent_finite};
 use crate::so3::series;
 use crate::{FixedLieGroup, LieError, LieGroup, Real};
 use nalgebra::{Matrix2, Matrix3, Vector2};
@@ -154,6 +154,30 @@ fn psi<T: Real>(v: T) -> T {
     }
 }
 
+/// `psi(v)/phi(v) = 1/v - 1/(e^v - 1)`, between 0 and 1 for every `v`.
+fn psi_over_phi<T: Real>(v: T) -> T {
+    if v.abs() < T::JACOBIAN_SERIES_V {
+        // 1/2 - sum_k B_2k v^(2k-1) / (2k)!, the Bernoulli numbers' series.
+        series(
+            v,
+            &[
+                1.0 / 2.0,
+                -1.0 / 12.0,
+                0.0,
+                1.0 / 720.0,
+                0.0,
+                -1.0 / 30_240.0,
+                0.0,
+                1.0 / 1_209_600.0,
+                0.0,
+                -1.0 / 47_900_160.0,
+            ],
+        )
+    } else {
+        T::one() / v - T::one() / v.exp_m1()
+    }
+}
+
 impl<T: Real> LieGroup for GA<T> {
     type Scalar = T;
     type Tangent = Vector2<T>;
@@ -247,12 +271,20 @@ impl<T: Real> LieGroup for GA<T> {
         Matrix2::new(phi, -x[0] * psi(x[1]), T::zero(), T::one())
     }
 
-    /// `J_r^-1 = [[1/phi, u psi/phi], [0, 1]]` (never singular: `phi > 0`).
+    /// `J_r^-1 = [[1/phi, u psi/phi], [0, 1]]` (never singular: `phi > 0`),
+    /// finite for every finite tangent: `1/phi = v/(e^v - 1)` and `psi/phi`
+    /// are taken in forms that do not overflow.
     fn right_jacobian_inverse(x: &Vector2<T>) -> Result<Matrix2<T>, LieError> {
-        let (phi, _) = phi_and_exp(x[1]);
+        check_tangent_finite(x)?;
+        let v = x[1];
+        let inverse_phi = if v.abs() < T::SMALL_V {
+            T::one() / phi_and_exp(v).0
+        } else {
+            v / v.exp_m1()
+        };
         Ok(Matrix2::new(
-            T::one() / phi,
-            x[0] * psi(x[1]) / phi,
+            inverse_phi,
+            x[0] * psi_over_phi(v),
             T::zero(),
             T::one(),
         ))

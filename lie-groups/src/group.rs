@@ -1,5 +1,6 @@
 //! The [`LieGroup`] trait: one vocabulary for every group of the crate.
 
+use crate::error::check_tangent_finite;
 use crate::{LieError, Metric, Real, SquareMatrix, TangentVector};
 use nalgebra::DMatrix;
 use num_traits::{One, Zero};
@@ -345,9 +346,11 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// ```
     ///
     /// # Errors
+    /// [`LieError::NonFinite`] for a non-finite coordinate of `x`;
     /// [`LieError::SingularJacobian`] where `J_r(x)` is not invertible (SO(3)
     /// at angles that are nonzero multiples of 2 pi).
     fn right_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
+        check_tangent_finite(x)?;
         invert_jacobian(Self::right_jacobian(x), "right")
     }
 
@@ -366,6 +369,7 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// # Errors
     /// As [`LieGroup::right_jacobian_inverse`].
     fn left_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
+        check_tangent_finite(x)?;
         invert_jacobian(Self::left_jacobian(x), "left")
     }
 
@@ -452,6 +456,36 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     /// ```
     fn interpolate(&self, other: &Self, t: Self::Scalar) -> Self {
         self.compose(&Self::exp(&(self.between(other).log() * t)))
+    }
+
+    /// The geodesic of [`LieGroup::interpolate`], checked: `t` must be
+    /// finite, both ends valid, and the point reached a valid element.
+    ///
+    /// # Errors
+    /// [`LieError::NonFinite`] for a non-finite `t` or a point beyond the
+    /// floating-point range; the ends' [`LieGroup::validate`] errors; the
+    /// errors of [`LieGroup::try_exp`].
+    ///
+    /// # Panics
+    /// As [`LieGroup::compose`] (power groups of different lengths).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GS, LieError, LieGroup};
+    /// let (a, b) = (GS::new(1.0)?, GS::new(4.0)?);
+    /// assert_relative_eq!(a.try_interpolate(&b, 0.5)?.scale(), 2.0, epsilon = 1e-15);
+    /// assert!(matches!(a.try_interpolate(&b, f64::NAN), Err(LieError::NonFinite { .. })));
+    /// # Ok::<(), LieError>(())
+    /// ```
+    fn try_interpolate(&self, other: &Self, t: Self::Scalar) -> Result<Self, LieError> {
+        crate::error::check_finite("interpolation parameter t", t)?;
+        self.validate()?;
+        other.validate()?;
+        let point = self.compose(&Self::try_exp(&(self.between(other).try_log()? * t))?);
+        point.validate()?;
+        Ok(point)
     }
 
     /// The exponential map, checked: the tangent must be finite and its
@@ -541,16 +575,6 @@ fn invert_jacobian<J: SquareMatrix<T>, T: Real>(
         Ok(inverse)
     } else {
         Err(LieError::SingularJacobian { which })
-    }
-}
-
-fn check_tangent_finite<T: Real, V: TangentVector<T>>(x: &V) -> Result<(), LieError> {
-    match x.as_slice().iter().find(|c| !c.is_finite()) {
-        Some(c) => Err(LieError::NonFinite {
-            what: "tangent coordinate",
-            value: c.as_f64(),
-        }),
-        None => Ok(()),
     }
 }
 

@@ -1,6 +1,6 @@
 //! SO(3), the rotations of R^3, stored as rotation matrices.
 
-use crate::error::check_finite;
+use crate::error::{check_finite, check_tangent_finite};
 use crate::{FixedLieGroup, LieError, LieGroup, Real};
 use nalgebra::{Matrix3, Vector3};
 
@@ -54,7 +54,8 @@ impl<T: Real> SO3<T> {
     /// As [`SO3::from_matrix`], with an explicit tolerance on `|R^T R - I|_F`.
     ///
     /// # Errors
-    /// As [`SO3::from_matrix`].
+    /// As [`SO3::from_matrix`]; [`LieError::NonFinite`] for a non-finite
+    /// tolerance.
     ///
     /// # Example
     ///
@@ -67,6 +68,7 @@ impl<T: Real> SO3<T> {
     /// assert!(r.orthogonality_error() < 1e-14);
     /// ```
     pub fn from_matrix_with_tolerance(matrix: Matrix3<T>, tolerance: T) -> Result<Self, LieError> {
+        check_finite("orthonormality tolerance", tolerance)?;
         for &entry in matrix.iter() {
             check_finite("rotation matrix entry", entry)?;
         }
@@ -253,6 +255,7 @@ impl<T: Real> SO3<T> {
         sign: T,
         which: &'static str,
     ) -> Result<Matrix3<T>, LieError> {
+        check_tangent_finite(w)?;
         let theta2 = w.norm_squared();
         let theta = theta2.sqrt();
         let gamma = if theta < T::JACOBIAN_SERIES_ANGLE {

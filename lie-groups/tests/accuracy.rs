@@ -313,3 +313,32 @@ fn gt_matrix_is_the_block_diagonal_embedding_of_eq_5() {
     );
     assert_eq!(GT::<f64>::identity().matrix(), Matrix6::identity());
 }
+
+/// `J_r^-1` of G_A in its overflow-free form, against the inverse of `J_r`
+/// on each side of the series threshold (0.1), of `SMALL_V` (1e-8), and out
+/// to |v| = 700, where `J_r` itself is still finite; beyond, only the
+/// inverse is, and it tends to `[[0, u/v], [0, 1]]` (v -> +inf) and
+/// `[[|v|, u], [0, 1]]` (v -> -inf).
+#[test]
+fn ga_jacobian_inverse_is_accurate_and_finite() {
+    for v in [
+        0.0f64, 1e-300, 0.99e-8, 1.01e-8, 1e-4, 0.0999, 0.1001, 0.5, 1.0, 20.0, 300.0, 700.0,
+    ] {
+        for v in [v, -v] {
+            let x = Vector2::new(1.7, v);
+            let inverse = GA::<f64>::right_jacobian_inverse(&x).unwrap();
+            let reference = GA::right_jacobian(&x).try_inverse().unwrap();
+            for (a, b) in inverse.iter().zip(reference.iter()) {
+                assert!(
+                    (a - b).abs() <= 1e-14 * b.abs().max(1e-300) + 1e-300,
+                    "v = {v}: {a} vs {b}"
+                );
+            }
+        }
+    }
+    let far = GA::<f64>::right_jacobian_inverse(&Vector2::new(2.0, 1e6)).unwrap();
+    assert_eq!(far[(0, 0)], 0.0);
+    assert!((far[(0, 1)] - 2e-6).abs() < 1e-20);
+    let far = GA::<f64>::right_jacobian_inverse(&Vector2::new(2.0, -1e6)).unwrap();
+    assert!((far[(0, 0)] - 1e6).abs() < 1e-9 && (far[(0, 1)] - 2.0 * (1.0 - 1e-6)).abs() < 1e-15);
+}

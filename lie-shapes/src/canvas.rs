@@ -27,11 +27,17 @@ pub struct Canvas {
 
 impl Canvas {
     /// A canvas filled with `background`.
+    ///
+    /// # Panics
+    /// When `width * height` overflows `usize`.
     pub fn new(width: usize, height: usize, background: Colour) -> Self {
+        let count = width
+            .checked_mul(height)
+            .expect("canvas width * height overflows usize");
         Canvas {
             width,
             height,
-            pixels: vec![background; width * height],
+            pixels: vec![background; count],
         }
     }
 
@@ -61,8 +67,23 @@ impl Canvas {
         }
     }
 
-    /// A one-pixel line (DDA).
+    /// A one-pixel line (DDA), clipped to the canvas first, so that the work
+    /// is bounded by the canvas size whatever the end points. A segment with
+    /// a non-finite end, or whose extent overflows, draws nothing.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// let mut canvas = lie_shapes::Canvas::new(4, 4, [255; 3]);
+    /// canvas.line((0.0, 1.0), (1e300, 1.0), [0; 3]);
+    /// canvas.line((f64::NAN, 0.0), (2.0, 2.0), [9; 3]);
+    /// assert_eq!(canvas.pixel(3, 1), [0; 3]);
+    /// assert_eq!(canvas.pixel(2, 2), [255; 3]);
+    /// ```
     pub fn line(&mut self, from: (f64, f64), to: (f64, f64), colour: Colour) {
+        let Some((from, to)) = self.clip(from, to) else {
+            return;
+        };
         let steps = (to.0 - from.0)
             .abs()
             .max((to.1 - from.1).abs())
@@ -78,11 +99,45 @@ impl Canvas {
         }
     }
 
-    /// A filled axis-aligned rectangle.
+    /// The part of the segment inside the canvas (with a one-pixel margin),
+    /// by Liang-Barsky clipping; `None` when nothing of it is inside.
+    fn clip(&self, from: (f64, f64), to: (f64, f64)) -> Option<((f64, f64), (f64, f64))> {
+        let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+        if !(from.0.is_finite() && from.1.is_finite() && dx.is_finite() && dy.is_finite()) {
+            return None;
+        }
+        let (x_max, y_max) = (self.width as f64 + 1.0, self.height as f64 + 1.0);
+        let (mut enter, mut leave) = (0.0_f64, 1.0_f64);
+        for (p, q) in [
+            (-dx, from.0 + 1.0),
+            (dx, x_max - from.0),
+            (-dy, from.1 + 1.0),
+            (dy, y_max - from.1),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else if p < 0.0 {
+                enter = enter.max(q / p);
+            } else {
+                leave = leave.min(q / p);
+            }
+        }
+        (enter <= leave).then_some((
+            (from.0 + enter * dx, from.1 + enter * dy),
+            (from.0 + leave * dx, from.1 + leave * dy),
+        ))
+    }
+
+    /// A filled axis-aligned rectangle (only its part inside the canvas is
+    /// visited, so any size is cheap).
     pub fn fill_rect(&mut self, x: i64, y: i64, width: i64, height: i64, colour: Colour) {
-        for yy in y..y + height {
-            for xx in x..x + width {
-                self.set(xx, yy, colour);
+        let (x0, x1) = (x.max(0), x.saturating_add(width).min(self.width as i64));
+        let (y0, y1) = (y.max(0), y.saturating_add(height).min(self.height as i64));
+        for yy in y0..y1 {
+            for xx in x0..x1 {
+                self.pixels[yy as usize * self.width + xx as usize] = colour;
             }
         }
     }
@@ -97,8 +152,11 @@ impl Canvas {
             for (row, bits) in glyph.iter().enumerate() {
                 for column in 0..8 {
                     if bits & (1 << column) != 0 {
-                        let (px, py) =
-                            (x + (k as i64 * 8 + column) * scale, y + row as i64 * scale);
+                        let offset = (k as i64).saturating_mul(8).saturating_add(column);
+                        let (px, py) = (
+                            x.saturating_add(offset.saturating_mul(scale)),
+                            y.saturating_add((row as i64).saturating_mul(scale)),
+                        );
                         self.fill_rect(px, py, scale, scale, colour);
                     }
                 }
@@ -111,8 +169,8 @@ impl Canvas {
         for yy in 0..other.height {
             for xx in 0..other.width {
                 self.set(
-                    x + xx as i64,
-                    y + yy as i64,
+                    x.saturating_add(xx as i64),
+                    y.saturating_add(yy as i64),
                     other.pixels[yy * other.width + xx],
                 );
             }

@@ -175,8 +175,9 @@ impl DeformationTemplate {
     ///
     /// # Errors
     /// [`DeformationError::SizeMismatch`] when the factor count differs from
-    /// the template's triangle count, [`DeformationError::NonFinite`] naming a
-    /// triangle whose matrix overflows (or whose element is not finite).
+    /// the template's triangle count, [`DeformationError::InvalidElement`]
+    /// naming a triangle whose element is not valid,
+    /// [`DeformationError::NonFinite`] naming one whose matrix overflows.
     pub fn decode(&self, deformation: &Power<GT>) -> Result<Vec<Matrix3<f64>>, DeformationError> {
         if deformation.len() != self.canonical.len() {
             return Err(DeformationError::SizeMismatch {
@@ -187,7 +188,18 @@ impl DeformationTemplate {
         }
         let factors = deformation.factors();
         try_map(factors.len(), |t| {
-            Ok(deformation_matrix(&self.canonical[t], &factors[t]))
+            factors[t]
+                .validate()
+                .map_err(|source| DeformationError::InvalidElement {
+                    triangle: t,
+                    source,
+                })?;
+            let q = deformation_matrix(&self.canonical[t], &factors[t]);
+            if q.iter().all(|v| v.is_finite()) {
+                Ok(q)
+            } else {
+                Err(DeformationError::NonFinite { triangle: t })
+            }
         })
     }
 

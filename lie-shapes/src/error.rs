@@ -116,6 +116,16 @@ pub enum DeformationError {
         /// The triangle's index.
         triangle: usize,
     },
+    /// A triangle's deformation is not a valid element of G_T (e.g. built
+    /// unchecked from a non-finite tangent).
+    #[error("the deformation of triangle {triangle} is not valid: {source}")]
+    InvalidElement {
+        /// The triangle's index.
+        triangle: usize,
+        /// What is wrong with the element.
+        #[source]
+        source: lie_groups::LieError,
+    },
     /// The two sides have different sizes.
     #[error("{what}: expected {expected}, found {found}")]
     SizeMismatch {

@@ -5,7 +5,7 @@
 //! rules (documented on [`Landmarks::from_template`]); since registered meshes
 //! share the topology, the same vertices measure every body.
 
-use crate::Mesh;
+use crate::{Mesh, MeshError};
 use nalgebra::{Vector2, Vector3};
 
 /// The landmark vertices of a body template.
@@ -91,8 +91,29 @@ impl Landmarks {
     }
 
     /// Measures a body of the template's topology.
-    pub fn measure(&self, mesh: &Mesh) -> Measurements {
+    ///
+    /// # Errors
+    /// [`MeshError::Invalid`] when a landmark is out of range for `mesh`
+    /// (a mesh of another topology).
+    pub fn measure(&self, mesh: &Mesh) -> Result<Measurements, MeshError> {
         let v = mesh.vertices();
+        let landmarks = [
+            self.top,
+            self.sole,
+            self.hands[0],
+            self.hands[1],
+            self.crotch,
+        ];
+        if let Some(&i) = landmarks
+            .iter()
+            .chain(&self.girths)
+            .find(|&&i| i as usize >= v.len())
+        {
+            return Err(MeshError::Invalid(format!(
+                "landmark vertex {i} is out of range for a mesh of {} vertices",
+                v.len()
+            )));
+        }
         let at = |i: u32| v[i as usize];
         let stature = at(self.top).y - at(self.sole).y;
         let span = (at(self.hands[0]) - at(self.hands[1])).norm();
@@ -105,7 +126,7 @@ impl Landmarks {
         let breadth = loops[2].iter().map(|p| p.x).fold(f64::MIN, f64::max)
             - loops[2].iter().map(|p| p.x).fold(f64::MAX, f64::min);
         let girths: Vec<f64> = loops.iter().map(|l| hull_perimeter(l)).collect();
-        Measurements {
+        Ok(Measurements {
             values: [
                 stature,
                 span,
@@ -115,7 +136,7 @@ impl Landmarks {
                 girths[1],
                 girths[2],
             ],
-        }
+        })
     }
 }
 

@@ -80,14 +80,15 @@ fn check_same_topology(a: &Mesh, b: &Mesh) -> Result<(), MeshError> {
 /// ```
 pub fn rms_edge_error(a: &Mesh, b: &Mesh) -> Result<f64, MeshError> {
     check_same_topology(a, b)?;
-    Ok(rms_edge_error_on(&a.edges(), a, b))
+    rms_edge_error_on(&a.edges(), a, b)
 }
 
 /// [`rms_edge_error`] over given edges (e.g. `a.edges()` computed once for
 /// many meshes of one topology).
 ///
-/// # Panics
-/// When an edge's index is out of range for either mesh.
+/// # Errors
+/// [`MeshError::Invalid`] naming the first edge whose index is out of range
+/// for either mesh.
 ///
 /// # Example
 ///
@@ -96,11 +97,24 @@ pub fn rms_edge_error(a: &Mesh, b: &Mesh) -> Result<f64, MeshError> {
 /// use nalgebra::Vector3;
 /// let a = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
 /// let b = a.with_vertices(vec![Vector3::zeros(), Vector3::x() * 2.0, Vector3::y()])?;
-/// assert_eq!(rms_edge_error_on(&a.edges(), &a, &b), rms_edge_error(&a, &b)?);
+/// assert_eq!(rms_edge_error_on(&a.edges(), &a, &b)?, rms_edge_error(&a, &b)?);
+/// assert!(rms_edge_error_on(&[(0, 7)], &a, &b).is_err());
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
-pub fn rms_edge_error_on(edges: &[(u32, u32)], a: &Mesh, b: &Mesh) -> f64 {
+pub fn rms_edge_error_on(edges: &[(u32, u32)], a: &Mesh, b: &Mesh) -> Result<f64, MeshError> {
     let (va, vb) = (a.vertices(), b.vertices());
+    let count = va.len().min(vb.len());
+    if let Some((k, edge)) = edges
+        .iter()
+        .enumerate()
+        .find(|(_, (i, j))| *i as usize >= count || *j as usize >= count)
+    {
+        return Err(MeshError::Invalid(format!(
+            "edge {k} {edge:?} is out of range for meshes of {} and {} vertices",
+            va.len(),
+            vb.len()
+        )));
+    }
     let sum: f64 = edges
         .iter()
         .map(|&(i, j)| {
@@ -108,7 +122,7 @@ pub fn rms_edge_error_on(edges: &[(u32, u32)], a: &Mesh, b: &Mesh) -> f64 {
             ((va[j] - va[i]) - (vb[j] - vb[i])).norm_squared()
         })
         .sum();
-    (sum / edges.len().max(1) as f64).sqrt()
+    Ok((sum / edges.len().max(1) as f64).sqrt())
 }
 
 /// The mean distance between corresponding vertices.

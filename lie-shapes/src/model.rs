@@ -463,7 +463,9 @@ pub fn geodesic_distance(
 /// two meshes, `a exp(t log(a^-1 b))` in `GT^N_t`, as meshes.
 ///
 /// # Errors
-/// As [`geodesic_distance`], and the reconstruction's.
+/// As [`geodesic_distance`], and the reconstruction's;
+/// [`ModelError::Statistics`] for a non-finite `t` or one that extrapolates
+/// beyond the floating-point range.
 pub fn interpolate_meshes(
     template: &DeformationTemplate,
     reconstructor: &Reconstructor,
@@ -477,6 +479,7 @@ pub fn interpolate_meshes(
         template.encode(b).map_err(wrap(1))?,
     );
     lie_stats::geodesic_path(&ga, &gb, ts)
+        .map_err(|e| ModelError::Statistics(e.to_string()))?
         .iter()
         .map(|g| {
             let q = template.decode(g).map_err(wrap(0))?;

@@ -166,12 +166,28 @@ impl RegularizedGradients {
     /// The sum over neighbouring pairs of `||Q_i - Q_j||_F^2`: the energy the
     /// regularization minimizes (for comparing encodings' smoothness).
     ///
-    /// # Panics
-    /// When `matrices` has fewer entries than the template has triangles.
-    pub fn roughness(&self, matrices: &[Matrix3<f64>]) -> f64 {
-        self.neighbours
+    /// # Errors
+    /// [`DeformationError::SizeMismatch`] unless there is one matrix per
+    /// triangle, [`DeformationError::NonFinite`] naming the first triangle
+    /// whose matrix is not finite.
+    pub fn roughness(&self, matrices: &[Matrix3<f64>]) -> Result<f64, DeformationError> {
+        if matrices.len() != self.normals.len() {
+            return Err(DeformationError::SizeMismatch {
+                what: "deformation matrices (one per triangle)",
+                expected: self.normals.len(),
+                found: matrices.len(),
+            });
+        }
+        if let Some(triangle) = matrices
+            .iter()
+            .position(|q| !q.iter().all(|v| v.is_finite()))
+        {
+            return Err(DeformationError::NonFinite { triangle });
+        }
+        Ok(self
+            .neighbours
             .iter()
             .map(|&(i, j)| (matrices[i] - matrices[j]).norm_squared())
-            .sum()
+            .sum())
     }
 }

@@ -189,6 +189,12 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
             options.test_fraction
         )));
     }
+    if !(options.sigmas.is_finite() && options.sigmas > 0.0) {
+        return Err(ReproduceError::Option(format!(
+            "sigmas {} must be finite and > 0",
+            options.sigmas
+        )));
+    }
     let out = &options.out;
     std::fs::create_dir_all(out.join("meshes")).map_err(|source| crate::MeshError::Io {
         path: out.clone(),
@@ -323,7 +329,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
                     .par_iter()
                     .zip(indices)
                     .map(|(mesh, &i)| rms_edge_error_on(&edges, mesh, &bodies[i]))
-                    .sum();
+                    .sum::<Result<f64, _>>()?;
                 Ok(total / indices.len() as f64 * mm)
             };
             table[row]
@@ -341,11 +347,16 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         .par_iter()
         .zip(&parameters)
         .map(|(b, p)| {
-            let mut v: Vec<f64> = landmarks.measure(b).values.iter().map(|x| x * mm).collect();
+            let mut v: Vec<f64> = landmarks
+                .measure(b)?
+                .values
+                .iter()
+                .map(|x| x * mm)
+                .collect();
             v.extend([p.weight, p.muscle, p.height, p.age]);
-            v
+            Ok(v)
         })
-        .collect();
+        .collect::<Result<_, crate::MeshError>>()?;
     let target_names: Vec<String> = MEASUREMENT_NAMES
         .iter()
         .map(|s| format!("{s} (mm)"))
@@ -356,6 +367,13 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     let regression_ks: Vec<usize> =
         (1..=options.regression_components.min(max_components)).collect();
     // errors[method][k][target] = RMS on the held-out bodies.
+    let regression_failed = |m: usize, k: usize, t: usize| {
+        ReproduceError::Option(format!(
+            "Figure 6: no finite least-squares fit of {} from {k} coefficients of {}",
+            target_names[t],
+            models[m].encoding().name()
+        ))
+    };
     let errors: Vec<Vec<Vec<f64>>> = (0..models.len())
         .map(|m| {
             regression_ks
@@ -368,24 +386,21 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
                                 .map(|&i| coefficients[m][i][..k].to_vec())
                                 .collect();
                             let y: Vec<f64> = train_idx.iter().map(|&i| measured[i][t]).collect();
-                            let Some(b) = crate::fit_linear(&x, &y) else {
-                                return f64::NAN;
-                            };
-                            let sq: f64 = test_idx
-                                .iter()
-                                .map(|&i| {
-                                    (crate::predict_linear(&b, &coefficients[m][i][..k])
-                                        - measured[i][t])
-                                        .powi(2)
-                                })
-                                .sum();
-                            (sq / test_idx.len() as f64).sqrt()
+                            let b = crate::fit_linear(&x, &y)
+                                .ok_or_else(|| regression_failed(m, k, t))?;
+                            let mut sq = 0.0;
+                            for &i in &test_idx {
+                                let predicted = crate::predict_linear(&b, &coefficients[m][i][..k])
+                                    .ok_or_else(|| regression_failed(m, k, t))?;
+                                sq += (predicted - measured[i][t]).powi(2);
+                            }
+                            Ok((sq / test_idx.len() as f64).sqrt())
                         })
-                        .collect()
+                        .collect::<Result<Vec<f64>, ReproduceError>>()
                 })
-                .collect()
+                .collect::<Result<Vec<_>, ReproduceError>>()
         })
-        .collect();
+        .collect::<Result<_, _>>()?;
     clock.lap("Figure 6");
 
     // 5. Figure 4: the mean and +-sigmas along the first five Lie directions.

@@ -104,6 +104,33 @@ fn fit_project_synthesize_distance_interpolate() {
         &p(&synthesized),
     ]);
     assert!(!ok && err.contains("'x' is not a number"), "{err}");
+    // Rust parses "nan" and "inf" as numbers: the library refuses them.
+    for bad in ["nan,0", "0.1,inf", "-inf"] {
+        let (ok, _, err) = lie_bodies(&[
+            "synthesize",
+            "--model",
+            &p(&model),
+            &format!("--coefficients={bad}"),
+            "-o",
+            &p(&dir.join("refused.obj")),
+        ]);
+        assert!(!ok && err.contains("is not finite"), "{bad}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(!dir.join("refused.obj").exists());
+    }
+    for bad in ["nan", "inf", "1e308"] {
+        let (ok, _, err) = lie_bodies(&[
+            "interpolate",
+            &p(&meshes.join("m0.obj")),
+            &p(&meshes.join("m5.obj")),
+            "--extrapolate",
+            bad,
+            "-o",
+            &p(&dir.join("refused")),
+        ]);
+        assert!(!ok && err.contains("gives no valid point"), "{bad}: {err}");
+        assert!(!dir.join("refused").exists());
+    }
     let (ok, _, err) = lie_bodies(&[
         "project",
         "--model",

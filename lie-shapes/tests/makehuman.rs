@@ -121,7 +121,7 @@ fn measurements_of_the_base_body_are_anatomical() {
         return;
     };
     let landmarks = lie_shapes::Landmarks::from_template(&body);
-    let m = landmarks.measure(&body);
+    let m = landmarks.measure(&body).unwrap();
     let cm: Vec<f64> = m.values.iter().map(|v| v * 10.0).collect();
     eprintln!(
         "base body (cm): {:?}",
@@ -139,4 +139,42 @@ fn measurements_of_the_base_body_are_anatomical() {
     for (name, girth) in lie_shapes::MEASUREMENT_NAMES[4..].iter().zip(&cm[4..]) {
         assert!((50.0..140.0).contains(girth), "{name} {girth}");
     }
+}
+
+fn gzip(bytes: &[u8]) -> Vec<u8> {
+    use std::io::Write;
+    let mut encoder = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    encoder.write_all(bytes).expect("in memory");
+    encoder.finish().expect("in memory")
+}
+
+#[test]
+fn gzipped_targets_are_read_and_bombs_refused() {
+    let gz = "x.target.gz".as_ref();
+    let target = Target::from_bytes(&gzip(b"# c\n7 0.5 -1 2\n"), gz).unwrap();
+    assert_eq!(target.indices, vec![7]);
+    assert_eq!(target.offsets, vec![Vector3::new(0.5, -1.0, 2.0)]);
+    // One byte past the cap, compressed to about 65 kB: refused, not read.
+    let bomb = gzip(&vec![b'\n'; Target::MAX_TEXT_BYTES as usize + 1]);
+    assert!(bomb.len() < 100_000);
+    let err = Target::from_bytes(&bomb, gz).unwrap_err();
+    assert!(matches!(err, MakeHumanError::Io { .. }));
+    assert!(
+        err.to_string().contains("decompresses to more than"),
+        "{err}"
+    );
+    // Exactly at the cap is accepted (blank lines parse to an empty target).
+    let full = gzip(&vec![b'\n'; Target::MAX_TEXT_BYTES as usize]);
+    assert!(Target::from_bytes(&full, gz).unwrap().indices.is_empty());
+    // Corrupt streams, truncated streams and non-UTF-8 text name the file.
+    let valid = gzip(b"1 0 0 0\n");
+    for bad in [
+        &b"not gzip"[..],
+        &valid[..valid.len() / 2],
+        &gzip(&[0xff, 0xfe]),
+    ] {
+        let err = Target::from_bytes(bad, gz).unwrap_err();
+        assert!(err.to_string().starts_with("x.target.gz"), "{err}");
+    }
+    assert!(Target::from_bytes(&[0xff], "x.target".as_ref()).is_err());
 }

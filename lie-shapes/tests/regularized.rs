@@ -29,7 +29,10 @@ fn the_makehuman_body_regularized_exactly_and_smoothly() {
     let worst = edge_error(&q, &body, &target);
     assert!(worst < 1e-12, "Q X = Y to {worst:e}");
     let sp = sumner_popovic_gradients(&body, &target).unwrap();
-    let (smooth, rough) = (solver.roughness(&q), solver.roughness(&sp));
+    let (smooth, rough) = (
+        solver.roughness(&q).unwrap(),
+        solver.roughness(&sp).unwrap(),
+    );
     eprintln!("roughness: regularized {smooth:.3}, Sumner-Popovic {rough:.3}");
     assert!(
         smooth < rough,

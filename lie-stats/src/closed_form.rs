@@ -1,14 +1,15 @@
 //! Closed-form means of G_S and G_A (derived in docs/math.md, section 13).
 
 use crate::StatsError;
-use crate::mean::{check_samples, normalized_weights};
+use crate::mean::{check_samples, checked_mean, normalized_weights};
 use lie_groups::{GA, GS, Real};
 
 /// The mean of scales: the weighted geometric mean `exp(sum_i w_i ln s_i)`,
 /// which is the Karcher mean of the abelian group G_S.
 ///
 /// # Errors
-/// [`StatsError`] for no samples, invalid samples or bad weights.
+/// [`StatsError`] for no samples, invalid samples or bad weights;
+/// [`StatsError::InvalidInput`] for a mean beyond the floating-point range.
 ///
 /// # Example
 ///
@@ -29,7 +30,7 @@ pub fn gs_mean<T: Real>(
         .iter()
         .zip(&weights)
         .fold(T::zero(), |acc, (s, &w)| acc + s.scale().ln() * w);
-    Ok(GS::new_unchecked(log.exp()))
+    checked_mean(GS::new_unchecked(log.exp()))
 }
 
 /// The exponential barycenter of G_A in closed form: `V` is the weighted
@@ -40,7 +41,8 @@ pub fn gs_mean<T: Real>(
 /// iteration.
 ///
 /// # Errors
-/// [`StatsError`] for no samples, invalid samples or bad weights.
+/// [`StatsError`] for no samples, invalid samples or bad weights;
+/// [`StatsError::InvalidInput`] for a mean beyond the floating-point range.
 ///
 /// # Example
 ///
@@ -66,20 +68,27 @@ pub fn ga_mean<T: Real>(
     let v = log_v.exp();
     let (mut numerator, mut denominator) = (T::zero(), T::zero());
     for (a, &w) in samples.iter().zip(&weights) {
-        let r = a.v() / v;
-        let g = log_ratio(r, a.v().ln() - log_v);
+        let log_r = a.v().ln() - log_v;
+        let (g, r_g) = log_ratio(log_r);
         numerator += w * a.u() * g;
-        denominator += w * r * g;
+        denominator += w * r_g;
     }
-    Ok(GA::new_unchecked(numerator / denominator, v))
+    checked_mean(GA::new_unchecked(numerator / denominator, v))
 }
 
-/// `g(r) = ln r / (r - 1)` given `ln r`, with its series near `r = 1`.
-fn log_ratio<T: Real>(r: T, log_r: T) -> T {
+/// `g(r) = ln r / (r - 1)` and `r g(r)` given `ln r`, with the series near
+/// `r = 1`, and `r g(r) = ln r / (1 - 1/r)` for `r > 1` so that a ratio
+/// beyond the floating-point range still gives the finite `ln r`.
+fn log_ratio<T: Real>(log_r: T) -> (T, T) {
+    let r = log_r.exp();
     let d = r - T::one();
     if d.abs() < T::SMALL_V {
-        T::one() - d * (T::constant(0.5) - d / T::constant(3.0))
+        let g = T::one() - d * (T::constant(0.5) - d / T::constant(3.0));
+        (g, r * g)
+    } else if r > T::one() {
+        (log_r / d, log_r / (T::one() - T::one() / r))
     } else {
-        log_r / d
+        let g = log_r / d;
+        (g, r * g)
     }
 }

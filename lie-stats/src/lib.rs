@@ -22,7 +22,7 @@
 //! let mean = karcher_mean(&[a, b], None, &MeanOptions::default())?.mean;
 //! // Two points: the mean is the midpoint of their geodesic.
 //! assert_relative_eq!(mean.matrix(), a.interpolate(&b, 0.5).matrix(), epsilon = 1e-10);
-//! let spread = total_variance(&mean, &[a, b], &lie_groups::Metric::frobenius());
+//! let spread = total_variance(&mean, &[a, b], &lie_groups::Metric::frobenius())?;
 //! assert_relative_eq!(spread, (a.distance(&b) / 2.0).powi(2), epsilon = 1e-10);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

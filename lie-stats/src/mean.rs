@@ -119,11 +119,15 @@ pub(crate) fn normalized_weights<G: LieGroup>(
             value: w.as_f64(),
         });
     }
-    let sum = weights.iter().fold(G::Scalar::zero(), |a, &w| a + w);
-    if sum <= G::Scalar::zero() {
+    // Scaled by the largest first, so that huge weights cannot overflow the sum.
+    let largest = weights.iter().fold(G::Scalar::zero(), |a, &w| a.max(w));
+    if largest <= G::Scalar::zero() {
         return Err(StatsError::ZeroWeights);
     }
-    Ok(weights.iter().map(|&w| w / sum).collect())
+    let sum = weights
+        .iter()
+        .fold(G::Scalar::zero(), |a, &w| a + w / largest);
+    Ok(weights.iter().map(|&w| w / largest / sum).collect())
 }
 
 /// Checks that samples are valid and of one size.
@@ -161,7 +165,8 @@ fn weighted_log_sum<G: LieGroup>(base: &G, samples: &[G], weights: &[G::Scalar])
 /// (exact on abelian groups such as G_S and R^n).
 ///
 /// # Errors
-/// [`StatsError`] for no samples, invalid samples or bad weights.
+/// [`StatsError`] for no samples, invalid samples or bad weights;
+/// [`StatsError::InvalidInput`] for a mean beyond the floating-point range.
 ///
 /// # Example
 ///
@@ -179,7 +184,18 @@ pub fn approximate_mean<G: LieGroup>(
     check_samples(samples)?;
     let weights = normalized_weights::<G>(samples.len(), weights)?;
     let identity = samples[0].identity_like();
-    Ok(G::exp(&weighted_log_sum(&identity, samples, &weights)))
+    checked_mean(G::exp(&weighted_log_sum(&identity, samples, &weights)))
+}
+
+/// The mean if it is a valid element; an error saying it left the
+/// floating-point range otherwise (samples at the edges of that range).
+pub(crate) fn checked_mean<G: LieGroup>(mean: G) -> Result<G, StatsError<G>> {
+    match mean.validate() {
+        Ok(()) => Ok(mean),
+        Err(e) => Err(StatsError::InvalidInput(format!(
+            "the mean is beyond the floating-point range: {e}"
+        ))),
+    }
 }
 
 /// The interior (Karcher) mean of weighted samples (Section 3.4 of the paper,
@@ -196,8 +212,12 @@ pub fn approximate_mean<G: LieGroup>(
 ///
 /// # Errors
 /// [`StatsError::Empty`], [`StatsError::InvalidSample`],
-/// [`StatsError::DimensionMismatch`], the weight errors, and
-/// [`StatsError::NotConverged`] with the last estimate.
+/// [`StatsError::DimensionMismatch`], the weight errors,
+/// [`StatsError::InvalidOption`] for a negative or non-finite tolerance, a
+/// non-finite spread margin or an invalid given start,
+/// [`StatsError::InvalidInput`] when the iteration diverges beyond the
+/// floating-point range, and [`StatsError::NotConverged`] with the last
+/// estimate.
 ///
 /// # Example
 ///
@@ -220,12 +240,8 @@ pub fn karcher_mean<G: LieGroup>(
 ) -> Result<MeanResult<G>, StatsError<G>> {
     check_samples(samples)?;
     let weights = normalized_weights::<G>(samples.len(), weights)?;
+    check_options(options, samples[0].dim())?;
     let tolerance = options.tolerance;
-    if !(tolerance.is_finite() && tolerance >= G::Scalar::zero()) {
-        return Err(StatsError::InvalidOption(format!(
-            "tolerance {tolerance} must be finite and >= 0"
-        )));
-    }
     let mut mean = match &options.start {
         MeanStart::FirstSample => samples[0].clone(),
         MeanStart::ExpOfMeanLog => G::exp(&weighted_log_sum(
@@ -233,14 +249,7 @@ pub fn karcher_mean<G: LieGroup>(
             samples,
             &weights,
         )),
-        MeanStart::Given(start) => {
-            if start.dim() != samples[0].dim() {
-                return Err(StatsError::InvalidOption(
-                    "the given start differs in dimension from the samples".into(),
-                ));
-            }
-            start.clone()
-        }
+        MeanStart::Given(start) => start.clone(),
     };
     let ranges = mean.factor_ranges();
     let mut factor_updates = vec![G::Scalar::zero(); ranges.len()];
@@ -262,6 +271,7 @@ pub fn karcher_mean<G: LieGroup>(
             )));
         }
         if worst.1 <= tolerance {
+            let mean = checked_mean(mean)?;
             let (spread_warnings, spread_warning_count) =
                 spread(&mean, samples, options.spread_margin);
             return Ok(MeanResult {
@@ -295,6 +305,35 @@ fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {
                 worst
             }
         })
+}
+
+/// The options' own errors: a tolerance that is negative or not finite, a
+/// spread margin that is not finite, a given start of another dimension
+/// than the samples' (`dim`) or not a valid element.
+fn check_options<G: LieGroup>(options: &MeanOptions<G>, dim: usize) -> Result<(), StatsError<G>> {
+    let tolerance = options.tolerance;
+    if !(tolerance.is_finite() && tolerance >= G::Scalar::zero()) {
+        return Err(StatsError::InvalidOption(format!(
+            "tolerance {tolerance} must be finite and >= 0"
+        )));
+    }
+    if !options.spread_margin.is_finite() {
+        return Err(StatsError::InvalidOption(format!(
+            "spread margin {} must be finite",
+            options.spread_margin
+        )));
+    }
+    if let MeanStart::Given(start) = &options.start {
+        if start.dim() != dim {
+            return Err(StatsError::InvalidOption(
+                "the given start differs in dimension from the samples".into(),
+            ));
+        }
+        start
+            .validate()
+            .map_err(|e| StatsError::InvalidOption(format!("the given start is not valid: {e}")))?;
+    }
+    Ok(())
 }
 
 /// The samples whose relative element from the mean is within `margin` of
@@ -353,6 +392,7 @@ pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
     use lie_groups::Power;
     check_samples(samples)?;
     let weights = normalized_weights::<Power<G>>(samples.len(), weights)?;
+    check_options(options, samples[0].dim())?;
     let factors = samples[0].len();
     let factor_options = |t: usize| MeanOptions::<G> {
         start: match &options.start {

@@ -123,7 +123,12 @@ impl<G: LieGroup> Pga<G> {
                     "the given mean differs in dimension from the samples".into(),
                 ));
             }
-            Some(mean) => mean.clone(),
+            Some(mean) => {
+                mean.validate().map_err(|e| {
+                    StatsError::InvalidOption(format!("the given mean is not valid: {e}"))
+                })?;
+                mean.clone()
+            }
             None => karcher_mean(samples, None, &options.mean_options)?.mean,
         };
         let (n, d) = (samples.len(), mean.dim());
@@ -143,6 +148,14 @@ impl<G: LieGroup> Pga<G> {
         let total: f64 = (0..d)
             .map(|j| (0..n).map(|i| y[(i, j)] * y[(i, j)]).sum::<f64>())
             .sum();
+        if !total.is_finite() {
+            let sample = (0..n)
+                .find(|&i| (0..d).any(|j| !(y[(i, j)] * y[(i, j)]).is_finite()))
+                .unwrap_or(0);
+            return Err(StatsError::InvalidInput(format!(
+                "sample {sample} is too far from the mean: its squared tangent overflows"
+            )));
+        }
         let decomposition = Decomposition::new(&y)?;
         let values = &decomposition.values;
         // Numerical rank: directions with variance above rounding.
@@ -337,7 +350,9 @@ impl<G: LieGroup> Pga<G> {
     ///
     /// # Errors
     /// [`StatsError::InvalidSample`] for an invalid element,
-    /// [`StatsError::DimensionMismatch`] for one of another size.
+    /// [`StatsError::DimensionMismatch`] for one of another size,
+    /// [`StatsError::InvalidInput`] for one so far from the mean that its
+    /// coefficients overflow.
     pub fn project(&self, element: &G) -> Result<Vec<G::Scalar>, StatsError<G>> {
         if element.dim() != self.mean.dim() {
             return Err(StatsError::DimensionMismatch {
@@ -350,11 +365,12 @@ impl<G: LieGroup> Pga<G> {
             .validate()
             .map_err(|source| StatsError::InvalidSample { index: 0, source })?;
         let x = self.mean.between(element).log();
-        Ok(self
+        let coefficients: Vec<G::Scalar> = self
             .components
             .iter()
             .map(|v| self.metric.inner(&self.mean, &x, v))
-            .collect())
+            .collect();
+        finite_coefficients(coefficients, 0)
     }
 
     /// The directions as matrices, built once, for projecting and
@@ -381,8 +397,9 @@ impl<G: LieGroup> Pga<G> {
     /// The element `mu exp(sum_k a_k V_k)` for the first `a.len()` directions.
     ///
     /// # Errors
-    /// [`StatsError::InvalidInput`] for more coefficients than directions or
-    /// a non-finite one.
+    /// [`StatsError::InvalidInput`] for more coefficients than directions, a
+    /// non-finite one, or coefficients so large that the element leaves the
+    /// floating-point range.
     pub fn synthesize(&self, coefficients: &[G::Scalar]) -> Result<G, StatsError<G>> {
         if coefficients.len() > self.components.len() {
             return Err(StatsError::InvalidInput(format!(
@@ -402,7 +419,7 @@ impl<G: LieGroup> Pga<G> {
             .fold(G::Tangent::zeros(self.mean.dim()), |sum, (&a, v)| {
                 sum + v.clone() * a
             });
-        Ok(self.mean.compose(&G::exp(&x)))
+        synthesized(self.mean.compose(&G::exp(&x)), 0)
     }
 
     /// The element rebuilt from its first `k` coefficients.
@@ -413,6 +430,30 @@ impl<G: LieGroup> Pga<G> {
         let coefficients = self.project(element)?;
         self.synthesize(&coefficients[..k.min(coefficients.len())])
     }
+}
+
+/// The coefficients of element `index`, if they are finite.
+fn finite_coefficients<G: LieGroup>(
+    coefficients: Vec<G::Scalar>,
+    index: usize,
+) -> Result<Vec<G::Scalar>, StatsError<G>> {
+    if coefficients.iter().all(|a| a.is_finite()) {
+        Ok(coefficients)
+    } else {
+        Err(StatsError::InvalidInput(format!(
+            "element {index} is so far from the mean that its coefficients overflow"
+        )))
+    }
+}
+
+/// The synthesized element `index`, if it is valid.
+fn synthesized<G: LieGroup>(element: G, index: usize) -> Result<G, StatsError<G>> {
+    element.validate().map_err(|e| {
+        StatsError::InvalidInput(format!(
+            "coefficient list {index} leaves the floating-point range: {e}"
+        ))
+    })?;
+    Ok(element)
 }
 
 /// The eigen-decomposition of `Y^T Y`, by the route that factors the smaller
@@ -528,11 +569,12 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 }
             }
             let coefficients = x.as_ref() * self.weighted.as_ref();
-            out.extend((0..block.len()).map(|i| {
-                (0..k)
+            for i in 0..block.len() {
+                let row = (0..k)
                     .map(|c| G::Scalar::constant(coefficients[(i, c)]))
-                    .collect()
-            }));
+                    .collect();
+                out.push(finite_coefficients(row, b * BLOCK + i)?);
+            }
         }
         Ok(out)
     }
@@ -545,19 +587,21 @@ impl<G: LieGroup> PgaBatch<'_, G> {
     pub fn synthesize(&self, coefficients: &[&[G::Scalar]]) -> Result<Vec<G>, StatsError<G>> {
         let (d, k) = (self.directions.nrows(), self.directions.ncols());
         let mut out = Vec::with_capacity(coefficients.len());
-        for block in coefficients.chunks(BLOCK) {
+        for (b, block) in coefficients.chunks(BLOCK).enumerate() {
             let mut a = Mat::<f64>::zeros(k, block.len());
             for (i, c) in block.iter().enumerate() {
                 if c.len() > k {
                     return Err(StatsError::InvalidInput(format!(
-                        "{} coefficients for {k} directions",
+                        "list {}: {} coefficients for {k} directions",
+                        b * BLOCK + i,
                         c.len()
                     )));
                 }
                 for (j, v) in c.iter().enumerate() {
                     if !v.is_finite() {
                         return Err(StatsError::InvalidInput(format!(
-                            "coefficient {j} is not finite"
+                            "list {}: coefficient {j} is not finite",
+                            b * BLOCK + i
                         )));
                     }
                     a[(j, i)] = v.as_f64();
@@ -567,11 +611,11 @@ impl<G: LieGroup> PgaBatch<'_, G> {
             for i in 0..block.len() {
                 let tangent: Vec<G::Scalar> =
                     (0..d).map(|j| G::Scalar::constant(x[(j, i)])).collect();
-                out.push(
-                    self.pga
-                        .mean
-                        .compose(&G::exp(&G::Tangent::from_slice(&tangent))),
-                );
+                let element = self
+                    .pga
+                    .mean
+                    .compose(&G::exp(&G::Tangent::from_slice(&tangent)));
+                out.push(synthesized(element, b * BLOCK + i)?);
             }
         }
         Ok(out)

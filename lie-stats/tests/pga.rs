@@ -37,7 +37,7 @@ macro_rules! pga_laws {
                     }
                     let sum: f64 = pga.eigenvalues().iter().sum();
                     prop_assert!((sum - pga.total_variance()).abs() < 1e-9 * pga.total_variance().max(1.0));
-                    let direct = total_variance(pga.mean(), &samples, &Metric::frobenius());
+                    let direct = total_variance(pga.mean(), &samples, &Metric::frobenius()).unwrap();
                     prop_assert!((direct - pga.total_variance()).abs() < 1e-9 * direct.max(1.0));
                 }
 

@@ -198,6 +198,40 @@ pub fn scalar<T: Real>() -> BoxedStrategy<T> {
     (-10.0f64..10.0).prop_map(T::constant).boxed()
 }
 
+/// A number that is not finite: NaN, `+inf` or `-inf`, to feed into an
+/// argument that must be checked.
+///
+/// # Example
+///
+/// ```
+/// use proptest::strategy::{Strategy, ValueTree};
+/// use proptest::test_runner::TestRunner;
+/// let mut runner = TestRunner::deterministic();
+/// let x = lie_groups::testing::strategies::non_finite::<f64>().new_tree(&mut runner).unwrap().current();
+/// assert!(!x.is_finite());
+/// ```
+pub fn non_finite<T: Real>() -> BoxedStrategy<T> {
+    prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)]
+        .prop_map(T::constant)
+        .boxed()
+}
+
+/// `x` with coordinate `index % x.dim()` replaced by `value`: one poisoned
+/// argument position at a time.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::testing::strategies::poisoned;
+/// let x = poisoned(nalgebra::Vector3::new(1.0, 2.0, 3.0), 4, f64::NAN);
+/// assert!(x[1].is_nan() && x[0] == 1.0 && x[2] == 3.0);
+/// ```
+pub fn poisoned<T: Real, V: TangentVector<T>>(mut x: V, index: usize, value: T) -> V {
+    let n = x.dim();
+    x.as_mut_slice()[index % n] = value;
+    x
+}
+
 /// The element strategy of the four kinds a law suite samples: `uniform`
 /// elements, `exp` of `N(0, 1)` tangents, `exp` of `N(0, 1e-14)` tangents
 /// (near the identity) and `exp` of the `hard` tangents.

@@ -126,24 +126,70 @@ impl Target {
     /// Reads a `.target` or gzipped `.target.gz` file.
     ///
     /// # Errors
-    /// [`MakeHumanError::Io`] or [`MakeHumanError::Parse`].
+    /// [`MakeHumanError::Io`] or [`MakeHumanError::Parse`], as
+    /// [`Target::from_bytes`].
     pub fn read(path: &Path) -> Result<Target, MakeHumanError> {
-        let io = |source| MakeHumanError::Io {
+        let bytes = std::fs::read(path).map_err(|source| MakeHumanError::Io {
             path: path.to_path_buf(),
             source,
+        })?;
+        Target::from_bytes(&bytes, path)
+    }
+
+    /// Parses the bytes of a target file: gzipped when `path` ends in `.gz`,
+    /// plain UTF-8 text otherwise. `path` only names the file in errors and
+    /// says whether it is gzipped.
+    ///
+    /// Decompression stops at [`Target::MAX_TEXT_BYTES`], so that a small
+    /// gzip bomb cannot exhaust memory.
+    ///
+    /// # Errors
+    /// [`MakeHumanError::Io`] (`InvalidData`) for a corrupt gzip stream, text
+    /// that is not UTF-8, or text longer than the cap;
+    /// [`MakeHumanError::Parse`] naming the line of a malformed record.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::makehuman::Target;
+    /// let plain = Target::from_bytes(b"5 0.5 0 0\n", "a.target".as_ref())?;
+    /// assert_eq!(plain.indices, vec![5]);
+    /// assert!(Target::from_bytes(b"not gzip", "a.target.gz".as_ref()).is_err());
+    /// # Ok::<(), lie_shapes::makehuman::MakeHumanError>(())
+    /// ```
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Target, MakeHumanError> {
+        let invalid = |message: String| MakeHumanError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidData, message),
         };
-        let bytes = std::fs::read(path).map_err(io)?;
-        let mut text = String::new();
-        if path.extension().is_some_and(|e| e == "gz") {
-            flate2::read::GzDecoder::new(&bytes[..])
-                .read_to_string(&mut text)
-                .map_err(io)?;
+        let text = if path.extension().is_some_and(|e| e == "gz") {
+            let mut decoded = Vec::new();
+            flate2::read::GzDecoder::new(bytes)
+                .take(Target::MAX_TEXT_BYTES + 1)
+                .read_to_end(&mut decoded)
+                .map_err(|e| invalid(e.to_string()))?;
+            if decoded.len() as u64 > Target::MAX_TEXT_BYTES {
+                return Err(invalid(format!(
+                    "decompresses to more than {} bytes",
+                    Target::MAX_TEXT_BYTES
+                )));
+            }
+            String::from_utf8(decoded).map_err(|e| invalid(e.to_string()))?
         } else {
-            text = String::from_utf8(bytes)
-                .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
-        }
+            if bytes.len() as u64 > Target::MAX_TEXT_BYTES {
+                return Err(invalid(format!(
+                    "longer than {} bytes",
+                    Target::MAX_TEXT_BYTES
+                )));
+            }
+            String::from_utf8(bytes.to_vec()).map_err(|e| invalid(e.to_string()))?
+        };
         Target::parse(&text, path)
     }
+
+    /// The longest target text accepted (64 MiB; MakeHuman's largest is
+    /// under 0.5 MB).
+    pub const MAX_TEXT_BYTES: u64 = 64 << 20;
 
     fn add_to(&self, vertices: &mut [Vector3<f64>], weight: f64) {
         for (&i, d) in self.indices.iter().zip(&self.offsets) {

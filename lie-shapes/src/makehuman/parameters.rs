@@ -171,7 +171,7 @@ impl BodyParameters {
     }
 
     /// Checks the ranges: sliders in `[0, 1]`, races `>= 0` with a positive
-    /// sum, measurement modifiers in `[-1, 1]`, all finite.
+    /// sum, measurement modifiers in `[-1, 1]`, years finite and `>= 0`.
     pub(crate) fn check(&self, body: usize) -> Result<(), MakeHumanError> {
         let bad = |message: String| Err(MakeHumanError::BadParameter { body, message });
         let sliders = [
@@ -188,6 +188,9 @@ impl BodyParameters {
             if !(0.0..=1.0).contains(&value) {
                 return bad(format!("{name} = {value} is outside [0, 1]"));
             }
+        }
+        if !(self.years.is_finite() && self.years >= 0.0) {
+            return bad(format!("years = {} must be finite and >= 0", self.years));
         }
         let races = [self.african, self.asian, self.caucasian];
         if races.iter().any(|r| !(r.is_finite() && *r >= 0.0)) || races.iter().sum::<f64>() <= 0.0 {
@@ -392,7 +395,9 @@ pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, 
 /// a temporary file and a rename.
 ///
 /// # Errors
-/// [`MakeHumanError::Io`].
+/// [`MakeHumanError::BadParameter`] for a row out of range or non-finite
+/// (it would not read back) or whose measurement columns differ from the
+/// first row's; [`MakeHumanError::Io`].
 ///
 /// # Example
 ///
@@ -417,6 +422,22 @@ pub fn write_parameters(path: &Path, table: &[BodyParameters]) -> Result<(), Mak
     }
     out.push('\n');
     for (id, p) in table.iter().enumerate() {
+        // What is written must read back: valid values, the first row's columns.
+        p.check(id)?;
+        let same_columns = table.first().is_some_and(|first| {
+            first.measures.len() == p.measures.len()
+                && first
+                    .measures
+                    .iter()
+                    .zip(&p.measures)
+                    .all(|(a, b)| a.0 == b.0)
+        });
+        if !same_columns {
+            return Err(MakeHumanError::BadParameter {
+                body: id,
+                message: "its measurement columns differ from the first row's".into(),
+            });
+        }
         let values = [
             p.gender,
             p.age,
