@@ -176,7 +176,9 @@ impl DeformationTemplate {
     /// # Errors
     /// [`DeformationError::SizeMismatch`] when the factor count differs from
     /// the template's triangle count, [`DeformationError::InvalidElement`]
-    /// naming a triangle whose element is not valid,
+    /// naming a triangle whose element has a non-finite entry or a `V` or
+    /// `S` that is not positive (a finite rotation matrix is trusted to be
+    /// one, as [`lie_groups::SO3::from_matrix_unchecked`] promises),
     /// [`DeformationError::NonFinite`] naming one whose matrix overflows.
     pub fn decode(&self, deformation: &Power<GT>) -> Result<Vec<Matrix3<f64>>, DeformationError> {
         if deformation.len() != self.canonical.len() {
@@ -188,17 +190,21 @@ impl DeformationTemplate {
         }
         let factors = deformation.factors();
         try_map(factors.len(), |t| {
-            factors[t]
-                .validate()
-                .map_err(|source| DeformationError::InvalidElement {
+            let g = &factors[t];
+            let q = deformation_matrix(&self.canonical[t], g);
+            // Non-finite factors give non-finite matrices, and V or S of 0 is
+            // the other way an element goes wrong: a cheap test on the good
+            // path, the element's full check only to name what failed.
+            let positive = g.affine().v() > 0.0 && g.scale().scale() > 0.0;
+            if positive && q.iter().all(|v| v.is_finite()) {
+                return Ok(q);
+            }
+            match g.validate() {
+                Err(source) => Err(DeformationError::InvalidElement {
                     triangle: t,
                     source,
-                })?;
-            let q = deformation_matrix(&self.canonical[t], &factors[t]);
-            if q.iter().all(|v| v.is_finite()) {
-                Ok(q)
-            } else {
-                Err(DeformationError::NonFinite { triangle: t })
+                }),
+                Ok(()) => Err(DeformationError::NonFinite { triangle: t }),
             }
         })
     }

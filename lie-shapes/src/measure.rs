@@ -95,6 +95,23 @@ impl Landmarks {
     /// # Errors
     /// [`MeshError::Invalid`] when a landmark is out of range for `mesh`
     /// (a mesh of another topology).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Landmarks, Mesh};
+    /// use nalgebra::Vector3;
+    /// let tetrahedron = Mesh::new(
+    ///     vec![Vector3::zeros(), Vector3::x(), Vector3::z(), Vector3::y() * 2.0],
+    ///     vec![[0, 1, 2], [0, 3, 1], [1, 3, 2], [0, 2, 3]],
+    /// )?;
+    /// let landmarks = Landmarks::from_template(&tetrahedron);
+    /// assert_eq!(landmarks.top, 3);
+    /// assert!((landmarks.measure(&tetrahedron)?.values[0] - 2.0).abs() < 1e-12); // stature
+    /// let triangle = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+    /// assert!(landmarks.measure(&triangle).is_err()); // it has no vertex 3
+    /// # Ok::<(), lie_shapes::MeshError>(())
+    /// ```
     pub fn measure(&self, mesh: &Mesh) -> Result<Measurements, MeshError> {
         let v = mesh.vertices();
         let landmarks = [

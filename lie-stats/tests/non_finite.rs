@@ -228,6 +228,10 @@ proptest! {
         assert_eq!(invalid_sample(karcher_mean_of_power(&bad, None, &MeanOptions::default())), i);
         let options = MeanOptions { tolerance: value, ..MeanOptions::default() };
         assert!(is_invalid_option(&karcher_mean_of_power(&samples, None, &options)));
+        // A start with fewer factors than the samples (this used to panic).
+        let short = Power::new(samples[0].factors()[..1].to_vec());
+        let options = MeanOptions { start: MeanStart::Given(short), ..MeanOptions::default() };
+        assert!(is_invalid_option(&karcher_mean_of_power(&samples, None, &options)));
     }
 
     #[test]
