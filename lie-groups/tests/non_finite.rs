@@ -193,6 +193,19 @@ proptest! {
     }
 
     #[test]
+    fn scalar_helpers_propagate(value in non_finite::<f64>()) {
+        use lie_groups::Real;
+        let (s, c) = value.sin_and_cos();
+        assert!(s.is_nan() && c.is_nan());
+        let (s, c) = (value as f32).sin_and_cos();
+        assert!(s.is_nan() && c.is_nan());
+        assert!(!f32::constant(value).is_finite() && !Real::as_f64(value).is_finite());
+        let q = lie_groups::testing::strategies::rotation_from_quaternion(value, 0.0, 0.0, 1.0);
+        assert!(!q.iter().all(|v| v.is_finite()));
+        assert!(SO3::from_matrix(q).is_err());
+    }
+
+    #[test]
     fn actions_propagate(
         r in SO3::<f64>::uniform(),
         a in GA::<f64>::uniform(),
