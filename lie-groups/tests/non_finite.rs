@@ -10,7 +10,7 @@
 use lie_groups::testing::Sampled;
 use lie_groups::testing::strategies::{non_finite, poisoned};
 use lie_groups::{
-    FixedLieGroup, GA, GS, GT, LieError, LieGroup, Metric, Power, Rn, SO3, SquareMatrix,
+    FixedLieGroup, GA, GS, GT, LieError, LieGroup, Metric, Power, Real, Rn, SO3, SquareMatrix,
     TangentVector,
 };
 use nalgebra::{DVector, Matrix3, Vector2, Vector3};
@@ -27,9 +27,13 @@ fn is_non_finite(e: &LieError) -> bool {
     }
 }
 
-fn entries<M: SquareMatrix<f64>>(m: &M) -> Vec<f64> {
+fn entries<T: Real, M: SquareMatrix<T>>(m: &M) -> Vec<f64> {
     let n = m.size();
-    (0..n * n).map(|k| m.entry(k / n, k % n)).collect()
+    (0..n * n).map(|k| m.entry(k / n, k % n).as_f64()).collect()
+}
+
+fn coordinates<T: Real, V: TangentVector<T>>(x: &V) -> Vec<f64> {
+    x.as_slice().iter().map(|c| c.as_f64()).collect()
 }
 
 /// An unchecked map's output on a poisoned input either is not finite, or
@@ -43,8 +47,9 @@ fn propagates_or_ignores(poisoned_output: &[f64], clean_output: &[f64], what: &s
     );
 }
 
-/// Every map of `G` that takes a tangent, with coordinate `index` poisoned.
-fn check_tangent_maps<G: LieGroup<Scalar = f64>>(clean: G::Tangent, index: usize, value: f64) {
+/// Every map of `G` that takes a tangent, with coordinate `index` poisoned
+/// (for either scalar type).
+fn check_tangent_maps<G: LieGroup>(clean: G::Tangent, index: usize, value: G::Scalar) {
     let bad = poisoned(clean.clone(), index, value);
     let error = G::try_exp(&bad).expect_err("try_exp accepted a non-finite tangent");
     assert!(is_non_finite(&error), "try_exp: {error:?}");
@@ -61,13 +66,13 @@ fn check_tangent_maps<G: LieGroup<Scalar = f64>>(clean: G::Tangent, index: usize
     }
     propagates_or_ignores(&entries(&G::hat(&bad)), &entries(&G::hat(&clean)), "hat");
     propagates_or_ignores(
-        &jacobian_entries::<G>(G::right_jacobian(&bad)),
-        &jacobian_entries::<G>(G::right_jacobian(&clean)),
+        &entries(&G::right_jacobian(&bad)),
+        &entries(&G::right_jacobian(&clean)),
         "right_jacobian",
     );
     propagates_or_ignores(
-        &jacobian_entries::<G>(G::left_jacobian(&bad)),
-        &jacobian_entries::<G>(G::left_jacobian(&clean)),
+        &entries(&G::left_jacobian(&bad)),
+        &entries(&G::left_jacobian(&clean)),
         "left_jacobian",
     );
     // vee with one poisoned matrix entry.
@@ -75,18 +80,14 @@ fn check_tangent_maps<G: LieGroup<Scalar = f64>>(clean: G::Tangent, index: usize
     let n = matrix.size();
     matrix.set_entry(index / n % n, index % n, value);
     propagates_or_ignores(
-        G::vee(&matrix).as_slice(),
-        G::vee(&G::hat(&clean)).as_slice(),
+        &coordinates(&G::vee(&matrix)),
+        &coordinates(&G::vee(&G::hat(&clean))),
         "vee",
     );
     // The metric's norm of a poisoned tangent.
     let g = G::exp(&clean);
-    let norm = Metric::frobenius().norm(&g, &bad);
+    let norm = Metric::frobenius().norm(&g, &bad).as_f64();
     assert!(!norm.is_finite(), "norm of a non-finite tangent: {norm}");
-}
-
-fn jacobian_entries<G: LieGroup<Scalar = f64>>(j: G::Jacobian) -> Vec<f64> {
-    entries(&j)
 }
 
 /// The maps that take an element and a scalar, with `t` non-finite, and
@@ -150,6 +151,20 @@ proptest! {
     }
 
     #[test]
+    fn f32_maps(
+        w in SO3::<f32>::tangents_for_test(),
+        a in GA::<f32>::tangents_for_test(),
+        x in GT::<f32>::tangents_for_test(),
+        index in 0usize..36,
+        value in non_finite::<f32>(),
+    ) {
+        check_tangent_maps::<SO3<f32>>(w, index, value);
+        check_tangent_maps::<GA<f32>>(a, index, value);
+        check_tangent_maps::<GS<f32>>(nalgebra::Vector1::new(0.5), 0, value);
+        check_tangent_maps::<GT<f32>>(x, index, value);
+    }
+
+    #[test]
     fn element_maps(
         (a, b) in (SO3::<f64>::uniform(), SO3::<f64>::uniform()),
         (c, d) in (GA::<f64>::uniform(), GA::<f64>::uniform()),
@@ -194,7 +209,6 @@ proptest! {
 
     #[test]
     fn scalar_helpers_propagate(value in non_finite::<f64>()) {
-        use lie_groups::Real;
         let (s, c) = value.sin_and_cos();
         assert!(s.is_nan() && c.is_nan());
         let (s, c) = (value as f32).sin_and_cos();
