@@ -118,6 +118,8 @@ proptest! {
         edges[triangle][entry % 3][entry / 3] = value;
         assert!(reconstructor.reconstruct_from_edges(&edges).is_err());
         let smooth = RegularizedGradients::new(&mesh).unwrap();
+        let short = smooth.roughness(&matrices[..triangle]);
+        assert!(matches!(short, Err(DeformationError::SizeMismatch { expected: 8, .. })), "{short:?}");
         let roughness = smooth.roughness(&matrices);
         assert!(
             matches!(roughness, Err(DeformationError::NonFinite { triangle: t }) if t == triangle),
