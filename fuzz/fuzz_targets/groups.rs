@@ -9,7 +9,7 @@
 mod numbers;
 
 use libfuzzer_sys::fuzz_target;
-use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, Rn, SO3, TangentVector};
+use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, Rn, SO3, SquareMatrix, TangentVector};
 use nalgebra::{DVector, Matrix3, Vector2, Vector3, Vector6};
 use numbers::numbers;
 
@@ -35,34 +35,15 @@ fn exercise<G: LieGroup<Scalar = f64>>(x: &G::Tangent, point: &G::Point, t: f64)
     let Ok(again) = G::try_exp(&back) else {
         return;
     };
-    let (m, m_again) = (g.matrix(), again.matrix());
-    let size = m
-        .as_slice_of_entries()
-        .iter()
-        .fold(1.0_f64, |a, v| a.max(v.abs()));
-    let gap = m
-        .as_slice_of_entries()
-        .iter()
-        .zip(m_again.as_slice_of_entries())
-        .fold(0.0_f64, |a, (p, q)| a.max((p - q).abs()));
+    let (m, m_again) = (g.matrix().to_dmatrix(), again.matrix().to_dmatrix());
+    let size = m.amax().max(1.0);
+    let gap = (&m - &m_again).amax();
     // Relative to the element's size and to how far exp(log) had to reach.
     let reach = back.as_slice().iter().fold(1.0_f64, |a, v| a.max(v.abs()));
     assert!(
         gap <= 1e-9 * size * reach,
         "exp(log g) != g: gap {gap:e}, size {size:e}, tangent {back:?}"
     );
-}
-
-/// Matrices as a flat slice of entries, for the generic comparison above.
-trait Entries {
-    fn as_slice_of_entries(&self) -> Vec<f64>;
-}
-
-impl<M: lie_groups::SquareMatrix<f64>> Entries for M {
-    fn as_slice_of_entries(&self) -> Vec<f64> {
-        let n = self.size();
-        (0..n * n).map(|k| self.entry(k / n, k % n)).collect()
-    }
 }
 
 fuzz_target!(|data: &[u8]| {

@@ -28,8 +28,7 @@ fn is_non_finite(e: &LieError) -> bool {
 }
 
 fn entries<T: Real, M: SquareMatrix<T>>(m: &M) -> Vec<f64> {
-    let n = m.size();
-    (0..n * n).map(|k| m.entry(k / n, k % n).as_f64()).collect()
+    m.to_dmatrix().iter().map(|v| v.as_f64()).collect()
 }
 
 fn coordinates<T: Real, V: TangentVector<T>>(x: &V) -> Vec<f64> {

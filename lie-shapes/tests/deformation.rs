@@ -239,12 +239,8 @@ fn the_makehuman_body_round_trips_exactly() {
 #[test]
 fn fuzz_regression_tiny_template_gives_a_valid_rotation() {
     use lie_groups::LieGroup;
-    // The crash input, as hex.
-    let hex = "0a0500000000000005009e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e9e000000000000";
-    let input: Vec<u8> = (0..hex.len())
-        .step_by(2)
-        .map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap())
-        .collect();
+    // The crash input, kept in the fuzz target's seed corpus.
+    let input: &[u8] = include_bytes!("../../fuzz/corpus/deformation/crash_tiny_template");
     let x: Vec<f64> = input
         .chunks_exact(8)
         .map(|c| f64::from_le_bytes(c.try_into().unwrap()))

@@ -324,16 +324,26 @@ fn check_options<G: LieGroup>(options: &MeanOptions<G>, dim: usize) -> Result<()
         )));
     }
     if let MeanStart::Given(start) = &options.start {
-        if start.dim() != dim {
-            return Err(StatsError::InvalidOption(
-                "the given start differs in dimension from the samples".into(),
-            ));
-        }
-        start
-            .validate()
-            .map_err(|e| StatsError::InvalidOption(format!("the given start is not valid: {e}")))?;
+        check_given(start, dim, "start")?;
     }
     Ok(())
+}
+
+/// An element the caller gave as an option (a start, a mean): it must be
+/// valid and of the samples' dimension `dim`.
+pub(crate) fn check_given<G: LieGroup>(
+    element: &G,
+    dim: usize,
+    what: &str,
+) -> Result<(), StatsError<G>> {
+    if element.dim() != dim {
+        return Err(StatsError::InvalidOption(format!(
+            "the given {what} differs in dimension from the samples"
+        )));
+    }
+    element
+        .validate()
+        .map_err(|e| StatsError::InvalidOption(format!("the given {what} is not valid: {e}")))
 }
 
 /// The samples whose relative element from the mean is within `margin` of

@@ -1,7 +1,7 @@
 //! Geodesic paths, distance matrices and the total variance.
 
 use crate::StatsError;
-use crate::mean::check_samples;
+use crate::mean::{check_given, check_samples};
 use lie_groups::{LieGroup, Metric, Real};
 use nalgebra::{ComplexField, DMatrix};
 use num_traits::Zero;
@@ -120,17 +120,11 @@ pub fn total_variance<G: LieGroup>(
     samples: &[G],
     metric: &Metric<G::Scalar>,
 ) -> Result<G::Scalar, StatsError<G>> {
-    mean.validate()
-        .map_err(|e| StatsError::InvalidOption(format!("the mean is not valid: {e}")))?;
+    check_given(mean, samples.first().map_or(mean.dim(), G::dim), "mean")?;
     if samples.is_empty() {
         return Ok(G::Scalar::zero());
     }
     check_samples(samples)?;
-    if samples[0].dim() != mean.dim() {
-        return Err(StatsError::InvalidOption(
-            "the mean differs in dimension from the samples".into(),
-        ));
-    }
     let sum = samples.iter().fold(G::Scalar::zero(), |acc, p| {
         let d = mean.distance_with(p, metric);
         acc + d * d

@@ -1,7 +1,7 @@
 //! Principal geodesic analysis, linearized: PCA of the samples' tangents at
 //! the mean, in the metric's inner product.
 
-use crate::mean::check_samples;
+use crate::mean::{check_given, check_samples};
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::Mat;
 use lie_groups::{LieGroup, Metric, Real, TangentVector};
@@ -118,15 +118,8 @@ impl<G: LieGroup> Pga<G> {
             )));
         }
         let mean = match &options.mean {
-            Some(mean) if mean.dim() != samples[0].dim() => {
-                return Err(StatsError::InvalidOption(
-                    "the given mean differs in dimension from the samples".into(),
-                ));
-            }
             Some(mean) => {
-                mean.validate().map_err(|e| {
-                    StatsError::InvalidOption(format!("the given mean is not valid: {e}"))
-                })?;
+                check_given(mean, samples[0].dim(), "mean")?;
                 mean.clone()
             }
             None => karcher_mean(samples, None, &options.mean_options)?.mean,

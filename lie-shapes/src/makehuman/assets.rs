@@ -162,7 +162,7 @@ impl Target {
             path: path.to_path_buf(),
             source: std::io::Error::new(std::io::ErrorKind::InvalidData, message),
         };
-        let text = if path.extension().is_some_and(|e| e == "gz") {
+        let text: std::borrow::Cow<'_, str> = if path.extension().is_some_and(|e| e == "gz") {
             let mut decoded = Vec::new();
             flate2::read::GzDecoder::new(bytes)
                 .take(Target::MAX_TEXT_BYTES + 1)
@@ -174,7 +174,9 @@ impl Target {
                     Target::MAX_TEXT_BYTES
                 )));
             }
-            String::from_utf8(decoded).map_err(|e| invalid(e.to_string()))?
+            String::from_utf8(decoded)
+                .map_err(|e| invalid(e.to_string()))?
+                .into()
         } else {
             if bytes.len() as u64 > Target::MAX_TEXT_BYTES {
                 return Err(invalid(format!(
@@ -182,7 +184,9 @@ impl Target {
                     Target::MAX_TEXT_BYTES
                 )));
             }
-            String::from_utf8(bytes.to_vec()).map_err(|e| invalid(e.to_string()))?
+            std::str::from_utf8(bytes)
+                .map_err(|e| invalid(e.to_string()))?
+                .into()
         };
         Target::parse(&text, path)
     }
