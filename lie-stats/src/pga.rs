@@ -444,12 +444,15 @@ impl<G: LieGroup> Pga<G> {
                 "coefficient {k} is not finite"
             )));
         }
-        let x = coefficients
-            .iter()
-            .zip(&self.components)
-            .fold(G::Tangent::zeros(self.mean.dim()), |sum, (&a, v)| {
-                sum + v.clone() * a
-            });
+        // Accumulated in place: a sum of owned vectors would copy every
+        // direction once per coefficient.
+        let mut x = G::Tangent::zeros(self.mean.dim());
+        let sum = x.as_mut_slice();
+        for (&a, v) in coefficients.iter().zip(&self.components) {
+            for (s, &c) in sum.iter_mut().zip(v.as_slice()) {
+                *s += c * a;
+            }
+        }
         synthesized(self.mean.compose(&G::exp(&x)), 0)
     }
 

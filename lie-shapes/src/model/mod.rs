@@ -545,15 +545,61 @@ impl ShapeModel {
     /// # Errors
     /// As [`ShapeModel::synthesize`].
     pub fn synthesize_many(&self, coefficients: &[&[f64]]) -> Result<Vec<Mesh>, ModelError> {
+        self.synthesize_many_with(coefficients, |_, _, mesh| Ok::<_, ModelError>(mesh))
+    }
+
+    /// [`ShapeModel::synthesize_many`], handing each mesh to `measure` with
+    /// its index and its per-triangle matrices as it is made, so that what
+    /// needs both (an orientation check, say) decodes nothing twice and no
+    /// mesh has to be kept.
+    ///
+    /// # Errors
+    /// As [`ShapeModel::synthesize`], converted into `E`, and the first error
+    /// of `measure` (in index order).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Encoding, Mesh, ModelError, ModelOptions, ShapeModel};
+    /// use lie_stats::ComponentCount;
+    /// use nalgebra::Vector3;
+    /// let template = Mesh::new(
+    ///     vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
+    ///     vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    /// )?;
+    /// let stretched = |s: f64| template.with_vertices(
+    ///     template.vertices().iter().map(|v| Vector3::new(s * v.x, v.y, v.z)).collect(),
+    /// );
+    /// let meshes = vec![stretched(1.0)?, stretched(1.5)?, stretched(2.0)?];
+    /// let options = ModelOptions::new(Encoding::Lie, ComponentCount::Count(1));
+    /// let model = ShapeModel::fit_with(&template, &meshes, &options)?;
+    /// let lists: [&[f64]; 2] = [&[], &[1.0]];
+    /// let triangles = model.synthesize_many_with(&lists, |i, matrices, mesh| {
+    ///     assert_eq!(matrices.len(), mesh.triangle_count());
+    ///     Ok::<_, ModelError>((i, mesh.triangle_count()))
+    /// })?;
+    /// assert_eq!(triangles, [(0, 4), (1, 4)]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn synthesize_many_with<R: Send, E: From<ModelError> + Send>(
+        &self,
+        coefficients: &[&[f64]],
+        measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E> {
         let mut out = Vec::with_capacity(coefficients.len());
         with_statistics!(&self.statistics, p => {
             let batch = p.batch();
-            for chunk in coefficients.chunks(BATCH) {
-                let elements = batch.synthesize(chunk)?;
-                let meshes = try_map_each(&elements, |_, g| {
-                    Ok::<_, ModelError>(self.reconstructor.reconstruct(&g.matrices(&self.encoder)?)?)
+            for (b, chunk) in coefficients.chunks(BATCH).enumerate() {
+                let elements = batch.synthesize(chunk).map_err(ModelError::from)?;
+                let measured = try_map_each(&elements, |i, g| {
+                    let matrices = g.matrices(&self.encoder)?;
+                    let mesh = self
+                        .reconstructor
+                        .reconstruct(&matrices)
+                        .map_err(ModelError::from)?;
+                    measure(b * BATCH + i, &matrices, mesh)
                 })?;
-                out.extend(meshes);
+                out.extend(measured);
             }
         });
         Ok(out)

@@ -480,32 +480,32 @@ pub(crate) fn run_timed(
         let mut rows = Vec::with_capacity(ks.len());
         let mut flips = Vec::with_capacity(ks.len());
         for &k in &ks {
-            // The mean edge error (mm) of a split's reconstructions, and how many of
-            // their triangles flip orientation (det Q <= 0 or a reversed normal).
-            let measure = |indices: &Vec<usize>| -> Result<(f64, Flips), ExperimentError> {
+            // The mean edge error (mm) of a split's reconstructions and, when asked,
+            // how many of their triangles flip orientation (det Q <= 0 or a
+            // reversed normal), from the same synthesized matrices.
+            let measure = |indices: &Vec<usize>,
+                           count_flips: bool|
+             -> Result<(f64, Flips), ExperimentError> {
                 let prefixes: Vec<&[f64]> =
                     indices.iter().map(|&i| &coefficients[i][..k]).collect();
-                let rebuilt = model.synthesize_many(&prefixes)?;
-                let per_mesh = rebuilt
-                    .par_iter()
-                    .zip(indices)
-                    .map(|(mesh, &i)| -> Result<(f64, Flips), ExperimentError> {
-                        let q = model.matrices(&coefficients[i][..k])?;
-                        let flips = super::orientation_flips(&meshes[i], mesh, Some(&q))?;
-                        Ok((
-                            rms_edge_error_on(&edges, mesh, &meshes[i])?,
-                            (flips.flipped, flips.triangles),
-                        ))
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
+                let per_mesh = model.synthesize_many_with(&prefixes, |j, q, mesh| {
+                    let original = &meshes[indices[j]];
+                    let flips = if count_flips {
+                        let flips = super::orientation_flips(original, &mesh, Some(q))?;
+                        (flips.flipped, flips.triangles)
+                    } else {
+                        (0, 0)
+                    };
+                    Ok::<_, ExperimentError>((rms_edge_error_on(&edges, &mesh, original)?, flips))
+                })?;
                 let total: f64 = per_mesh.iter().map(|m| m.0).sum();
                 let flips = per_mesh
                     .iter()
                     .fold((0, 0), |(f, t), m| (f + m.1.0, t + m.1.1));
                 Ok((total / indices.len() as f64 * mm, flips))
             };
-            let (train_error, _) = measure(&splits[0])?;
-            let (test_error, test_flips) = measure(&splits[1])?;
+            let (train_error, _) = measure(&splits[0], false)?;
+            let (test_error, test_flips) = measure(&splits[1], true)?;
             rows.push((train_error, test_error));
             flips.push(test_flips);
             progress.inc(1);
