@@ -8,6 +8,7 @@ use faer::Mat;
 use lie_groups::{LieGroup, Metric, Real, TangentVector};
 use nalgebra::ComplexField;
 use num_traits::Zero;
+use std::sync::OnceLock;
 
 /// How many principal directions to keep.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -91,6 +92,48 @@ pub struct Pga<G: LieGroup> {
     components: Vec<G::Tangent>,
     eigenvalues: Vec<G::Scalar>,
     total_variance: G::Scalar,
+    batch: BatchCache<G>,
+}
+
+/// What [`Pga::batch`] builds on first use and keeps: the directions as one
+/// matrix, the metric's weights and the mean's inverse. A clone starts
+/// without it and equality ignores it: it is derived from the other fields.
+struct BatchCache<G: LieGroup>(OnceLock<BatchMatrices<G>>);
+
+struct BatchMatrices<G> {
+    /// Column `c` is direction `c`, in `f64`.
+    directions: Mat<f64>,
+    /// The metric's weight of each coordinate at the mean.
+    weights: Vec<f64>,
+    mean_inverse: G,
+}
+
+impl<G: LieGroup> Default for BatchCache<G> {
+    fn default() -> Self {
+        BatchCache(OnceLock::new())
+    }
+}
+
+impl<G: LieGroup> Clone for BatchCache<G> {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+impl<G: LieGroup> PartialEq for BatchCache<G> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl<G: LieGroup> std::fmt::Debug for BatchCache<G> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(if self.0.get().is_some() {
+            "built"
+        } else {
+            "not built"
+        })
+    }
 }
 
 impl<G: LieGroup> Pga<G> {
@@ -218,6 +261,7 @@ impl<G: LieGroup> Pga<G> {
                 .map(|&v| G::Scalar::constant(v))
                 .collect(),
             total_variance: G::Scalar::constant(total),
+            batch: BatchCache::default(),
         })
     }
 
@@ -258,6 +302,7 @@ impl<G: LieGroup> Pga<G> {
             components,
             eigenvalues,
             total_variance,
+            batch: BatchCache::default(),
         })
     }
 
@@ -404,24 +449,27 @@ impl<G: LieGroup> Pga<G> {
         finite_coefficients(coefficients, 0)
     }
 
-    /// The directions as matrices, built once, for projecting and
-    /// synthesizing many elements by matrix products (the same numbers as
-    /// [`Pga::project`] and [`Pga::synthesize`] of each, far faster for many
-    /// elements of a large group: the directions are read once per block of
-    /// elements instead of once per element).
+    /// The directions as matrices, built on the first call and kept, for
+    /// projecting and synthesizing many elements by matrix products (the
+    /// same numbers as [`Pga::project`] and [`Pga::synthesize`] of each, far
+    /// faster for many elements of a large group: the directions are read
+    /// once per block of elements instead of once per element).
     pub fn batch(&self) -> PgaBatch<'_, G> {
-        let (d, k) = (self.mean.dim(), self.components.len());
-        let weights: Vec<f64> = (0..d)
-            .map(|j| self.metric.weight(&self.mean, j).as_f64())
-            .collect();
-        let directions =
-            Mat::<f64>::from_fn(d, k, |j, c| self.components[c].as_slice()[j].as_f64());
-        let weighted = Mat::<f64>::from_fn(d, k, |j, c| weights[j] * directions[(j, c)]);
+        let matrices = self.batch.0.get_or_init(|| {
+            let (d, k) = (self.mean.dim(), self.components.len());
+            BatchMatrices {
+                directions: Mat::<f64>::from_fn(d, k, |j, c| {
+                    self.components[c].as_slice()[j].as_f64()
+                }),
+                weights: (0..d)
+                    .map(|j| self.metric.weight(&self.mean, j).as_f64())
+                    .collect(),
+                mean_inverse: self.mean.inverse(),
+            }
+        });
         PgaBatch {
             pga: self,
-            directions,
-            weighted,
-            mean_inverse: self.mean.inverse(),
+            matrices,
         }
     }
 
@@ -563,9 +611,7 @@ impl Decomposition {
 /// A fitted analysis with its directions as matrices: see [`Pga::batch`].
 pub struct PgaBatch<'a, G: LieGroup> {
     pga: &'a Pga<G>,
-    directions: Mat<f64>,
-    weighted: Mat<f64>,
-    mean_inverse: G,
+    matrices: &'a BatchMatrices<G>,
 }
 
 /// Elements per matrix product.
@@ -577,10 +623,17 @@ impl<G: LieGroup> PgaBatch<'_, G> {
     /// # Errors
     /// As [`Pga::project`], naming the element's index.
     pub fn project(&self, elements: &[G]) -> Result<Vec<Vec<G::Scalar>>, StatsError<G>> {
-        let (d, k) = (self.directions.nrows(), self.directions.ncols());
+        let BatchMatrices {
+            directions,
+            weights,
+            mean_inverse,
+        } = self.matrices;
+        let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(elements.len());
+        // Column i is the weighted tangent of element i: contiguous writes,
+        // one buffer for all blocks.
+        let mut x = Mat::<f64>::zeros(d, BLOCK.min(elements.len()));
         for (b, block) in elements.chunks(BLOCK).enumerate() {
-            let mut x = Mat::<f64>::zeros(block.len(), d);
             for (i, element) in block.iter().enumerate() {
                 let index = b * BLOCK + i;
                 if element.dim() != d {
@@ -593,17 +646,12 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 element
                     .validate()
                     .map_err(|source| StatsError::InvalidSample { index, source })?;
-                for (j, c) in self
-                    .mean_inverse
-                    .compose_log(element)
-                    .as_slice()
-                    .iter()
-                    .enumerate()
-                {
-                    x[(i, j)] = c.as_f64();
+                let tangent = mean_inverse.compose_log(element);
+                for (j, (c, w)) in tangent.as_slice().iter().zip(weights).enumerate() {
+                    x[(j, i)] = c.as_f64() * w;
                 }
             }
-            let coefficients = x.as_ref() * self.weighted.as_ref();
+            let coefficients = x.as_ref().subcols(0, block.len()).transpose() * directions.as_ref();
             for i in 0..block.len() {
                 let row = (0..k)
                     .map(|c| G::Scalar::constant(coefficients[(i, c)]))
@@ -620,10 +668,13 @@ impl<G: LieGroup> PgaBatch<'_, G> {
     /// # Errors
     /// As [`Pga::synthesize`].
     pub fn synthesize(&self, coefficients: &[&[G::Scalar]]) -> Result<Vec<G>, StatsError<G>> {
-        let (d, k) = (self.directions.nrows(), self.directions.ncols());
+        let directions = &self.matrices.directions;
+        let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(coefficients.len());
         for (b, block) in coefficients.chunks(BLOCK).enumerate() {
-            let mut a = Mat::<f64>::zeros(k, block.len());
+            // Only the directions some list of the block uses enter the product.
+            let used = block.iter().map(|c| c.len()).max().unwrap_or(0);
+            let mut a = Mat::<f64>::zeros(used, block.len());
             for (i, c) in block.iter().enumerate() {
                 if c.len() > k {
                     return Err(StatsError::InvalidInput(format!(
@@ -642,14 +693,13 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                     a[(j, i)] = v.as_f64();
                 }
             }
-            let x = self.directions.as_ref() * a.as_ref();
+            let x = directions.as_ref().subcols(0, used) * a.as_ref();
+            let mut tangent = G::Tangent::zeros(d);
             for i in 0..block.len() {
-                let tangent: Vec<G::Scalar> =
-                    (0..d).map(|j| G::Scalar::constant(x[(j, i)])).collect();
-                let element = self
-                    .pga
-                    .mean
-                    .compose(&G::exp(&G::Tangent::from_slice(&tangent)));
+                for (t, &c) in tangent.as_mut_slice().iter_mut().zip(x.col(i).iter()) {
+                    *t = G::Scalar::constant(c);
+                }
+                let element = self.pga.mean.compose(&G::exp(&tangent));
                 out.push(synthesized(element, b * BLOCK + i)?);
             }
         }

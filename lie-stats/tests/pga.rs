@@ -253,6 +253,16 @@ fn batches_give_each_projection_and_synthesis() {
         assert!(pga.synthesize(&c[..3]).unwrap().distance(g) < 1e-12);
     }
     assert!(batch.synthesize(&[&[f64::NAN][..]]).is_err());
+    // Lists of different lengths in one block: each is synthesized from its
+    // own prefix only (the product uses the longest list's directions).
+    let mixed: Vec<&[f64]> = vec![&[], &many[1][..1], &many[2][..5], &many[3][..2]];
+    for (c, g) in mixed.iter().zip(&batch.synthesize(&mixed).unwrap()) {
+        assert!(pga.synthesize(c).unwrap().distance(g) < 1e-12);
+    }
+    // The batch matrices are built once and kept; a clone builds its own.
+    let copy = pga.clone();
+    assert_eq!(copy, pga);
+    assert_eq!(copy.batch().project(&samples).unwrap(), many);
 }
 
 /// Samples of `GT^triangles` spread along a few directions of decreasing

@@ -15,7 +15,7 @@ use crate::{
     Reconstructor, ShapeModel, geodesic_distance, io,
 };
 use clap::{Parser, Subcommand};
-use lie_stats::ComponentCount;
+use lie_stats::{ComponentCount, TangentStorage};
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -59,6 +59,16 @@ fn parse_unit(name: &str) -> Result<LengthUnit, String> {
     })
 }
 
+fn parse_storage(name: &str) -> Result<TangentStorage, String> {
+    match name {
+        "f64" => Ok(TangentStorage::F64),
+        "f32" => Ok(TangentStorage::F32),
+        _ => Err(format!(
+            "unknown tangent storage `{name}` (one of: f64, f32)"
+        )),
+    }
+}
+
 /// The options of the experiment, shared by `reproduce` and `experiment`
 /// (defaults from `ExperimentOptions::default()`).
 #[derive(clap::Args)]
@@ -79,6 +89,9 @@ struct ExperimentArgs {
     #[arg(long, value_delimiter = ',', value_parser = parse_encoding,
           default_value = "regularized,sumner-popovic,lie-matrices,lie")]
     methods: Vec<Encoding>,
+    /// How the fits store the samples' tangent data: f64, or f32 (half the fits' memory).
+    #[arg(long, value_parser = parse_storage, default_value = "f64")]
+    tangent_storage: TangentStorage,
     /// Replace a non-empty output folder (whole, when the run succeeds).
     #[arg(long)]
     force: bool,
@@ -93,6 +106,7 @@ impl ExperimentArgs {
             components: self.components.clone(),
             table_bodies: self.table_bodies,
             methods: self.methods.clone(),
+            storage: self.tangent_storage,
             command: command_line.to_string(),
             ..defaults
         }

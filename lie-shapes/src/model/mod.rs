@@ -16,7 +16,7 @@ use crate::parallel::try_map_each;
 use crate::{Mesh, Reconstructor};
 use encoder::vector_matrices;
 use lie_groups::{GT, Metric, Power, Rn};
-use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions};
+use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, TangentStorage};
 use nalgebra::Matrix3;
 
 /// How meshes are represented for the statistics.
@@ -119,6 +119,9 @@ pub struct ModelOptions {
     /// The Karcher mean's iteration (Lie encoding; each triangle converges on
     /// its own). Its metric is replaced by [`ModelOptions::metric`].
     pub mean: MeanOptions<Power<GT>>,
+    /// How the fit stores the samples' tangent data (f64 by default; f32
+    /// halves the fit's memory, see [`TangentStorage`]).
+    pub storage: TangentStorage,
 }
 
 impl ModelOptions {
@@ -130,6 +133,7 @@ impl ModelOptions {
     /// ```
     /// let o = lie_shapes::ModelOptions::new(lie_shapes::Encoding::Lie, lie_stats::ComponentCount::All);
     /// assert_eq!(o.metric, lie_groups::Metric::frobenius());
+    /// assert_eq!(o.storage, lie_stats::TangentStorage::F64);
     /// ```
     pub fn new(encoding: Encoding, components: ComponentCount) -> Self {
         ModelOptions {
@@ -137,6 +141,7 @@ impl ModelOptions {
             components,
             metric: Metric::frobenius(),
             mean: MeanOptions::default(),
+            storage: TangentStorage::F64,
         }
     }
 }
@@ -428,7 +433,7 @@ fn pga_options<G: lie_groups::LieGroup<Scalar = f64>>(
         metric: options.metric.clone(),
         mean,
         mean_options: MeanOptions::default(),
-        storage: lie_stats::TangentStorage::F64,
+        storage: options.storage,
     }
 }
 

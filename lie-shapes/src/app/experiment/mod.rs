@@ -22,7 +22,7 @@ use crate::{
     Reconstructor, ShapeModel, rms_edge_error_on,
 };
 use indicatif::{ProgressBar, ProgressStyle};
-use lie_stats::ComponentCount;
+use lie_stats::{ComponentCount, TangentStorage};
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -168,6 +168,8 @@ pub struct ExperimentOptions {
     pub sigmas: f64,
     /// The compared methods, in the tables' order.
     pub methods: Vec<Encoding>,
+    /// How the fits store the tangent data (f32 halves their memory).
+    pub storage: TangentStorage,
     /// The command line, for the report.
     pub command: String,
 }
@@ -182,6 +184,7 @@ impl Default for ExperimentOptions {
             regression_components: 40,
             sigmas: 3.0,
             methods: Encoding::ALL.to_vec(),
+            storage: TangentStorage::F64,
             command: String::new(),
         }
     }
@@ -457,7 +460,10 @@ pub(crate) fn run_timed(
         accumulate(&mut variance, &samples);
         progress.finish_and_clear();
         clock.lap(&format!("encode {name}"));
-        let model_options = ModelOptions::new(encoding, ComponentCount::Count(max_components));
+        let model_options = ModelOptions {
+            storage: options.storage,
+            ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
+        };
         let model = ShapeModel::fit_encoded(encoder, &samples, &model_options)?;
         clock.lap(&format!("fit {name}"));
         let mut coefficients = model.project_encoded(&samples)?;

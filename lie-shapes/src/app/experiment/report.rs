@@ -2,6 +2,7 @@
 
 use super::{ExperimentError, ExperimentOptions, Population};
 use crate::Encoding;
+use lie_stats::TangentStorage;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -42,11 +43,15 @@ pub(super) fn write(
     let _ = writeln!(r, "Command: `{}`  ", options.command);
     let _ = writeln!(
         r,
-        "Data: {} ({n} meshes, {} for fitting, {} held out; unit: {})\n",
+        "Data: {} ({n} meshes, {} for fitting, {} held out; unit: {}; tangent data stored in {})\n",
         d.population.source,
         d.n_train,
         n - d.n_train,
-        d.population.unit.name()
+        d.population.unit.name(),
+        match options.storage {
+            TangentStorage::F32 => "f32",
+            _ => "f64",
+        }
     );
     variance_section(&mut r, d, n);
     table_section(&mut r, d);
