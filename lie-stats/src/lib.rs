@@ -32,6 +32,7 @@ mod error;
 mod mean;
 mod paths;
 mod pga;
+mod split;
 mod tangents;
 
 pub use closed_form::{ga_mean, gs_mean};

@@ -2,6 +2,7 @@
 //! the mean, in the metric's inner product.
 
 use crate::mean::{check_given, check_samples};
+use crate::split;
 use crate::tangents::{TangentBlocks, TangentStorage, streamed_covariance};
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::Mat;
@@ -630,11 +631,12 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         } = self.matrices;
         let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(elements.len());
-        // Column i is the weighted tangent of element i: contiguous writes,
-        // one buffer for all blocks.
+        // Column i is the weighted tangent of element i, one buffer for all
+        // blocks; the logs run in parallel over the block's elements.
         let mut x = Mat::<f64>::zeros(d, BLOCK.min(elements.len()));
         for (b, block) in elements.chunks(BLOCK).enumerate() {
-            for (i, element) in block.iter().enumerate() {
+            let columns: Vec<_> = x.as_mut().col_iter_mut().zip(block).collect();
+            split::try_map(columns, |i, (mut column, element)| {
                 let index = b * BLOCK + i;
                 if element.dim() != d {
                     return Err(StatsError::DimensionMismatch {
@@ -648,10 +650,12 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                     .map_err(|source| StatsError::InvalidSample { index, source })?;
                 let tangent = mean_inverse.compose_log(element);
                 for (j, (c, w)) in tangent.as_slice().iter().zip(weights).enumerate() {
-                    x[(j, i)] = c.as_f64() * w;
+                    column[j] = c.as_f64() * w;
                 }
-            }
-            let coefficients = x.as_ref().subcols(0, block.len()).transpose() * directions.as_ref();
+                Ok(())
+            })?;
+            let used = x.as_ref().subcols(0, block.len());
+            let coefficients = split::transpose_times(used, directions.as_ref());
             for i in 0..block.len() {
                 let row = (0..k)
                     .map(|c| G::Scalar::constant(coefficients[(i, c)]))
@@ -693,15 +697,19 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                     a[(j, i)] = v.as_f64();
                 }
             }
-            let x = directions.as_ref().subcols(0, used) * a.as_ref();
-            let mut tangent = G::Tangent::zeros(d);
-            for i in 0..block.len() {
-                for (t, &c) in tangent.as_mut_slice().iter_mut().zip(x.col(i).iter()) {
-                    *t = G::Scalar::constant(c);
-                }
-                let element = self.pga.mean.compose(&G::exp(&tangent));
-                out.push(synthesized(element, b * BLOCK + i)?);
-            }
+            let mut x = Mat::<f64>::zeros(d, block.len());
+            split::times_into(x.as_mut(), directions.as_ref().subcols(0, used), a.as_ref());
+            let columns: Vec<_> = x.col_iter().collect();
+            let elements = split::try_map(columns, |i, column| {
+                let tangent: Vec<G::Scalar> =
+                    column.iter().map(|&c| G::Scalar::constant(c)).collect();
+                let element = self
+                    .pga
+                    .mean
+                    .compose(&G::exp(&G::Tangent::from_slice(&tangent)));
+                synthesized(element, b * BLOCK + i)
+            })?;
+            out.extend(elements);
         }
         Ok(out)
     }

@@ -3,6 +3,7 @@
 //! needs: the Gram matrix `X^T X` accumulated panel by panel, and `X A`
 //! computed block by block while the blocks are freed.
 
+use crate::split::threads;
 use faer::linalg::matmul::triangular::{BlockStructure, matmul};
 use faer::{Accum, Mat, MatRef, Par};
 
@@ -219,16 +220,6 @@ impl TangentBlocks {
         #[cfg(not(feature = "parallel"))]
         self.blocks.into_iter().map(product).collect()
     }
-}
-
-/// The threads the products spread over (faer's own splitting of one
-/// product waits at barriers, which costs far more than it gains on a busy
-/// machine: the blocks are split instead).
-fn threads() -> usize {
-    #[cfg(feature = "parallel")]
-    return rayon::current_num_threads();
-    #[cfg(not(feature = "parallel"))]
-    1
 }
 
 /// The lower half of `X X^T` (`d x d`) for the primal route, accumulated over

@@ -381,6 +381,11 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
+    // The program parallelizes over meshes and triangles on rayon's pool;
+    // faer's own parallel kernels (products, sparse solves) spin-wait in
+    // their worker threads, which starves that pool (a mesh's logs ran 15x
+    // slower after one parallel product): faer runs on one thread here.
+    faer::set_global_parallelism(faer::Par::Seq);
     let args: Vec<OsString> = args.into_iter().map(Into::into).collect();
     let cli = Cli::try_parse_from(&args).map_err(CliError::Usage)?;
     let command_line = args

@@ -1,0 +1,149 @@
+//! Work split over rayon's threads in contiguous pieces, one per thread, so
+//! that results depend on the thread count only, never on scheduling.
+//! Matrix products are split by rows and each piece runs on one thread:
+//! faer's own splitting of one product waits at barriers, which costs far
+//! more than it gains on a busy machine.
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+
+/// The threads work spreads over.
+pub(crate) fn threads() -> usize {
+    #[cfg(feature = "parallel")]
+    return rayon::current_num_threads();
+    #[cfg(not(feature = "parallel"))]
+    1
+}
+
+/// `f(i, item)` of every item, in parallel, in order; the error of the
+/// lowest index that failed, as a sequential loop would report it.
+pub(crate) fn try_map<T: Send, R: Send, E: Send>(
+    items: Vec<T>,
+    f: impl Fn(usize, T) -> Result<R, E> + Sync + Send,
+) -> Result<Vec<R>, E> {
+    #[cfg(feature = "parallel")]
+    let results: Vec<Result<R, E>> = {
+        use rayon::prelude::*;
+        items
+            .into_par_iter()
+            .enumerate()
+            .map(|(i, item)| f(i, item))
+            .collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let results = items.into_iter().enumerate().map(|(i, item)| f(i, item));
+    results.into_iter().collect()
+}
+
+/// `rows` split into at most [`threads`] contiguous ranges `(start, len)`.
+fn row_ranges(rows: usize) -> Vec<(usize, usize)> {
+    let size = rows.div_ceil(threads().max(1)).max(1);
+    (0..rows)
+        .step_by(size)
+        .map(|start| (start, size.min(rows - start)))
+        .collect()
+}
+
+/// `x^T v` (`x`: `d x n`, `v`: `d x k`), the rows split over the threads
+/// and the pieces' sums added in order.
+pub(crate) fn transpose_times(x: MatRef<'_, f64>, v: MatRef<'_, f64>) -> Mat<f64> {
+    let piece = |(start, len): (usize, usize)| {
+        let mut out = Mat::<f64>::zeros(x.ncols(), v.ncols());
+        matmul(
+            out.as_mut(),
+            Accum::Replace,
+            x.subrows(start, len).transpose(),
+            v.subrows(start, len),
+            1.0,
+            Par::Seq,
+        );
+        out
+    };
+    let ranges = row_ranges(x.nrows());
+    #[cfg(feature = "parallel")]
+    let sums: Vec<Mat<f64>> = {
+        use rayon::prelude::*;
+        ranges.into_par_iter().map(piece).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let sums: Vec<Mat<f64>> = ranges.into_iter().map(piece).collect();
+    let mut sums = sums.into_iter();
+    let first = sums
+        .next()
+        .unwrap_or_else(|| Mat::zeros(x.ncols(), v.ncols()));
+    sums.fold(first, |total, sum| total + sum)
+}
+
+/// `out = v a` (`v`: `d x k`, `a`: `k x n`), the rows split over the threads.
+pub(crate) fn times_into(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+    let mut pieces = Vec::new();
+    let mut start = 0;
+    for (_, len) in row_ranges(out.nrows()) {
+        let (piece, rest) = out.split_at_row_mut(len);
+        pieces.push((start, piece));
+        start += len;
+        out = rest;
+    }
+    let product = |_: usize, (start, piece): (usize, MatMut<'_, f64>)| {
+        let rows = piece.nrows();
+        matmul(
+            piece,
+            Accum::Replace,
+            v.subrows(start, rows),
+            a,
+            1.0,
+            Par::Seq,
+        );
+        Ok::<(), ()>(())
+    };
+    // The products cannot fail.
+    let _ = try_map(pieces, product);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn data(rows: usize, columns: usize, seed: usize) -> Mat<f64> {
+        Mat::from_fn(rows, columns, |i, j| {
+            ((i * 31 + j * 17 + seed) % 23) as f64 / 23.0 - 0.5
+        })
+    }
+
+    /// The split products against faer's unsplit ones: the same sums in
+    /// another order, so within a few ulps of the entries' magnitudes
+    /// (`rows * eps * max|x| max|v|` bounds the reordering).
+    #[test]
+    fn split_products_equal_the_direct_ones() {
+        for rows in [0, 1, 7, 1000] {
+            let (x, v, a) = (data(rows, 5, 1), data(rows, 3, 2), data(3, 4, 3));
+            let direct = x.transpose() * &v;
+            let split = transpose_times(x.as_ref(), v.as_ref());
+            let bound = (rows.max(1) as f64) * f64::EPSILON * 0.25;
+            for i in 0..5 {
+                for j in 0..3 {
+                    assert!((direct[(i, j)] - split[(i, j)]).abs() <= bound);
+                }
+            }
+            let mut out = Mat::<f64>::zeros(rows, 4);
+            times_into(out.as_mut(), v.as_ref(), a.as_ref());
+            let direct = &v * &a;
+            for i in 0..rows {
+                for j in 0..4 {
+                    assert!((direct[(i, j)] - out[(i, j)]).abs() <= 3.0 * f64::EPSILON * 0.25);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn try_map_keeps_the_order_and_reports_the_lowest_failing_index() {
+        let items: Vec<usize> = (0..100).collect();
+        assert_eq!(
+            try_map(items.clone(), |i, x| Ok::<_, ()>(i + x)),
+            Ok((0..100).map(|i| 2 * i).collect())
+        );
+        let result = try_map(items, |i, _| if i % 30 == 29 { Err(i) } else { Ok(()) });
+        assert_eq!(result, Err(29));
+    }
+}
