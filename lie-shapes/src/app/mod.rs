@@ -12,6 +12,7 @@ mod canvas;
 pub mod cli;
 pub mod data;
 pub mod experiment;
+mod factored_report;
 pub mod limits;
 pub mod makehuman;
 mod measure;

@@ -58,11 +58,19 @@ pub(crate) fn append_halfway(
         .chain(std::iter::once("end b".to_string()))
         .collect();
     sheet(&[("halfway".to_string(), row)], &labels, 150).save_png(&out.join("halfway.png"))?;
+    append_to_report(report, &text)
+}
+
+/// Appends a section to the report file.
+///
+/// # Errors
+/// The [`MeshError::Io`] of reading or writing it.
+pub(crate) fn append_to_report(report: &Path, text: &str) -> Result<(), ExperimentError> {
     let mut body = std::fs::read_to_string(report).map_err(|source| MeshError::Io {
         path: report.to_path_buf(),
         source,
     })?;
-    body.push_str(&text);
+    body.push_str(text);
     crate::io::write_atomically(report, body.as_bytes())?;
     Ok(())
 }

@@ -57,6 +57,9 @@ pub enum ReproduceError {
     /// Measuring a body failed.
     #[error(transparent)]
     Mesh(#[from] crate::MeshError),
+    /// Unposing, reposing or the factored models failed (posed bodies).
+    #[error(transparent)]
+    Factoring(#[from] crate::FactoringError),
 }
 
 /// The headline numbers of a run.
@@ -80,7 +83,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     check_memory(&assets, options)?;
     let parameters = sample_parameters(options.bodies, options.seed, &assets.measure_names());
     write_parameters(&out.join("population.csv"), &parameters)?;
-    let (bodies, posed) = match options.pose_spread {
+    let (bodies, posed, rig_poses) = match options.pose_spread {
         Some(spread) => {
             let rig = Rig::load(&options.data).map_err(MakeHumanError::from)?;
             let poses =
@@ -90,12 +93,26 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
             (
                 bodies,
                 format!(", posed with spread {spread} (poses: `{POSE_TABLE}`)"),
+                Some((rig, poses)),
             )
         }
-        None => (assets.population(&parameters)?, String::new()),
+        None => (assets.population(&parameters)?, String::new(), None),
     };
     let template = assets.base().clone();
     clock.lap("population");
+    let factored = rig_poses
+        .as_ref()
+        .map(|(rig, poses)| {
+            let posed = super::factored_report::PosedPopulation {
+                assets: &assets,
+                rig,
+                parameters: &parameters,
+                poses,
+                bodies: &bodies,
+            };
+            super::factored_report::measure(&posed, &options.experiment, &mut clock)
+        })
+        .transpose()?;
 
     let targets = body_targets(&template, &bodies, &parameters)?;
     clock.lap("measurements");
@@ -115,6 +132,9 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     let summary = experiment::run_timed(&population, &options.experiment, clock)?;
     if options.pose_spread.is_some() {
         super::posed_report::append_halfway(&population, &summary.report, out)?;
+    }
+    if let Some(factored) = &factored {
+        super::factored_report::append(factored, &summary, &summary.report)?;
     }
     Ok(summary)
 }

@@ -226,19 +226,84 @@ impl FactoredModel {
         coefficients: &[f64],
         pose: &TrianglePose,
     ) -> Result<Mesh, FactoringError> {
+        self.posed_mesh(self.shape.matrices(coefficients)?, pose)
+    }
+
+    /// The meshes of many coefficient lists, list `i` in `poses[i]`, as
+    /// [`FactoredModel::synthesize`] of each, but synthesized in batches by
+    /// matrix products and reconstructed in parallel; each mesh is handed to
+    /// `measure` with its index as it is made, so that none has to be kept.
+    ///
+    /// # Errors
+    /// [`FactoringError::SizeMismatch`] for a pose count other than the
+    /// list count (or a pose that does not fit the template), as
+    /// [`FactoredModel::synthesize`] converted into `E`, and the first error
+    /// of `measure` (in index order).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// # use lie_groups::{FixedLieGroup, SO3};
+    /// # use lie_shapes::{Encoding, FactoredModel, FactoringError, Mesh, ModelOptions, TrianglePose};
+    /// # use lie_stats::ComponentCount;
+    /// # let template = Mesh::new(
+    /// #     vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y(), nalgebra::Vector3::z()],
+    /// #     vec![[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]],
+    /// # )?;
+    /// # let bodies: Vec<Mesh> = (1..4)
+    /// #     .map(|k| template.with_vertices(template.vertices().iter().map(|v| v * k as f64).collect()))
+    /// #     .collect::<Result<_, _>>()?;
+    /// let rest = TrianglePose::from_rotations(vec![SO3::identity(); 4])?;
+    /// let poses = vec![rest.clone(); 3];
+    /// let model = FactoredModel::fit(&template, &bodies, &poses, &ModelOptions::new(Encoding::Lie, ComponentCount::All))?;
+    /// let coefficients = model.project(&bodies[2], &rest)?;
+    /// let lists: [&[f64]; 2] = [&[], &coefficients];
+    /// let one = model.synthesize(&coefficients, &rest)?;
+    /// let errors = model.synthesize_many_with(&lists, &[&rest, &rest], |i, mesh| {
+    ///     Ok::<_, FactoringError>((i, lie_shapes::rms_edge_error(&mesh, &one)?))
+    /// })?;
+    /// assert_eq!(errors[1], (1, 0.0)); // batched as one at a time, to the last bit
+    /// assert!(errors[0].1 > 0.1); // the mean is not body 2
+    /// assert!(model.synthesize_many_with(&lists, &[&rest], |_, m| Ok::<_, FactoringError>(m)).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn synthesize_many_with<R: Send, E: From<FactoringError> + Send>(
+        &self,
+        coefficients: &[&[f64]],
+        poses: &[&TrianglePose],
+        measure: impl Fn(usize, Mesh) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E> {
+        check_count(
+            "poses (one per coefficient list)",
+            coefficients.len(),
+            poses.len(),
+        )?;
+        // The model's errors stop the batches; `measure`'s come out after.
+        let measured = self
+            .shape
+            .matrices_many_with(coefficients, |i, matrices| {
+                Ok::<_, FactoringError>(measure(i, self.posed_mesh(matrices, poses[i])?))
+            })?;
+        measured.into_iter().collect()
+    }
+
+    /// The mesh of a shape's matrices `Q_t` in a pose: `R_t Q_t`, then the
+    /// least-squares reconstruction.
+    fn posed_mesh(
+        &self,
+        mut matrices: Vec<Matrix3<f64>>,
+        pose: &TrianglePose,
+    ) -> Result<Mesh, FactoringError> {
         let rotations = pose.rotations();
-        let matrices = self.shape.matrices(coefficients)?;
         check_count(
             "pose rotations (one per triangle)",
             matrices.len(),
             rotations.len(),
         )?;
-        let posed: Vec<Matrix3<f64>> = matrices
-            .iter()
-            .zip(rotations)
-            .map(|(q, r)| r.as_matrix() * q)
-            .collect();
-        Ok(self.shape.reconstructor().reconstruct(&posed)?)
+        for (q, r) in matrices.iter_mut().zip(rotations) {
+            *q = r.as_matrix() * *q;
+        }
+        Ok(self.shape.reconstructor().reconstruct(&matrices)?)
     }
 
     /// A posed body rebuilt from the first `k` coefficients of its shape

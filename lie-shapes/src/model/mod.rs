@@ -586,18 +586,30 @@ impl ShapeModel {
         coefficients: &[&[f64]],
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
+        self.matrices_many_with(coefficients, |i, matrices| {
+            let mesh = self
+                .reconstructor
+                .reconstruct(&matrices)
+                .map_err(ModelError::from)?;
+            measure(i, &matrices, mesh)
+        })
+    }
+
+    /// The per-triangle matrices of many coefficient lists (batched by
+    /// matrix products, as [`ShapeModel::synthesize_many_with`]), each handed
+    /// to `use_matrices` with its index, in parallel.
+    pub(crate) fn matrices_many_with<R: Send, E: From<ModelError> + Send>(
+        &self,
+        coefficients: &[&[f64]],
+        use_matrices: impl Fn(usize, Vec<Matrix3<f64>>) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E> {
         let mut out = Vec::with_capacity(coefficients.len());
         with_statistics!(&self.statistics, p => {
             let batch = p.batch();
             for (b, chunk) in coefficients.chunks(BATCH).enumerate() {
                 let elements = batch.synthesize(chunk).map_err(ModelError::from)?;
                 let measured = try_map_each(&elements, |i, g| {
-                    let matrices = g.matrices(&self.encoder)?;
-                    let mesh = self
-                        .reconstructor
-                        .reconstruct(&matrices)
-                        .map_err(ModelError::from)?;
-                    measure(b * BATCH + i, &matrices, mesh)
+                    use_matrices(b * BATCH + i, g.matrices(&self.encoder)?)
                 })?;
                 out.extend(measured);
             }

@@ -366,7 +366,7 @@ pub fn check_options(options: &ExperimentOptions, meshes: usize) -> Result<(), E
 }
 
 /// The training and held-out counts of `n` meshes.
-fn split(n: usize, test_fraction: f64) -> (usize, usize) {
+pub(crate) fn split(n: usize, test_fraction: f64) -> (usize, usize) {
     let test = ((n as f64) * test_fraction).round().clamp(0.0, n as f64) as usize;
     (n - test, test)
 }

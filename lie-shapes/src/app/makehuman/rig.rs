@@ -541,4 +541,18 @@ impl Rig {
     pub fn vertex_count(&self) -> usize {
         self.vertex_count
     }
+
+    /// Per body vertex, its `(bone, weight)` pairs (weights summing to 1):
+    /// the skinning weights as a part labelling reads them.
+    pub(crate) fn body_weights(&self) -> Vec<Vec<(usize, f64)>> {
+        self.starts
+            .windows(2)
+            .map(|range| {
+                self.influences[range[0]..range[1]]
+                    .iter()
+                    .map(|&(b, w)| (b as usize, w))
+                    .collect()
+            })
+            .collect()
+    }
 }

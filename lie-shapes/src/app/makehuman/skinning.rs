@@ -146,6 +146,29 @@ impl Rig {
             .collect())
     }
 
+    /// Each bone's rotation from its rest frame to its posed one, `W_b P_b^-1`
+    /// without the translation, in the OBJ frame (`C^T R C` for the change
+    /// of axes `C`, the scale cancelling): what a triangle moved by that
+    /// bone alone is turned by. Of a body given all its base-mesh vertices.
+    ///
+    /// # Errors
+    /// As [`Rig::rest_frames`] and [`Rig::skinning_transforms`].
+    pub(crate) fn bone_rotations(
+        &self,
+        vertices: &[Vector3<f64>],
+        pose: &Pose,
+    ) -> Result<Vec<Matrix3<f64>>, RigError> {
+        let rest = self.rest_frames(vertices)?;
+        Ok(self
+            .skinning_transforms(&rest, pose)?
+            .iter()
+            .map(|t| {
+                let r = t.rotation.matrix();
+                Matrix3::from_columns(&[0, 1, 2].map(|j| from_rig(&(r * to_rig(&Vector3::ith(j, 1.0))))))
+            })
+            .collect())
+    }
+
     /// The posed body vertices (the first [`super::BODY_VERTICES`], OBJ frame) of a
     /// body given all its base-mesh vertices: each vertex moves by its
     /// weighted blend of the skinning transforms, `v' = sum_b w_vb T_b v`.
