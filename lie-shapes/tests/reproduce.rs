@@ -226,7 +226,7 @@ fn bad_options_are_typed_errors() {
 }
 
 #[test]
-fn a_small_posed_reproduction_writes_its_poses_and_the_halfway_comparison() {
+fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_factored_section() {
     let Some(data) = common::makehuman_dir() else {
         return;
     };
@@ -238,7 +238,7 @@ fn a_small_posed_reproduction_writes_its_poses_and_the_halfway_comparison() {
         pose_spread: Some(0.5),
         experiment: small_experiment(out.clone()),
     };
-    reproduce(&options).unwrap();
+    let summary = reproduce(&options).unwrap();
     let poses = lie_shapes::app::makehuman::read_pose_table(&out.join("poses.csv")).unwrap();
     assert_eq!(poses.len(), 12);
     assert!(out.join("halfway.png").is_file());
@@ -257,7 +257,70 @@ fn a_small_posed_reproduction_writes_its_poses_and_the_halfway_comparison() {
         );
     }
     assert!(!halfway.to_lowercase().contains("nan"), "{halfway}");
+    factored_section_holds(&report, &summary, &out);
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// The numbers of a markdown table row that starts with `first`, after it.
+fn row_numbers(text: &str, first: &str) -> Vec<f64> {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(&format!("| {first} |")))
+        .unwrap_or_else(|| panic!("no row {first}: {text}"));
+    line.split('|')
+        .skip(2)
+        .filter_map(|c| c.trim().parse::<f64>().ok())
+        .collect()
+}
+
+/// The factored section of a posed run: its stages timed, its tables
+/// complete and finite, and the relations that the factoring must show.
+fn factored_section_holds(
+    report: &str,
+    summary: &lie_shapes::app::reproduce::ReproduceSummary,
+    out: &std::path::Path,
+) {
+    let section = &report[report
+        .find("## Posed bodies: pose and shape factored")
+        .expect("the factored section")..];
+    assert!(out.join("factored_transfer.png").is_file());
+    for stage in [
+        "factored: fit PGA",
+        "factored: Table 1",
+        "factored: pose transfer",
+    ] {
+        assert!(summary.timings.iter().any(|(s, _)| s == stage), "{stage}");
+        assert!(
+            report.contains(&format!("| {stage} |")),
+            "{stage} in the timing table"
+        );
+    }
+    for k in [2, 4] {
+        // PGA posed, PCA posed, then the six factored and unposed columns.
+        let row = row_numbers(section, &k.to_string());
+        assert_eq!(row.len(), 8, "k = {k}: {row:?}");
+        assert!(row.iter().all(|x| x.is_finite() && *x > 0.0), "{row:?}");
+        // Composing the pose away leaves the components to shape: the
+        // factored PGA with the known pose beats PGA on the posed bodies, and
+        // the unposed bodies' model (the bound) beats it.
+        assert!(
+            row[2] < row[0],
+            "k = {k}: factored {} vs posed {}",
+            row[2],
+            row[0]
+        );
+        assert!(
+            row[6] < row[2],
+            "k = {k}: unposed {} vs factored {}",
+            row[6],
+            row[2]
+        );
+    }
+    let wrong_shape = row_numbers(section, "B's own body (the wrong shape: reference)");
+    let transferred = row_numbers(section, "A's shape part reposed (no model)");
+    assert_eq!(transferred.len(), 4);
+    // A's shape in B's pose is nearer the rig's truth than B's body is.
+    assert!(transferred[0] < wrong_shape[0] && transferred[1] < wrong_shape[1]);
 }
 
 #[test]

@@ -20,7 +20,7 @@ use crate::{
     Blend, Encoding, FactoredModel, Mesh, MeshError, ModelOptions, PartLabels, Pose, ShapeModel,
     TrianglePose, estimate_pose, repose_mesh, rms_edge_error_on, unpose,
 };
-use lie_groups::{LieGroup, SO3};
+use lie_groups::LieGroup;
 use lie_stats::ComponentCount;
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -92,10 +92,7 @@ pub(crate) struct Factored {
 
 /// A body's known pose: each bone's rotation from its rest frame to its
 /// posed one.
-fn known_pose(
-    population: &PosedPopulation<'_>,
-    body: usize,
-) -> Result<Pose, ReproduceError> {
+fn known_pose(population: &PosedPopulation<'_>, body: usize) -> Result<Pose, ReproduceError> {
     let vertices = population
         .assets
         .full_vertices(&population.parameters[body], body)?;
@@ -103,9 +100,7 @@ fn known_pose(
         .rig
         .bone_rotations(&vertices, &population.poses[body])
         .map_err(MakeHumanError::from)?;
-    Ok(Pose::new(
-        rotations.into_iter().map(SO3::from_matrix_unchecked).collect(),
-    )?)
+    Ok(Pose::new(rotations)?)
 }
 
 /// Mean of `errors` (rows of equal length) over the rows.
@@ -121,11 +116,7 @@ fn column_means<const N: usize>(rows: &[[f64; N]]) -> [f64; N] {
 
 /// Mean vertex distance after moving both meshes' vertex means together
 /// (the reconstruction fixes no translation), and the edge RMS.
-fn transfer_errors(
-    edges: &[(u32, u32)],
-    mesh: &Mesh,
-    truth: &Mesh,
-) -> Result<Errors, MeshError> {
+fn transfer_errors(edges: &[(u32, u32)], mesh: &Mesh, truth: &Mesh) -> Result<Errors, MeshError> {
     let shift = truth.centroid() - mesh.centroid();
     let moved = mesh.with_vertices(mesh.vertices().iter().map(|v| v + shift).collect())?;
     Ok((
@@ -277,9 +268,14 @@ pub(crate) fn measure(
         let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
         let errors: Vec<f64> = if column < 4 {
             let model = [&factored_pga, &factored_pca][column % 2];
-            let own: Vec<&TrianglePose> = cells.iter().map(|&(j, _)| &poses[column / 2][j]).collect();
+            let own: Vec<&TrianglePose> =
+                cells.iter().map(|&(j, _)| &poses[column / 2][j]).collect();
             model.synthesize_many_with(&prefixes, &own, |cell, mesh| {
-                Ok::<_, ReproduceError>(rms_edge_error_on(&edges, &mesh, &bodies[held[cells[cell].0]])?)
+                Ok::<_, ReproduceError>(rms_edge_error_on(
+                    &edges,
+                    &mesh,
+                    &bodies[held[cells[cell].0]],
+                )?)
             })?
         } else {
             let model = [&rest_pga, &rest_pca][column - 4];
@@ -320,12 +316,19 @@ pub(crate) fn measure(
                     let encoded = deformation
                         .encode(&bodies[held[j]])
                         .map_err(crate::FactoringError::from)?;
-                    repose_mesh(deformation, reconstructor, &unpose(&encoded, &source[j])?, into[j])
+                    repose_mesh(
+                        deformation,
+                        reconstructor,
+                        &unpose(&encoded, &source[j])?,
+                        into[j],
+                    )
                 })
                 .collect::<Result<_, _>>()?,
         ];
         for (m, model) in [&factored_pga, &factored_pca].into_iter().enumerate() {
-            let full: Vec<&[f64]> = (0..pairs).map(|j| &coefficients[2 * s + m][j][..]).collect();
+            let full: Vec<&[f64]> = (0..pairs)
+                .map(|j| &coefficients[2 * s + m][j][..])
+                .collect();
             candidates.push(model.synthesize_many_with(&full, &into, |_, mesh| {
                 Ok::<_, crate::FactoringError>(mesh)
             })?);
@@ -336,7 +339,12 @@ pub(crate) fn measure(
                 .zip(&truths)
                 .map(|(mesh, truth)| transfer_errors(&edges, mesh, truth))
                 .collect::<Result<_, _>>()?;
-            let mean = column_means(&errors.iter().map(|e| [e.0 * mm, e.1 * mm]).collect::<Vec<_>>());
+            let mean = column_means(
+                &errors
+                    .iter()
+                    .map(|e| [e.0 * mm, e.1 * mm])
+                    .collect::<Vec<_>>(),
+            );
             let cell = (mean[0], mean[1]);
             if s == 0 {
                 transfers[m].0 = cell;

@@ -279,11 +279,9 @@ impl FactoredModel {
             poses.len(),
         )?;
         // The model's errors stop the batches; `measure`'s come out after.
-        let measured = self
-            .shape
-            .matrices_many_with(coefficients, |i, matrices| {
-                Ok::<_, FactoringError>(measure(i, self.posed_mesh(matrices, poses[i])?))
-            })?;
+        let measured = self.shape.matrices_many_with(coefficients, |i, matrices| {
+            Ok::<_, FactoringError>(measure(i, self.posed_mesh(matrices, poses[i])?))
+        })?;
         measured.into_iter().collect()
     }
 

@@ -542,9 +542,24 @@ impl Rig {
         self.vertex_count
     }
 
-    /// Per body vertex, its `(bone, weight)` pairs (weights summing to 1):
-    /// the skinning weights as a part labelling reads them.
-    pub(crate) fn body_weights(&self) -> Vec<Vec<(usize, f64)>> {
+    /// Per body vertex, its `(bone, weight)` pairs (bones as in
+    /// [`Rig::bone_names`], weights summing to 1): the skinning weights in
+    /// the form [`PartLabels::from_vertex_weights`](crate::PartLabels::from_vertex_weights)
+    /// reads, so that the bones become the body's parts.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::app::makehuman::{Rig, RigFiles};
+    /// let files = RigFiles { rig: "r.json".into(), weights: "w.json".into(), base: "b.obj".into() };
+    /// let rig = r#"{"a": {"parent": "", "roll": 0, "head": {"strategy": "VERTEX", "vertex_index": 0},
+    ///                     "tail": {"strategy": "VERTEX", "vertex_index": 1}}}"#;
+    /// let weights = r#"{"weights": {"a": [[0, 2.0], [1, 0.5]]}}"#;
+    /// let rig = Rig::parse(rig, weights, "v 0 0 0\nv 0 1 0\n", &files)?;
+    /// assert_eq!(rig.body_weights(), [vec![(0, 1.0)], vec![(0, 1.0)]]); // normalized
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn body_weights(&self) -> Vec<Vec<(usize, f64)>> {
         self.starts
             .windows(2)
             .map(|range| {

@@ -4,6 +4,7 @@
 
 use super::{Assets, BodyParameters, MakeHumanError, Pose, Rig, RigError};
 use crate::Mesh;
+use lie_groups::SO3;
 use nalgebra::{IsometryMatrix3, Matrix3, Matrix3x4, Rotation3, Translation3, Vector3};
 
 /// From the OBJ frame (decimetres, Y up) to the rig's (metres, Z up).
@@ -148,23 +149,45 @@ impl Rig {
 
     /// Each bone's rotation from its rest frame to its posed one, `W_b P_b^-1`
     /// without the translation, in the OBJ frame (`C^T R C` for the change
-    /// of axes `C`, the scale cancelling): what a triangle moved by that
-    /// bone alone is turned by. Of a body given all its base-mesh vertices.
+    /// of axes `C`; the units' scale cancels): what a triangle moved by that
+    /// bone alone is turned by, so the known pose of the body's parts. Of a
+    /// body given all its base-mesh vertices.
     ///
     /// # Errors
     /// As [`Rig::rest_frames`] and [`Rig::skinning_transforms`].
-    pub(crate) fn bone_rotations(
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_shapes::app::makehuman::{Pose, Rig, RigFiles};
+    /// use nalgebra::{Rotation3, Vector3};
+    /// let files = RigFiles { rig: "r.json".into(), weights: "w.json".into(), base: "b.obj".into() };
+    /// // One bone along the OBJ frame's +Y (the rig's +Z).
+    /// let rig = r#"{"a": {"parent": "", "roll": 0, "head": {"strategy": "VERTEX", "vertex_index": 0},
+    ///                     "tail": {"strategy": "VERTEX", "vertex_index": 1}}}"#;
+    /// let rig = Rig::parse(rig, r#"{"weights": {"a": [[0, 1.0], [1, 1.0]]}}"#, "v 0 0 0\nv 0 1 0\n", &files)?;
+    /// let mut pose = Pose::default();
+    /// pose.rotations.insert("a".into(), [0.0, 0.4, 0.0]); // a twist about the bone's own axis
+    /// let vertices = [Vector3::zeros(), Vector3::y()];
+    /// let turn = rig.bone_rotations(&vertices, &pose)?;
+    /// let about_y = Rotation3::from_axis_angle(&Vector3::y_axis(), 0.4);
+    /// assert_relative_eq!(*turn[0].as_matrix(), *about_y.matrix(), epsilon = 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn bone_rotations(
         &self,
         vertices: &[Vector3<f64>],
         pose: &Pose,
-    ) -> Result<Vec<Matrix3<f64>>, RigError> {
+    ) -> Result<Vec<SO3>, RigError> {
         let rest = self.rest_frames(vertices)?;
         Ok(self
             .skinning_transforms(&rest, pose)?
             .iter()
             .map(|t| {
                 let r = t.rotation.matrix();
-                Matrix3::from_columns(&[0, 1, 2].map(|j| from_rig(&(r * to_rig(&Vector3::ith(j, 1.0))))))
+                let columns = [0, 1, 2].map(|j| from_rig(&(r * to_rig(&Vector3::ith(j, 1.0)))));
+                SO3::from_matrix_unchecked(Matrix3::from_columns(&columns))
             })
             .collect())
     }
