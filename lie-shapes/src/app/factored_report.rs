@@ -74,6 +74,7 @@ type Errors = (f64, f64);
 /// What the factored section measured.
 pub(crate) struct Factored {
     fit_bodies: usize,
+    train_bodies: usize,
     table_bodies: usize,
     /// Held-out bodies of the main Table 1.
     main_table_bodies: usize,
@@ -386,6 +387,7 @@ pub(crate) fn measure(
     clock.lap("factored: pose transfer");
     Ok(Factored {
         fit_bodies: n_fit,
+        train_bodies: n_train,
         table_bodies: held.len(),
         main_table_bodies,
         ks,
@@ -428,7 +430,8 @@ pub(crate) fn append(
          kinematics). Kabsch pose: per bone, the rotation that best turns the template's vertices of \
          its triangles onto the posed body's. The factored models (PGA of the shape parts; PCA of the \
          unposed Lie matrices `R_t^T Q`, the Euclidean encoding the factored model supports) are fitted \
-         on the {} training bodies with their known poses; the Kabsch pose replaces the known one for the \
+         on the first {} of the {} training bodies (to keep the section within a minute) with their \
+         known poses; the Kabsch pose replaces the known one for the \
          bodies at hand (unposing, reposing), so its columns measure the cost of not knowing a new \
          body's pose. The unposed models are fitted on the rest bodies of the same shape parameters: \
          the bound a perfect factoring would reach.\n\n\
@@ -436,9 +439,17 @@ pub(crate) fn append(
          ### Table 1 of shape reconstruction: mean held-out edge RMS (mm)\n\n\
          {} held-out posed bodies: unpose, project, synthesize the first k, repose with the body's own \
          pose; the unposed models rebuild the same bodies at rest. PGA and PCA posed: the main Table 1's \
-         held-out columns ({} bodies).\n\n\
+         held-out columns ({} bodies, models fitted on all {} training bodies: the comparison favours \
+         them).\n\n\
          | k | PGA posed | PCA (Lie matrices) posed |",
-        f.parts, f.fit_bodies, f.pose_angle.0, f.pose_angle.1, f.table_bodies, f.main_table_bodies
+        f.parts,
+        f.fit_bodies,
+        f.train_bodies,
+        f.pose_angle.0,
+        f.pose_angle.1,
+        f.table_bodies,
+        f.main_table_bodies,
+        f.train_bodies
     );
     for name in COLUMNS {
         let _ = write!(text, " {name} |");
