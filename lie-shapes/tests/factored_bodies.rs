@@ -52,6 +52,23 @@ fn population(s: &Setup, count: usize, seed: u64) -> (Vec<Mesh>, Vec<Mesh>, Vec<
     (posed, rest, known)
 }
 
+/// Per triangle, the bone that alone moves all three of its vertices (weight
+/// 1 each), if one does: linear blend skinning moves such a triangle
+/// rigidly by that bone's transform.
+fn single_bones(s: &Setup) -> Vec<Option<usize>> {
+    let weights = s.rig.body_weights();
+    s.assets
+        .base()
+        .triangles()
+        .iter()
+        .map(|tri| {
+            let [a, b, c] = tri.map(|v| &weights[v as usize]);
+            let one = a.len() == 1 && b.len() == 1 && c.len() == 1;
+            (one && a[0].0 == b[0].0 && b[0].0 == c[0].0).then_some(a[0].0)
+        })
+        .collect()
+}
+
 /// Mean vertex distance after moving the vertex means together (a
 /// reconstruction fixes no translation).
 fn centred_error(a: &Mesh, b: &Mesh) -> f64 {
@@ -103,16 +120,9 @@ fn a_triangle_moved_by_one_bone_alone_unposes_to_its_rest_deformation() {
     };
     let parameters = sample_parameters(3, 11, &s.assets.measure_names());
     let poses = sample_poses(3, 11, 1.0).unwrap();
-    let weights = s.rig.body_weights();
     let template = DeformationTemplate::new(s.assets.base()).unwrap();
-    // Triangles whose three vertices all hang on one bone with weight 1:
-    // linear blend skinning moves them rigidly by that bone's transform.
-    let single: Vec<usize> = (0..s.parts.triangle_count())
-        .filter(|&t| {
-            let [a, b, c] = s.assets.base().triangles()[t].map(|v| &weights[v as usize]);
-            a.len() == 1 && b.len() == 1 && c.len() == 1 && a[0].0 == b[0].0 && b[0].0 == c[0].0
-        })
-        .collect();
+    let bones = single_bones(&s);
+    let single: Vec<usize> = (0..bones.len()).filter(|&t| bones[t].is_some()).collect();
     assert!(single.len() > 3_000, "{} rigid triangles", single.len());
     for (i, (p, pose)) in parameters.iter().zip(&poses).enumerate() {
         let vertices = s.assets.full_vertices(p, i).unwrap();
@@ -132,10 +142,7 @@ fn a_triangle_moved_by_one_bone_alone_unposes_to_its_rest_deformation() {
             // the rest deformation. Posed positions carry rounding of ~1e-15
             // relative on ~10 dm coordinates, so ~1e-14 dm on edges of ~0.1 dm:
             // ~1e-13 in the deformation; 1e-10 leaves a margin of 1000.
-            assert_eq!(
-                s.parts.label(t),
-                weights[s.assets.base().triangles()[t][0] as usize][0].0
-            );
+            assert_eq!(Some(s.parts.label(t)), bones[t]);
             worst = worst.max(unposed.factors()[t].distance(&rest.factors()[t]));
         }
         assert!(worst < 1e-10, "body {i}: {worst:e}");
@@ -155,22 +162,12 @@ fn the_kabsch_pose_of_rigidly_moved_parts_is_the_known_pose() {
     };
     let parameters = sample_parameters(2, 23, &s.assets.measure_names());
     let poses = sample_poses(2, 23, 1.0).unwrap();
-    let weights = s.rig.body_weights();
-    let triangles = s.assets.base().triangles();
     // Each triangle moved by one bone alone keeps its bone as its part; every
     // other triangle goes into one extra part, whose rotation is not checked.
     let other = s.rig.len();
-    let labels: Vec<usize> = triangles
-        .iter()
-        .map(|tri| {
-            let [a, b, c] = tri.map(|v| &weights[v as usize]);
-            let rigid = a.len() == 1 && b.len() == 1 && c.len() == 1;
-            if rigid && a[0].0 == b[0].0 && b[0].0 == c[0].0 {
-                a[0].0
-            } else {
-                other
-            }
-        })
+    let labels: Vec<usize> = single_bones(&s)
+        .into_iter()
+        .map(|b| b.unwrap_or(other))
         .collect();
     let rigid_parts = PartLabels::from_labels(s.assets.base(), labels, other + 1).unwrap();
     for (i, (p, pose)) in parameters.iter().zip(&poses).enumerate() {
