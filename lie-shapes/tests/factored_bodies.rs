@@ -31,6 +31,22 @@ fn setup() -> Option<Setup> {
     Some(Setup { assets, rig, parts })
 }
 
+/// `count` random shapes and random poses of `spread`.
+fn shapes_and_poses(
+    s: &Setup,
+    count: usize,
+    seed: u64,
+    spread: f64,
+) -> (
+    Vec<lie_shapes::app::makehuman::BodyParameters>,
+    Vec<RigPose>,
+) {
+    (
+        sample_parameters(count, seed, &s.assets.measure_names()),
+        sample_poses(count, seed, spread).unwrap(),
+    )
+}
+
 /// A body's known part pose, from all its base-mesh vertices.
 fn known_pose(rig: &Rig, vertices: &[nalgebra::Vector3<f64>], pose: &RigPose) -> Pose {
     Pose::new(rig.bone_rotations(vertices, pose).unwrap()).unwrap()
@@ -39,8 +55,7 @@ fn known_pose(rig: &Rig, vertices: &[nalgebra::Vector3<f64>], pose: &RigPose) ->
 /// `count` bodies of random shapes in random poses of spread 0.5, with their
 /// shapes at rest and their known poses.
 fn population(s: &Setup, count: usize, seed: u64) -> (Vec<Mesh>, Vec<Mesh>, Vec<Pose>) {
-    let parameters = sample_parameters(count, seed, &s.assets.measure_names());
-    let poses = sample_poses(count, seed, 0.5).unwrap();
+    let (parameters, poses) = shapes_and_poses(s, count, seed, 0.5);
     let posed = posed_population(&s.assets, &s.rig, &parameters, &poses).unwrap();
     let rest = s.assets.population(&parameters).unwrap();
     let known = parameters
@@ -118,8 +133,7 @@ fn a_triangle_moved_by_one_bone_alone_unposes_to_its_rest_deformation() {
     let Some(s) = setup() else {
         return;
     };
-    let parameters = sample_parameters(3, 11, &s.assets.measure_names());
-    let poses = sample_poses(3, 11, 1.0).unwrap();
+    let (parameters, poses) = shapes_and_poses(&s, 3, 11, 1.0);
     let template = DeformationTemplate::new(s.assets.base()).unwrap();
     let bones = single_bones(&s);
     let single: Vec<usize> = (0..bones.len()).filter(|&t| bones[t].is_some()).collect();
@@ -160,8 +174,7 @@ fn the_kabsch_pose_of_rigidly_moved_parts_is_the_known_pose() {
     let Some(s) = setup() else {
         return;
     };
-    let parameters = sample_parameters(2, 23, &s.assets.measure_names());
-    let poses = sample_poses(2, 23, 1.0).unwrap();
+    let (parameters, poses) = shapes_and_poses(&s, 2, 23, 1.0);
     // Each triangle moved by one bone alone keeps its bone as its part; every
     // other triangle goes into one extra part, whose rotation is not checked.
     let other = s.rig.len();
