@@ -259,11 +259,13 @@ impl FactoredModel {
     /// let coefficients = model.project(&bodies[2], &rest)?;
     /// let lists: [&[f64]; 2] = [&[], &coefficients];
     /// let one = model.synthesize(&coefficients, &rest)?;
-    /// let errors = model.synthesize_many_with(&lists, &[&rest, &rest], |i, mesh| {
-    ///     Ok::<_, FactoringError>((i, lie_shapes::rms_edge_error(&mesh, &one)?))
+    /// let meshes = model.synthesize_many_with(&lists, &[&rest, &rest], |i, mesh| {
+    ///     Ok::<_, FactoringError>((i, mesh))
     /// })?;
-    /// assert_eq!(errors[1], (1, 0.0)); // batched as one at a time, to the last bit
-    /// assert!(errors[0].1 > 0.1); // the mean is not body 2
+    /// // Batched as one at a time (a matrix product instead of a matrix-vector
+    /// // one: rounding apart).
+    /// assert!(lie_shapes::rms_edge_error(&meshes[1].1, &one)? < 1e-12);
+    /// assert!(lie_shapes::rms_edge_error(&meshes[0].1, &one)? > 0.1); // the mean is not body 2
     /// assert!(model.synthesize_many_with(&lists, &[&rest], |_, m| Ok::<_, FactoringError>(m)).is_err());
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
