@@ -113,7 +113,7 @@ enum Command {
         /// The population's seed.
         #[arg(long, default_value_t = ReproduceOptions::default().seed)]
         seed: u64,
-        /// Poses each body with the default MPFB2 rig in a random anatomical pose (and adds the halfway comparison).
+        /// Poses each body with the default MPFB2 rig in a random anatomical pose (and adds the halfway comparison and pose and shape factored by group composition).
         #[arg(long)]
         posed: bool,
         /// How far the poses go: 0 the rest pose, 1 the full ranges of motion.
