@@ -65,6 +65,9 @@ use std::fmt::Debug;
 /// [`testing::LawSuite`](crate::testing) checks every one of these laws
 /// (behind the `testing` feature).
 ///
+/// Elements own their data (`'static`), so that generic code can route a
+/// group with batch kernels (meshes of [`GT`](crate::GT)) to them by type.
+///
 /// # Example
 ///
 /// ```
@@ -78,7 +81,7 @@ use std::fmt::Debug;
 /// assert_relative_eq!(a.distance(&halfway), 0.5 * a.distance(&b), epsilon = 1e-12);
 /// assert_relative_eq!(a.compose(&a.between(&b)).matrix(), b.matrix(), epsilon = 1e-12);
 /// ```
-pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
+pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized + 'static {
     /// The scalar type (`f32` or `f64`).
     type Scalar: Real;
     /// Tangent vectors in coordinates.

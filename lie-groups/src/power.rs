@@ -431,7 +431,7 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
     }
 }
 
-fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), LieError> {
+pub(crate) fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), LieError> {
     if expected == found {
         Ok(())
     } else {

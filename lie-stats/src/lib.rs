@@ -30,6 +30,7 @@
 mod closed_form;
 mod error;
 mod mean;
+mod mesh;
 mod paths;
 mod pga;
 mod tangents;

@@ -1,7 +1,7 @@
 //! The interior (Karcher) mean: `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
 
 use crate::StatsError;
-use lie_groups::{LieGroup, Metric, Real, TangentVector};
+use lie_groups::{FixedLieGroup, LieGroup, Metric, Power, Real, TangentVector};
 use nalgebra::{ComplexField, RealField};
 use num_traits::{One, Zero};
 
@@ -267,14 +267,14 @@ pub fn karcher_mean<G: LieGroup>(
         )),
         MeanStart::Given(start) => start.clone(),
     };
-    iterate(samples, &weights, options, start)
+    iterate(&mut &*samples, &weights, options, start)
 }
 
 /// The mean iteration from `start` on checked samples, normalized weights
 /// and checked options (shared by [`karcher_mean`] and each factor of
 /// [`karcher_mean_of_power`], which checks once for all factors).
-fn iterate<G: LieGroup>(
-    samples: &[G],
+fn iterate<G: LieGroup, C: Column<G> + ?Sized>(
+    column: &mut C,
     weights: &[G::Scalar],
     options: &MeanOptions<G>,
     start: G,
@@ -284,7 +284,7 @@ fn iterate<G: LieGroup>(
     let ranges = mean.factor_ranges();
     let mut factor_updates = vec![G::Scalar::zero(); ranges.len()];
     for iteration in 1..=options.max_iterations {
-        let update = weighted_log_sum(&mean, samples, weights);
+        let update = column.weighted_log_sum(&mean, weights);
         let coordinates = update.as_slice();
         for (norm, range) in factor_updates.iter_mut().zip(&ranges) {
             let squared = range.clone().fold(G::Scalar::zero(), |acc, i| {
@@ -303,7 +303,7 @@ fn iterate<G: LieGroup>(
         if worst.1 <= tolerance {
             let mean = checked_mean(mean)?;
             let (spread_warnings, spread_warning_count) =
-                spread(&mean, samples, options.spread_margin);
+                column.spread(&mean, options.spread_margin);
             return Ok(MeanResult {
                 mean,
                 iterations: iteration,
@@ -376,15 +376,62 @@ pub(crate) fn check_given<G: LieGroup>(
         .map_err(|e| StatsError::InvalidOption(format!("the given {what} is not valid: {e}")))
 }
 
-/// The samples whose relative element from the mean is within `margin` of
-/// the cut locus, factor by factor.
-fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
-    let mean_inverse = mean.inverse();
+/// One factor's samples as the mean iteration reads them (the samples
+/// themselves, or a batch of meshes' triangles: `crate::mesh`).
+pub(crate) trait Column<G: LieGroup> {
+    /// `sum_i w_i log(base^-1 p_i)`.
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent;
+    /// The samples whose relative element from the mean is within `margin`
+    /// of the cut locus: the first [`MAX_SPREAD_WARNINGS`], and the count.
+    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize);
+}
+
+impl<G: LieGroup> Column<G> for &[G] {
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
+        weighted_log_sum(base, self, weights)
+    }
+
+    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
+        let mean_inverse = mean.inverse();
+        let margins = self.iter().map(|p| mean_inverse.compose(p).log_margin());
+        collect_spread(margins, margin)
+    }
+}
+
+/// A column that each factor of a power group's samples is gathered into
+/// in turn (one per thread, reused).
+pub(crate) trait FactorColumn<G: FixedLieGroup>: Column<G> + Send {
+    /// Overwrites with factor `factor` of every sample.
+    fn gather(&mut self, samples: &[Power<G>], factor: usize);
+}
+
+impl<G: FixedLieGroup> Column<G> for Vec<G> {
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
+        weighted_log_sum(base, self, weights)
+    }
+
+    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
+        (&mut self.as_slice()).spread(mean, margin)
+    }
+}
+
+impl<G: FixedLieGroup> FactorColumn<G> for Vec<G> {
+    fn gather(&mut self, samples: &[Power<G>], factor: usize) {
+        self.clear();
+        self.extend(samples.iter().map(|s| s.factors()[factor].clone()));
+    }
+}
+
+/// The warnings of samples (in order) whose margin, with its factor, is at
+/// most `margin`; `None` for a sample of a group without a cut locus.
+pub(crate) fn collect_spread<T: Real>(
+    margins: impl Iterator<Item = Option<(usize, T)>>,
+    margin: T,
+) -> (Vec<SpreadWarning>, usize) {
     let mut warnings = Vec::new();
     let mut count = 0;
-    for (sample, p) in samples.iter().enumerate() {
-        let relative = mean_inverse.compose(p);
-        let Some((factor, closest)) = relative.log_margin() else {
+    for (sample, closest) in margins.enumerate() {
+        let Some((factor, closest)) = closest else {
             continue;
         };
         if closest <= margin {
@@ -424,12 +471,11 @@ fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<Sprea
 /// assert!(per_factor.distance(&joint) < 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
-    samples: &[lie_groups::Power<G>],
+pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
+    samples: &[Power<G>],
     weights: Option<&[T]>,
-    options: &MeanOptions<lie_groups::Power<G>>,
-) -> Result<MeanResult<lie_groups::Power<G>>, StatsError<lie_groups::Power<G>>> {
-    use lie_groups::Power;
+    options: &MeanOptions<Power<G>>,
+) -> Result<MeanResult<Power<G>>, StatsError<Power<G>>> {
     check_samples(samples)?;
     let weights = normalized_weights::<Power<G>>(samples.len(), weights)?;
     check_options(options, samples[0].dim())?;
@@ -443,29 +489,30 @@ pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
         metric: options.metric.clone(),
         spread_margin: options.spread_margin,
     };
-    // Factor `t` of every sample, gathered into a buffer that each thread reuses.
-    let one = |column: &mut Vec<G>, t: usize| {
-        column.clear();
-        column.extend(samples.iter().map(|s| s.factors()[t].clone()));
+    // Factor `t` of every sample, gathered into a column that each thread
+    // reuses (a batch for meshes: `crate::mesh`).
+    let one = |column: &mut Box<dyn FactorColumn<G>>, t: usize| {
+        column.gather(samples, t);
         let start = match &options.start {
             MeanStart::Given(g) => g.factors()[t].clone(),
-            MeanStart::ExpOfMeanLog => G::exp(&weighted_log_sum(&G::identity(), column, &weights)),
-            MeanStart::FirstSample => column[0].clone(),
+            MeanStart::ExpOfMeanLog => G::exp(&column.weighted_log_sum(&G::identity(), &weights)),
+            MeanStart::FirstSample => samples[0].factors()[t].clone(),
         };
-        iterate(column, &weights, &factor_options, start)
+        iterate(column.as_mut(), &weights, &factor_options, start)
     };
+    let new_column = || crate::mesh::factor_column::<G>(samples.len());
     #[cfg(feature = "parallel")]
     let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
         use rayon::prelude::*;
         (0..factors)
             .into_par_iter()
             .with_min_len(64)
-            .map_init(|| Vec::with_capacity(samples.len()), one)
+            .map_init(new_column, one)
             .collect()
     };
     #[cfg(not(feature = "parallel"))]
     let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
-        let mut column = Vec::with_capacity(samples.len());
+        let mut column = new_column();
         (0..factors).map(|t| one(&mut column, t)).collect()
     };
     let mut means = Vec::with_capacity(factors);

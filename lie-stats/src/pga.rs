@@ -2,6 +2,7 @@
 //! the mean, in the metric's inner product.
 
 use crate::mean::{check_given, check_samples};
+use crate::mesh::RelativeLogs;
 use crate::tangents::{TangentBlocks, TangentStorage, streamed_covariance};
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::Mat;
@@ -134,13 +135,13 @@ impl<G: LieGroup> Pga<G> {
             .collect();
         // Columns: metric-whitened tangents over sqrt(n), so that X X^T is
         // the covariance.
-        let mean_inverse = mean.inverse();
+        let relative_logs = RelativeLogs::new(&mean);
         let root_n = (n as f64).sqrt();
         let mut total = 0.0;
         let mut whitened = |i: usize, column: &mut [f64]| {
-            let x = mean_inverse.compose_log(&samples[i]);
-            for ((out, c), s) in column.iter_mut().zip(x.as_slice()).zip(&scale) {
-                *out = s * c.as_f64() / root_n;
+            relative_logs.write(&samples[i], column);
+            for (c, s) in column.iter_mut().zip(&scale) {
+                *c = s * *c / root_n;
             }
             let squares: f64 = column.iter().map(|c| c * c).sum();
             total += squares;

@@ -4,6 +4,7 @@
 use super::dispatch::{Backend, map_columns};
 use super::scaling::{GaExp, GaLog, GsExp, GsLog};
 use super::{gt, so3};
+use crate::power::check_len;
 use crate::{GA, GS, GT, LieError, LieGroup, Power, SO3};
 use nalgebra::{DVector, Matrix3, SVector};
 
@@ -747,43 +748,50 @@ impl GtBatch {
     /// ```
     pub fn from_elements(elements: &[GT]) -> Self {
         let mut g = GtBatch::default();
-        g.fill_from_elements(elements);
+        g.fill_from_elements(elements.iter());
         g
     }
 
-    /// Overwrites (and resizes) with these elements.
-    pub(crate) fn fill_from_elements(&mut self, elements: &[GT]) {
-        let len = elements.len();
-        let rotation = self.rotation.entries.columns_mut(len);
-        for (k, column) in rotation.into_iter().enumerate() {
-            for (entry, g) in column.iter_mut().zip(elements) {
-                *entry = g.rotation().as_matrix()[(k / 3, k % 3)];
+    /// Overwrites (and resizes) with these elements, reusing the storage.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, GT, batch::GtBatch};
+    /// let mut g = GtBatch::default();
+    /// let elements = [GT::identity(), GT::identity()];
+    /// g.fill_from_elements(elements.iter());
+    /// assert_eq!(g.to_elements(), elements.to_vec());
+    /// ```
+    pub fn fill_from_elements<'a>(&mut self, elements: impl ExactSizeIterator<Item = &'a GT>) {
+        let mut columns = self.columns_mut(elements.len());
+        for (i, g) in elements.enumerate() {
+            for (column, value) in columns.iter_mut().zip(gt::values(g)) {
+                column[i] = value;
             }
-        }
-        let [u, v] = self.affine.entries.columns_mut(len);
-        let [s] = self.scale.entries.columns_mut(len);
-        for (i, g) in elements.iter().enumerate() {
-            u[i] = g.affine().u();
-            v[i] = g.affine().v();
-            s[i] = g.scale().scale();
         }
     }
 
     /// Appends the elements to `out`.
     pub(crate) fn extend_elements(&self, out: &mut Vec<GT>) {
-        let r = self.rotation.entries.columns();
+        let columns = self.columns();
+        out.extend((0..self.len()).map(|i| gt::element(columns.map(|c| c[i]))));
+    }
+
+    /// The twelve columns: the rotation entries row by row, `U`, `V`, `s`.
+    fn columns(&self) -> [&[f64]; 12] {
+        let [r00, r01, r02, r10, r11, r12, r20, r21, r22] = self.rotation.entries.columns();
         let [u, v] = self.affine.entries.columns();
         let [s] = self.scale.entries.columns();
-        out.extend((0..self.len()).map(|i| {
-            let matrix = Matrix3::new(
-                r[0][i], r[1][i], r[2][i], r[3][i], r[4][i], r[5][i], r[6][i], r[7][i], r[8][i],
-            );
-            GT::from_parts(
-                SO3::from_matrix_unchecked(matrix),
-                GA::new_unchecked(u[i], v[i]),
-                GS::new_unchecked(s[i]),
-            )
-        }));
+        [r00, r01, r02, r10, r11, r12, r20, r21, r22, u, v, s]
+    }
+
+    /// The twelve columns, resized to `len` for writing.
+    fn columns_mut(&mut self, len: usize) -> [&mut [f64]; 12] {
+        let [r00, r01, r02, r10, r11, r12, r20, r21, r22] = self.rotation.entries.columns_mut(len);
+        let [u, v] = self.affine.entries.columns_mut(len);
+        let [s] = self.scale.entries.columns_mut(len);
+        [r00, r01, r02, r10, r11, r12, r20, r21, r22, u, v, s]
     }
 
     /// The elements.
@@ -902,12 +910,7 @@ impl GtBatch {
     /// # Ok::<(), lie_groups::LieError>(())
     /// ```
     pub fn exp_into(&mut self, x: &TangentBatch<6>, backend: Backend) {
-        let len = x.len();
-        let [r00, r01, r02, r10, r11, r12, r20, r21, r22] = self.rotation.entries.columns_mut(len);
-        let [u, v] = self.affine.entries.columns_mut(len);
-        let [s] = self.scale.entries.columns_mut(len);
-        let outputs = [r00, r01, r02, r10, r11, r12, r20, r21, r22, u, v, s];
-        map_columns(backend, x.columns(), outputs, &gt::Exp);
+        map_columns(backend, x.columns(), self.columns_mut(x.len()), &gt::Exp);
     }
 
     /// `log` of every element, on [`Backend::best`].
@@ -938,11 +941,100 @@ impl GtBatch {
     /// # Ok::<(), lie_groups::LieError>(())
     /// ```
     pub fn log_into(&self, x: &mut TangentBatch<6>, backend: Backend) {
-        let [r00, r01, r02, r10, r11, r12, r20, r21, r22] = self.rotation.entries.columns();
-        let [u, v] = self.affine.entries.columns();
-        let [s] = self.scale.entries.columns();
-        let inputs = [r00, r01, r02, r10, r11, r12, r20, r21, r22, u, v, s];
-        map_columns(backend, inputs, x.columns_mut(self.len()), &gt::Log);
+        map_columns(backend, self.columns(), x.columns_mut(self.len()), &gt::Log);
+    }
+
+    /// `log(left g_i)` of every element `g_i` into `x` (resized), on
+    /// `backend`: the relative logs of a sample column about one element, as
+    /// in a mean's iteration (`left` the inverse of the estimate). The
+    /// product is formed in the kernel, operation for operation as
+    /// `left.compose(g_i)`, and never stored.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::batch::{Backend, GtBatch, TangentBatch};
+    /// use lie_groups::{GT, LieGroup};
+    /// use nalgebra::Vector6;
+    /// let a = GT::exp(&Vector6::new(0.3, -0.2, 2.5, 0.4, -0.5, 0.6));
+    /// let g = GT::exp(&Vector6::new(-1.0, 0.2, 0.1, 0.0, 0.3, -0.2));
+    /// let mut x = TangentBatch::default();
+    /// GtBatch::from_elements(&[g]).left_compose_log_into(&a, &mut x, Backend::best());
+    /// assert_relative_eq!(x.get(0).unwrap(), a.compose_log(&g), max_relative = 1e-15);
+    /// ```
+    pub fn left_compose_log_into(&self, left: &GT, x: &mut TangentBatch<6>, backend: Backend) {
+        let kernel = gt::LeftComposeLog(gt::values(left));
+        map_columns(backend, self.columns(), x.columns_mut(self.len()), &kernel);
+    }
+
+    /// `log(a_i r_i)` of this batch's elements `a_i` and the factors `r_i`
+    /// of `right`, written factor after factor into `out` (the layout of
+    /// [`Power::compose_log`](crate::LieGroup::compose_log)), block by block
+    /// on `backend`; on rayon's pool for large meshes (feature `parallel`).
+    /// Keeping `a` in this storage saves converting it for every `right`
+    /// (the relative logs of many samples about one mean).
+    ///
+    /// # Errors
+    /// [`LieError::DimensionMismatch`] when `right` has another length or
+    /// `out` is not 6 times as long.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::batch::{Backend, GtBatch};
+    /// use lie_groups::{GT, LieGroup, Power};
+    /// use nalgebra::DVector;
+    /// let a = Power::<GT>::exp(&DVector::from_fn(600, |i, _| (i as f64 * 0.7).sin()));
+    /// let b = Power::<GT>::exp(&DVector::from_fn(600, |i, _| (i as f64 * 1.3).cos()));
+    /// let mut out = DVector::zeros(600);
+    /// GtBatch::from(&a).compose_log_mesh_into(&b, out.as_mut_slice(), Backend::best())?;
+    /// assert_relative_eq!(out, a.compose_log(&b), max_relative = 1e-15);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
+    pub fn compose_log_mesh_into(
+        &self,
+        right: &Power<GT>,
+        out: &mut [f64],
+        backend: Backend,
+    ) -> Result<(), LieError> {
+        check_len("factors of the right mesh", self.len(), right.len())?;
+        check_len(
+            "output coordinates (6 per factor)",
+            6 * self.len(),
+            out.len(),
+        )?;
+        let left = self.columns();
+        let block = |(b, out): (usize, &mut [f64]), scratch: &mut (GtBatch, TangentBatch<6>)| {
+            let (right_block, x) = scratch;
+            let range = b * MESH_BLOCK..(b * MESH_BLOCK + out.len() / 6);
+            right_block.fill_from_elements(right.factors()[range.clone()].iter());
+            let right_columns = right_block.columns();
+            let inputs: [&[f64]; 24] = std::array::from_fn(|k| {
+                if k < 12 {
+                    &left[k][range.clone()]
+                } else {
+                    right_columns[k - 12]
+                }
+            });
+            map_columns(backend, inputs, x.columns_mut(range.len()), &gt::ComposeLog);
+            x.write_interleaved(out);
+        };
+        #[cfg(feature = "parallel")]
+        if self.len() >= PARALLEL_MESH && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            out.par_chunks_mut(6 * MESH_BLOCK)
+                .enumerate()
+                .with_min_len(PARALLEL_MESH / MESH_BLOCK / 2)
+                .for_each_init(Default::default, |scratch, item| block(item, scratch));
+            return Ok(());
+        }
+        let mut scratch = Default::default();
+        out.chunks_mut(6 * MESH_BLOCK)
+            .enumerate()
+            .for_each(|item| block(item, &mut scratch));
+        Ok(())
     }
 }
 
@@ -951,6 +1043,11 @@ impl From<&Power<GT>> for GtBatch {
         GtBatch::from_elements(mesh.factors())
     }
 }
+
+/// Meshes of at least this many elements are split over rayon's pool by
+/// [`GtBatch::compose_log_mesh_into`] (in jobs of half as many).
+#[cfg(feature = "parallel")]
+const PARALLEL_MESH: usize = 4096;
 
 /// Elements per block of [`exp_mesh`] and [`log_mesh`]: the block's 18
 /// columns (36 KiB) stay in the L1 cache between the conversions and the kernel.
@@ -1014,7 +1111,7 @@ pub fn log_mesh(mesh: &Power<GT>) -> DVector<f64> {
     let mut x = DVector::zeros(6 * mesh.len());
     let chunks = x.as_mut_slice().chunks_mut(6 * MESH_BLOCK);
     for (elements, out) in mesh.factors().chunks(MESH_BLOCK).zip(chunks) {
-        block.fill_from_elements(elements);
+        block.fill_from_elements(elements.iter());
         block.log_into(&mut tangents, backend);
         tangents.write_interleaved(out);
     }

@@ -1,0 +1,114 @@
+//! The batch-kernel route for meshes (`Power<GT>`): the mean's per-triangle
+//! sample columns and PGA's relative logs in struct-of-arrays storage,
+//! through `lie_groups::batch`'s SIMD kernels (chosen at run time; results
+//! within 1e-15 relative error of the scalar code). Other groups, and
+//! processors without SIMD backends, take the scalar code.
+
+use crate::SpreadWarning;
+use crate::mean::{Column, FactorColumn, collect_spread};
+use lie_groups::batch::{Backend, GtBatch, TangentBatch};
+use lie_groups::{FixedLieGroup, GT, LieGroup, Power, Real, TangentVector};
+use nalgebra::Vector6;
+use std::any::Any;
+
+/// A triangle's samples as a batch, with the logs' buffer.
+struct GtColumn {
+    samples: GtBatch,
+    logs: TangentBatch<6>,
+    backend: Backend,
+}
+
+impl GtColumn {
+    /// `log(base^-1 p_i)` of every sample into `self.logs`.
+    fn relative_logs(&mut self, base: &GT) {
+        self.samples
+            .left_compose_log_into(&base.inverse(), &mut self.logs, self.backend);
+    }
+}
+
+impl Column<GT> for GtColumn {
+    /// Summed sample by sample, as the scalar code does: the same bits for
+    /// the same logs.
+    fn weighted_log_sum(&mut self, base: &GT, weights: &[f64]) -> Vector6<f64> {
+        self.relative_logs(base);
+        Vector6::from_fn(|k, _| {
+            let mut sum = 0.0;
+            for (&w, &c) in weights.iter().zip(self.logs.column(k)) {
+                sum += w * c;
+            }
+            sum
+        })
+    }
+
+    /// The rotation's margin `pi - |w|` of each relative log (the scalar
+    /// code's `pi - angle`, to rounding: `|w|` is the angle the log scaled
+    /// its axis to); G_A and G_S have no cut locus.
+    fn spread(&mut self, mean: &GT, margin: f64) -> (Vec<SpreadWarning>, usize) {
+        self.relative_logs(mean);
+        let [x, y, z] = [0, 1, 2].map(|k| self.logs.column(k));
+        let margins = (0..self.logs.len()).map(|i| {
+            let angle = (x[i] * x[i] + y[i] * y[i] + z[i] * z[i]).sqrt();
+            Some((0, std::f64::consts::PI - angle))
+        });
+        collect_spread(margins, margin)
+    }
+}
+
+impl FactorColumn<GT> for GtColumn {
+    fn gather(&mut self, samples: &[Power<GT>], factor: usize) {
+        self.samples
+            .fill_from_elements(samples.iter().map(|s| &s.factors()[factor]));
+    }
+}
+
+/// The column a mean over `G^N` gathers each factor's samples into: the
+/// batch one for G_T on a SIMD backend, the samples themselves otherwise.
+pub(crate) fn factor_column<G: FixedLieGroup>(samples: usize) -> Box<dyn FactorColumn<G>> {
+    let backend = Backend::best();
+    if backend != Backend::Scalar {
+        let column: Box<dyn FactorColumn<GT>> = Box::new(GtColumn {
+            samples: GtBatch::default(),
+            logs: TangentBatch::default(),
+            backend,
+        });
+        // `G` is `GT` exactly when the box is one of `dyn FactorColumn<G>`.
+        let column: Box<dyn Any> = Box::new(column);
+        if let Ok(column) = column.downcast::<Box<dyn FactorColumn<G>>>() {
+            return *column;
+        }
+    }
+    Box::new(Vec::<G>::with_capacity(samples))
+}
+
+/// `log(mu^-1 p)` of samples about one mean, as f64 coordinates: for meshes
+/// on a SIMD backend through the batch kernels, with `mu^-1` stored once.
+pub(crate) struct RelativeLogs<G> {
+    mean_inverse: G,
+    mesh: Option<(GtBatch, Backend)>,
+}
+
+impl<G: LieGroup> RelativeLogs<G> {
+    pub(crate) fn new(mean: &G) -> Self {
+        let mean_inverse = mean.inverse();
+        let backend = Backend::best();
+        let mesh = (&mean_inverse as &dyn Any)
+            .downcast_ref::<Power<GT>>()
+            .filter(|_| backend != Backend::Scalar)
+            .map(|m| (GtBatch::from(m), backend));
+        RelativeLogs { mean_inverse, mesh }
+    }
+
+    /// Writes `log(mu^-1 sample)` into `out` (`sample.dim()` long).
+    pub(crate) fn write(&self, sample: &G, out: &mut [f64]) {
+        if let (Some((left, backend)), Some(mesh)) =
+            (&self.mesh, (sample as &dyn Any).downcast_ref::<Power<GT>>())
+            && left.compose_log_mesh_into(mesh, out, *backend).is_ok()
+        {
+            return;
+        }
+        let x = self.mean_inverse.compose_log(sample);
+        for (o, c) in out.iter_mut().zip(x.as_slice()) {
+            *o = c.as_f64();
+        }
+    }
+}
