@@ -551,3 +551,91 @@ fn best_backend_is_simd_where_the_processor_has_it() {
         assert_ne!(best, Backend::Scalar);
     }
 }
+
+/// `log(a_i r_i)` of pairs on `backend`, by [`GtBatch::compose_log_mesh_into`],
+/// and `log(a_0 r_i)` by [`GtBatch::left_compose_log_into`], against the
+/// scalar `Power::compose_log` of the same pairs.
+fn compose_log_errors(left: &[GT], right: &[GT], backend: Backend) -> [Worst; 2] {
+    let right_mesh = Power::new(right.to_vec());
+    let reference = |left: Power<GT>| {
+        TangentBatch::<6>::from_interleaved(left.compose_log(&right_mesh).as_slice()).unwrap()
+    };
+    let mut out = vec![0.0; 6 * right.len()];
+    GtBatch::from_elements(left)
+        .compose_log_mesh_into(&right_mesh, &mut out, backend)
+        .unwrap();
+    let pairs = TangentBatch::from_interleaved(&out).unwrap();
+    let mut broadcast = TangentBatch::default();
+    GtBatch::from_elements(right).left_compose_log_into(&left[0], &mut broadcast, backend);
+    [
+        columns_error(&pairs, &reference(Power::new(left.to_vec())), &[3, 4, 5, 6]),
+        columns_error(
+            &broadcast,
+            &reference(Power::new(vec![left[0]; right.len()])),
+            &[3, 4, 5, 6],
+        ),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The fused compose-log kernels form the product exactly as the scalar
+    /// `compose` does (bit for bit: the unit test in `batch::gt`), so only
+    /// the log differs, within its tolerance.
+    #[test]
+    fn compose_logs_match_the_scalar_code(
+        pairs in prop::collection::vec((gt_element(), gt_element()), 1..40)
+    ) {
+        let (left, right): (Vec<GT>, Vec<GT>) = pairs.iter().copied().unzip();
+        let inputs = |i: usize| format!("{:?}", pairs[i]);
+        for backend in simd_backends() {
+            let [pairwise, broadcast] = compose_log_errors(&left, &right, backend);
+            assert_within("compose_log_mesh_into", &pairwise, backend, &inputs);
+            let first = |i: usize| format!("{:?} after {:?}", right[i], left[0]);
+            assert_within("left_compose_log_into", &broadcast, backend, &first);
+        }
+    }
+}
+
+/// Meshes past one block and past the parallel split (5,000 factors, not a
+/// multiple of the 256 of a block), on every backend including the scalar one.
+#[test]
+fn compose_log_mesh_covers_every_block() {
+    let mesh = |phase: f64| {
+        Power::<GT>::exp(&DVector::from_fn(6 * 5000, |i, _| {
+            2.0 * (i as f64 * 0.37 + phase).sin()
+        }))
+    };
+    let (a, b) = (mesh(0.0), mesh(1.0));
+    let (left, right) = (a.factors(), b.factors());
+    for backend in Backend::available() {
+        let [pairwise, broadcast] = compose_log_errors(left, right, backend);
+        assert!(pairwise.error <= TOLERANCE, "{backend:?}: {pairwise:?}");
+        assert!(broadcast.error <= TOLERANCE, "{backend:?}: {broadcast:?}");
+    }
+}
+
+#[test]
+fn compose_log_mesh_names_a_length_mismatch() {
+    let left = GtBatch::from(&Power::<GT>::identity(3));
+    let mut out = vec![0.0; 18];
+    let short = Power::<GT>::identity(2);
+    assert!(matches!(
+        left.compose_log_mesh_into(&short, &mut out, Backend::best()),
+        Err(lie_groups::LieError::DimensionMismatch {
+            expected: 3,
+            found: 2,
+            ..
+        })
+    ));
+    let right = Power::<GT>::identity(3);
+    assert!(matches!(
+        left.compose_log_mesh_into(&right, &mut out[..17], Backend::best()),
+        Err(lie_groups::LieError::DimensionMismatch {
+            expected: 18,
+            found: 17,
+            ..
+        })
+    ));
+}
