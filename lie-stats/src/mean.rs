@@ -161,6 +161,10 @@ pub(crate) fn check_samples<G: LieGroup>(samples: &[G]) -> Result<(), StatsError
     samples.iter().enumerate().try_for_each(check)
 }
 
+/// Factors per block of [`karcher_mean_of_power`]'s gather: 16 columns of
+/// 500 G_T samples are 768 KB, within a core's L2 cache.
+const FACTOR_BLOCK: usize = 64;
+
 /// Samples of at least this dimension are checked in parallel.
 #[cfg(feature = "parallel")]
 const PARALLEL_MIN_DIM: usize = 1024;
@@ -398,11 +402,14 @@ impl<G: LieGroup> Column<G> for &[G] {
     }
 }
 
-/// A column that each factor of a power group's samples is gathered into
-/// in turn (one per thread, reused).
-pub(crate) trait FactorColumn<G: FixedLieGroup>: Column<G> + Send {
-    /// Overwrites with factor `factor` of every sample.
-    fn gather(&mut self, samples: &[Power<G>], factor: usize);
+/// Columns that consecutive factors of a power group's samples are
+/// gathered into, a block at a time (one set per thread, reused), so that
+/// each sample's factors of the block are read in one contiguous run.
+pub(crate) trait FactorColumns<G: FixedLieGroup>: Send {
+    /// Overwrites column `k` with factor `factors.start + k` of every sample.
+    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>);
+    /// Column `k` of the last gather.
+    fn column(&mut self, k: usize) -> &mut dyn Column<G>;
 }
 
 impl<G: FixedLieGroup> Column<G> for Vec<G> {
@@ -415,10 +422,19 @@ impl<G: FixedLieGroup> Column<G> for Vec<G> {
     }
 }
 
-impl<G: FixedLieGroup> FactorColumn<G> for Vec<G> {
-    fn gather(&mut self, samples: &[Power<G>], factor: usize) {
-        self.clear();
-        self.extend(samples.iter().map(|s| s.factors()[factor].clone()));
+impl<G: FixedLieGroup> FactorColumns<G> for Vec<Vec<G>> {
+    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) {
+        self.resize_with(factors.len(), Vec::new);
+        self.iter_mut().for_each(Vec::clear);
+        for sample in samples {
+            for (column, g) in self.iter_mut().zip(&sample.factors()[factors.clone()]) {
+                column.push(g.clone());
+            }
+        }
+    }
+
+    fn column(&mut self, k: usize) -> &mut dyn Column<G> {
+        &mut self[k]
     }
 }
 
@@ -489,31 +505,39 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
         metric: options.metric.clone(),
         spread_margin: options.spread_margin,
     };
-    // Factor `t` of every sample, gathered into a column that each thread
-    // reuses (a batch for meshes: `crate::mesh`).
-    let one = |column: &mut Box<dyn FactorColumn<G>>, t: usize| {
-        column.gather(samples, t);
+    let one = |column: &mut dyn Column<G>, t: usize| {
         let start = match &options.start {
             MeanStart::Given(g) => g.factors()[t].clone(),
             MeanStart::ExpOfMeanLog => G::exp(&column.weighted_log_sum(&G::identity(), &weights)),
             MeanStart::FirstSample => samples[0].factors()[t].clone(),
         };
-        iterate(column.as_mut(), &weights, &factor_options, start)
+        iterate(column, &weights, &factor_options, start)
     };
-    let new_column = || crate::mesh::factor_column::<G>(samples.len());
+    // Factors in blocks, gathered into columns that each thread reuses
+    // (batches for meshes: `crate::mesh`).
+    let block = |columns: &mut Box<dyn FactorColumns<G>>, b: usize| {
+        let range = b * FACTOR_BLOCK..((b + 1) * FACTOR_BLOCK).min(factors);
+        columns.gather(samples, range.clone());
+        range
+            .enumerate()
+            .map(|(k, t)| one(columns.column(k), t))
+            .collect::<Vec<_>>()
+    };
+    let new_columns = || crate::mesh::factor_columns::<G>();
+    let blocks = factors.div_ceil(FACTOR_BLOCK);
     #[cfg(feature = "parallel")]
-    let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
+    let results: Vec<Vec<Result<MeanResult<G>, StatsError<G>>>> = {
         use rayon::prelude::*;
-        (0..factors)
+        (0..blocks)
             .into_par_iter()
-            .with_min_len(64)
-            .map_init(new_column, one)
+            .with_min_len(4)
+            .map_init(new_columns, block)
             .collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
-        let mut column = new_column();
-        (0..factors).map(|t| one(&mut column, t)).collect()
+    let results: Vec<Vec<Result<MeanResult<G>, StatsError<G>>>> = {
+        let mut columns = new_columns();
+        (0..blocks).map(|b| block(&mut columns, b)).collect()
     };
     let mut means = Vec::with_capacity(factors);
     let mut updates = Vec::with_capacity(factors);
@@ -521,7 +545,7 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
     let mut warnings = Vec::new();
     let mut warning_count = 0;
     let mut failure: Option<(usize, usize, f64)> = None;
-    for (t, result) in results.into_iter().enumerate() {
+    for (t, result) in results.into_iter().flatten().enumerate() {
         match result {
             Ok(r) => {
                 iterations = iterations.max(r.iterations);

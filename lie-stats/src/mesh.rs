@@ -5,7 +5,7 @@
 //! processors without SIMD backends, take the scalar code.
 
 use crate::SpreadWarning;
-use crate::mean::{Column, FactorColumn, collect_spread};
+use crate::mean::{Column, FactorColumns, collect_spread};
 use lie_groups::batch::{Backend, GtBatch, TangentBatch};
 use lie_groups::{FixedLieGroup, GT, LieGroup, Power, Real, TangentVector};
 use nalgebra::Vector6;
@@ -28,16 +28,18 @@ impl GtColumn {
 
 impl Column<GT> for GtColumn {
     /// Summed sample by sample, as the scalar code does: the same bits for
-    /// the same logs.
+    /// the same logs (the six coordinates' sums in one pass, so that their
+    /// chains of additions overlap).
     fn weighted_log_sum(&mut self, base: &GT, weights: &[f64]) -> Vector6<f64> {
         self.relative_logs(base);
-        Vector6::from_fn(|k, _| {
-            let mut sum = 0.0;
-            for (&w, &c) in weights.iter().zip(self.logs.column(k)) {
-                sum += w * c;
+        let columns: [&[f64]; 6] = std::array::from_fn(|k| self.logs.column(k));
+        let mut sum = [0.0; 6];
+        for (i, &w) in weights.iter().enumerate() {
+            for (s, column) in sum.iter_mut().zip(columns) {
+                *s += w * column[i];
             }
-            sum
-        })
+        }
+        Vector6::from(sum)
     }
 
     /// The rotation's margin `pi - |w|` of each relative log (the scalar
@@ -54,30 +56,55 @@ impl Column<GT> for GtColumn {
     }
 }
 
-impl FactorColumn<GT> for GtColumn {
-    fn gather(&mut self, samples: &[Power<GT>], factor: usize) {
-        self.samples
-            .fill_from_elements(samples.iter().map(|s| &s.factors()[factor]));
-    }
+/// A block of triangles' columns.
+struct GtColumns {
+    columns: Vec<GtColumn>,
+    backend: Backend,
 }
 
-/// The column a mean over `G^N` gathers each factor's samples into: the
-/// batch one for G_T on a SIMD backend, the samples themselves otherwise.
-pub(crate) fn factor_column<G: FixedLieGroup>(samples: usize) -> Box<dyn FactorColumn<G>> {
-    let backend = Backend::best();
-    if backend != Backend::Scalar {
-        let column: Box<dyn FactorColumn<GT>> = Box::new(GtColumn {
+impl FactorColumns<GT> for GtColumns {
+    fn gather(&mut self, samples: &[Power<GT>], factors: std::ops::Range<usize>) {
+        let backend = self.backend;
+        self.columns.resize_with(factors.len(), || GtColumn {
             samples: GtBatch::default(),
             logs: TangentBatch::default(),
             backend,
         });
-        // `G` is `GT` exactly when the box is one of `dyn FactorColumn<G>`.
-        let column: Box<dyn Any> = Box::new(column);
-        if let Ok(column) = column.downcast::<Box<dyn FactorColumn<G>>>() {
-            return *column;
+        for column in &mut self.columns {
+            column.samples.resize(samples.len());
+        }
+        for (i, sample) in samples.iter().enumerate() {
+            for (column, g) in self
+                .columns
+                .iter_mut()
+                .zip(&sample.factors()[factors.clone()])
+            {
+                column.samples.set(i, g);
+            }
         }
     }
-    Box::new(Vec::<G>::with_capacity(samples))
+
+    fn column(&mut self, k: usize) -> &mut dyn Column<GT> {
+        &mut self.columns[k]
+    }
+}
+
+/// The columns a mean over `G^N` gathers its factors' samples into: batches
+/// for G_T on a SIMD backend, the samples themselves otherwise.
+pub(crate) fn factor_columns<G: FixedLieGroup>() -> Box<dyn FactorColumns<G>> {
+    let backend = Backend::best();
+    if backend != Backend::Scalar {
+        let columns: Box<dyn FactorColumns<GT>> = Box::new(GtColumns {
+            columns: Vec::new(),
+            backend,
+        });
+        // `G` is `GT` exactly when the box is one of `dyn FactorColumns<G>`.
+        let columns: Box<dyn Any> = Box::new(columns);
+        if let Ok(columns) = columns.downcast::<Box<dyn FactorColumns<G>>>() {
+            return *columns;
+        }
+    }
+    Box::new(Vec::<Vec<G>>::new())
 }
 
 /// `log(mu^-1 p)` of samples about one mean, as f64 coordinates: for meshes

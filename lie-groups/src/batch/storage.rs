@@ -772,6 +772,46 @@ impl GtBatch {
         }
     }
 
+    /// Resizes to `len` elements (new ones all zero, to be [`GtBatch::set`]).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, GT, batch::GtBatch};
+    /// let mut g = GtBatch::default();
+    /// g.resize(2);
+    /// g.set(1, &GT::identity());
+    /// assert_eq!(g.to_elements()[1], GT::identity());
+    /// assert_eq!(g.scale().scale(), &[0.0, 1.0]);
+    /// ```
+    pub fn resize(&mut self, len: usize) {
+        self.columns_mut(len);
+    }
+
+    /// Overwrites element `i` (gathering the elements of many sources, such
+    /// as factor `t` of many meshes, one source at a time).
+    ///
+    /// # Panics
+    /// When `i >= self.len()`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GA, GS, GT, SO3, FixedLieGroup, batch::GtBatch};
+    /// let mut g = GtBatch::from_elements(&[GT::identity()]);
+    /// g.set(0, &GT::from_parts(SO3::identity(), GA::new(2.0, 3.0)?, GS::identity()));
+    /// assert_eq!(g.affine().v(), &[3.0]);
+    /// # Ok::<(), lie_groups::LieError>(())
+    /// ```
+    pub fn set(&mut self, i: usize, g: &GT) {
+        let columns = (self.rotation.entries.columns.iter_mut())
+            .chain(&mut self.affine.entries.columns)
+            .chain(&mut self.scale.entries.columns);
+        for (column, value) in columns.zip(gt::values(g)) {
+            column[i] = value;
+        }
+    }
+
     /// Appends the elements to `out`.
     pub(crate) fn extend_elements(&self, out: &mut Vec<GT>) {
         let columns = self.columns();
