@@ -161,8 +161,8 @@ pub(crate) fn check_samples<G: LieGroup>(samples: &[G]) -> Result<(), StatsError
     samples.iter().enumerate().try_for_each(check)
 }
 
-/// Factors per block of [`karcher_mean_of_power`]'s gather: 16 columns of
-/// 500 G_T samples are 768 KB, within a core's L2 cache.
+/// Factors per block of [`karcher_mean_of_power`]'s gather: 64 columns of
+/// 500 G_T samples are 3 MB, each column (48 KB) then iterated on alone.
 const FACTOR_BLOCK: usize = 64;
 
 /// Samples of at least this dimension are checked in parallel.
@@ -469,6 +469,11 @@ pub(crate) fn collect_spread<T: Real>(
 /// (triangle) iterates only until its own update reaches the tolerance, so the
 /// work is the sum of the factors' iteration counts rather than the largest
 /// times `N`. The result is the same as [`karcher_mean`]'s to the tolerance.
+///
+/// For meshes (`Power<GT>`) on processors with AVX2 or AVX-512, each
+/// triangle's samples are gathered into struct-of-arrays storage and their
+/// relative logs computed by `lie_groups::batch`'s SIMD kernels (within
+/// 1e-15 relative error of the scalar code's).
 ///
 /// # Errors
 /// As [`karcher_mean`]; [`StatsError::NotConverged`] names the first factor

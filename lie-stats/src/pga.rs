@@ -100,7 +100,9 @@ impl<G: LieGroup> Pga<G> {
     /// the metric, by the dual (Gram-matrix, `n x n`) route when the
     /// dimension exceeds the sample count and the primal (`d x d`) one
     /// otherwise. Deterministic: each direction's largest-magnitude
-    /// (metric-scaled) coordinate is positive.
+    /// (metric-scaled) coordinate is positive. For meshes (`Power<GT>`) the
+    /// logs run through `lie_groups::batch`'s SIMD kernels where the
+    /// processor has them (within 1e-15 relative error of the scalar code).
     ///
     /// # Errors
     /// [`StatsError::TooFewSamples`] below two samples, the sample and mean

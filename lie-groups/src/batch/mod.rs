@@ -4,9 +4,12 @@
 //! A mesh of `N_t` triangle deformations as a [`GtBatch`] holds one column
 //! per matrix entry or coordinate ([`So3Batch`], [`GaBatch`], [`GsBatch`]),
 //! and tangents as a [`TangentBatch`]; `exp` and `log` then map whole
-//! registers of elements. [`Backend::best`] picks AVX-512 or AVX2 (with FMA)
-//! when the processor has them (a binary needs no `-C target-cpu`), and the
-//! scalar closed forms otherwise.
+//! registers of elements, and [`GtBatch::left_compose_log_into`] and
+//! [`GtBatch::compose_log_mesh_into`] form products and take their logs in
+//! one pass (the relative logs `log(mu^-1 p)` of statistics).
+//! [`Backend::best`] picks AVX-512 or AVX2 (with FMA) when the processor has
+//! them (a binary needs no `-C target-cpu`), and the scalar closed forms
+//! otherwise.
 //!
 //! The kernels replicate the scalar closed forms of [`SO3`](crate::SO3),
 //! [`GA`](crate::GA) and [`GS`](crate::GS) branch for branch, with
