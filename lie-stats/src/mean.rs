@@ -406,8 +406,9 @@ impl<G: LieGroup> Column<G> for &[G] {
 /// gathered into, a block at a time (one set per thread, reused), so that
 /// each sample's factors of the block are read in one contiguous run.
 pub(crate) trait FactorColumns<G: FixedLieGroup>: Send {
-    /// Overwrites column `k` with factor `factors.start + k` of every sample.
-    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>);
+    /// Overwrites column `k` with factor `factors.start + k` of every
+    /// sample; whether every one of them is a valid element.
+    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) -> bool;
     /// Column `k` of the last gather.
     fn column(&mut self, k: usize) -> &mut dyn Column<G>;
 }
@@ -423,14 +424,17 @@ impl<G: FixedLieGroup> Column<G> for Vec<G> {
 }
 
 impl<G: FixedLieGroup> FactorColumns<G> for Vec<Vec<G>> {
-    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) {
+    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) -> bool {
         self.resize_with(factors.len(), Vec::new);
         self.iter_mut().for_each(Vec::clear);
+        let mut valid = true;
         for sample in samples {
             for (column, g) in self.iter_mut().zip(&sample.factors()[factors.clone()]) {
+                valid &= g.validate().is_ok();
                 column.push(g.clone());
             }
         }
+        valid
     }
 
     fn column(&mut self, k: usize) -> &mut dyn Column<G> {
@@ -497,10 +501,22 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
     weights: Option<&[T]>,
     options: &MeanOptions<Power<G>>,
 ) -> Result<MeanResult<Power<G>>, StatsError<Power<G>>> {
-    check_samples(samples)?;
-    let weights = normalized_weights::<Power<G>>(samples.len(), weights)?;
-    check_options(options, samples[0].dim())?;
-    let factors = samples[0].len();
+    // The samples' elements are validated as they are gathered (one read of
+    // them instead of two); any error here or there is the one
+    // `check_samples` names, so that it comes first, as in `karcher_mean`.
+    let first = samples.first().ok_or(StatsError::Empty)?;
+    let checked = |error: StatsError<Power<G>>| match check_samples(samples) {
+        Err(sample_error) => sample_error,
+        Ok(()) => error,
+    };
+    if samples.iter().any(|s| s.dim() != first.dim()) {
+        return Err(checked(StatsError::InvalidInput(
+            "samples differ in dimension".to_string(),
+        )));
+    }
+    let weights = normalized_weights::<Power<G>>(samples.len(), weights).map_err(checked)?;
+    check_options(options, first.dim()).map_err(checked)?;
+    let factors = first.len();
     // One factor's options, built once (the checks above covered every
     // factor; `iterate` takes the start separately).
     let factor_options = MeanOptions::<G> {
@@ -522,16 +538,16 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
     // (batches for meshes: `crate::mesh`).
     let block = |columns: &mut Box<dyn FactorColumns<G>>, b: usize| {
         let range = b * FACTOR_BLOCK..((b + 1) * FACTOR_BLOCK).min(factors);
-        columns.gather(samples, range.clone());
-        range
-            .enumerate()
-            .map(|(k, t)| one(columns.column(k), t))
-            .collect::<Vec<_>>()
+        if !columns.gather(samples, range.clone()) {
+            return None;
+        }
+        let results = range.enumerate().map(|(k, t)| one(columns.column(k), t));
+        Some(results.collect::<Vec<_>>())
     };
     let new_columns = || crate::mesh::factor_columns::<G>();
     let blocks = factors.div_ceil(FACTOR_BLOCK);
     #[cfg(feature = "parallel")]
-    let results: Vec<Vec<Result<MeanResult<G>, StatsError<G>>>> = {
+    let results: Option<Vec<Vec<Result<MeanResult<G>, StatsError<G>>>>> = {
         use rayon::prelude::*;
         (0..blocks)
             .into_par_iter()
@@ -540,9 +556,14 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
             .collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let results: Vec<Vec<Result<MeanResult<G>, StatsError<G>>>> = {
+    let results: Option<Vec<Vec<Result<MeanResult<G>, StatsError<G>>>>> = {
         let mut columns = new_columns();
         (0..blocks).map(|b| block(&mut columns, b)).collect()
+    };
+    let Some(results) = results else {
+        return Err(checked(StatsError::InvalidInput(
+            "a sample is not a valid element".to_string(),
+        )));
     };
     let mut means = Vec::with_capacity(factors);
     let mut updates = Vec::with_capacity(factors);

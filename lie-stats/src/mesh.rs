@@ -63,7 +63,7 @@ struct GtColumns {
 }
 
 impl FactorColumns<GT> for GtColumns {
-    fn gather(&mut self, samples: &[Power<GT>], factors: std::ops::Range<usize>) {
+    fn gather(&mut self, samples: &[Power<GT>], factors: std::ops::Range<usize>) -> bool {
         let backend = self.backend;
         self.columns.resize_with(factors.len(), || GtColumn {
             samples: GtBatch::default(),
@@ -73,15 +73,18 @@ impl FactorColumns<GT> for GtColumns {
         for column in &mut self.columns {
             column.samples.resize(samples.len());
         }
+        let mut valid = true;
         for (i, sample) in samples.iter().enumerate() {
             for (column, g) in self
                 .columns
                 .iter_mut()
                 .zip(&sample.factors()[factors.clone()])
             {
+                valid &= g.validate().is_ok();
                 column.samples.set(i, g);
             }
         }
+        valid
     }
 
     fn column(&mut self, k: usize) -> &mut dyn Column<GT> {

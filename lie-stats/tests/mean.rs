@@ -356,3 +356,47 @@ fn the_batch_routed_mesh_mean_equals_the_scalar_path() {
         assert!((w.margin - margin).abs() <= 2.0 * tolerance);
     }
 }
+
+/// The mesh mean validates the samples while gathering them; its errors are
+/// still `karcher_mean`'s, in its order: the first bad sample (invalid or of
+/// another size) before bad weights or options.
+#[test]
+fn the_mesh_mean_names_the_first_bad_sample() {
+    use lie_groups::FixedLieGroup;
+    use lie_stats::karcher_mean_of_power;
+    let good = |phase: f64| {
+        Power::<GT>::exp(&DVector::from_fn(600, |i, _| {
+            0.3 * (i as f64 + phase).sin()
+        }))
+    };
+    let mut samples: Vec<Power<GT>> = (0..5).map(|i| good(i as f64)).collect();
+    // Sample 1, triangle 70: a finite rotation that is not orthonormal.
+    let mut factors = samples[1].clone().into_factors();
+    let skewed = SO3::from_matrix_unchecked(nalgebra::Matrix3::new(
+        1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0,
+    ));
+    factors[70] = GT::from_parts(skewed, GA::identity(), GS::identity());
+    samples[1] = Power::new(factors);
+    let options = MeanOptions::default();
+    let invalid = |r: Result<_, StatsError<Power<GT>>>| match r {
+        Err(StatsError::InvalidSample { index, .. }) => index,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(invalid(karcher_mean_of_power(&samples, None, &options)), 1);
+    let bad_weights = [1.0, 1.0, -1.0, 1.0, 1.0];
+    assert_eq!(
+        invalid(karcher_mean_of_power(
+            &samples,
+            Some(&bad_weights),
+            &options
+        )),
+        1
+    );
+    samples[3] = Power::identity(99);
+    assert_eq!(invalid(karcher_mean_of_power(&samples, None, &options)), 1);
+    samples[1] = good(1.0);
+    assert!(matches!(
+        karcher_mean_of_power(&samples, None, &options),
+        Err(StatsError::DimensionMismatch { index: 3, .. })
+    ));
+}
