@@ -161,6 +161,9 @@ pub(crate) fn check_samples<G: LieGroup>(samples: &[G]) -> Result<(), StatsError
     samples.iter().enumerate().try_for_each(check)
 }
 
+/// One block's per-factor results in [`karcher_mean_of_power`].
+type BlockResults<G> = Vec<Result<MeanResult<G>, StatsError<G>>>;
+
 /// Factors per block of [`karcher_mean_of_power`]'s gather: 64 columns of
 /// 500 G_T samples are 3 MB, each column (48 KB) then iterated on alone.
 const FACTOR_BLOCK: usize = 64;
@@ -547,7 +550,7 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
     let new_columns = || crate::mesh::factor_columns::<G>();
     let blocks = factors.div_ceil(FACTOR_BLOCK);
     #[cfg(feature = "parallel")]
-    let results: Option<Vec<Vec<Result<MeanResult<G>, StatsError<G>>>>> = {
+    let results: Option<Vec<BlockResults<G>>> = {
         use rayon::prelude::*;
         (0..blocks)
             .into_par_iter()
@@ -556,7 +559,7 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
             .collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let results: Option<Vec<Vec<Result<MeanResult<G>, StatsError<G>>>>> = {
+    let results: Option<Vec<BlockResults<G>>> = {
         let mut columns = new_columns();
         (0..blocks).map(|b| block(&mut columns, b)).collect()
     };
