@@ -1,7 +1,7 @@
 //! The interior (Karcher) mean: `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
 
 use crate::StatsError;
-use lie_groups::{LieGroup, Metric, Real, TangentVector};
+use lie_groups::{FixedLieGroup, LieGroup, Metric, Power, Real, TangentVector};
 use nalgebra::{ComplexField, RealField};
 use num_traits::{One, Zero};
 
@@ -161,6 +161,13 @@ pub(crate) fn check_samples<G: LieGroup>(samples: &[G]) -> Result<(), StatsError
     samples.iter().enumerate().try_for_each(check)
 }
 
+/// One block's per-factor results in [`karcher_mean_of_power`].
+type BlockResults<G> = Vec<Result<MeanResult<G>, StatsError<G>>>;
+
+/// Factors per block of [`karcher_mean_of_power`]'s gather: 64 columns of
+/// 500 G_T samples are 3 MB, each column (48 KB) then iterated on alone.
+const FACTOR_BLOCK: usize = 64;
+
 /// Samples of at least this dimension are checked in parallel.
 #[cfg(feature = "parallel")]
 const PARALLEL_MIN_DIM: usize = 1024;
@@ -267,14 +274,14 @@ pub fn karcher_mean<G: LieGroup>(
         )),
         MeanStart::Given(start) => start.clone(),
     };
-    iterate(samples, &weights, options, start)
+    iterate(&mut &*samples, &weights, options, start)
 }
 
 /// The mean iteration from `start` on checked samples, normalized weights
 /// and checked options (shared by [`karcher_mean`] and each factor of
 /// [`karcher_mean_of_power`], which checks once for all factors).
-fn iterate<G: LieGroup>(
-    samples: &[G],
+fn iterate<G: LieGroup, C: Column<G> + ?Sized>(
+    column: &mut C,
     weights: &[G::Scalar],
     options: &MeanOptions<G>,
     start: G,
@@ -284,7 +291,7 @@ fn iterate<G: LieGroup>(
     let ranges = mean.factor_ranges();
     let mut factor_updates = vec![G::Scalar::zero(); ranges.len()];
     for iteration in 1..=options.max_iterations {
-        let update = weighted_log_sum(&mean, samples, weights);
+        let update = column.weighted_log_sum(&mean, weights);
         let coordinates = update.as_slice();
         for (norm, range) in factor_updates.iter_mut().zip(&ranges) {
             let squared = range.clone().fold(G::Scalar::zero(), |acc, i| {
@@ -303,7 +310,7 @@ fn iterate<G: LieGroup>(
         if worst.1 <= tolerance {
             let mean = checked_mean(mean)?;
             let (spread_warnings, spread_warning_count) =
-                spread(&mean, samples, options.spread_margin);
+                column.spread(&mean, options.spread_margin);
             return Ok(MeanResult {
                 mean,
                 iterations: iteration,
@@ -376,15 +383,78 @@ pub(crate) fn check_given<G: LieGroup>(
         .map_err(|e| StatsError::InvalidOption(format!("the given {what} is not valid: {e}")))
 }
 
-/// The samples whose relative element from the mean is within `margin` of
-/// the cut locus, factor by factor.
-fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
-    let mean_inverse = mean.inverse();
+/// One factor's samples as the mean iteration reads them (the samples
+/// themselves, or a batch of meshes' triangles: `crate::mesh`).
+pub(crate) trait Column<G: LieGroup> {
+    /// `sum_i w_i log(base^-1 p_i)`.
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent;
+    /// The samples whose relative element from the mean is within `margin`
+    /// of the cut locus: the first [`MAX_SPREAD_WARNINGS`], and the count.
+    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize);
+}
+
+impl<G: LieGroup> Column<G> for &[G] {
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
+        weighted_log_sum(base, self, weights)
+    }
+
+    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
+        let mean_inverse = mean.inverse();
+        let margins = self.iter().map(|p| mean_inverse.compose(p).log_margin());
+        collect_spread(margins, margin)
+    }
+}
+
+/// Columns that consecutive factors of a power group's samples are
+/// gathered into, a block at a time (one set per thread, reused), so that
+/// each sample's factors of the block are read in one contiguous run.
+pub(crate) trait FactorColumns<G: FixedLieGroup>: Send {
+    /// Overwrites column `k` with factor `factors.start + k` of every
+    /// sample; whether every one of them is a valid element.
+    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) -> bool;
+    /// Column `k` of the last gather.
+    fn column(&mut self, k: usize) -> &mut dyn Column<G>;
+}
+
+impl<G: FixedLieGroup> Column<G> for Vec<G> {
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
+        weighted_log_sum(base, self, weights)
+    }
+
+    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
+        (&mut self.as_slice()).spread(mean, margin)
+    }
+}
+
+impl<G: FixedLieGroup> FactorColumns<G> for Vec<Vec<G>> {
+    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) -> bool {
+        self.resize_with(factors.len(), Vec::new);
+        self.iter_mut().for_each(Vec::clear);
+        let mut valid = true;
+        for sample in samples {
+            for (column, g) in self.iter_mut().zip(&sample.factors()[factors.clone()]) {
+                valid &= g.validate().is_ok();
+                column.push(g.clone());
+            }
+        }
+        valid
+    }
+
+    fn column(&mut self, k: usize) -> &mut dyn Column<G> {
+        &mut self[k]
+    }
+}
+
+/// The warnings of samples (in order) whose margin, with its factor, is at
+/// most `margin`; `None` for a sample of a group without a cut locus.
+pub(crate) fn collect_spread<T: Real>(
+    margins: impl Iterator<Item = Option<(usize, T)>>,
+    margin: T,
+) -> (Vec<SpreadWarning>, usize) {
     let mut warnings = Vec::new();
     let mut count = 0;
-    for (sample, p) in samples.iter().enumerate() {
-        let relative = mean_inverse.compose(p);
-        let Some((factor, closest)) = relative.log_margin() else {
+    for (sample, closest) in margins.enumerate() {
+        let Some((factor, closest)) = closest else {
             continue;
         };
         if closest <= margin {
@@ -407,6 +477,11 @@ fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<Sprea
 /// work is the sum of the factors' iteration counts rather than the largest
 /// times `N`. The result is the same as [`karcher_mean`]'s to the tolerance.
 ///
+/// For meshes (`Power<GT>`) on processors with AVX2 or AVX-512, each
+/// triangle's samples are gathered into struct-of-arrays storage and their
+/// relative logs computed by `lie_groups::batch`'s SIMD kernels (within
+/// 1e-15 relative error of the scalar code's).
+///
 /// # Errors
 /// As [`karcher_mean`]; [`StatsError::NotConverged`] names the first factor
 /// that did not converge and carries every factor's last estimate.
@@ -424,16 +499,27 @@ fn spread<G: LieGroup>(mean: &G, samples: &[G], margin: G::Scalar) -> (Vec<Sprea
 /// assert!(per_factor.distance(&joint) < 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
-    samples: &[lie_groups::Power<G>],
+pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
+    samples: &[Power<G>],
     weights: Option<&[T]>,
-    options: &MeanOptions<lie_groups::Power<G>>,
-) -> Result<MeanResult<lie_groups::Power<G>>, StatsError<lie_groups::Power<G>>> {
-    use lie_groups::Power;
-    check_samples(samples)?;
-    let weights = normalized_weights::<Power<G>>(samples.len(), weights)?;
-    check_options(options, samples[0].dim())?;
-    let factors = samples[0].len();
+    options: &MeanOptions<Power<G>>,
+) -> Result<MeanResult<Power<G>>, StatsError<Power<G>>> {
+    // The samples' elements are validated as they are gathered (one read of
+    // them instead of two); any error here or there is the one
+    // `check_samples` names, so that it comes first, as in `karcher_mean`.
+    let first = samples.first().ok_or(StatsError::Empty)?;
+    let checked = |error: StatsError<Power<G>>| match check_samples(samples) {
+        Err(sample_error) => sample_error,
+        Ok(()) => error,
+    };
+    if samples.iter().any(|s| s.dim() != first.dim()) {
+        return Err(checked(StatsError::InvalidInput(
+            "samples differ in dimension".to_string(),
+        )));
+    }
+    let weights = normalized_weights::<Power<G>>(samples.len(), weights).map_err(checked)?;
+    check_options(options, first.dim()).map_err(checked)?;
+    let factors = first.len();
     // One factor's options, built once (the checks above covered every
     // factor; `iterate` takes the start separately).
     let factor_options = MeanOptions::<G> {
@@ -443,30 +529,44 @@ pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
         metric: options.metric.clone(),
         spread_margin: options.spread_margin,
     };
-    // Factor `t` of every sample, gathered into a buffer that each thread reuses.
-    let one = |column: &mut Vec<G>, t: usize| {
-        column.clear();
-        column.extend(samples.iter().map(|s| s.factors()[t].clone()));
+    let one = |column: &mut dyn Column<G>, t: usize| {
         let start = match &options.start {
             MeanStart::Given(g) => g.factors()[t].clone(),
-            MeanStart::ExpOfMeanLog => G::exp(&weighted_log_sum(&G::identity(), column, &weights)),
-            MeanStart::FirstSample => column[0].clone(),
+            MeanStart::ExpOfMeanLog => G::exp(&column.weighted_log_sum(&G::identity(), &weights)),
+            MeanStart::FirstSample => samples[0].factors()[t].clone(),
         };
         iterate(column, &weights, &factor_options, start)
     };
+    // Factors in blocks, gathered into columns that each thread reuses
+    // (batches for meshes: `crate::mesh`).
+    let block = |columns: &mut Box<dyn FactorColumns<G>>, b: usize| {
+        let range = b * FACTOR_BLOCK..((b + 1) * FACTOR_BLOCK).min(factors);
+        if !columns.gather(samples, range.clone()) {
+            return None;
+        }
+        let results = range.enumerate().map(|(k, t)| one(columns.column(k), t));
+        Some(results.collect::<Vec<_>>())
+    };
+    let new_columns = || crate::mesh::factor_columns::<G>();
+    let blocks = factors.div_ceil(FACTOR_BLOCK);
     #[cfg(feature = "parallel")]
-    let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
+    let results: Option<Vec<BlockResults<G>>> = {
         use rayon::prelude::*;
-        (0..factors)
+        (0..blocks)
             .into_par_iter()
-            .with_min_len(64)
-            .map_init(|| Vec::with_capacity(samples.len()), one)
+            .with_min_len(4)
+            .map_init(new_columns, block)
             .collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let results: Vec<Result<MeanResult<G>, StatsError<G>>> = {
-        let mut column = Vec::with_capacity(samples.len());
-        (0..factors).map(|t| one(&mut column, t)).collect()
+    let results: Option<Vec<BlockResults<G>>> = {
+        let mut columns = new_columns();
+        (0..blocks).map(|b| block(&mut columns, b)).collect()
+    };
+    let Some(results) = results else {
+        return Err(checked(StatsError::InvalidInput(
+            "a sample is not a valid element".to_string(),
+        )));
     };
     let mut means = Vec::with_capacity(factors);
     let mut updates = Vec::with_capacity(factors);
@@ -474,7 +574,7 @@ pub fn karcher_mean_of_power<G: lie_groups::FixedLieGroup<Scalar = T>, T: Real>(
     let mut warnings = Vec::new();
     let mut warning_count = 0;
     let mut failure: Option<(usize, usize, f64)> = None;
-    for (t, result) in results.into_iter().enumerate() {
+    for (t, result) in results.into_iter().flatten().enumerate() {
         match result {
             Ok(r) => {
                 iterations = iterations.max(r.iterations);

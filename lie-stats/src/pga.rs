@@ -2,6 +2,7 @@
 //! the mean, in the metric's inner product.
 
 use crate::mean::{check_given, check_samples};
+use crate::mesh::RelativeLogs;
 use crate::split;
 use crate::tangents::{TangentBlocks, TangentStorage, streamed_covariance};
 use crate::{MeanOptions, StatsError, karcher_mean};
@@ -106,7 +107,7 @@ struct BatchMatrices<G> {
     directions: Mat<f64>,
     /// The metric's weight of each coordinate at the mean.
     weights: Vec<f64>,
-    mean_inverse: G,
+    logs: RelativeLogs<G>,
 }
 
 impl<G: LieGroup> Default for BatchCache<G> {
@@ -143,7 +144,9 @@ impl<G: LieGroup> Pga<G> {
     /// the metric, by the dual (Gram-matrix, `n x n`) route when the
     /// dimension exceeds the sample count and the primal (`d x d`) one
     /// otherwise. Deterministic: each direction's largest-magnitude
-    /// (metric-scaled) coordinate is positive.
+    /// (metric-scaled) coordinate is positive. For meshes (`Power<GT>`) the
+    /// logs run through `lie_groups::batch`'s SIMD kernels where the
+    /// processor has them (within 1e-15 relative error of the scalar code).
     ///
     /// # Errors
     /// [`StatsError::TooFewSamples`] below two samples, the sample and mean
@@ -178,13 +181,13 @@ impl<G: LieGroup> Pga<G> {
             .collect();
         // Columns: metric-whitened tangents over sqrt(n), so that X X^T is
         // the covariance.
-        let mean_inverse = mean.inverse();
+        let relative_logs = RelativeLogs::new(&mean);
         let root_n = (n as f64).sqrt();
         let mut total = 0.0;
         let mut whitened = |i: usize, column: &mut [f64]| {
-            let x = mean_inverse.compose_log(&samples[i]);
-            for ((out, c), s) in column.iter_mut().zip(x.as_slice()).zip(&scale) {
-                *out = s * c.as_f64() / root_n;
+            relative_logs.write(&samples[i], column);
+            for (c, s) in column.iter_mut().zip(&scale) {
+                *c = s * *c / root_n;
             }
             let squares: f64 = column.iter().map(|c| c * c).sum();
             total += squares;
@@ -465,7 +468,7 @@ impl<G: LieGroup> Pga<G> {
                 weights: (0..d)
                     .map(|j| self.metric.weight(&self.mean, j).as_f64())
                     .collect(),
-                mean_inverse: self.mean.inverse(),
+                logs: RelativeLogs::new(&self.mean),
             }
         });
         PgaBatch {
@@ -627,7 +630,7 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         let BatchMatrices {
             directions,
             weights,
-            mean_inverse,
+            logs,
         } = self.matrices;
         let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(elements.len());
@@ -636,7 +639,7 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         let mut x = Mat::<f64>::zeros(d, BLOCK.min(elements.len()));
         for (b, block) in elements.chunks(BLOCK).enumerate() {
             let columns: Vec<_> = x.as_mut().col_iter_mut().zip(block).collect();
-            split::try_map(columns, |i, (mut column, element)| {
+            split::try_map(columns, |i, (column, element)| {
                 let index = b * BLOCK + i;
                 if element.dim() != d {
                     return Err(StatsError::DimensionMismatch {
@@ -648,9 +651,13 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 element
                     .validate()
                     .map_err(|source| StatsError::InvalidSample { index, source })?;
-                let tangent = mean_inverse.compose_log(element);
-                for (j, (c, w)) in tangent.as_slice().iter().zip(weights).enumerate() {
-                    column[j] = c.as_f64() * w;
+                let column = column
+                    .try_as_col_major_mut()
+                    .expect("the columns of a faer Mat are contiguous")
+                    .as_slice_mut();
+                logs.write(element, column);
+                for (c, w) in column.iter_mut().zip(weights) {
+                    *c *= w;
                 }
                 Ok(())
             })?;
