@@ -142,3 +142,29 @@ impl<G: LieGroup> RelativeLogs<G> {
         }
     }
 }
+
+/// `mu exp(x)` of tangents at one mean: for meshes on a SIMD backend the
+/// exponential through the batch kernels, then the scalar compose.
+pub(crate) struct MeanExps<'a, G> {
+    mean: &'a G,
+    simd: bool,
+}
+
+impl<'a, G: LieGroup> MeanExps<'a, G> {
+    pub(crate) fn new(mean: &'a G) -> Self {
+        let simd = (mean as &dyn Any).is::<Power<GT>>() && Backend::best() != Backend::Scalar;
+        MeanExps { mean, simd }
+    }
+
+    /// `mu exp(x)`.
+    pub(crate) fn element(&self, x: &G::Tangent) -> G {
+        if self.simd
+            && let Some(x) = (x as &dyn Any).downcast_ref::<nalgebra::DVector<f64>>()
+            && let Ok(exp) = lie_groups::batch::exp_mesh(x)
+            && let Ok(exp) = (Box::new(exp) as Box<dyn Any>).downcast::<G>()
+        {
+            return self.mean.compose(&exp);
+        }
+        self.mean.compose(&G::exp(x))
+    }
+}

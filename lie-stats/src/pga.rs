@@ -2,7 +2,7 @@
 //! the mean, in the metric's inner product.
 
 use crate::mean::{check_given, check_samples};
-use crate::mesh::RelativeLogs;
+use crate::mesh::{MeanExps, RelativeLogs};
 use crate::split;
 use crate::tangents::{TangentBlocks, TangentStorage, streamed_covariance};
 use crate::{MeanOptions, StatsError, karcher_mean};
@@ -707,14 +707,14 @@ impl<G: LieGroup> PgaBatch<'_, G> {
             let mut x = Mat::<f64>::zeros(d, block.len());
             split::times_into(x.as_mut(), directions.as_ref().subcols(0, used), a.as_ref());
             let columns: Vec<_> = x.col_iter().collect();
+            let exps = MeanExps::new(&self.pga.mean);
             let elements = split::try_map(columns, |i, column| {
                 let tangent: Vec<G::Scalar> =
                     column.iter().map(|&c| G::Scalar::constant(c)).collect();
-                let element = self
-                    .pga
-                    .mean
-                    .compose(&G::exp(&G::Tangent::from_slice(&tangent)));
-                synthesized(element, b * BLOCK + i)
+                synthesized(
+                    exps.element(&G::Tangent::from_slice(&tangent)),
+                    b * BLOCK + i,
+                )
             })?;
             out.extend(elements);
         }
