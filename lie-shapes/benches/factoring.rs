@@ -109,6 +109,9 @@ fn rig_case() -> Option<Case> {
 }
 
 fn factoring(c: &mut Criterion) {
+    // As the lie-bodies program does: faer's parallel workers spin and
+    // starve rayon's pool, on which the per-triangle maps run.
+    faer::set_global_parallelism(faer::Par::Seq);
     let Some(body) = common::makehuman_body() else {
         return;
     };

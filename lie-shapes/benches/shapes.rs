@@ -13,6 +13,9 @@ use std::hint::black_box;
 mod common;
 
 fn shapes(c: &mut Criterion) {
+    // As the lie-bodies program does: faer's parallel workers spin and
+    // starve rayon's pool, on which the per-triangle maps run.
+    faer::set_global_parallelism(faer::Par::Seq);
     let Some(body) = common::makehuman_body() else {
         return;
     };

@@ -17,6 +17,17 @@
 //!   [`estimate_pose`], [`FactoredModel`]: pose and shape factored by group
 //!   composition, `(R, A, S) -> (R_b^T R, A, S)` per triangle of part `b`.
 //!
+//! # Threads
+//!
+//! With the `parallel` feature (default) the per-triangle and per-mesh work
+//! runs on rayon's pool. faer's own parallel kernels (its products and
+//! sparse solves under `faer::get_global_parallelism()`) spin in their
+//! worker threads after they finish, which starves that pool: on the
+//! `lie-bodies` program's data a mesh's logs ran 15 times slower after one
+//! parallel faer product. Programs that use this crate's parallel maps
+//! should run faer on one thread, as `lie-bodies` does:
+//! `faer::set_global_parallelism(faer::Par::Seq)`.
+//!
 //! # Example
 //!
 //! ```

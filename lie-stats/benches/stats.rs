@@ -133,6 +133,10 @@ fn stats(c: &mut Criterion) {
         gram_gflops(1),
         gram_gflops(2)
     );
+    // As the lie-bodies program does: faer's parallel workers spin after a
+    // parallel product and starve rayon's pool, on which the mean and the
+    // fit run (the first mean after the 2-thread product took 4x longer).
+    faer::set_global_parallelism(faer::Par::Seq);
     let samples = population();
     let tangent_mb = (SAMPLES * 6 * TRIANGLES * 8) as f64 / 1048576.0;
     eprintln!(

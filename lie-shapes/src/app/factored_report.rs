@@ -27,13 +27,12 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// Training bodies the section's models are fitted on (at most; the first
-/// of the run's): its five fits must stay within a minute with the rest.
-pub(crate) const FIT_BODIES: usize = 150;
-/// Held-out bodies of the factored Table 1 and the transfers (at most; the
-/// run's `--table-bodies` if fewer): the first of the main Table 1's.
-pub(crate) const FACTORED_TABLE_BODIES: usize = 20;
+/// of the run's): with every training body the run's peak memory passes
+/// 4 GB (4,950 MB measured; the per-triangle poses of the fitting bodies
+/// alone are 1.9 MB each).
+pub(crate) const FIT_BODIES: usize = 250;
 /// Pose transfers measured (pairs of held-out bodies).
-pub(crate) const TRANSFER_PAIRS: usize = 10;
+pub(crate) const TRANSFER_PAIRS: usize = 20;
 /// Transfers shown in the sheet.
 const SHEET_PAIRS: usize = 3;
 /// How each triangle's rotation comes from its bones': the skinning blend,
@@ -144,8 +143,8 @@ pub(crate) fn measure(
         0 => n_test,
         t => n_test.min(t),
     };
-    let table_count = main_table_bodies.min(FACTORED_TABLE_BODIES);
-    let held: Vec<usize> = (n_train..n_train + table_count).collect();
+    // Measured on the main Table 1's held-out bodies.
+    let held: Vec<usize> = (n_train..n_train + main_table_bodies).collect();
     let n_fit = n_train.min(FIT_BODIES);
     let ks: Vec<usize> = options
         .components
