@@ -87,7 +87,9 @@ fn grid_case(body: &Mesh) -> Case {
 
 /// The MPFB2 rig's bones as parts (163, by the skinning weights), a body of
 /// random shape in a random pose of spread 0.5 and its known pose: what
-/// `reproduce --posed` unposes. `None` without the rig files.
+/// `reproduce --posed` unposes. `None` without the rig files, or without
+/// the application (the `app` feature) that poses the body.
+#[cfg(feature = "app")]
 fn rig_case() -> Option<Case> {
     use lie_shapes::app::makehuman::{Assets, Rig, sample_parameters, sample_poses};
     let dir = common::makehuman_dir()?;
@@ -106,6 +108,11 @@ fn rig_case() -> Option<Case> {
         pose,
         posed_mesh,
     })
+}
+
+#[cfg(not(feature = "app"))]
+fn rig_case() -> Option<Case> {
+    None
 }
 
 fn factoring(c: &mut Criterion) {
