@@ -6,7 +6,7 @@ use crate::mesh::{MeanExps, RelativeLogs};
 use crate::split;
 use crate::tangents::{TangentBlocks, TangentStorage, streamed_covariance};
 use crate::{MeanOptions, StatsError, karcher_mean};
-use faer::Mat;
+use faer::{Mat, MatRef};
 use lie_groups::{LieGroup, Metric, Real, TangentVector};
 use nalgebra::ComplexField;
 use num_traits::Zero;
@@ -634,11 +634,17 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         } = self.matrices;
         let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(elements.len());
-        // Column i is the weighted tangent of element i, one buffer for all
-        // blocks; the logs run in parallel over the block's elements.
-        let mut x = Mat::<f64>::zeros(d, BLOCK.min(elements.len()));
+        // Column i (`d` consecutive numbers) is the weighted tangent of element
+        // i, one buffer for all blocks; the logs run in parallel over the
+        // block's elements.
+        let mut x = vec![0.0; d * BLOCK.min(elements.len())];
         for (b, block) in elements.chunks(BLOCK).enumerate() {
-            let columns: Vec<_> = x.as_mut().col_iter_mut().zip(block).collect();
+            // With dimension 0 each element's column is empty.
+            let slices: Vec<&mut [f64]> = match d {
+                0 => block.iter().map(|_| Default::default()).collect(),
+                _ => x.chunks_mut(d).collect(),
+            };
+            let columns: Vec<_> = slices.into_iter().zip(block).collect();
             split::try_map(columns, |i, (column, element)| {
                 let index = b * BLOCK + i;
                 if element.dim() != d {
@@ -651,17 +657,13 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 element
                     .validate()
                     .map_err(|source| StatsError::InvalidSample { index, source })?;
-                let column = column
-                    .try_as_col_major_mut()
-                    .expect("the columns of a faer Mat are contiguous")
-                    .as_slice_mut();
                 logs.write(element, column);
                 for (c, w) in column.iter_mut().zip(weights) {
                     *c *= w;
                 }
                 Ok(())
             })?;
-            let used = x.as_ref().subcols(0, block.len());
+            let used = MatRef::from_column_major_slice(&x[..d * block.len()], d, block.len());
             let coefficients = split::transpose_times(used, directions.as_ref());
             for i in 0..block.len() {
                 let row = (0..k)
