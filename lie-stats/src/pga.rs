@@ -98,7 +98,7 @@ pub struct Pga<G: LieGroup> {
 }
 
 /// What [`Pga::batch`] builds on first use and keeps: the directions as one
-/// matrix, the metric's weights and the mean's inverse. A clone starts
+/// matrix, the metric's weights and the logs at the mean (its inverse). A clone starts
 /// without it and equality ignores it: it is derived from the other fields.
 struct BatchCache<G: LieGroup>(OnceLock<BatchMatrices<G>>);
 
@@ -505,7 +505,7 @@ impl<G: LieGroup> Pga<G> {
                 *s += c * a;
             }
         }
-        synthesized(self.mean.compose(&G::exp(&x)), 0)
+        synthesized(MeanExps::new(&self.mean).element(&x), 0)
     }
 
     /// The element rebuilt from its first `k` coefficients.

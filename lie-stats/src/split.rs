@@ -15,24 +15,33 @@ pub(crate) fn threads() -> usize {
     1
 }
 
+/// `f(item)` of every item, in parallel, in order.
+pub(crate) fn map<T: Send, R: Send>(items: Vec<T>, f: impl Fn(T) -> R + Sync + Send) -> Vec<R> {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        items.into_par_iter().map(f).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    items.into_iter().map(f).collect()
+}
+
 /// `f(i, item)` of every item, in parallel, in order; the error of the
 /// lowest index that failed, as a sequential loop would report it.
 pub(crate) fn try_map<T: Send, R: Send, E: Send>(
     items: Vec<T>,
     f: impl Fn(usize, T) -> Result<R, E> + Sync + Send,
 ) -> Result<Vec<R>, E> {
-    #[cfg(feature = "parallel")]
-    let results: Vec<Result<R, E>> = {
-        use rayon::prelude::*;
-        items
-            .into_par_iter()
-            .enumerate()
-            .map(|(i, item)| f(i, item))
-            .collect()
-    };
-    #[cfg(not(feature = "parallel"))]
-    let results = items.into_iter().enumerate().map(|(i, item)| f(i, item));
-    results.into_iter().collect()
+    let indexed: Vec<(usize, T)> = items.into_iter().enumerate().collect();
+    map(indexed, |(i, item)| f(i, item)).into_iter().collect()
+}
+
+/// The sum of `rows x columns` matrices, added in their order (so that the
+/// result does not depend on which thread finished first).
+pub(crate) fn sum_in_order(sums: Vec<Mat<f64>>, rows: usize, columns: usize) -> Mat<f64> {
+    let mut sums = sums.into_iter();
+    let first = sums.next().unwrap_or_else(|| Mat::zeros(rows, columns));
+    sums.fold(first, |total, sum| total + sum)
 }
 
 /// `rows` split into at most [`threads`] contiguous ranges `(start, len)`.
@@ -59,19 +68,8 @@ pub(crate) fn transpose_times(x: MatRef<'_, f64>, v: MatRef<'_, f64>) -> Mat<f64
         );
         out
     };
-    let ranges = row_ranges(x.nrows());
-    #[cfg(feature = "parallel")]
-    let sums: Vec<Mat<f64>> = {
-        use rayon::prelude::*;
-        ranges.into_par_iter().map(piece).collect()
-    };
-    #[cfg(not(feature = "parallel"))]
-    let sums: Vec<Mat<f64>> = ranges.into_iter().map(piece).collect();
-    let mut sums = sums.into_iter();
-    let first = sums
-        .next()
-        .unwrap_or_else(|| Mat::zeros(x.ncols(), v.ncols()));
-    sums.fold(first, |total, sum| total + sum)
+    let sums = map(row_ranges(x.nrows()), piece);
+    sum_in_order(sums, x.ncols(), v.ncols())
 }
 
 /// `out = v a` (`v`: `d x k`, `a`: `k x n`), the rows split over the threads.
@@ -84,7 +82,7 @@ pub(crate) fn times_into(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef
         start += len;
         out = rest;
     }
-    let product = |_: usize, (start, piece): (usize, MatMut<'_, f64>)| {
+    map(pieces, |(start, piece): (usize, MatMut<'_, f64>)| {
         let rows = piece.nrows();
         matmul(
             piece,
@@ -94,10 +92,7 @@ pub(crate) fn times_into(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef
             1.0,
             Par::Seq,
         );
-        Ok::<(), ()>(())
-    };
-    // The products cannot fail.
-    let _ = try_map(pieces, product);
+    });
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 //! needs: the Gram matrix `X^T X` accumulated panel by panel, and `X A`
 //! computed block by block while the blocks are freed.
 
-use crate::split::threads;
+use crate::split::{self, threads};
 use faer::linalg::matmul::triangular::{BlockStructure, matmul};
 use faer::{Accum, Mat, MatRef, Par};
 
@@ -172,25 +172,11 @@ impl TangentBlocks {
             }
             gram
         };
-        let groups = self
+        let groups: Vec<&[Block]> = self
             .blocks
-            .chunks(self.blocks.len().div_ceil(threads()).max(1));
-        #[cfg(feature = "parallel")]
-        let sums: Vec<Mat<f64>> = {
-            use rayon::prelude::*;
-            groups
-                .collect::<Vec<_>>()
-                .into_par_iter()
-                .map(group_gram)
-                .collect()
-        };
-        #[cfg(not(feature = "parallel"))]
-        let sums: Vec<Mat<f64>> = groups.map(group_gram).collect();
-        let mut sums = sums.into_iter();
-        let first = sums
-            .next()
-            .unwrap_or_else(|| Mat::zeros(self.columns, self.columns));
-        sums.fold(first, |total, sum| total + sum)
+            .chunks(self.blocks.len().div_ceil(threads()).max(1))
+            .collect();
+        split::sum_in_order(split::map(groups, group_gram), self.columns, self.columns)
     }
 
     /// `X A` as row blocks (of the stored blocks' heights), each stored
@@ -212,13 +198,7 @@ impl TangentBlocks {
             });
             out
         };
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            self.blocks.into_par_iter().map(product).collect()
-        }
-        #[cfg(not(feature = "parallel"))]
-        self.blocks.into_iter().map(product).collect()
+        split::map(self.blocks, product)
     }
 }
 
