@@ -2,11 +2,14 @@
 
 use crate::MeshError;
 use nalgebra::Vector3;
+use std::sync::Arc;
 
 /// A triangle mesh: vertex positions and triangles of vertex indices.
 ///
 /// Always valid: at least one triangle, every index in range, three distinct
-/// indices per triangle, finite coordinates.
+/// indices per triangle, finite coordinates. Meshes made from one another by
+/// [`Mesh::with_vertices`] share one triangle list (a population of
+/// registered meshes holds its topology once).
 ///
 /// # Example
 ///
@@ -25,7 +28,7 @@ use nalgebra::Vector3;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     vertices: Vec<Vector3<f64>>,
-    triangles: Vec<[u32; 3]>,
+    triangles: Arc<[[u32; 3]]>,
 }
 
 /// # Construction
@@ -79,7 +82,7 @@ impl Mesh {
         }
         Ok(Mesh {
             vertices,
-            triangles,
+            triangles: triangles.into(),
         })
     }
 
@@ -116,7 +119,7 @@ impl Mesh {
         }
         Ok(Mesh {
             vertices,
-            triangles: self.triangles.clone(),
+            triangles: Arc::clone(&self.triangles),
         })
     }
 }
@@ -260,7 +263,8 @@ impl Mesh {
     /// assert!(mesh.same_topology(&mesh.clone()));
     /// ```
     pub fn same_topology(&self, other: &Mesh) -> bool {
-        self.vertices.len() == other.vertices.len() && self.triangles == other.triangles
+        self.vertices.len() == other.vertices.len()
+            && (Arc::ptr_eq(&self.triangles, &other.triangles) || self.triangles == other.triangles)
     }
 
     /// How `other`'s topology differs from this mesh's, or `None`.
@@ -282,7 +286,7 @@ impl Mesh {
         let t = self
             .triangles
             .iter()
-            .zip(&other.triangles)
+            .zip(other.triangles.iter())
             .position(|(a, b)| a != b)?;
         Some(format!(
             "triangle {t} is {:?}, in the template {:?}",

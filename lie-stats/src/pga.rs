@@ -138,6 +138,22 @@ impl<G: LieGroup> std::fmt::Debug for BatchCache<G> {
     }
 }
 
+/// The samples of a fit: borrowed, or owned and dropped as their tangents
+/// are stored.
+enum Samples<'a, G> {
+    Borrowed(&'a [G]),
+    Owned(Vec<G>),
+}
+
+impl<G> Samples<'_, G> {
+    fn as_slice(&self) -> &[G] {
+        match self {
+            Samples::Borrowed(samples) => samples,
+            Samples::Owned(samples) => samples,
+        }
+    }
+}
+
 impl<G: LieGroup> Pga<G> {
     /// Fits the analysis: the mean (computed or given), the tangents
     /// `log(mu^-1 p_i)`, and the eigen-decomposition of their covariance in
@@ -154,13 +170,66 @@ impl<G: LieGroup> Pga<G> {
     /// more directions are requested than have nonzero variance,
     /// [`StatsError::InvalidOption`] for a variance fraction outside `(0, 1]`.
     pub fn fit(samples: &[G], options: &PgaOptions<G>) -> Result<Self, StatsError<G>> {
-        if samples.len() < 2 {
+        Ok(Self::fit_samples(Samples::Borrowed(samples), options, false)?.0)
+    }
+
+    /// [`Pga::fit`], taking the samples and dropping each one as soon as its
+    /// tangent is stored (the samples and their tangent data are not held
+    /// together), and returning with the analysis every sample's
+    /// coefficients, as [`Pga::project`] would give them up to rounding. On
+    /// the dual route they come from the decomposition itself,
+    /// `a_ik = sqrt(n) (G u_k)_i / sqrt(lambda_k)` with `G` the Gram matrix
+    /// and `u_k` its eigenvector (no second pass over the samples); on the
+    /// primal route (dimension at most the sample count) the samples are
+    /// projected after the fit.
+    ///
+    /// # Errors
+    /// As [`Pga::fit`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{LieGroup, Rn};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// use nalgebra::DVector;
+    ///
+    /// let samples: Vec<Rn> = (0..4)
+    ///     .map(|i| Rn::new(DVector::from_fn(6, |j, _| ((i * 7 + j * 3) % 5) as f64)))
+    ///     .collect();
+    /// let fitted = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let projected: Vec<Vec<f64>> = samples.iter().map(|s| fitted.project(s)).collect::<Result<_, _>>()?;
+    /// let (pga, coefficients) = Pga::fit_and_project(samples, &PgaOptions::default())?;
+    /// assert_eq!(pga, fitted);
+    /// for (a, b) in coefficients.iter().flatten().zip(projected.iter().flatten()) {
+    ///     assert_relative_eq!(a, b, epsilon = 1e-12);
+    /// }
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[allow(clippy::type_complexity)]
+    pub fn fit_and_project(
+        samples: Vec<G>,
+        options: &PgaOptions<G>,
+    ) -> Result<(Self, Vec<Vec<G::Scalar>>), StatsError<G>> {
+        let (pga, coefficients) = Self::fit_samples(Samples::Owned(samples), options, true)?;
+        Ok((pga, coefficients.unwrap_or_default()))
+    }
+
+    /// The fit of [`Pga::fit`] and, when `project`, the samples' coefficients.
+    #[allow(clippy::type_complexity)]
+    fn fit_samples(
+        samples: Samples<'_, G>,
+        options: &PgaOptions<G>,
+        project: bool,
+    ) -> Result<(Self, Option<Vec<Vec<G::Scalar>>>), StatsError<G>> {
+        let all = samples.as_slice();
+        if all.len() < 2 {
             return Err(StatsError::TooFewSamples {
                 needed: 2,
-                found: samples.len(),
+                found: all.len(),
             });
         }
-        check_samples(samples)?;
+        check_samples(all)?;
         if let ComponentCount::VarianceFraction(f) = options.components
             && !(f > 0.0 && f <= 1.0)
         {
@@ -170,12 +239,12 @@ impl<G: LieGroup> Pga<G> {
         }
         let mean = match &options.mean {
             Some(mean) => {
-                check_given(mean, samples[0].dim(), "mean")?;
+                check_given(mean, all[0].dim(), "mean")?;
                 mean.clone()
             }
-            None => karcher_mean(samples, None, &options.mean_options)?.mean,
+            None => karcher_mean(all, None, &options.mean_options)?.mean,
         };
-        let (n, d) = (samples.len(), mean.dim());
+        let (n, d) = (all.len(), mean.dim());
         let scale: Vec<f64> = (0..d)
             .map(|j| options.metric.weight(&mean, j).as_f64().sqrt())
             .collect();
@@ -184,8 +253,8 @@ impl<G: LieGroup> Pga<G> {
         let relative_logs = RelativeLogs::new(&mean);
         let root_n = (n as f64).sqrt();
         let mut total = 0.0;
-        let mut whitened = |i: usize, column: &mut [f64]| {
-            relative_logs.write(&samples[i], column);
+        let mut whitened = |i: usize, sample: &G, column: &mut [f64]| {
+            relative_logs.write(sample, column);
             for (c, s) in column.iter_mut().zip(&scale) {
                 *c = s * *c / root_n;
             }
@@ -200,22 +269,42 @@ impl<G: LieGroup> Pga<G> {
             }
         };
         // The dual route needs the data twice (the Gram matrix, then the
-        // directions `X a_k`): it stores it. The primal one streams it.
-        let (decomposition, tangents) = if d > n {
-            let mut tangents = TangentBlocks::zeros(d, n, options.storage);
+        // directions `X a_k`): it stores it, dropping owned samples as it
+        // goes. The primal one streams it.
+        let (decomposition, tangents, gram, samples) = if d > n {
+            let mut tangents = TangentBlocks::reserved(d, n, options.storage);
             let mut column = vec![0.0; d];
-            for i in 0..n {
-                whitened(i, &mut column)?;
-                tangents.set_column(i, &column).map_err(|j| {
+            let mut store = |i: usize, sample: &G| {
+                whitened(i, sample, &mut column)?;
+                tangents.push_column(&column).map_err(|j| {
                     StatsError::InvalidInput(format!(
                         "sample {i}: tangent coordinate {j} is beyond the f32 range of the tangent storage"
                     ))
-                })?;
+                })
+            };
+            match samples {
+                Samples::Borrowed(samples) => {
+                    for (i, sample) in samples.iter().enumerate() {
+                        store(i, sample)?;
+                    }
+                }
+                Samples::Owned(samples) => {
+                    for (i, sample) in samples.into_iter().enumerate() {
+                        store(i, &sample)?;
+                    }
+                }
             }
-            (Decomposition::new(tangents.gram(), true)?, Some(tangents))
+            let gram = tangents.gram();
+            let kept = project.then(|| gram.clone());
+            (Decomposition::new(gram, true)?, Some(tangents), kept, None)
         } else {
-            let covariance = streamed_covariance(d, n, &mut whitened)?;
-            (Decomposition::new(covariance, false)?, None)
+            let covariance = streamed_covariance(d, n, |i, column| whitened(i, &all[i], column))?;
+            (
+                Decomposition::new(covariance, false)?,
+                None,
+                None,
+                Some(samples),
+            )
         };
         let values = &decomposition.values;
         // Numerical rank: directions with variance above rounding.
@@ -244,7 +333,7 @@ impl<G: LieGroup> Pga<G> {
                     .map_or(rank, |k| k + 1)
             }
         };
-        let directions = decomposition.directions(tangents, keep);
+        let (directions, factors) = decomposition.directions(tangents, keep);
         let components = (0..keep)
             .map(|k| {
                 let coordinates: Vec<G::Scalar> = directions
@@ -256,7 +345,7 @@ impl<G: LieGroup> Pga<G> {
                 G::Tangent::from_slice(&coordinates)
             })
             .collect();
-        Ok(Pga {
+        let pga = Pga {
             mean,
             metric: options.metric.clone(),
             components,
@@ -266,7 +355,13 @@ impl<G: LieGroup> Pga<G> {
                 .collect(),
             total_variance: G::Scalar::constant(total),
             batch: BatchCache::default(),
-        })
+        };
+        let coefficients = match (gram, samples) {
+            (Some(gram), _) => Some(decomposition.sample_coefficients(&gram, &factors, root_n)),
+            (None, Some(samples)) if project => Some(pga.batch().project(samples.as_slice())?),
+            _ => None,
+        };
+        Ok((pga, coefficients))
     }
 
     /// An analysis from its parts (e.g. as stored by a saved model), checked.
@@ -573,13 +668,19 @@ impl Decomposition {
     /// The first `count` unit eigenvectors of `X X^T` as columns, in row
     /// blocks, sign-fixed (largest-magnitude entry positive): in the dual
     /// route `u_k = X a_k / sqrt(lambda_k)`, one matrix product for all,
-    /// block by block (`tangents`, freed as it goes).
-    fn directions(&self, tangents: Option<TangentBlocks>, count: usize) -> Vec<Mat<f64>> {
+    /// block by block (`tangents`, freed as it goes). With them, the factor
+    /// each column was multiplied by (`+-1 / sqrt(lambda_k)` dual, `+-1` primal).
+    fn directions(
+        &self,
+        tangents: Option<TangentBlocks>,
+        count: usize,
+    ) -> (Vec<Mat<f64>>, Vec<f64>) {
         let leading = self.vectors.as_ref().subcols(0, count);
         let mut blocks = match tangents {
             Some(tangents) if self.dual => tangents.times(leading),
             _ => vec![leading.to_owned()],
         };
+        let mut factors = Vec::with_capacity(count);
         for k in 0..count {
             let norm = if self.dual {
                 self.values[k].sqrt()
@@ -607,8 +708,41 @@ impl Decomposition {
                     *c *= factor;
                 }
             }
+            factors.push(factor);
         }
-        blocks
+        (blocks, factors)
+    }
+
+    /// On the dual route, sample `i`'s coefficient on direction `k`:
+    /// `<t_i, V_k> = sqrt(n) x_i . u_k = sqrt(n) f_k (G a_k)_i`, with `x_i`
+    /// the whitened column, `f_k` the direction's factor and `G = X^T X`
+    /// (its lower half given). Taken as `G a_k` rather than `lambda_k a_k`
+    /// so that it is the projection onto the computed direction even where
+    /// a computed eigenvector is not exact (close eigenvalues).
+    fn sample_coefficients<S: Real>(
+        &self,
+        gram: &Mat<f64>,
+        factors: &[f64],
+        root_n: f64,
+    ) -> Vec<Vec<S>> {
+        let n = gram.nrows();
+        let symmetric = Mat::<f64>::from_fn(
+            n,
+            n,
+            |i, j| {
+                if i >= j { gram[(i, j)] } else { gram[(j, i)] }
+            },
+        );
+        let product = &symmetric * self.vectors.as_ref().subcols(0, factors.len());
+        (0..n)
+            .map(|i| {
+                factors
+                    .iter()
+                    .enumerate()
+                    .map(|(k, f)| S::constant(root_n * f * product[(i, k)]))
+                    .collect()
+            })
+            .collect()
     }
 }
 

@@ -56,16 +56,27 @@ fn row_ranges(rows: usize) -> Vec<(usize, usize)> {
 /// `x^T v` (`x`: `d x n`, `v`: `d x k`), the rows split over the threads
 /// and the pieces' sums added in order.
 pub(crate) fn transpose_times(x: MatRef<'_, f64>, v: MatRef<'_, f64>) -> Mat<f64> {
+    // Each piece in calls of PRODUCT_ROWS rows, as `times_by_rows` (the
+    // kernel packs the right factor's rows whole).
     let piece = |(start, len): (usize, usize)| {
         let mut out = Mat::<f64>::zeros(x.ncols(), v.ncols());
-        matmul(
-            out.as_mut(),
-            Accum::Replace,
-            x.subrows(start, len).transpose(),
-            v.subrows(start, len),
-            1.0,
-            Par::Seq,
-        );
+        let mut done = 0;
+        while done < len {
+            let rows = PRODUCT_ROWS.min(len - done);
+            matmul(
+                out.as_mut(),
+                if done == 0 {
+                    Accum::Replace
+                } else {
+                    Accum::Add
+                },
+                x.subrows(start + done, rows).transpose(),
+                v.subrows(start + done, rows),
+                1.0,
+                Par::Seq,
+            );
+            done += rows;
+        }
         out
     };
     let sums = map(row_ranges(x.nrows()), piece);
@@ -84,15 +95,34 @@ pub(crate) fn times_into(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef
     }
     map(pieces, |(start, piece): (usize, MatMut<'_, f64>)| {
         let rows = piece.nrows();
+        times_by_rows(piece, v.subrows(start, rows), a);
+    });
+}
+
+/// Rows of the left factor per product call in [`times_by_rows`].
+const PRODUCT_ROWS: usize = 4096;
+
+/// `out = v a` on this thread, [`PRODUCT_ROWS`] rows at a time. faer's
+/// kernel packs the left factor's rows into a buffer of its thread that it
+/// keeps for the thread's life, sized from the last-level cache the system
+/// reports (480 MB on the 2-core VM this was measured on): one call over a
+/// mesh's 240,000 rows would leave about 100 MB of that buffer resident on
+/// every thread, for good. In pieces the buffer stays small, and each output
+/// row is the same sum, so the result is the same.
+pub(crate) fn times_by_rows(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+    let mut start = 0;
+    while start < out.nrows() {
+        let rows = PRODUCT_ROWS.min(out.nrows() - start);
         matmul(
-            piece,
+            out.as_mut().subrows_mut(start, rows),
             Accum::Replace,
             v.subrows(start, rows),
             a,
             1.0,
             Par::Seq,
         );
-    });
+        start += rows;
+    }
 }
 
 #[cfg(test)]

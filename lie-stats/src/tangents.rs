@@ -40,16 +40,32 @@ const BLOCK_BYTES: usize = 40 << 20;
 /// Rows of an f32 block converted to f64 at a time for a product.
 const PANEL_ROWS: usize = 256;
 
-enum Block {
-    F64(Mat<f64>),
-    F32(Mat<f32>),
+/// A row block of the tangent matrix, column-major (each sample's rows
+/// contiguous), filled one sample's column after another. Its vector is
+/// reserved, not written, up front: the block's memory is only taken as the
+/// columns arrive, so a fit that drops each sample as it stores its tangent
+/// holds the two together only column by column.
+struct Block {
+    rows: usize,
+    columns: usize,
+    values: Values,
+}
+
+enum Values {
+    F64(Vec<f64>),
+    F32(Vec<f32>),
 }
 
 impl Block {
-    fn rows(&self) -> usize {
-        match self {
-            Block::F64(m) => m.nrows(),
-            Block::F32(m) => m.nrows(),
+    fn reserved(rows: usize, columns: usize, storage: TangentStorage) -> Self {
+        let values = match storage {
+            TangentStorage::F64 => Values::F64(Vec::with_capacity(rows * columns)),
+            TangentStorage::F32 => Values::F32(Vec::with_capacity(rows * columns)),
+        };
+        Block {
+            rows,
+            columns,
+            values,
         }
     }
 
@@ -57,22 +73,20 @@ impl Block {
     /// (the block itself for f64; converted panels of `panel_rows`, one
     /// buffer reused, for f32).
     fn for_each_panel(&self, panel_rows: usize, mut f: impl FnMut(usize, MatRef<'_, f64>)) {
-        match self {
-            Block::F64(m) => f(0, m.as_ref()),
-            Block::F32(m) => {
-                let mut panel = Mat::<f64>::zeros(panel_rows.min(m.nrows()), m.ncols());
-                for start in (0..m.nrows()).step_by(panel_rows) {
-                    let rows = panel_rows.min(m.nrows() - start);
-                    let source = m.as_ref().subrows(start, rows);
-                    for j in 0..m.ncols() {
-                        for (p, &s) in panel.col_as_slice_mut(j)[..rows]
-                            .iter_mut()
-                            .zip(source.col(j).iter())
-                        {
+        let (rows, columns) = (self.rows, self.columns);
+        match &self.values {
+            Values::F64(v) => f(0, MatRef::from_column_major_slice(v, rows, columns)),
+            Values::F32(v) => {
+                let mut panel = Mat::<f64>::zeros(panel_rows.min(rows), columns);
+                for start in (0..rows).step_by(panel_rows) {
+                    let count = panel_rows.min(rows - start);
+                    for j in 0..columns {
+                        let source = &v[j * rows + start..j * rows + start + count];
+                        for (p, &s) in panel.col_as_slice_mut(j)[..count].iter_mut().zip(source) {
                             *p = f64::from(s);
                         }
                     }
-                    f(start, panel.as_ref().subrows(0, rows));
+                    f(start, panel.as_ref().subrows(0, count));
                 }
             }
         }
@@ -87,8 +101,8 @@ pub(crate) struct TangentBlocks {
 }
 
 impl TangentBlocks {
-    /// Zeros for `columns` samples of `rows` coordinates.
-    pub(crate) fn zeros(rows: usize, columns: usize, storage: TangentStorage) -> Self {
+    /// Room for `columns` samples of `rows` coordinates.
+    pub(crate) fn reserved(rows: usize, columns: usize, storage: TangentStorage) -> Self {
         let element = match storage {
             TangentStorage::F64 => 8,
             TangentStorage::F32 => 4,
@@ -97,7 +111,7 @@ impl TangentBlocks {
         Self::with_sizes(rows, columns, storage, block_rows, PANEL_ROWS)
     }
 
-    /// Zeros in blocks of `block_rows` rows, converted (f32) in panels of
+    /// Room in blocks of `block_rows` rows, converted (f32) in panels of
     /// `panel_rows`.
     fn with_sizes(
         rows: usize,
@@ -109,13 +123,7 @@ impl TangentBlocks {
         let block_rows = block_rows.clamp(1, rows.max(1));
         let blocks = (0..rows)
             .step_by(block_rows)
-            .map(|start| {
-                let r = block_rows.min(rows - start);
-                match storage {
-                    TangentStorage::F64 => Block::F64(Mat::zeros(r, columns)),
-                    TangentStorage::F32 => Block::F32(Mat::zeros(r, columns)),
-                }
-            })
+            .map(|start| Block::reserved(block_rows.min(rows - start), columns, storage))
             .collect();
         TangentBlocks {
             blocks,
@@ -124,26 +132,26 @@ impl TangentBlocks {
         }
     }
 
-    /// Stores sample `column`'s coordinates. For f32 storage, the first
+    /// Stores the next sample's coordinates (columns are filled in order;
+    /// the products need all of them). For f32 storage, the first
     /// coordinate beyond f32's range is returned as an error.
-    pub(crate) fn set_column(&mut self, column: usize, x: &[f64]) -> Result<(), usize> {
+    pub(crate) fn push_column(&mut self, x: &[f64]) -> Result<(), usize> {
         let mut start = 0;
         for block in &mut self.blocks {
-            let rows = block.rows();
-            let part = &x[start..start + rows];
-            match block {
-                Block::F64(m) => m.col_as_slice_mut(column).copy_from_slice(part),
-                Block::F32(m) => {
-                    for (j, (s, &c)) in m.col_as_slice_mut(column).iter_mut().zip(part).enumerate()
-                    {
-                        *s = c as f32;
-                        if !s.is_finite() {
+            let part = &x[start..start + block.rows];
+            match &mut block.values {
+                Values::F64(v) => v.extend_from_slice(part),
+                Values::F32(v) => {
+                    for (j, &c) in part.iter().enumerate() {
+                        let stored = c as f32;
+                        if !stored.is_finite() {
                             return Err(start + j);
                         }
+                        v.push(stored);
                     }
                 }
             }
-            start += rows;
+            start += block.rows;
         }
         Ok(())
     }
@@ -185,16 +193,9 @@ impl TangentBlocks {
     pub(crate) fn times(self, a: MatRef<'_, f64>) -> Vec<Mat<f64>> {
         let panel_rows = self.panel_rows;
         let product = |block: Block| {
-            let mut out = Mat::<f64>::zeros(block.rows(), a.ncols());
+            let mut out = Mat::<f64>::zeros(block.rows, a.ncols());
             block.for_each_panel(panel_rows, |start, panel| {
-                faer::linalg::matmul::matmul(
-                    out.as_mut().subrows_mut(start, panel.nrows()),
-                    Accum::Replace,
-                    panel,
-                    a,
-                    1.0,
-                    Par::Seq,
-                );
+                split::times_by_rows(out.as_mut().subrows_mut(start, panel.nrows()), panel, a);
             });
             out
         };
@@ -248,7 +249,7 @@ mod tests {
         let mut blocks = TangentBlocks::with_sizes(x.nrows(), x.ncols(), storage, block_rows, 3);
         for j in 0..x.ncols() {
             let column: Vec<f64> = x.col(j).iter().copied().collect();
-            blocks.set_column(j, &column).unwrap();
+            blocks.push_column(&column).unwrap();
         }
         blocks
     }
@@ -318,11 +319,11 @@ mod tests {
 
     #[test]
     fn a_coordinate_beyond_f32_is_named() {
-        let mut blocks = TangentBlocks::with_sizes(6, 2, TangentStorage::F32, 4, 3);
+        let blocks = || TangentBlocks::with_sizes(6, 2, TangentStorage::F32, 4, 3);
         let mut column = vec![1.0; 6];
         column[5] = 1e39;
-        assert_eq!(blocks.set_column(1, &column), Err(5));
+        assert_eq!(blocks().push_column(&column), Err(5));
         column[5] = 3e38;
-        assert_eq!(blocks.set_column(1, &column), Ok(()));
+        assert_eq!(blocks().push_column(&column), Ok(()));
     }
 }

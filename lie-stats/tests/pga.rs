@@ -435,3 +435,86 @@ fn tangents_beyond_f32_are_an_error_in_f32_storage() {
         other => panic!("{other:?}"),
     }
 }
+
+/// `fit_and_project` gives the fit of `fit` and, for every sample, the
+/// coefficients that projecting it gives, on both routes and in both
+/// storages.
+///
+/// Bound (dual route): the coefficients come from the Gram matrix,
+/// `c~_ik = sqrt(n) f_k (G~ a_k)_i`, the projection from the stored
+/// direction, `c_ik = sqrt(n) x_i . u~_k` with `u~_k = f_k X~ a_k` rounded.
+/// Their difference is `sqrt(n) (x~_i - x_i) . u_k` (storage rounding,
+/// `<= unit |t_i|` with `|t_i| = sqrt(n) |x_i|` the tangent's metric norm)
+/// plus the rounding of `G~` (`gamma_d |x_i| |x_j|` per entry), of the product
+/// `X~ a_k` (`gamma_n sqrt(T)`) and of the two dot products of length d
+/// (`gamma_d` each): with `|f_k| = 1/sqrt(l_k)` and `sum_j |x_j| |a_jk| <=
+/// sqrt(T)`, `|c~ - c| <= |t_i| (unit + (gamma_d + gamma_n) sqrt(T / l_k) +
+/// 2 gamma_d + 2 eps)`.
+#[test]
+fn fit_and_project_gives_the_fit_and_each_projection() {
+    for (triangles, n) in [(30, 12), (3, 150)] {
+        let (samples, mean) = low_rank_meshes(triangles, n);
+        let d = 6 * triangles;
+        let eps = f64::EPSILON;
+        let gamma = |m: usize| m as f64 * eps / (1.0 - m as f64 * eps);
+        let metric = Metric::frobenius();
+        let norms: Vec<f64> = samples
+            .iter()
+            .map(|p| {
+                let t = mean.between(p).log();
+                metric.inner(&mean, &t, &t).sqrt()
+            })
+            .collect();
+        for (storage, unit) in [
+            (lie_stats::TangentStorage::F64, 0.0),
+            (lie_stats::TangentStorage::F32, 2f64.powi(-24)),
+        ] {
+            let options = PgaOptions {
+                components: ComponentCount::Count(4),
+                mean: Some(mean.clone()),
+                storage,
+                ..PgaOptions::default()
+            };
+            let fitted = Pga::fit(&samples, &options).unwrap();
+            let projected = fitted.batch().project(&samples).unwrap();
+            let (pga, coefficients) = Pga::fit_and_project(samples.clone(), &options).unwrap();
+            assert_eq!(pga, fitted);
+            assert_eq!(coefficients.len(), n);
+            let total = pga.total_variance();
+            for (i, (got, want)) in coefficients.iter().zip(&projected).enumerate() {
+                assert_eq!(got.len(), 4);
+                for (k, (a, b)) in got.iter().zip(want).enumerate() {
+                    let ratio = (total / pga.eigenvalues()[k]).sqrt();
+                    let bound = norms[i]
+                        * (unit + (gamma(d) + gamma(n)) * ratio + 2.0 * gamma(d) + 2.0 * eps);
+                    assert!(
+                        (a - b).abs() <= bound,
+                        "{triangles} triangles, {storage:?}: sample {i}, coefficient {k}: {a} vs {b} (bound {bound})"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Bad samples are the same typed errors as `fit`'s.
+#[test]
+fn fit_and_project_reports_what_fit_reports() {
+    let one = vec![Rn::new(DVector::from_vec(vec![1.0, 2.0]))];
+    assert!(matches!(
+        Pga::fit_and_project(one, &PgaOptions::default()),
+        Err(StatsError::TooFewSamples {
+            needed: 2,
+            found: 1
+        })
+    ));
+    let mixed = vec![
+        Rn::new(DVector::from_vec(vec![1.0, 2.0])),
+        Rn::new(DVector::from_vec(vec![1.0, f64::NAN])),
+    ];
+    let (fit, owned) = (
+        Pga::fit(&mixed, &PgaOptions::default()).unwrap_err(),
+        Pga::fit_and_project(mixed, &PgaOptions::default()).unwrap_err(),
+    );
+    assert_eq!(fit.to_string(), owned.to_string());
+}

@@ -116,6 +116,10 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
 
     let targets = body_targets(&template, &bodies, &parameters)?;
     clock.lap("measurements");
+    // The assets (some 400 MB of targets) and the rig are not needed again.
+    drop(assets);
+    let posed_run = rig_poses.is_some();
+    drop(rig_poses);
     let population = Population {
         template,
         names: body_file_names(bodies.len()),
@@ -130,7 +134,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         ),
     };
     let summary = experiment::run_timed(&population, &options.experiment, clock)?;
-    if options.pose_spread.is_some() {
+    if posed_run {
         super::posed_report::append_halfway(&population, &summary.report, out)?;
     }
     if let Some(factored) = &factored {

@@ -108,9 +108,9 @@ impl FactoredModel {
             shape_part(&encoder, body, &poses[i]).map_err(|e| body_error(i, e))
         })?;
         let samples = shape_samples(&encoder, shapes)?;
-        Ok(FactoredModel {
-            shape: ShapeModel::fit_encoded(encoder, &samples, options)?,
-        })
+        // Taking the samples: each is dropped once its tangent is stored.
+        let (shape, _) = ShapeModel::fit_and_project(encoder, samples, options)?;
+        Ok(FactoredModel { shape })
     }
 
     /// The model of the shape space (of unposed bodies): its encoding,

@@ -305,37 +305,68 @@ impl ShapeModel {
         samples: &EncodedMeshes,
         options: &ModelOptions,
     ) -> Result<Self, ModelError> {
-        let reconstructor = Reconstructor::new(encoder.template())?;
-
-        let statistics = match (samples, encoder.encoding() == options.encoding) {
-            (EncodedMeshes::Lie(samples), true) if options.encoding == Encoding::Lie => {
-                // Each triangle's mean converges on its own (far faster on meshes).
-                let mean_options = MeanOptions {
-                    metric: options.metric.clone(),
-                    ..options.mean.clone()
-                };
-                let mean = lie_stats::karcher_mean_of_power(samples, None, &mean_options)?.mean;
+        check_encodings(&encoder, samples, options)?;
+        let statistics = match samples {
+            EncodedMeshes::Lie(samples) => {
+                let mean = lie_mean(samples, options)?;
                 ModelStatistics::Lie(Pga::fit(samples, &pga_options(options, Some(mean)))?)
             }
-            (EncodedMeshes::Euclidean(samples), true) if options.encoding != Encoding::Lie => {
+            EncodedMeshes::Euclidean(samples) => {
                 ModelStatistics::Euclidean(Pga::fit(samples, &pga_options(options, None))?)
             }
-            (_, false) => {
-                return Err(ModelError::EncodingMismatch {
-                    expected: options.encoding.name(),
-                    found: encoder.encoding().name(),
-                });
-            }
-            (samples, true) => return Err(mismatch(options.encoding, samples)),
         };
-        Ok(ShapeModel {
-            encoder,
-            reconstructor,
-            statistics,
-        })
+        Self::from_parts(encoder, statistics)
     }
 
-    /// A model from its parts (the saved-model reader).
+    /// [`ShapeModel::fit_encoded`], taking the encoded meshes and dropping
+    /// each one as soon as the fit has stored its tangent (the encodings and
+    /// the fit's tangent data are not held together: about half the memory
+    /// of fitting and projecting apart), and returning with the model every
+    /// mesh's coefficients, those [`ShapeModel::project_encoded`] gives, up
+    /// to rounding (see [`lie_stats::Pga::fit_and_project`]).
+    ///
+    /// # Errors
+    /// As [`ShapeModel::fit_encoded`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
+    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
+    /// # let meshes: Vec<_> = (1..5).map(|k| template.with_vertices(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x() * k as f64, nalgebra::Vector3::new(0.1 * (k * k) as f64, 1.0, 0.0)])).collect::<Result<_, _>>()?;
+    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
+    /// let samples = encoder.encode_all(&meshes)?;
+    /// let options = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::All);
+    /// let projected = ShapeModel::fit_encoded(encoder.clone(), &samples, &options)?.project_encoded(&samples)?;
+    /// let (model, coefficients) = ShapeModel::fit_and_project(encoder, samples, &options)?;
+    /// assert_eq!(model.component_count(), coefficients[0].len());
+    /// for (a, b) in coefficients.iter().flatten().zip(projected.iter().flatten()) {
+    ///     approx::assert_relative_eq!(a, b, epsilon = 1e-12);
+    /// }
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fit_and_project(
+        encoder: MeshEncoder,
+        samples: EncodedMeshes,
+        options: &ModelOptions,
+    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
+        check_encodings(&encoder, &samples, options)?;
+        let (statistics, coefficients) = match samples {
+            EncodedMeshes::Lie(samples) => {
+                let mean = lie_mean(&samples, options)?;
+                let (pga, c) = Pga::fit_and_project(samples, &pga_options(options, Some(mean)))?;
+                (ModelStatistics::Lie(pga), c)
+            }
+            EncodedMeshes::Euclidean(samples) => {
+                let (pga, c) = Pga::fit_and_project(samples, &pga_options(options, None))?;
+                (ModelStatistics::Euclidean(pga), c)
+            }
+        };
+        Ok((Self::from_parts(encoder, statistics)?, coefficients))
+    }
+
+    /// A model from its encoder and fitted statistics (the fits and the
+    /// saved-model reader).
     pub(crate) fn from_parts(
         encoder: MeshEncoder,
         statistics: ModelStatistics,
@@ -435,6 +466,35 @@ fn pga_options<G: lie_groups::LieGroup<Scalar = f64>>(
         mean_options: MeanOptions::default(),
         storage: options.storage,
     }
+}
+
+/// That the encoder and the samples are of `options.encoding`.
+fn check_encodings(
+    encoder: &MeshEncoder,
+    samples: &EncodedMeshes,
+    options: &ModelOptions,
+) -> Result<(), ModelError> {
+    if encoder.encoding() != options.encoding {
+        return Err(ModelError::EncodingMismatch {
+            expected: options.encoding.name(),
+            found: encoder.encoding().name(),
+        });
+    }
+    let lie = matches!(samples, EncodedMeshes::Lie(_));
+    if lie != (options.encoding == Encoding::Lie) {
+        return Err(mismatch(options.encoding, samples));
+    }
+    Ok(())
+}
+
+/// The Karcher mean of a Lie model's samples, each triangle converging on
+/// its own (far faster on meshes than the joint iteration).
+fn lie_mean(samples: &[Power<GT>], options: &ModelOptions) -> Result<Power<GT>, ModelError> {
+    let mean_options = MeanOptions {
+        metric: options.metric.clone(),
+        ..options.mean.clone()
+    };
+    Ok(lie_stats::karcher_mean_of_power(samples, None, &mean_options)?.mean)
 }
 
 /// The error for samples of the other kind than `encoding` needs.

@@ -464,10 +464,11 @@ pub(crate) fn run_timed(
             storage: options.storage,
             ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
         };
-        let model = ShapeModel::fit_encoded(encoder, &samples, &model_options)?;
+        // The fit drops each encoding once its tangent is stored and returns
+        // the training coefficients with the model.
+        let (model, mut coefficients) =
+            ShapeModel::fit_and_project(encoder, samples, &model_options)?;
         clock.lap(&format!("fit {name}"));
-        let mut coefficients = model.project_encoded(&samples)?;
-        drop(samples);
         let progress = bar(n_test, &format!("projecting on {name}"));
         for (b, chunk) in test.chunks(ENCODE_BATCH).enumerate() {
             let encoded = model
