@@ -1,8 +1,10 @@
 //! Exact triangle deformations in G_T (Section 3.2 of the paper).
 
+use crate::batch_encode::{TemplateLanes, encode_mesh};
 use crate::canonical::{CanonicalTriangle, Degeneracy};
 use crate::parallel::try_map;
 use crate::{DeformationError, Mesh};
+use lie_groups::batch::Backend;
 use lie_groups::{GA, GS, GT, LieGroup, Power, SO3};
 use nalgebra::Matrix3;
 
@@ -103,6 +105,8 @@ pub fn deformation_matrix(template: &CanonicalTriangle, g: &GT) -> Matrix3<f64> 
 pub struct DeformationTemplate {
     mesh: Mesh,
     canonical: Vec<CanonicalTriangle>,
+    /// What encoding needs of `canonical`, in SIMD-ready columns.
+    lanes: TemplateLanes,
 }
 
 impl DeformationTemplate {
@@ -118,6 +122,7 @@ impl DeformationTemplate {
         })?;
         Ok(DeformationTemplate {
             mesh: mesh.clone(),
+            lanes: TemplateLanes::new(&canonical),
             canonical,
         })
     }
@@ -149,13 +154,51 @@ impl DeformationTemplate {
     }
 
     /// The deformation from the template to `target`, a point of the mesh
-    /// group `GT^N_t` (parallel over triangles).
+    /// group `GT^N_t` (parallel over blocks of triangles, each a register of
+    /// triangles at a time on [`Backend::best`]): [`encode_triangle`] of
+    /// every triangle, bit for bit.
     ///
     /// # Errors
     /// [`DeformationError::SizeMismatch`] when `target`'s topology differs,
     /// [`DeformationError::DegenerateTarget`] naming the first degenerate
-    /// target triangle (`S` or `V` would be 0, its log infinite).
+    /// target triangle (`S` or `V` would be 0, its log infinite), or
+    /// [`DeformationError::NonFinite`] naming the first with a non-finite
+    /// coordinate.
     pub fn encode(&self, target: &Mesh) -> Result<Power<GT>, DeformationError> {
+        self.encode_with(Backend::best(), target)
+    }
+
+    /// [`DeformationTemplate::encode`] on a chosen backend: the SIMD lanes
+    /// of [`Backend::Avx512`] or [`Backend::Avx2`], one lane of the same
+    /// code on [`Backend::Portable`], or [`encode_triangle`] triangle by
+    /// triangle on [`Backend::Scalar`] (the reference). Every backend gives
+    /// the same result bit for bit: the lanes perform the scalar code's
+    /// operations in its order, and hand every triangle outside their fast
+    /// range (non-finite, degenerate, coordinates below 1e-140 or above
+    /// 1e140, `S` or `V` not a normal number) to [`encode_triangle`].
+    ///
+    /// # Errors
+    /// As [`DeformationTemplate::encode`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::batch::Backend;
+    /// use lie_shapes::{DeformationTemplate, Mesh};
+    /// use nalgebra::Vector3;
+    ///
+    /// let template = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+    /// let target = template.with_vertices(vec![Vector3::zeros(), Vector3::x() * 2.0, Vector3::new(0.5, 1.0, 0.0)])?;
+    /// let prepared = DeformationTemplate::new(&template)?;
+    /// let reference = prepared.encode_with(Backend::Scalar, &target)?;
+    /// assert_eq!(prepared.encode_with(Backend::best(), &target)?, reference);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn encode_with(
+        &self,
+        backend: Backend,
+        target: &Mesh,
+    ) -> Result<Power<GT>, DeformationError> {
         if !self.mesh.same_topology(target) {
             return Err(DeformationError::SizeMismatch {
                 what: "target mesh (same vertex count and triangles as the template)",
@@ -163,10 +206,14 @@ impl DeformationTemplate {
                 found: target.triangle_count(),
             });
         }
-        let factors = try_map(self.canonical.len(), |t| {
-            encode_triangle(&self.canonical[t], target.triangle_edges(t))
-                .map_err(|d| target_error(t, d))
-        })?;
+        let factors = if backend == Backend::Scalar {
+            try_map(self.canonical.len(), |t| {
+                encode_triangle(&self.canonical[t], target.triangle_edges(t))
+                    .map_err(|d| target_error(t, d))
+            })?
+        } else {
+            encode_mesh(backend, &self.canonical, &self.lanes, target)?
+        };
         Ok(Power::new(factors))
     }
 
@@ -229,7 +276,7 @@ fn template_error(triangle: usize, degeneracy: Degeneracy) -> DeformationError {
     }
 }
 
-fn target_error(triangle: usize, degeneracy: Degeneracy) -> DeformationError {
+pub(crate) fn target_error(triangle: usize, degeneracy: Degeneracy) -> DeformationError {
     match degeneracy {
         Degeneracy::NonFinite => DeformationError::NonFinite { triangle },
         d => DeformationError::DegenerateTarget {

@@ -53,6 +53,7 @@
 #[cfg(feature = "app")]
 pub mod app;
 mod baseline;
+mod batch_encode;
 mod canonical;
 mod deformation;
 mod error;

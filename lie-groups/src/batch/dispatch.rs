@@ -73,6 +73,47 @@ impl Backend {
         }
     }
 
+    /// Runs `op` on this backend's instruction set: `pulp`'s AVX-512 or AVX2
+    /// types, or [`pulp::Scalar`] (one lane of portable code) for
+    /// [`Backend::Portable`], for [`Backend::Scalar`] and for a backend the
+    /// processor lacks. For kernels outside this crate written over
+    /// [`pulp::Simd`]; a caller that has a scalar reference runs it itself
+    /// on [`Backend::Scalar`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::batch::Backend;
+    /// use pulp::{Simd, WithSimd};
+    ///
+    /// struct Lanes;
+    /// impl WithSimd for Lanes {
+    ///     type Output = usize;
+    ///     #[inline(always)]
+    ///     fn with_simd<S: Simd>(self, _simd: S) -> usize {
+    ///         S::F64_LANES
+    ///     }
+    /// }
+    /// assert_eq!(Backend::Portable.vectorize(Lanes), 1);
+    /// assert!(Backend::best().vectorize(Lanes) >= 1);
+    /// ```
+    #[inline]
+    pub fn vectorize<Op: pulp::WithSimd>(self, op: Op) -> Op::Output {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Backend::Avx512 => match pulp::x86::V4::try_new() {
+                Some(simd) => pulp::Simd::vectorize(simd, op),
+                None => pulp::Simd::vectorize(pulp::Scalar, op),
+            },
+            #[cfg(target_arch = "x86_64")]
+            Backend::Avx2 => match pulp::x86::V3::try_new() {
+                Some(simd) => pulp::Simd::vectorize(simd, op),
+                None => pulp::Simd::vectorize(pulp::Scalar, op),
+            },
+            _ => pulp::Simd::vectorize(pulp::Scalar, op),
+        }
+    }
+
     /// Every backend this processor can run, the reference first.
     ///
     /// # Example
