@@ -4,6 +4,7 @@
 //! (`LIE_SHAPES_DATA`); without it, says so and measures nothing.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use lie_groups::batch::Backend;
 use lie_shapes::{
     DeformationTemplate, Reconstructor, RegularizedGradients, sumner_popovic_gradients,
 };
@@ -60,5 +61,32 @@ fn shapes(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, shapes);
+/// Encoding on every backend side by side (`Scalar` is `encode_triangle`
+/// triangle by triangle, the code before the SIMD encoder), on one thread
+/// and on all.
+fn encode_backends(c: &mut Criterion) {
+    let Some(body) = common::makehuman_body() else {
+        return;
+    };
+    let target = common::warped(&body);
+    let template = DeformationTemplate::new(&body).unwrap();
+    let all = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut group = c.benchmark_group("makehuman_body_26756_encode");
+    for threads in [1, all] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        for backend in Backend::available() {
+            group.bench_function(format!("{backend:?}/{threads}_threads"), |b| {
+                pool.install(|| {
+                    b.iter(|| black_box(template.encode_with(backend, black_box(&target)).unwrap()))
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shapes, encode_backends);
 criterion_main!(benches);

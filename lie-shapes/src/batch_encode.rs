@@ -15,7 +15,7 @@ use crate::canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, SMALLEST_EDGE};
 use crate::deformation::{encode_triangle, target_error};
 use crate::{DeformationError, Mesh};
 use lie_groups::batch::Backend;
-use lie_groups::{FixedLieGroup, GA, GS, GT, SO3};
+use lie_groups::{GA, GS, GT, SO3};
 use nalgebra::Matrix3;
 use pulp::{Simd, WithSimd};
 
@@ -30,7 +30,8 @@ const TEMPLATE_COLUMNS: usize = 12;
 #[cfg(feature = "parallel")]
 const PARALLEL_MIN_TRIANGLES: usize = 2048;
 
-/// Triangles per parallel task (a multiple of every register width).
+/// Triangles per parallel task (a multiple of every register width, so
+/// that the template's columns are read at whole registers).
 #[cfg(feature = "parallel")]
 const CHUNK_TRIANGLES: usize = 2048;
 
@@ -76,44 +77,43 @@ pub(crate) fn encode_mesh(
     template: &TemplateLanes,
     target: &Mesh,
 ) -> Result<Vec<GT>, DeformationError> {
-    let mut factors = vec![GT::identity(); canonical.len()];
-    let encode_range = |first: usize, out: &mut [GT]| {
+    let encode_range = |triangles: std::ops::Range<usize>| {
         backend.vectorize(EncodeRange {
             canonical,
             template,
             target,
-            first,
-            out,
+            triangles,
         })
     };
     #[cfg(feature = "parallel")]
-    if factors.len() >= PARALLEL_MIN_TRIANGLES && rayon::current_num_threads() > 1 {
+    if canonical.len() >= PARALLEL_MIN_TRIANGLES && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        let results: Vec<Result<(), DeformationError>> = factors
-            .par_chunks_mut(CHUNK_TRIANGLES)
-            .enumerate()
-            .map(|(chunk, out)| encode_range(chunk * CHUNK_TRIANGLES, out))
+        let blocks: Vec<Result<Vec<GT>, DeformationError>> = (0..canonical.len())
+            .into_par_iter()
+            .step_by(CHUNK_TRIANGLES)
+            .map(|first| encode_range(first..canonical.len().min(first + CHUNK_TRIANGLES)))
             .collect();
         // Each block reports its lowest failing triangle: the first block's
         // error is the lowest of all.
-        results.into_iter().collect::<Result<(), _>>()?;
+        let mut factors = Vec::with_capacity(canonical.len());
+        for block in blocks {
+            factors.extend(block?);
+        }
         return Ok(factors);
     }
-    encode_range(0, &mut factors)?;
-    Ok(factors)
+    encode_range(0..canonical.len())
 }
 
-/// The triangles `first..first + out.len()`, into `out`.
+/// The factors of triangles `triangles`.
 struct EncodeRange<'a> {
     canonical: &'a [CanonicalTriangle],
     template: &'a TemplateLanes,
     target: &'a Mesh,
-    first: usize,
-    out: &'a mut [GT],
+    triangles: std::ops::Range<usize>,
 }
 
 impl WithSimd for EncodeRange<'_> {
-    type Output = Result<(), DeformationError>;
+    type Output = Result<Vec<GT>, DeformationError>;
 
     // Plain loops and indices only: iterator adaptors and closures are
     // functions of their own, compiled without the target features.
@@ -124,10 +124,10 @@ impl WithSimd for EncodeRange<'_> {
         assert!(lanes <= MAX_LANES, "{lanes} lanes exceed the buffers");
         let vertices = self.target.vertices();
         let triangles = self.target.triangles();
-        let mut start = 0;
-        while start < self.out.len() {
-            let count = lanes.min(self.out.len() - start);
-            let first = self.first + start;
+        let mut factors = Vec::with_capacity(self.triangles.len());
+        let mut first = self.triangles.start;
+        while first < self.triangles.end {
+            let count = lanes.min(self.triangles.end - first);
             // The three corners' coordinates, lane by lane; lanes past the
             // end repeat the last triangle (their results are dropped).
             let mut corners = [[0.0; MAX_LANES]; 9];
@@ -155,7 +155,7 @@ impl WithSimd for EncodeRange<'_> {
             }
             for lane in 0..count {
                 let t = first + lane;
-                self.out[start + lane] = if values[VALID][lane] != 0.0 {
+                factors.push(if values[VALID][lane] != 0.0 {
                     let r = |k: usize| values[k][lane];
                     GT::from_parts(
                         SO3::from_matrix_unchecked(Matrix3::new(
@@ -175,11 +175,11 @@ impl WithSimd for EncodeRange<'_> {
                 } else {
                     encode_triangle(&self.canonical[t], self.target.triangle_edges(t))
                         .map_err(|d| target_error(t, d))?
-                };
+                });
             }
-            start += lanes;
+            first += lanes;
         }
-        Ok(())
+        Ok(factors)
     }
 }
 
