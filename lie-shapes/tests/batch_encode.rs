@@ -145,9 +145,11 @@ fn target_triangle(template: [Vector3<f64>; 3]) -> impl Strategy<Value = [Vector
     ]
 }
 
-fn template_and_target(
-    max_triangles: usize,
-) -> impl Strategy<Value = (Vec<[Vector3<f64>; 3]>, Vec<[Vector3<f64>; 3]>)> {
+/// The corners of a triangle soup.
+type Triangles = Vec<[Vector3<f64>; 3]>;
+
+/// A template soup of up to `max_triangles - 1` triangles and a target.
+fn template_and_target(max_triangles: usize) -> impl Strategy<Value = (Triangles, Triangles)> {
     proptest::collection::vec(template_triangle(), 1..max_triangles).prop_flat_map(|template| {
         let targets: Vec<_> = template.iter().map(|&t| target_triangle(t)).collect();
         (Just(template), targets)
