@@ -76,17 +76,16 @@ fn triangle() -> impl Strategy<Value = [Vector3<f64>; 3]> {
     [vector(), vector(), vector()]
 }
 
-/// A template triangle: random, or a fixed well-shaped one where the random
-/// one is degenerate.
+/// A template triangle: random (near unit size, or at any scale from 1e-300
+/// to 1e300), or a fixed well-shaped one where the random one is degenerate.
 fn template_triangle() -> impl Strategy<Value = [Vector3<f64>; 3]> {
-    (triangle(), -3i32..3).prop_map(|(t, exponent)| {
-        let edges = [t[1] - t[0], t[2] - t[0]];
-        let t = if CanonicalTriangle::new(edges).is_ok() {
+    (triangle(), prop_oneof![-3i32..3, -300i32..300]).prop_map(|(t, exponent)| {
+        let t = t.map(|p| p * 10f64.powi(exponent));
+        if CanonicalTriangle::new([t[1] - t[0], t[2] - t[0]]).is_ok() {
             t
         } else {
             [Vector3::zeros(), Vector3::x(), Vector3::y()]
-        };
-        t.map(|p| p * 10f64.powi(exponent))
+        }
     })
 }
 
