@@ -3,7 +3,6 @@
 
 use crate::sparse::SpdFactor;
 use crate::{Mesh, ReconstructionError};
-use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 
 /// Finds vertex positions whose edges best match deformed template edges,
@@ -45,8 +44,14 @@ use nalgebra::{Matrix3, Vector3};
 #[derive(Debug, Clone)]
 pub struct Reconstructor {
     template: Mesh,
-    /// The reduced index of each vertex, or `None` for a pinned one.
-    reduced: Vec<Option<usize>>,
+    /// Each vertex's row in the factor's permuted system; pinned vertices
+    /// share the extra row `factor.size()`, whose value is dropped.
+    slot: Vec<u32>,
+    /// The slots of each triangle's corners.
+    corner_slots: Vec<[u32; 3]>,
+    /// Each triangle's template vectors `2 x_a - x_b - x_c` and
+    /// `2 x_b - x_c - x_a` (corners `a, b, c`): see [`Reconstructor::solve`].
+    corner_weights: Vec<[Vector3<f64>; 2]>,
     /// Each vertex's connected component.
     component: Vec<usize>,
     /// The template centroid of each component.
@@ -94,9 +99,26 @@ impl Reconstructor {
             sums[component[v]].1 += 1;
         }
         let template_centroids = sums.iter().map(|(s, k)| s / *k as f64).collect();
+        let slot: Vec<u32> = reduced
+            .iter()
+            .map(|r| r.map_or(factor.size(), |r| factor.position(r)) as u32)
+            .collect();
+        let corner_slots = template
+            .triangles()
+            .iter()
+            .map(|triangle| triangle.map(|v| slot[v as usize]))
+            .collect();
+        let corner_weights = (0..template.triangle_count())
+            .map(|t| {
+                let [a, b, c] = template.triangle_vertices(t);
+                [a * 2.0 - b - c, b * 2.0 - c - a]
+            })
+            .collect();
         Ok(Reconstructor {
             template: template.clone(),
-            reduced,
+            slot,
+            corner_slots,
+            corner_weights,
             component,
             template_centroids,
             factor,
@@ -182,6 +204,12 @@ impl Reconstructor {
     }
 
     /// Solves with edge targets `Q_t` times the template's edges.
+    ///
+    /// The right-hand side at a vertex sums `+d` over the edges ending there
+    /// and `-d` over those starting there, so triangle `(a, b, c)` with edge
+    /// targets `d_k = Q e_k` (`e_0 = x_b - x_a`, `e_1 = x_c - x_b`,
+    /// `e_2 = x_a - x_c`) adds `Q (e_2 - e_0) = Q (2 x_a - x_b - x_c)` at
+    /// `a`, `Q (2 x_b - x_c - x_a)` at `b` and minus their sum at `c`.
     fn solve(
         &self,
         deformations: &[Matrix3<f64>],
@@ -191,16 +219,11 @@ impl Reconstructor {
             self.template.triangle_count(),
             deformations.len(),
         )?;
-        if let Some(t) = deformations
-            .iter()
-            .position(|q| !q.iter().all(|c| c.is_finite()))
-        {
-            return Err(ReconstructionError::NonFinite { triangle: t });
-        }
-        let targets: Vec<[Vector3<f64>; 3]> = (0..deformations.len())
-            .map(|t| triangle_edge_vectors(&self.template, t).map(|e| deformations[t] * e))
-            .collect();
-        self.solve_edges(&targets)
+        self.solve_with(|t| {
+            let [wa, wb] = &self.corner_weights[t];
+            let (at_a, at_b) = (deformations[t] * wa, deformations[t] * wb);
+            [at_a, at_b, -(at_a + at_b)]
+        })
     }
 
     fn solve_edges(
@@ -212,36 +235,44 @@ impl Reconstructor {
             self.template.triangle_count(),
             targets.len(),
         )?;
-        if let Some(t) = targets
-            .iter()
-            .position(|e| !e.iter().flatten().all(|c| c.is_finite()))
-        {
-            return Err(ReconstructionError::NonFinite { triangle: t });
-        }
-        let size = self.reduced.iter().flatten().count();
-        let mut rhs = Mat::<f64>::zeros(size, 3);
-        for (&triangle, target) in self.template.triangles().iter().zip(targets) {
-            for ((i, j), d) in triangle_edges(triangle).into_iter().zip(target) {
-                // d/dv of |v_j - v_i - d|^2: +d at j, -d at i.
+        self.solve_with(|t| {
+            let [d0, d1, d2] = &targets[t];
+            [d2 - d0, d0 - d1, d1 - d2]
+        })
+    }
+
+    /// Solves the normal equations whose right-hand side gets `corners(t)`
+    /// at the corners of each triangle `t`; the vertices, pinned ones at 0.
+    ///
+    /// A non-finite `Q_t` or target makes a contribution non-finite
+    /// (`inf * 0` and `inf - inf` are NaN), so checking the contributions
+    /// names the first bad triangle.
+    fn solve_with(
+        &self,
+        corners: impl Fn(usize) -> [Vector3<f64>; 3],
+    ) -> Result<Vec<Vector3<f64>>, ReconstructionError> {
+        let mut x = vec![[0.0; 3]; self.factor.size() + 1];
+        for (t, slots) in self.corner_slots.iter().enumerate() {
+            let contributions = corners(t);
+            // One test of the sum in the common case; a finite overflow of
+            // the sum alone is no error.
+            let sum: f64 = contributions.iter().map(|c| c.x + c.y + c.z).sum();
+            if !sum.is_finite() && !contributions.iter().flatten().all(|c| c.is_finite()) {
+                return Err(ReconstructionError::NonFinite { triangle: t });
+            }
+            for (&s, c) in slots.iter().zip(&contributions) {
+                let xs = &mut x[s as usize];
                 for k in 0..3 {
-                    if let Some(rj) = self.reduced[j] {
-                        rhs[(rj, k)] += d[k];
-                    }
-                    if let Some(ri) = self.reduced[i] {
-                        rhs[(ri, k)] -= d[k];
-                    }
+                    xs[k] += c[k];
                 }
             }
         }
-        self.factor.solve_in_place(&mut rhs);
+        self.factor.solve_permuted(&mut x);
+        x[self.factor.size()] = [0.0; 3];
         Ok(self
-            .reduced
+            .slot
             .iter()
-            .map(|r| {
-                r.map_or(Vector3::zeros(), |r| {
-                    Vector3::new(rhs[(r, 0)], rhs[(r, 1)], rhs[(r, 2)])
-                })
-            })
+            .map(|&s| Vector3::from(x[s as usize]))
             .collect())
     }
 
@@ -282,12 +313,6 @@ fn triangle_edges([a, b, c]: [u32; 3]) -> [(usize, usize); 3] {
         (b as usize, c as usize),
         (c as usize, a as usize),
     ]
-}
-
-/// The template's edge vectors of triangle `t`, in [`triangle_edges`] order.
-fn triangle_edge_vectors(mesh: &Mesh, t: usize) -> [Vector3<f64>; 3] {
-    let [a, b, c] = mesh.triangle_vertices(t);
-    [b - a, c - b, a - c]
 }
 
 fn check_count(
