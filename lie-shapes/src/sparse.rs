@@ -183,3 +183,58 @@ impl SpdFactor {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Random sparse SPD matrices (off-diagonal entries on random pairs,
+        /// a diagonal that dominates them by `ridge`): the three-column solve
+        /// against nalgebra's dense Cholesky. Both are backward stable, so
+        /// they differ by at most `O(n u cond(A))` relative to the solution.
+        #[test]
+        fn the_solve_matches_a_dense_cholesky(
+            size in 1usize..40,
+            pairs in proptest::collection::vec((0usize..40, 0usize..40, -1.0f64..1.0), 0..120),
+            ridge in 1e-3f64..2.0,
+            rhs in proptest::collection::vec(-5.0f64..5.0, 120),
+        ) {
+            let mut dense = DMatrix::<f64>::zeros(size, size);
+            let mut lower = Vec::new();
+            for &(i, j, value) in &pairs {
+                let (i, j) = (i % size, j % size);
+                if i != j {
+                    lower.push((i.max(j), i.min(j), value));
+                    lower.push((i, i, value.abs()));
+                    lower.push((j, j, value.abs()));
+                    dense[(i, j)] += value;
+                    dense[(j, i)] += value;
+                    dense[(i, i)] += value.abs();
+                    dense[(j, j)] += value.abs();
+                }
+            }
+            for i in 0..size {
+                lower.push((i, i, ridge));
+                dense[(i, i)] += ridge;
+            }
+            let factor = SpdFactor::new(size, &lower).unwrap();
+            let mut x = Mat::<f64>::from_fn(size, 3, |i, k| rhs[3 * i + k]);
+            factor.solve_in_place(&mut x);
+            let b = DMatrix::<f64>::from_fn(size, 3, |i, k| rhs[3 * i + k]);
+            let expected = dense.clone().cholesky().unwrap().solve(&b);
+            let eigenvalues = dense.symmetric_eigenvalues();
+            let condition = eigenvalues.max() / eigenvalues.min();
+            let scale = expected.amax();
+            let tolerance = 4.0 * size as f64 * f64::EPSILON * condition * scale;
+            for i in 0..size {
+                for k in 0..3 {
+                    prop_assert!((x[(i, k)] - expected[(i, k)]).abs() <= tolerance);
+                }
+            }
+            prop_assert!(factor.factor_entries() >= size);
+        }
+    }
+}
