@@ -13,7 +13,8 @@ use nalgebra::{Matrix3, Vector3};
 /// edges `(i, j)` of each triangle `t` (`x` the template). The normal matrix
 /// is the mesh's edge Laplacian: it depends on the topology alone, so it is
 /// factored here once (faer's sparse Cholesky, with its fill-reducing
-/// ordering) and reused for every mesh and all three coordinates.
+/// ordering) and reused for every mesh and all three coordinates. A solve
+/// runs on the calling thread, whatever faer's global parallelism setting.
 ///
 /// **Translation rule.** Edges fix a mesh up to a translation of each
 /// connected component. The solver pins one vertex per component, then

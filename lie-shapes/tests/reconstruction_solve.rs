@@ -94,7 +94,7 @@ fn dense_reference(mesh: &Mesh, q: &[Matrix3<f64>]) -> (Vec<Vector3<f64>>, f64) 
         if lambda > cutoff {
             smallest = smallest.min(lambda);
             let w = eigen.eigenvectors.column(k);
-            correction += &w * (w.transpose() * &projected) / lambda;
+            correction += w * (w.transpose() * &projected) / lambda;
         }
     }
     let vertices = (0..mesh.vertex_count())
