@@ -306,8 +306,11 @@ fn the_makehuman_body_solve_satisfies_the_normal_equations() {
 }
 
 /// A rigid motion of the body's matrices rebuilds the body turned about its
-/// centroid; the targets are met exactly, so only rounding is left, bounded
-/// as the residual above (`n u maxdeg` relative to the body's size).
+/// centroid; the targets are met exactly, so only rounding is left: the
+/// backward error above times the pinned Laplacian's condition number, which
+/// for a surface mesh grows like `n` (largest eigenvalue at most twice the
+/// largest degree, smallest ~ 1/n), so `16 n u` relative to the body's size
+/// (seen: about 1/20 of it).
 #[test]
 fn the_makehuman_body_turns_rigidly() {
     let Some(body) = common::makehuman_body() else {
