@@ -182,6 +182,15 @@ impl<T: Real> LieGroup for Rn<T> {
     }
 
     fn validate(&self) -> Result<(), LieError> {
+        // A branch-free pass first (it vectorizes); the search only to name
+        // the offending coordinate.
+        if self
+            .vector
+            .iter()
+            .fold(true, |finite, c| finite & c.is_finite())
+        {
+            return Ok(());
+        }
         match self.vector.iter().find(|c| !c.is_finite()) {
             Some(c) => Err(LieError::NonFinite {
                 what: "vector coordinate",

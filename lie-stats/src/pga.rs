@@ -818,6 +818,9 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         let directions = &self.matrices.directions;
         let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(coefficients.len());
+        // One buffer for every block's tangents (a fresh one per block would
+        // be mapped and faulted in anew: 123 MB for a block of meshes).
+        let mut tangents = Mat::<f64>::zeros(d, BLOCK.min(coefficients.len()));
         for (b, block) in coefficients.chunks(BLOCK).enumerate() {
             // Only the directions some list of the block uses enter the product.
             let used = block.iter().map(|c| c.len()).max().unwrap_or(0);
@@ -840,17 +843,23 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                     a[(j, i)] = v.as_f64();
                 }
             }
-            let mut x = Mat::<f64>::zeros(d, block.len());
-            split::times_into(x.as_mut(), directions.as_ref().subcols(0, used), a.as_ref());
-            let columns: Vec<_> = x.col_iter().collect();
+            split::times_into(
+                tangents.as_mut().subcols_mut(0, block.len()),
+                directions.as_ref().subcols(0, used),
+                a.as_ref(),
+            );
+            let columns: Vec<_> = tangents
+                .as_ref()
+                .subcols(0, block.len())
+                .col_iter()
+                .collect();
             let exps = MeanExps::new(&self.pga.mean);
             let elements = split::try_map(columns, |i, column| {
-                let tangent: Vec<G::Scalar> =
-                    column.iter().map(|&c| G::Scalar::constant(c)).collect();
-                synthesized(
-                    exps.element(&G::Tangent::from_slice(&tangent)),
-                    b * BLOCK + i,
-                )
+                let mut tangent = G::Tangent::zeros(d);
+                for (t, &c) in tangent.as_mut_slice().iter_mut().zip(column.iter()) {
+                    *t = G::Scalar::constant(c);
+                }
+                synthesized(exps.element(&tangent), b * BLOCK + i)
             })?;
             out.extend(elements);
         }

@@ -4,12 +4,6 @@
 use lie_shapes::app::cli::{CliError, run};
 use std::process::ExitCode;
 
-/// mimalloc rather than glibc's allocator, which keeps freed blocks of a few
-/// MB resident (the meshes' encodings, dropped one by one as a fit stores
-/// their tangents), so that the peak memory falls with the live data.
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 fn main() -> ExitCode {
     match run(std::env::args_os(), &mut std::io::stdout()) {
         Ok(()) => ExitCode::SUCCESS,

@@ -76,13 +76,17 @@ impl EncodedMeshes {
 
 /// Per-triangle 3x3 matrices flattened row-major into a vector of `R^(9N)`.
 pub(crate) fn matrices_vector(matrices: &[Matrix3<f64>]) -> DVector<f64> {
-    DVector::from_iterator(
-        matrices.len() * 9,
-        matrices.iter().flat_map(|q| {
-            let t = q.transpose();
-            (0..9).map(move |k| t[k])
-        }),
-    )
+    // A plain loop over output rows: the flattening iterator adaptors ran at
+    // a fraction of memory speed.
+    let mut flat = vec![0.0; matrices.len() * 9];
+    for (row, q) in flat.chunks_exact_mut(9).zip(matrices) {
+        for i in 0..3 {
+            for j in 0..3 {
+                row[3 * i + j] = q[(i, j)];
+            }
+        }
+    }
+    DVector::from_vec(flat)
 }
 
 /// The per-triangle 3x3 matrices of a vector of `R^(9N)`.

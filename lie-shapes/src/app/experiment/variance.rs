@@ -35,15 +35,22 @@ impl VarianceAccumulator {
         }
         assert_eq!(x.len(), self.mean.len(), "vectors of different lengths");
         self.count += 1;
-        let n = self.count as f64;
-        // Welford: the deviation from the old mean times that from the new one.
-        let mut squares = 0.0;
-        for (m, &xi) in self.mean.iter_mut().zip(x.iter()) {
-            let before = xi - *m;
-            *m += before / n;
-            squares += before * (xi - *m);
+        // One division per vector, not per coordinate (a mesh has 240,804):
+        // the mean moves by `before / n` to within an ulp of `before`.
+        let step = 1.0 / self.count as f64;
+        // Welford: the deviation from the old mean times that from the new
+        // one, summed in eight interleaved partial sums so that the additions
+        // need not wait on each other (and vectorize).
+        let mut squares = [0.0; 8];
+        let (mean, x) = (self.mean.as_mut_slice(), x.as_slice());
+        for (m, xi) in mean.chunks_mut(8).zip(x.chunks(8)) {
+            for ((m, &xi), sum) in m.iter_mut().zip(xi).zip(&mut squares) {
+                let before = xi - *m;
+                *m += before * step;
+                *sum += before * (xi - *m);
+            }
         }
-        self.squares += squares;
+        self.squares += squares.iter().sum::<f64>();
     }
 
     /// How many vectors were added.
