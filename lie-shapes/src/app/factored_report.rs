@@ -259,9 +259,12 @@ pub(crate) fn measure(
         coefficients.push(model.project_many(&rest).map_err(ExperimentError::from)?);
     }
     clock.lap("factored: project");
-    // Every (body, k) of a column at once, so that synthesis is batched.
-    let cells: Vec<(usize, usize)> = (0..held.len())
-        .flat_map(|j| ks.iter().map(move |&k| (j, k)))
+    // Every (body, k) of a column at once, so that synthesis is batched; by
+    // k first, so that a batch's lists have one length and its product
+    // uses only the directions they use.
+    let cells: Vec<(usize, usize)> = ks
+        .iter()
+        .flat_map(|&k| (0..held.len()).map(move |j| (j, k)))
         .collect();
     let mut table = vec![[0.0; 6]; ks.len()];
     for (column, c) in coefficients.iter().enumerate() {
