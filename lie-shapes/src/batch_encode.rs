@@ -25,11 +25,6 @@ const MAX_LANES: usize = 8;
 /// Columns of [`TemplateLanes`]: `a`, `b/a`, `c/a`, then `R_X` row by row.
 const TEMPLATE_COLUMNS: usize = 12;
 
-/// Below this many triangles the encoding runs on one thread (as
-/// `parallel::try_map`'s per-triangle maps do).
-#[cfg(feature = "parallel")]
-const PARALLEL_MIN_TRIANGLES: usize = 2048;
-
 /// Triangles per parallel task (a multiple of every register width, so
 /// that the template's columns are read at whole registers).
 #[cfg(feature = "parallel")]
@@ -86,7 +81,9 @@ pub(crate) fn encode_mesh(
         })
     };
     #[cfg(feature = "parallel")]
-    if canonical.len() >= PARALLEL_MIN_TRIANGLES && rayon::current_num_threads() > 1 {
+    if canonical.len() >= crate::parallel::PARALLEL_MIN_TRIANGLES
+        && rayon::current_num_threads() > 1
+    {
         use rayon::prelude::*;
         let blocks: Vec<Result<Vec<GT>, DeformationError>> = (0..canonical.len())
             .into_par_iter()

@@ -1,8 +1,9 @@
 //! Maps over items, on rayon's pool (feature `parallel`) when it has threads
 //! to spare and the work is worth splitting.
 
-/// Below this many per-triangle items the map runs on one thread.
-const PARALLEL_MIN_TRIANGLES: usize = 2048;
+/// Below this many per-triangle items the map runs on one thread (the
+/// batch encode follows it too).
+pub(crate) const PARALLEL_MIN_TRIANGLES: usize = 2048;
 
 /// `(0..n).map(f).collect()` for cheap per-triangle work, stopping at an
 /// error; on rayon's pool for many items. The error returned is always the one
