@@ -178,8 +178,9 @@ impl<G: LieGroup> Pga<G> {
     /// together), and returning with the analysis every sample's
     /// coefficients, as [`Pga::project`] would give them up to rounding. On
     /// the dual route they come from the decomposition itself,
-    /// `a_ik = sqrt(n) (G u_k)_i / sqrt(lambda_k)` with `G` the Gram matrix
-    /// and `u_k` its eigenvector (no second pass over the samples); on the
+    /// `sqrt(n) (G a_k)_i / sqrt(lambda_k)` (signed as direction `k`) with
+    /// `G` the Gram matrix and `a_k` its eigenvector (no second pass over
+    /// the samples; `docs/math.md` section 14); on the
     /// primal route (dimension at most the sample count) the samples are
     /// projected after the fit.
     ///
@@ -821,6 +822,7 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         // One buffer for every block's tangents (a fresh one per block would
         // be mapped and faulted in anew: 123 MB for a block of meshes).
         let mut tangents = Mat::<f64>::zeros(d, BLOCK.min(coefficients.len()));
+        let exps = MeanExps::new(&self.pga.mean);
         for (b, block) in coefficients.chunks(BLOCK).enumerate() {
             // Only the directions some list of the block uses enter the product.
             let used = block.iter().map(|c| c.len()).max().unwrap_or(0);
@@ -853,7 +855,6 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 .subcols(0, block.len())
                 .col_iter()
                 .collect();
-            let exps = MeanExps::new(&self.pga.mean);
             let elements = split::try_map(columns, |i, column| {
                 let mut tangent = G::Tangent::zeros(d);
                 for (t, &c) in tangent.as_mut_slice().iter_mut().zip(column.iter()) {

@@ -44,13 +44,18 @@ pub(crate) fn sum_in_order(sums: Vec<Mat<f64>>, rows: usize, columns: usize) -> 
     sums.fold(first, |total, sum| total + sum)
 }
 
+/// `0..len` in consecutive pieces `(start, count)` of `size` (at least 1),
+/// the last one shorter.
+pub(crate) fn pieces(len: usize, size: usize) -> impl Iterator<Item = (usize, usize)> {
+    let size = size.max(1);
+    (0..len)
+        .step_by(size)
+        .map(move |start| (start, size.min(len - start)))
+}
+
 /// `rows` split into at most [`threads`] contiguous ranges `(start, len)`.
 fn row_ranges(rows: usize) -> Vec<(usize, usize)> {
-    let size = rows.div_ceil(threads().max(1)).max(1);
-    (0..rows)
-        .step_by(size)
-        .map(|start| (start, size.min(rows - start)))
-        .collect()
+    pieces(rows, rows.div_ceil(threads().max(1))).collect()
 }
 
 /// `x^T v` (`x`: `d x n`, `v`: `d x k`), the rows split over the threads
@@ -60,9 +65,7 @@ pub(crate) fn transpose_times(x: MatRef<'_, f64>, v: MatRef<'_, f64>) -> Mat<f64
     // kernel packs the right factor's rows whole).
     let piece = |(start, len): (usize, usize)| {
         let mut out = Mat::<f64>::zeros(x.ncols(), v.ncols());
-        let mut done = 0;
-        while done < len {
-            let rows = PRODUCT_ROWS.min(len - done);
+        for (done, rows) in pieces(len, PRODUCT_ROWS) {
             matmul(
                 out.as_mut(),
                 if done == 0 {
@@ -75,7 +78,6 @@ pub(crate) fn transpose_times(x: MatRef<'_, f64>, v: MatRef<'_, f64>) -> Mat<f64
                 1.0,
                 Par::Seq,
             );
-            done += rows;
         }
         out
     };
@@ -110,9 +112,7 @@ const PRODUCT_ROWS: usize = 4096;
 /// every thread, for good. In pieces the buffer stays small, and each output
 /// row is the same sum, so the result is the same.
 pub(crate) fn times_by_rows(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
-    let mut start = 0;
-    while start < out.nrows() {
-        let rows = PRODUCT_ROWS.min(out.nrows() - start);
+    for (start, rows) in pieces(out.nrows(), PRODUCT_ROWS) {
         matmul(
             out.as_mut().subrows_mut(start, rows),
             Accum::Replace,
@@ -121,7 +121,6 @@ pub(crate) fn times_by_rows(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: Mat
             1.0,
             Par::Seq,
         );
-        start += rows;
     }
 }
 

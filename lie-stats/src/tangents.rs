@@ -47,7 +47,6 @@ const PANEL_ROWS: usize = 256;
 /// holds the two together only column by column.
 struct Block {
     rows: usize,
-    columns: usize,
     values: Values,
 }
 
@@ -62,24 +61,24 @@ impl Block {
             TangentStorage::F64 => Values::F64(Vec::with_capacity(rows * columns)),
             TangentStorage::F32 => Values::F32(Vec::with_capacity(rows * columns)),
         };
-        Block {
-            rows,
-            columns,
-            values,
-        }
+        Block { rows, values }
     }
 
-    /// Calls `f` on consecutive row panels of the block as f64 matrices
-    /// (the block itself for f64; converted panels of `panel_rows`, one
-    /// buffer reused, for f32).
-    fn for_each_panel(&self, panel_rows: usize, mut f: impl FnMut(usize, MatRef<'_, f64>)) {
-        let (rows, columns) = (self.rows, self.columns);
+    /// Calls `f` on consecutive row panels of the block, filled with all
+    /// its `columns`, as f64 matrices (the block itself for f64; converted
+    /// panels of `panel_rows`, one buffer reused, for f32).
+    fn for_each_panel(
+        &self,
+        columns: usize,
+        panel_rows: usize,
+        mut f: impl FnMut(usize, MatRef<'_, f64>),
+    ) {
+        let rows = self.rows;
         match &self.values {
             Values::F64(v) => f(0, MatRef::from_column_major_slice(v, rows, columns)),
             Values::F32(v) => {
                 let mut panel = Mat::<f64>::zeros(panel_rows.min(rows), columns);
-                for start in (0..rows).step_by(panel_rows) {
-                    let count = panel_rows.min(rows - start);
+                for (start, count) in split::pieces(rows, panel_rows) {
                     for j in 0..columns {
                         let source = &v[j * rows + start..j * rows + start + count];
                         for (p, &s) in panel.col_as_slice_mut(j)[..count].iter_mut().zip(source) {
@@ -120,10 +119,8 @@ impl TangentBlocks {
         block_rows: usize,
         panel_rows: usize,
     ) -> Self {
-        let block_rows = block_rows.clamp(1, rows.max(1));
-        let blocks = (0..rows)
-            .step_by(block_rows)
-            .map(|start| Block::reserved(block_rows.min(rows - start), columns, storage))
+        let blocks = split::pieces(rows, block_rows.min(rows))
+            .map(|(_, count)| Block::reserved(count, columns, storage))
             .collect();
         TangentBlocks {
             blocks,
@@ -164,7 +161,7 @@ impl TangentBlocks {
         let group_gram = |blocks: &[Block]| {
             let mut gram = Mat::<f64>::zeros(self.columns, self.columns);
             for block in blocks {
-                block.for_each_panel(self.panel_rows, |_, panel| {
+                block.for_each_panel(self.columns, self.panel_rows, |_, panel| {
                     matmul(
                         gram.as_mut(),
                         BlockStructure::TriangularLower,
@@ -191,10 +188,10 @@ impl TangentBlocks {
     /// block freed once its rows are done (blocks in parallel, each product
     /// on one thread).
     pub(crate) fn times(self, a: MatRef<'_, f64>) -> Vec<Mat<f64>> {
-        let panel_rows = self.panel_rows;
+        let (columns, panel_rows) = (self.columns, self.panel_rows);
         let product = |block: Block| {
             let mut out = Mat::<f64>::zeros(block.rows, a.ncols());
-            block.for_each_panel(panel_rows, |start, panel| {
+            block.for_each_panel(columns, panel_rows, |start, panel| {
                 split::times_by_rows(out.as_mut().subrows_mut(start, panel.nrows()), panel, a);
             });
             out
@@ -213,8 +210,7 @@ pub(crate) fn streamed_covariance<E>(
     const PANEL_COLUMNS: usize = 64;
     let mut covariance = Mat::<f64>::zeros(rows, rows);
     let mut panel = Mat::<f64>::zeros(rows, PANEL_COLUMNS.min(columns));
-    for start in (0..columns).step_by(PANEL_COLUMNS) {
-        let count = PANEL_COLUMNS.min(columns - start);
+    for (start, count) in split::pieces(columns, PANEL_COLUMNS) {
         for c in 0..count {
             fill(start + c, panel.col_as_slice_mut(c))?;
         }

@@ -116,9 +116,8 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
 
     let targets = body_targets(&template, &bodies, &parameters)?;
     clock.lap("measurements");
-    // The assets (some 400 MB of targets) and the rig are not needed again.
+    // The assets (about 350 MB of targets) and the rig are not needed again.
     drop(assets);
-    let posed_run = rig_poses.is_some();
     drop(rig_poses);
     let population = Population {
         template,
@@ -134,7 +133,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         ),
     };
     let summary = experiment::run_timed(&population, &options.experiment, clock)?;
-    if posed_run {
+    if options.pose_spread.is_some() {
         super::posed_report::append_halfway(&population, &summary.report, out)?;
     }
     if let Some(factored) = &factored {
