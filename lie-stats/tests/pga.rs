@@ -454,17 +454,6 @@ fn tangents_beyond_f32_are_an_error_in_f32_storage() {
 fn fit_and_project_gives_the_fit_and_each_projection() {
     for (triangles, n) in [(30, 12), (3, 150)] {
         let (samples, mean) = low_rank_meshes(triangles, n);
-        let d = 6 * triangles;
-        let eps = f64::EPSILON;
-        let gamma = |m: usize| m as f64 * eps / (1.0 - m as f64 * eps);
-        let metric = Metric::frobenius();
-        let norms: Vec<f64> = samples
-            .iter()
-            .map(|p| {
-                let t = mean.between(p).log();
-                metric.inner(&mean, &t, &t).sqrt()
-            })
-            .collect();
         for (storage, unit) in [
             (lie_stats::TangentStorage::F64, 0.0),
             (lie_stats::TangentStorage::F32, 2f64.powi(-24)),
@@ -475,26 +464,64 @@ fn fit_and_project_gives_the_fit_and_each_projection() {
                 storage,
                 ..PgaOptions::default()
             };
-            let fitted = Pga::fit(&samples, &options).unwrap();
-            let projected = fitted.batch().project(&samples).unwrap();
-            let (pga, coefficients) = Pga::fit_and_project(samples.clone(), &options).unwrap();
-            assert_eq!(pga, fitted);
-            assert_eq!(coefficients.len(), n);
-            let total = pga.total_variance();
-            for (i, (got, want)) in coefficients.iter().zip(&projected).enumerate() {
-                assert_eq!(got.len(), 4);
-                for (k, (a, b)) in got.iter().zip(want).enumerate() {
-                    let ratio = (total / pga.eigenvalues()[k]).sqrt();
-                    let bound = norms[i]
-                        * (unit + (gamma(d) + gamma(n)) * ratio + 2.0 * gamma(d) + 2.0 * eps);
-                    assert!(
-                        (a - b).abs() <= bound,
-                        "{triangles} triangles, {storage:?}: sample {i}, coefficient {k}: {a} vs {b} (bound {bound})"
-                    );
-                }
+            if let Err(message) = coefficients_within_the_bound(&samples, &options, unit) {
+                panic!("{triangles} triangles, {storage:?}: {message}");
             }
         }
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The same on random meshes (the dual route: 18 coordinates, 7
+    /// samples), the mean computed and every direction kept, so that the
+    /// directions' signs come out both ways.
+    #[test]
+    fn fit_and_project_gives_each_projection_of_random_meshes(samples in samples_of::<Power<GT<f64>>>(7, 0.4)) {
+        let result = coefficients_within_the_bound(&samples, &PgaOptions::default(), 0.0);
+        prop_assert!(result.is_ok(), "{}", result.unwrap_err());
+    }
+}
+
+/// Checks `fit_and_project` against `fit` and the batch projection of every
+/// sample, within the bound derived above (`unit`: the storage's rounding).
+fn coefficients_within_the_bound<G: LieGroup<Scalar = f64>>(
+    samples: &[G],
+    options: &PgaOptions<G>,
+    unit: f64,
+) -> Result<(), String> {
+    let fitted = Pga::fit(samples, options).unwrap();
+    let projected = fitted.batch().project(samples).unwrap();
+    let (pga, coefficients) = Pga::fit_and_project(samples.to_vec(), options).unwrap();
+    if pga != fitted {
+        return Err("the fit differs from `fit`'s".into());
+    }
+    if coefficients.len() != samples.len() {
+        return Err(format!("{} coefficient lists", coefficients.len()));
+    }
+    let (n, d) = (samples.len(), pga.mean().dim());
+    let eps = f64::EPSILON;
+    let gamma = |m: usize| m as f64 * eps / (1.0 - m as f64 * eps);
+    let metric = options.metric.clone();
+    let total = pga.total_variance();
+    for (i, (got, want)) in coefficients.iter().zip(&projected).enumerate() {
+        let t = pga.mean().between(&samples[i]).log();
+        let norm = metric.inner(pga.mean(), &t, &t).sqrt();
+        if got.len() != pga.components().len() {
+            return Err(format!("sample {i}: {} coefficients", got.len()));
+        }
+        for (k, (a, b)) in got.iter().zip(want).enumerate() {
+            let ratio = (total / pga.eigenvalues()[k]).sqrt();
+            let bound = norm * (unit + (gamma(d) + gamma(n)) * ratio + 2.0 * gamma(d) + 2.0 * eps);
+            if (a - b).abs() > bound {
+                return Err(format!(
+                    "sample {i}, coefficient {k}: {a} vs {b} (bound {bound})"
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Bad samples are the same typed errors as `fit`'s.
