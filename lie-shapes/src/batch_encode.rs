@@ -18,9 +18,10 @@ use lie_groups::batch::Backend;
 use lie_groups::{GA, GS, GT, SO3};
 use nalgebra::Matrix3;
 use pulp::{Simd, WithSimd};
+use std::ops::Range;
 
 /// The widest register, in `f64` lanes (AVX-512).
-const MAX_LANES: usize = 8;
+pub(crate) const MAX_LANES: usize = 8;
 
 /// Columns of [`TemplateLanes`]: `a`, `b/a`, `c/a`, then `R_X` row by row.
 const TEMPLATE_COLUMNS: usize = 12;
@@ -61,18 +62,23 @@ impl TemplateLanes {
 }
 
 /// `encode_triangle(&canonical[t], target.triangle_edges(t))` for every
-/// triangle `t` on `backend` (its SIMD lanes, or [`pulp::Scalar`]'s one lane
-/// for [`Backend::Scalar`] and [`Backend::Portable`]), in parallel blocks on
-/// rayon's pool for large meshes; the error of the lowest failing triangle.
+/// triangle `t` of `triangles` on `backend` (its SIMD lanes, or
+/// [`pulp::Scalar`]'s one lane for [`Backend::Scalar`] and
+/// [`Backend::Portable`]), in parallel blocks on rayon's pool for large
+/// ranges; the error of the lowest failing triangle.
 ///
-/// `target` must have `canonical`'s topology.
+/// `target` must have `canonical`'s topology, and `triangles.start` must be
+/// a multiple of [`MAX_LANES`] (the template's columns are read at whole
+/// registers from there).
 pub(crate) fn encode_mesh(
     backend: Backend,
     canonical: &[CanonicalTriangle],
     template: &TemplateLanes,
     target: &Mesh,
+    triangles: Range<usize>,
 ) -> Result<Vec<GT>, DeformationError> {
-    let encode_range = |triangles: std::ops::Range<usize>| {
+    debug_assert!(triangles.start.is_multiple_of(MAX_LANES) && triangles.end <= canonical.len());
+    let encode_range = |triangles: Range<usize>| {
         backend.vectorize(EncodeRange {
             canonical,
             template,
@@ -81,24 +87,26 @@ pub(crate) fn encode_mesh(
         })
     };
     #[cfg(feature = "parallel")]
-    if canonical.len() >= crate::parallel::PARALLEL_MIN_TRIANGLES
+    if triangles.len() >= crate::parallel::PARALLEL_MIN_TRIANGLES
         && rayon::current_num_threads() > 1
     {
         use rayon::prelude::*;
-        let blocks: Vec<Result<Vec<GT>, DeformationError>> = (0..canonical.len())
+        let end = triangles.end;
+        let blocks: Vec<Result<Vec<GT>, DeformationError>> = triangles
+            .clone()
             .into_par_iter()
             .step_by(CHUNK_TRIANGLES)
-            .map(|first| encode_range(first..canonical.len().min(first + CHUNK_TRIANGLES)))
+            .map(|first| encode_range(first..end.min(first + CHUNK_TRIANGLES)))
             .collect();
         // Each block reports its lowest failing triangle: the first block's
         // error is the lowest of all.
-        let mut factors = Vec::with_capacity(canonical.len());
+        let mut factors = Vec::with_capacity(triangles.len());
         for block in blocks {
             factors.extend(block?);
         }
         return Ok(factors);
     }
-    encode_range(0..canonical.len())
+    encode_range(triangles)
 }
 
 /// The factors of triangles `triangles`.
@@ -106,7 +114,7 @@ struct EncodeRange<'a> {
     canonical: &'a [CanonicalTriangle],
     template: &'a TemplateLanes,
     target: &'a Mesh,
-    triangles: std::ops::Range<usize>,
+    triangles: Range<usize>,
 }
 
 impl WithSimd for EncodeRange<'_> {

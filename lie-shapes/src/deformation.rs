@@ -1,6 +1,6 @@
 //! Exact triangle deformations in G_T (Section 3.2 of the paper).
 
-use crate::batch_encode::{TemplateLanes, encode_mesh};
+use crate::batch_encode::{MAX_LANES, TemplateLanes, encode_mesh};
 use crate::canonical::{CanonicalTriangle, Degeneracy};
 use crate::parallel::try_map;
 use crate::{DeformationError, Mesh};
@@ -199,22 +199,49 @@ impl DeformationTemplate {
         backend: Backend,
         target: &Mesh,
     ) -> Result<Power<GT>, DeformationError> {
+        let factors = self.encode_triangles(backend, target, 0..self.canonical.len())?;
+        Ok(Power::new(factors))
+    }
+
+    /// The factors of `target`'s triangles `triangles` (those of
+    /// [`DeformationTemplate::encode_with`], bit for bit): for fits that hold
+    /// one block of triangles of many meshes at a time.
+    ///
+    /// # Errors
+    /// As [`DeformationTemplate::encode`];
+    /// [`DeformationError::SizeMismatch`] also for a range past the last
+    /// triangle.
+    pub(crate) fn encode_triangles(
+        &self,
+        backend: Backend,
+        target: &Mesh,
+        triangles: std::ops::Range<usize>,
+    ) -> Result<Vec<GT>, DeformationError> {
+        let count = self.canonical.len();
         if !self.mesh.same_topology(target) {
             return Err(DeformationError::SizeMismatch {
                 what: "target mesh (same vertex count and triangles as the template)",
-                expected: self.mesh.triangle_count(),
+                expected: count,
                 found: target.triangle_count(),
             });
         }
-        let factors = if backend == Backend::Scalar {
-            try_map(self.canonical.len(), |t| {
+        if triangles.end > count {
+            return Err(DeformationError::SizeMismatch {
+                what: "end of the triangle range (at most the triangle count)",
+                expected: count,
+                found: triangles.end,
+            });
+        }
+        // The lanes start at whole registers of the template's columns.
+        if backend == Backend::Scalar || !triangles.start.is_multiple_of(MAX_LANES) {
+            try_map(triangles.len(), |k| {
+                let t = triangles.start + k;
                 encode_triangle(&self.canonical[t], target.triangle_edges(t))
                     .map_err(|d| target_error(t, d))
-            })?
+            })
         } else {
-            encode_mesh(backend, &self.canonical, &self.lanes, target)?
-        };
-        Ok(Power::new(factors))
+            encode_mesh(backend, &self.canonical, &self.lanes, target, triangles)
+        }
     }
 
     /// The per-triangle matrices `Q_t = R R_X^T A S R_X` of a mesh deformation
@@ -283,5 +310,80 @@ pub(crate) fn target_error(triangle: usize, degeneracy: Degeneracy) -> Deformati
             triangle,
             reason: d.describe(),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    /// A bumpy 12 x 12 grid (242 triangles) and a warp of it.
+    fn grid_and_warp() -> (Mesh, Mesh) {
+        let side = 12;
+        let point = |k: usize| {
+            let (x, y) = ((k % side) as f64 * 0.1, (k / side) as f64 * 0.1);
+            Vector3::new(x, y, 0.1 * (3.0 * x).sin() * y)
+        };
+        let mut triangles = Vec::new();
+        for r in 0..side - 1 {
+            for c in 0..side - 1 {
+                let (v, s) = ((r * side + c) as u32, side as u32);
+                triangles.push([v, v + 1, v + s]);
+                triangles.push([v + 1, v + s + 1, v + s]);
+            }
+        }
+        let grid = Mesh::new((0..side * side).map(point).collect(), triangles).unwrap();
+        let warp = grid
+            .vertices()
+            .iter()
+            .map(|p| Vector3::new(p.x * (1.0 + p.y), p.y + 0.2 * p.x * p.x, p.z - 0.3 * p.x))
+            .collect();
+        let warped = grid.with_vertices(warp).unwrap();
+        (grid, warped)
+    }
+
+    /// Any range, at whole registers or not, gives the whole encoding's
+    /// factors bit for bit, and names a failing triangle by its index in
+    /// the mesh.
+    #[test]
+    fn a_range_of_triangles_encodes_as_the_whole_mesh() {
+        let (grid, warped) = grid_and_warp();
+        let template = DeformationTemplate::new(&grid).unwrap();
+        for backend in [Backend::best(), Backend::Scalar] {
+            let whole = template.encode_with(backend, &warped).unwrap();
+            for range in [0..242, 8..40, 5..37, 240..242, 17..17] {
+                let part = template
+                    .encode_triangles(backend, &warped, range.clone())
+                    .unwrap();
+                assert_eq!(
+                    part,
+                    whole.factors()[range.clone()],
+                    "{backend:?} {range:?}"
+                );
+            }
+        }
+        let mut collapsed = warped.vertices().to_vec();
+        let [a, b, _] = grid.triangles()[30];
+        collapsed[b as usize] = collapsed[a as usize];
+        let collapsed = grid.with_vertices(collapsed).unwrap();
+        let first = grid
+            .triangles()
+            .iter()
+            .position(|t| t.contains(&a) && t.contains(&b))
+            .unwrap();
+        for range in [5..37, 8..40] {
+            let error = template
+                .encode_triangles(Backend::best(), &collapsed, range)
+                .unwrap_err();
+            assert!(
+                error.to_string().contains(&format!("triangle {first} ")),
+                "{error}"
+            );
+        }
+        assert!(matches!(
+            template.encode_triangles(Backend::best(), &warped, 200..243),
+            Err(DeformationError::SizeMismatch { found: 243, .. })
+        ));
     }
 }

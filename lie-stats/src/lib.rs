@@ -3,7 +3,8 @@
 //! ([`lie_groups::Rn`], where they are the Euclidean ones), or a user's group.
 //!
 //! - [`karcher_mean`]: the interior mean, converged per factor (per
-//!   triangle of a mesh); [`approximate_mean`], the paper's
+//!   triangle of a mesh), [`karcher_mean_of_power_blocks`] for meshes
+//!   produced a block of triangles at a time; [`approximate_mean`], the paper's
 //!   `exp(mean log)`; [`ga_mean`] and [`gs_mean`] in closed form.
 //! - [`Pga`]: principal geodesic analysis (PCA in the tangent space at the
 //!   mean, in the metric of the distances), with projection and synthesis.
@@ -33,6 +34,8 @@ mod mean;
 mod mesh;
 mod paths;
 mod pga;
+mod power_blocks;
+mod samples;
 mod split;
 mod tangents;
 
@@ -44,4 +47,5 @@ pub use mean::{
 };
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
 pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};
+pub use power_blocks::karcher_mean_of_power_blocks;
 pub use tangents::TangentStorage;

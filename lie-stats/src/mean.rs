@@ -330,7 +330,7 @@ fn iterate<G: LieGroup, C: Column<G> + ?Sized>(
     })
 }
 
-fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {
+pub(crate) fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {
     norms
         .iter()
         .copied()

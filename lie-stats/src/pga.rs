@@ -3,13 +3,15 @@
 
 use crate::mean::{check_given, check_samples};
 use crate::mesh::{MeanExps, RelativeLogs};
+use crate::samples::Samples;
 use crate::split;
-use crate::tangents::{TangentBlocks, TangentStorage, streamed_covariance};
+use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::{Mat, MatRef};
 use lie_groups::{LieGroup, Metric, Real, TangentVector};
 use nalgebra::ComplexField;
 use num_traits::Zero;
+use std::ops::Range;
 use std::sync::OnceLock;
 
 /// How many principal directions to keep.
@@ -138,22 +140,6 @@ impl<G: LieGroup> std::fmt::Debug for BatchCache<G> {
     }
 }
 
-/// The samples of a fit: borrowed, or owned and dropped as their tangents
-/// are stored.
-enum Samples<'a, G> {
-    Borrowed(&'a [G]),
-    Owned(Vec<G>),
-}
-
-impl<G> Samples<'_, G> {
-    fn as_slice(&self) -> &[G] {
-        match self {
-            Samples::Borrowed(samples) => samples,
-            Samples::Owned(samples) => samples,
-        }
-    }
-}
-
 impl<G: LieGroup> Pga<G> {
     /// Fits the analysis: the mean (computed or given), the tangents
     /// `log(mu^-1 p_i)`, and the eigen-decomposition of their covariance in
@@ -170,7 +156,12 @@ impl<G: LieGroup> Pga<G> {
     /// more directions are requested than have nonzero variance,
     /// [`StatsError::InvalidOption`] for a variance fraction outside `(0, 1]`.
     pub fn fit(samples: &[G], options: &PgaOptions<G>) -> Result<Self, StatsError<G>> {
-        Ok(Self::fit_samples(Samples::Borrowed(samples), options, false)?.0)
+        Ok(Self::fit_samples(
+            Samples::<G, StatsError<G>>::Borrowed(samples),
+            options,
+            false,
+        )?
+        .0)
     }
 
     /// [`Pga::fit`], taking the samples and dropping each one as soon as its
@@ -212,40 +203,98 @@ impl<G: LieGroup> Pga<G> {
         samples: Vec<G>,
         options: &PgaOptions<G>,
     ) -> Result<(Self, Vec<Vec<G::Scalar>>), StatsError<G>> {
-        let (pga, coefficients) = Self::fit_samples(Samples::Owned(samples), options, true)?;
+        let samples = Samples::<G, StatsError<G>>::Owned(samples);
+        let (pga, coefficients) = Self::fit_samples(samples, options, true)?;
+        Ok((pga, coefficients.unwrap_or_default()))
+    }
+
+    /// [`Pga::fit_and_project`] of `count` samples that are never held
+    /// together: `produce(range)` returns the samples of a range of indices
+    /// (ranges of at most 64, in order, covering `0..count`), and each batch
+    /// is dropped once its tangents are stored. On the primal route
+    /// (dimension at most `count`) the samples are asked for twice, for the
+    /// covariance and for the coefficients. The mean cannot come from the
+    /// samples here: it is `options.mean`, which must be given. The result
+    /// is [`Pga::fit_and_project`]'s on the same samples and mean, bit for
+    /// bit.
+    ///
+    /// # Errors
+    /// `produce`'s own error, passed on; [`StatsError::InvalidOption`]
+    /// (converted into `E`) when `options.mean` is `None`; a batch of the
+    /// wrong length, or a sample that is invalid or of another dimension
+    /// than the mean, named by its index; and otherwise as [`Pga::fit`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieGroup, Rn};
+    /// use lie_stats::{Pga, PgaOptions, StatsError};
+    /// use nalgebra::DVector;
+    ///
+    /// let sample = |i: usize| Rn::new(DVector::from_fn(200, |j, _| ((i * 7 + j * 3) % 5) as f64));
+    /// let samples: Vec<Rn> = (0..100).map(sample).collect();
+    /// let options = PgaOptions { mean: Some(lie_stats::karcher_mean(&samples, None, &Default::default())?.mean), ..PgaOptions::default() };
+    /// let held = Pga::fit_and_project(samples, &options)?;
+    /// let produced = Pga::fit_and_project_batches(100, &options, |range| {
+    ///     Ok::<_, StatsError<Rn>>(range.map(sample).collect())
+    /// })?;
+    /// assert_eq!(produced, held);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[allow(clippy::type_complexity)]
+    pub fn fit_and_project_batches<E: From<StatsError<G>>>(
+        count: usize,
+        options: &PgaOptions<G>,
+        mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
+    ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
+        let samples = Samples::Batches {
+            count,
+            produce: &mut produce,
+        };
+        let (pga, coefficients) = Self::fit_samples(samples, options, true)?;
         Ok((pga, coefficients.unwrap_or_default()))
     }
 
     /// The fit of [`Pga::fit`] and, when `project`, the samples' coefficients.
     #[allow(clippy::type_complexity)]
-    fn fit_samples(
-        samples: Samples<'_, G>,
+    fn fit_samples<E: From<StatsError<G>>>(
+        mut samples: Samples<'_, G, E>,
         options: &PgaOptions<G>,
         project: bool,
-    ) -> Result<(Self, Option<Vec<Vec<G::Scalar>>>), StatsError<G>> {
-        let all = samples.as_slice();
-        if all.len() < 2 {
+    ) -> Result<(Self, Option<Vec<Vec<G::Scalar>>>), E> {
+        let n = samples.count();
+        if n < 2 {
             return Err(StatsError::TooFewSamples {
                 needed: 2,
-                found: all.len(),
-            });
+                found: n,
+            }
+            .into());
         }
-        check_samples(all)?;
+        if let Some(all) = samples.held() {
+            check_samples(all)?;
+        }
         if let ComponentCount::VarianceFraction(f) = options.components
             && !(f > 0.0 && f <= 1.0)
         {
             return Err(StatsError::InvalidOption(format!(
                 "variance fraction {f} is not in (0, 1]"
-            )));
+            ))
+            .into());
         }
-        let mean = match &options.mean {
-            Some(mean) => {
-                check_given(mean, all[0].dim(), "mean")?;
+        let mean = match (&options.mean, samples.held()) {
+            (Some(mean), held) => {
+                check_given(mean, held.map_or(mean.dim(), |all| all[0].dim()), "mean")?;
                 mean.clone()
             }
-            None => karcher_mean(all, None, &options.mean_options)?.mean,
+            (None, Some(all)) => karcher_mean(all, None, &options.mean_options)?.mean,
+            (None, None) => {
+                return Err(StatsError::InvalidOption(
+                    "a fit of produced samples needs the mean given (options.mean)".to_string(),
+                )
+                .into());
+            }
         };
-        let (n, d) = (all.len(), mean.dim());
+        let d = mean.dim();
         let scale: Vec<f64> = (0..d)
             .map(|j| options.metric.weight(&mean, j).as_f64().sqrt())
             .collect();
@@ -272,39 +321,36 @@ impl<G: LieGroup> Pga<G> {
         // The dual route needs the data twice (the Gram matrix, then the
         // directions `X a_k`): it stores it, dropping owned samples as it
         // goes. The primal one streams it.
-        let (decomposition, tangents, gram, samples) = if d > n {
+        let (decomposition, tangents, gram) = if d > n {
             let mut tangents = TangentBlocks::reserved(d, n, options.storage);
             let mut column = vec![0.0; d];
-            let mut store = |i: usize, sample: &G| {
-                whitened(i, sample, &mut column)?;
-                tangents.push_column(&column).map_err(|j| {
-                    StatsError::InvalidInput(format!(
-                        "sample {i}: tangent coordinate {j} is beyond the f32 range of the tangent storage"
-                    ))
-                })
-            };
-            match samples {
-                Samples::Borrowed(samples) => {
-                    for (i, sample) in samples.iter().enumerate() {
-                        store(i, sample)?;
-                    }
+            samples.visit(true, d, |first, chunk| {
+                for (k, sample) in chunk.iter().enumerate() {
+                    let i = first + k;
+                    whitened(i, sample, &mut column)?;
+                    tangents.push_column(&column).map_err(|j| {
+                        StatsError::InvalidInput(format!(
+                            "sample {i}: tangent coordinate {j} is beyond the f32 range of the tangent storage"
+                        ))
+                    })?;
                 }
-                Samples::Owned(samples) => {
-                    for (i, sample) in samples.into_iter().enumerate() {
-                        store(i, &sample)?;
-                    }
-                }
-            }
+                Ok(())
+            })?;
             let gram = tangents.gram();
             let kept = project.then(|| gram.clone());
-            (Decomposition::new(gram, true)?, Some(tangents), kept, None)
+            (Decomposition::new::<G>(gram, true)?, Some(tangents), kept)
         } else {
-            let covariance = streamed_covariance(d, n, |i, column| whitened(i, &all[i], column))?;
+            let mut covariance = StreamedCovariance::new(d, n);
+            samples.visit(false, d, |first, chunk| {
+                for (k, sample) in chunk.iter().enumerate() {
+                    whitened(first + k, sample, covariance.next_column())?;
+                }
+                Ok(())
+            })?;
             (
-                Decomposition::new(covariance, false)?,
+                Decomposition::new::<G>(covariance.finish(), false)?,
                 None,
                 None,
-                Some(samples),
             )
         };
         let values = &decomposition.values;
@@ -320,7 +366,8 @@ impl<G: LieGroup> Pga<G> {
                 return Err(StatsError::TooManyComponents {
                     requested: k,
                     available: rank,
-                });
+                }
+                .into());
             }
             ComponentCount::Count(k) => k,
             ComponentCount::VarianceFraction(f) => {
@@ -357,10 +404,18 @@ impl<G: LieGroup> Pga<G> {
             total_variance: G::Scalar::constant(total),
             batch: BatchCache::default(),
         };
-        let coefficients = match (gram, samples) {
-            (Some(gram), _) => Some(decomposition.sample_coefficients(&gram, &factors, root_n)),
-            (None, Some(samples)) if project => Some(pga.batch().project(samples.as_slice())?),
-            _ => None,
+        let coefficients = match gram {
+            Some(gram) => Some(decomposition.sample_coefficients(&gram, &factors, root_n)),
+            None if project => {
+                let batch = pga.batch();
+                let mut coefficients = Vec::with_capacity(n);
+                samples.visit(false, d, |_, chunk| {
+                    coefficients.extend(batch.project(chunk)?);
+                    Ok(())
+                })?;
+                Some(coefficients)
+            }
+            None => None,
         };
         Ok((pga, coefficients))
     }

@@ -200,23 +200,47 @@ impl TangentBlocks {
     }
 }
 
-/// The lower half of `X X^T` (`d x d`) for the primal route, accumulated over
-/// panels of samples whose whitened tangents `fill(i, column)` writes.
-pub(crate) fn streamed_covariance<E>(
-    rows: usize,
-    columns: usize,
-    mut fill: impl FnMut(usize, &mut [f64]) -> Result<(), E>,
-) -> Result<Mat<f64>, E> {
+/// The lower half of `X X^T` (`d x d`) for the primal route, accumulated
+/// over panels of columns (the samples' whitened tangents, written in turn
+/// into [`StreamedCovariance::next_column`]).
+pub(crate) struct StreamedCovariance {
+    covariance: Mat<f64>,
+    panel: Mat<f64>,
+    filled: usize,
+}
+
+impl StreamedCovariance {
+    /// Columns per panel product.
     const PANEL_COLUMNS: usize = 64;
-    let mut covariance = Mat::<f64>::zeros(rows, rows);
-    let mut panel = Mat::<f64>::zeros(rows, PANEL_COLUMNS.min(columns));
-    for (start, count) in split::pieces(columns, PANEL_COLUMNS) {
-        for c in 0..count {
-            fill(start + c, panel.col_as_slice_mut(c))?;
+
+    /// For `columns` columns of `rows` coordinates.
+    pub(crate) fn new(rows: usize, columns: usize) -> Self {
+        StreamedCovariance {
+            covariance: Mat::zeros(rows, rows),
+            panel: Mat::zeros(rows, Self::PANEL_COLUMNS.min(columns)),
+            filled: 0,
         }
-        let panel = panel.as_ref().subcols(0, count);
+    }
+
+    /// The next column to write (a full panel is added in first).
+    pub(crate) fn next_column(&mut self) -> &mut [f64] {
+        if self.filled == self.panel.ncols() {
+            self.add_panel();
+        }
+        self.filled += 1;
+        self.panel.col_as_slice_mut(self.filled - 1)
+    }
+
+    /// The lower half of the sum of `x x^T` over the columns written.
+    pub(crate) fn finish(mut self) -> Mat<f64> {
+        self.add_panel();
+        self.covariance
+    }
+
+    fn add_panel(&mut self) {
+        let panel = self.panel.as_ref().subcols(0, self.filled);
         matmul(
-            covariance.as_mut(),
+            self.covariance.as_mut(),
             BlockStructure::TriangularLower,
             Accum::Add,
             panel,
@@ -226,8 +250,8 @@ pub(crate) fn streamed_covariance<E>(
             1.0,
             faer::get_global_parallelism(),
         );
+        self.filled = 0;
     }
-    Ok(covariance)
 }
 
 #[cfg(test)]
@@ -298,17 +322,22 @@ mod tests {
 
     #[test]
     fn the_streamed_covariance_is_x_x_transpose() {
-        let x = data(5, 150); // more samples than one panel of 64
-        let direct = &x * x.transpose();
-        let streamed = streamed_covariance::<()>(5, 150, |j, column| {
-            column.copy_from_slice(&x.col(j).iter().copied().collect::<Vec<_>>());
-            Ok(())
-        })
-        .unwrap();
-        for i in 0..5 {
-            for j in 0..=i {
-                // 150 terms of size at most 2.5^2: 150 * 2.5^2 * 150 eps < 1e-11.
-                assert!((streamed[(i, j)] - direct[(i, j)]).abs() < 1e-11);
+        // A partial last panel (150 = 2 * 64 + 22) and whole panels only (128).
+        for columns in [150, 128] {
+            let x = data(5, columns);
+            let direct = &x * x.transpose();
+            let mut accumulated = StreamedCovariance::new(5, columns);
+            for j in 0..columns {
+                for (c, v) in accumulated.next_column().iter_mut().zip(x.col(j).iter()) {
+                    *c = *v;
+                }
+            }
+            let streamed = accumulated.finish();
+            for i in 0..5 {
+                for j in 0..=i {
+                    // 150 terms of size at most 2.5^2: 150 * 2.5^2 * 150 eps < 1e-11.
+                    assert!((streamed[(i, j)] - direct[(i, j)]).abs() < 1e-11);
+                }
             }
         }
     }

@@ -6,6 +6,7 @@ mod encoder;
 mod error;
 mod file;
 mod paths;
+mod streamed;
 
 pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};
@@ -173,11 +174,19 @@ macro_rules! with_statistics {
 trait ModelSpace: lie_groups::LieGroup<Scalar = f64> {
     fn encode(encoder: &MeshEncoder, mesh: &Mesh) -> Result<Self, crate::DeformationError>;
     fn matrices(&self, encoder: &MeshEncoder) -> Result<Vec<Matrix3<f64>>, ModelError>;
+    /// The samples of encodings into this space (an error for the other).
+    fn take(encoded: EncodedMeshes) -> Result<Vec<Self>, ModelError>;
 }
 
 impl ModelSpace for Power<GT> {
     fn encode(encoder: &MeshEncoder, mesh: &Mesh) -> Result<Self, crate::DeformationError> {
         encoder.encode_lie(mesh)
+    }
+    fn take(encoded: EncodedMeshes) -> Result<Vec<Self>, ModelError> {
+        match encoded {
+            EncodedMeshes::Lie(samples) => Ok(samples),
+            other => Err(mismatch(Encoding::Lie, &other)),
+        }
     }
     fn matrices(&self, encoder: &MeshEncoder) -> Result<Vec<Matrix3<f64>>, ModelError> {
         encoder
@@ -190,6 +199,12 @@ impl ModelSpace for Power<GT> {
 impl ModelSpace for Rn {
     fn encode(encoder: &MeshEncoder, mesh: &Mesh) -> Result<Self, crate::DeformationError> {
         encoder.encode_euclidean(mesh)
+    }
+    fn take(encoded: EncodedMeshes) -> Result<Vec<Self>, ModelError> {
+        match encoded {
+            EncodedMeshes::Euclidean(samples) => Ok(samples),
+            other => Err(mismatch(Encoding::LieMatrices, &other)),
+        }
     }
     fn matrices(&self, _: &MeshEncoder) -> Result<Vec<Matrix3<f64>>, ModelError> {
         Ok(vector_matrices(self.vector()))
@@ -474,12 +489,7 @@ fn check_encodings(
     samples: &EncodedMeshes,
     options: &ModelOptions,
 ) -> Result<(), ModelError> {
-    if encoder.encoding() != options.encoding {
-        return Err(ModelError::EncodingMismatch {
-            expected: options.encoding.name(),
-            found: encoder.encoding().name(),
-        });
-    }
+    check_encoder(encoder, options)?;
     let lie = matches!(samples, EncodedMeshes::Lie(_));
     if lie != (options.encoding == Encoding::Lie) {
         return Err(mismatch(options.encoding, samples));
@@ -487,14 +497,30 @@ fn check_encodings(
     Ok(())
 }
 
+/// That the encoder is of `options.encoding`.
+fn check_encoder(encoder: &MeshEncoder, options: &ModelOptions) -> Result<(), ModelError> {
+    if encoder.encoding() != options.encoding {
+        return Err(ModelError::EncodingMismatch {
+            expected: options.encoding.name(),
+            found: encoder.encoding().name(),
+        });
+    }
+    Ok(())
+}
+
 /// The Karcher mean of a Lie model's samples, each triangle converging on
 /// its own (far faster on meshes than the joint iteration).
 fn lie_mean(samples: &[Power<GT>], options: &ModelOptions) -> Result<Power<GT>, ModelError> {
-    let mean_options = MeanOptions {
+    let mean_options = lie_mean_options(options);
+    Ok(lie_stats::karcher_mean_of_power(samples, None, &mean_options)?.mean)
+}
+
+/// The options of a Lie model's mean: the model's, in the model's metric.
+fn lie_mean_options(options: &ModelOptions) -> MeanOptions<Power<GT>> {
+    MeanOptions {
         metric: options.metric.clone(),
         ..options.mean.clone()
-    };
-    Ok(lie_stats::karcher_mean_of_power(samples, None, &mean_options)?.mean)
+    }
 }
 
 /// The error for samples of the other kind than `encoding` needs.

@@ -5,9 +5,11 @@
 //! principal geodesic directions) and a geodesic between two meshes, written
 //! with a report. [`crate::app::reproduce`] is its MakeHuman driver.
 //!
-//! Each mesh is encoded once per encoding: the encodings of the training
-//! meshes serve the variance, the fit and their projection, and the held-out
-//! meshes are encoded batch by batch for the variance and their projection.
+//! The training meshes are encoded twice per encoding, batch by batch (or,
+//! for the Lie mean, a block of triangles at a time), so that their
+//! encodings are never all held: once for the mean (and the variance), once
+//! for the fit, which returns their coefficients. The held-out meshes are
+//! encoded once, batch by batch, for the variance and their projection.
 
 mod report;
 mod targets;
@@ -455,19 +457,19 @@ pub(crate) fn run_timed(
         let mut variance = VARIANCE_ENCODINGS
             .contains(&encoding)
             .then(VarianceAccumulator::default);
-        let progress = bar(1, &format!("encoding for {name}"));
-        let samples = encoder.encode_from(train, 0)?;
-        accumulate(&mut variance, &samples);
-        progress.finish_and_clear();
-        clock.lap(&format!("encode {name}"));
         let model_options = ModelOptions {
             storage: options.storage,
             ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
         };
-        // The fit drops each encoding once its tangent is stored and returns
-        // the training coefficients with the model.
+        // The fit encodes the training meshes as it goes (never all held),
+        // shows each batch to the variance, and returns the training
+        // coefficients with the model.
+        let progress = bar(1, &format!("encoding and fitting {name}"));
         let (model, mut coefficients) =
-            ShapeModel::fit_and_project(encoder, samples, &model_options)?;
+            ShapeModel::fit_and_project_meshes(encoder, train, &model_options, |batch| {
+                accumulate(&mut variance, batch)
+            })?;
+        progress.finish_and_clear();
         clock.lap(&format!("fit {name}"));
         let progress = bar(n_test, &format!("projecting on {name}"));
         for (b, chunk) in test.chunks(ENCODE_BATCH).enumerate() {

@@ -1,0 +1,165 @@
+//! Fitting a model on meshes whose encodings are never all held: each mesh
+//! is encoded twice (once for the mean, once for its tangent), a batch or a
+//! block of triangles at a time, so the fit holds the tangent data and one
+//! batch rather than every encoding as well.
+
+use super::{
+    EncodedMeshes, Encoding, MeshEncoder, ModelError, ModelOptions, ModelSpace, ModelStatistics,
+    ShapeModel, pga_options,
+};
+use crate::Mesh;
+use crate::parallel::try_map_each;
+use lie_groups::batch::Backend;
+use lie_groups::{GT, LieGroup, Power, Rn};
+use lie_stats::{Pga, PgaOptions, StatsError, karcher_mean_of_power_blocks};
+use nalgebra::DVector;
+
+/// Triangles per block of the Lie mean: every mesh's factors of one block
+/// are held at once (for 986 meshes, 2048 triangles x 96 bytes each: 194 MB).
+const MEAN_TRIANGLES: usize = 2048;
+
+/// Meshes encoded at a time for the Euclidean mean (the fit's own batches
+/// are as large).
+const MEAN_BATCH: usize = 64;
+
+/// # Fitting without holding the encodings
+impl ShapeModel {
+    /// [`ShapeModel::fit_and_project`] of `meshes`, encoding them as it
+    /// goes instead of taking their encodings: the mean from a first pass
+    /// (for the Lie encoding one block of triangles of every mesh at a time,
+    /// converged triangle by triangle as [`lie_stats::karcher_mean_of_power`]
+    /// does; the arithmetic mean of each batch's vectors for the Euclidean
+    /// ones), then the fit of batches encoded again. Only the fit's tangent
+    /// data and one batch of encodings are held: about half the memory of
+    /// [`ShapeModel::fit_and_project`] with its encodings. `each_batch` sees
+    /// every mesh's encoding once, batch by batch in order (for a statistic
+    /// of one's own without a third encoding). The Lie model is
+    /// [`ShapeModel::fit_and_project`]'s bit for bit; a Euclidean model's
+    /// mean is summed in another order than the Karcher iteration's, so its
+    /// numbers agree to rounding.
+    ///
+    /// # Errors
+    /// As [`ShapeModel::fit_and_project`]: [`ModelError::EncodingMismatch`]
+    /// when the encoder's encoding is not `options.encoding`'s,
+    /// [`ModelError::Deformation`] naming a mesh that cannot be encoded (for
+    /// the Lie encoding, the first in the first block of triangles that has
+    /// one), and the statistics' errors.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
+    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
+    /// # let meshes: Vec<_> = (1..5).map(|k| template.with_vertices(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x() * k as f64, nalgebra::Vector3::new(0.1 * (k * k) as f64, 1.0, 0.0)])).collect::<Result<_, _>>()?;
+    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
+    /// let options = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::All);
+    /// let held = ShapeModel::fit_and_project(encoder.clone(), encoder.encode_all(&meshes)?, &options)?;
+    /// let mut seen = 0;
+    /// let (model, coefficients) = ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |batch| seen += batch.len())?;
+    /// assert_eq!((seen, &coefficients), (meshes.len(), &held.1));
+    /// assert_eq!(model.eigenvalues(), held.0.eigenvalues());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fit_and_project_meshes(
+        encoder: MeshEncoder,
+        meshes: &[Mesh],
+        options: &ModelOptions,
+        mut each_batch: impl FnMut(&EncodedMeshes),
+    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
+        super::check_encoder(&encoder, options)?;
+        let lie = options.encoding == Encoding::Lie;
+        if meshes.len() < 2 {
+            let found = meshes.len();
+            return Err(if lie {
+                StatsError::<Power<GT>>::TooFewSamples { needed: 2, found }.into()
+            } else {
+                StatsError::<Rn>::TooFewSamples { needed: 2, found }.into()
+            });
+        }
+        let (statistics, coefficients) = if lie {
+            let mean = lie_mean(&encoder, meshes, options)?;
+            let options = pga_options(options, Some(mean));
+            let (pga, c) = fit_batches(&encoder, meshes, &options, &mut each_batch)?;
+            (ModelStatistics::Lie(pga), c)
+        } else {
+            let mean = euclidean_mean(&encoder, meshes, &mut each_batch)?;
+            let options = pga_options(options, Some(mean));
+            let (pga, c) = fit_batches(&encoder, meshes, &options, &mut |_| {})?;
+            (ModelStatistics::Euclidean(pga), c)
+        };
+        Ok((Self::from_parts(encoder, statistics)?, coefficients))
+    }
+}
+
+/// The fit of `meshes` encoded batch by batch about the given mean, each
+/// batch shown to `each_batch`.
+#[allow(clippy::type_complexity)]
+fn fit_batches<G: ModelSpace>(
+    encoder: &MeshEncoder,
+    meshes: &[Mesh],
+    options: &PgaOptions<G>,
+    each_batch: &mut dyn FnMut(&EncodedMeshes),
+) -> Result<(Pga<G>, Vec<Vec<f64>>), ModelError>
+where
+    ModelError: From<StatsError<G>>,
+{
+    Pga::fit_and_project_batches(meshes.len(), options, |range| {
+        let encoded = encoder.encode_from(&meshes[range.clone()], range.start)?;
+        each_batch(&encoded);
+        G::take(encoded)
+    })
+}
+
+/// The Karcher mean of the meshes' Lie encodings, a block of triangles of
+/// every mesh at a time.
+fn lie_mean(
+    encoder: &MeshEncoder,
+    meshes: &[Mesh],
+    options: &ModelOptions,
+) -> Result<Power<GT>, ModelError> {
+    let deformation = encoder.deformation();
+    let block = |triangles: std::ops::Range<usize>| {
+        try_map_each(meshes, |mesh, m| {
+            deformation
+                .encode_triangles(Backend::best(), m, triangles.clone())
+                .map(Power::new)
+                .map_err(|source| ModelError::Deformation { mesh, source })
+        })
+    };
+    let triangles = encoder.template().triangle_count();
+    let mean_options = super::lie_mean_options(options);
+    Ok(karcher_mean_of_power_blocks(triangles, MEAN_TRIANGLES, block, None, &mean_options)?.mean)
+}
+
+/// The arithmetic mean of the meshes' Euclidean encodings (summed in mesh
+/// order), each batch shown to `each_batch`.
+fn euclidean_mean(
+    encoder: &MeshEncoder,
+    meshes: &[Mesh],
+    each_batch: &mut dyn FnMut(&EncodedMeshes),
+) -> Result<Rn, ModelError> {
+    let mut sum: Option<DVector<f64>> = None;
+    for (b, chunk) in meshes.chunks(MEAN_BATCH).enumerate() {
+        let first = b * MEAN_BATCH;
+        let encoded = encoder.encode_from(chunk, first)?;
+        each_batch(&encoded);
+        for (k, sample) in Rn::take(encoded)?.iter().enumerate() {
+            let invalid = |source| StatsError::<Rn>::InvalidSample {
+                index: first + k,
+                source,
+            };
+            sample.validate().map_err(invalid)?;
+            match &mut sum {
+                Some(sum) => *sum += sample.vector(),
+                None => sum = Some(sample.vector().clone()),
+            }
+        }
+    }
+    let mean = sum.unwrap_or_default() / meshes.len() as f64;
+    if mean.iter().any(|c| !c.is_finite()) {
+        return Err(
+            StatsError::<Rn>::InvalidInput("the sum of the samples overflows".to_string()).into(),
+        );
+    }
+    Ok(Rn::new(mean))
+}
