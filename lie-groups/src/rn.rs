@@ -107,6 +107,18 @@ impl<T: Real> LieGroup for Rn<T> {
         Rn { vector: x.clone() }
     }
 
+    /// `self + x` (`compose(exp(x))` without the copy of `x`).
+    fn rplus(&self, x: &DVector<T>) -> Self {
+        assert_eq!(
+            self.dim(),
+            x.len(),
+            "composing vectors of different lengths"
+        );
+        Rn {
+            vector: &self.vector + x,
+        }
+    }
+
     fn log(&self) -> DVector<T> {
         self.vector.clone()
     }
@@ -182,10 +194,11 @@ impl<T: Real> LieGroup for Rn<T> {
     }
 
     fn validate(&self) -> Result<(), LieError> {
-        // A branch-free pass first (it vectorizes); the search only to name
-        // the offending coordinate.
+        // A branch-free pass over the slice first (it vectorizes; nalgebra's
+        // own iterator does not); the search only to name the coordinate.
         if self
             .vector
+            .as_slice()
             .iter()
             .fold(true, |finite, c| finite & c.is_finite())
         {

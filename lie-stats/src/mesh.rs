@@ -165,6 +165,6 @@ impl<'a, G: LieGroup> MeanExps<'a, G> {
         {
             return self.mean.compose(&exp);
         }
-        self.mean.compose(&G::exp(x))
+        self.mean.rplus(x)
     }
 }

@@ -870,7 +870,54 @@ impl<G: LieGroup> PgaBatch<'_, G> {
     ///
     /// # Errors
     /// As [`Pga::synthesize`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GS, LieGroup};
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let lists: [&[f64]; 2] = [&[], &[1.0]];
+    /// let elements = pga.batch().synthesize(&lists)?;
+    /// assert_relative_eq!(elements[0].scale(), pga.mean().scale(), epsilon = 1e-15);
+    /// assert_relative_eq!(elements[1].scale(), pga.synthesize(&[1.0])?.scale(), epsilon = 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn synthesize(&self, coefficients: &[&[G::Scalar]]) -> Result<Vec<G>, StatsError<G>> {
+        self.synthesize_each(coefficients, |_, element| Ok(element))
+    }
+
+    /// [`PgaBatch::synthesize`], handing each element to `use_element` with
+    /// its list's index as soon as it is made (in parallel, a block of 64
+    /// lists at a time), so that no element has to be kept: the results of
+    /// `use_element`, in order. One tangent buffer serves every block.
+    ///
+    /// # Errors
+    /// As [`Pga::synthesize`] (converted into `E`), naming the list, and the
+    /// first error of `use_element` (in index order within a block, and the
+    /// blocks in order).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{GS, LieGroup};
+    /// use lie_stats::{Pga, PgaOptions, StatsError};
+    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let lists: [&[f64]; 3] = [&[-1.0], &[], &[1.0]];
+    /// let above = pga.batch().synthesize_each(&lists, |i, element| {
+    ///     Ok::<_, StatsError<GS>>((i, element.scale() > pga.mean().scale()))
+    /// })?;
+    /// assert_eq!(above, [(0, false), (1, false), (2, true)]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn synthesize_each<R: Send, E: From<StatsError<G>> + Send>(
+        &self,
+        coefficients: &[&[G::Scalar]],
+        use_element: impl Fn(usize, G) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E> {
         let directions = &self.matrices.directions;
         let (d, k) = (directions.nrows(), directions.ncols());
         let mut out = Vec::with_capacity(coefficients.len());
@@ -888,14 +935,16 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                         "list {}: {} coefficients for {k} directions",
                         b * BLOCK + i,
                         c.len()
-                    )));
+                    ))
+                    .into());
                 }
                 for (j, v) in c.iter().enumerate() {
                     if !v.is_finite() {
                         return Err(StatsError::InvalidInput(format!(
                             "list {}: coefficient {j} is not finite",
                             b * BLOCK + i
-                        )));
+                        ))
+                        .into());
                     }
                     a[(j, i)] = v.as_f64();
                 }
@@ -910,14 +959,15 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 .subcols(0, block.len())
                 .col_iter()
                 .collect();
-            let elements = split::try_map(columns, |i, column| {
+            let results = split::try_map(columns, |i, column| {
                 let mut tangent = G::Tangent::zeros(d);
                 for (t, &c) in tangent.as_mut_slice().iter_mut().zip(column.iter()) {
                     *t = G::Scalar::constant(c);
                 }
-                synthesized(exps.element(&tangent), b * BLOCK + i)
+                let index = b * BLOCK + i;
+                use_element(index, synthesized(exps.element(&tangent), index)?)
             })?;
-            out.extend(elements);
+            out.extend(results);
         }
         Ok(out)
     }

@@ -538,6 +538,22 @@ fn mismatch(encoding: Encoding, samples: &EncodedMeshes) -> ModelError {
     }
 }
 
+/// The model's own error or that of a caller's function, in a map that
+/// runs both.
+enum Failure<E> {
+    Model(ModelError),
+    Use(E),
+}
+
+impl<E, G: std::fmt::Debug> From<lie_stats::StatsError<G>> for Failure<E>
+where
+    ModelError: From<lie_stats::StatsError<G>>,
+{
+    fn from(e: lie_stats::StatsError<G>) -> Self {
+        Failure::Model(e.into())
+    }
+}
+
 /// Encodes `meshes` into the statistics' group (the mesh at `i` is number
 /// `first + i` in errors).
 fn encode_as<G: ModelSpace>(
@@ -645,8 +661,8 @@ impl ShapeModel {
     /// mesh has to be kept.
     ///
     /// # Errors
-    /// As [`ShapeModel::synthesize`], converted into `E`, and the first error
-    /// of `measure` (in index order).
+    /// The first error in index order: of the synthesis (as
+    /// [`ShapeModel::synthesize`], converted into `E`) or of `measure`.
     ///
     /// # Example
     ///
@@ -694,18 +710,16 @@ impl ShapeModel {
         coefficients: &[&[f64]],
         use_matrices: impl Fn(usize, Vec<Matrix3<f64>>) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
-        let mut out = Vec::with_capacity(coefficients.len());
-        with_statistics!(&self.statistics, p => {
-            let batch = p.batch();
-            for (b, chunk) in coefficients.chunks(BATCH).enumerate() {
-                let elements = batch.synthesize(chunk).map_err(ModelError::from)?;
-                let measured = try_map_each(&elements, |i, g| {
-                    use_matrices(b * BATCH + i, g.matrices(&self.encoder)?)
-                })?;
-                out.extend(measured);
-            }
+        let synthesized = with_statistics!(&self.statistics, p => {
+            p.batch().synthesize_each(coefficients, |i, g| {
+                let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
+                use_matrices(i, matrices).map_err(Failure::Use)
+            })
         });
-        Ok(out)
+        synthesized.map_err(|failure| match failure {
+            Failure::Model(e) => E::from(e),
+            Failure::Use(e) => e,
+        })
     }
 
     /// A mesh rebuilt from its first `k` coefficients.
