@@ -485,39 +485,47 @@ pub(crate) fn run_timed(
         if let Some(v) = variance {
             variances.push((encoding, v));
         }
-        let progress = bar(ks.len(), &format!("Table 1 of {name}"));
+        // Every cell (k, split) in one synthesis, k by k (one tangent
+        // buffer for all, and each block of lists uses about one k's
+        // directions): list `j` is mesh `lists[j].2`'s first `ks[lists[j].0]`
+        // coefficients, reconstructed and measured against the original (mean
+        // edge error in mm) and, for held-out meshes, checked for triangles
+        // that flip orientation (det Q <= 0 or a reversed normal) from the
+        // same synthesized matrices.
+        let mut lists: Vec<(usize, usize, usize)> = Vec::new();
+        for c in 0..ks.len() {
+            for (s, split) in splits.iter().enumerate() {
+                lists.extend(split.iter().map(|&i| (c, s, i)));
+            }
+        }
+        let prefixes: Vec<&[f64]> = lists
+            .iter()
+            .map(|&(c, _, i)| &coefficients[i][..ks[c]])
+            .collect();
+        let progress = bar(lists.len(), &format!("Table 1 of {name}"));
+        let per_list = model.synthesize_many_with(&prefixes, |j, q, mesh| {
+            let (_, split, i) = lists[j];
+            let original = &meshes[i];
+            let flips = if split == 1 {
+                let flips = super::orientation_flips(original, &mesh, Some(q))?;
+                (flips.flipped, flips.triangles)
+            } else {
+                (0, 0)
+            };
+            let error = rms_edge_error_on(&edges, &mesh, original)?;
+            progress.inc(1);
+            Ok::<_, ExperimentError>((error, flips))
+        })?;
         let mut rows = Vec::with_capacity(ks.len());
         let mut flips = Vec::with_capacity(ks.len());
-        for &k in &ks {
-            // The mean edge error (mm) of a split's reconstructions and, when asked,
-            // how many of their triangles flip orientation (det Q <= 0 or a
-            // reversed normal), from the same synthesized matrices.
-            let measure = |indices: &Vec<usize>,
-                           count_flips: bool|
-             -> Result<(f64, Flips), ExperimentError> {
-                let prefixes: Vec<&[f64]> =
-                    indices.iter().map(|&i| &coefficients[i][..k]).collect();
-                let per_mesh = model.synthesize_many_with(&prefixes, |j, q, mesh| {
-                    let original = &meshes[indices[j]];
-                    let flips = if count_flips {
-                        let flips = super::orientation_flips(original, &mesh, Some(q))?;
-                        (flips.flipped, flips.triangles)
-                    } else {
-                        (0, 0)
-                    };
-                    Ok::<_, ExperimentError>((rms_edge_error_on(&edges, &mesh, original)?, flips))
-                })?;
-                let total: f64 = per_mesh.iter().map(|m| m.0).sum();
-                let flips = per_mesh
-                    .iter()
-                    .fold((0, 0), |(f, t), m| (f + m.1.0, t + m.1.1));
-                Ok((total / indices.len() as f64 * mm, flips))
+        // Both splits hold at least one mesh (`check_options`).
+        for cell in per_list.chunks((splits[0].len() + splits[1].len()).max(1)) {
+            let (train, test) = cell.split_at(splits[0].len());
+            let mean = |part: &[(f64, Flips)]| {
+                part.iter().map(|m| m.0).sum::<f64>() / part.len() as f64 * mm
             };
-            let (train_error, _) = measure(&splits[0], false)?;
-            let (test_error, test_flips) = measure(&splits[1], true)?;
-            rows.push((train_error, test_error));
-            flips.push(test_flips);
-            progress.inc(1);
+            rows.push((mean(train), mean(test)));
+            flips.push(test.iter().fold((0, 0), |(f, t), m| (f + m.1.0, t + m.1.1)));
         }
         progress.finish_and_clear();
         clock.lap(&format!("Table 1 {name}"));
