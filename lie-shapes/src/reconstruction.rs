@@ -151,6 +151,27 @@ impl Reconstructor {
         self.finish(vertices, None)
     }
 
+    /// The linear part `L` of the reconstruction, which is affine in the
+    /// matrices: [`Reconstructor::reconstruct`]`(Q)` is `L Q` plus the
+    /// template components' centroids, where `L Q` is the least-squares
+    /// solution moved so that each component's centroid is at the origin
+    /// (for a model linear in its coefficients, the reconstruction of every
+    /// synthesis from those of the mean and the directions).
+    ///
+    /// # Errors
+    /// As [`Reconstructor::reconstruct`].
+    pub(crate) fn linear_part(
+        &self,
+        deformations: &[Matrix3<f64>],
+    ) -> Result<Vec<Vector3<f64>>, ReconstructionError> {
+        let mut vertices = self.solve(deformations)?;
+        let shifts = self.shifts_to(&vertices, |_| Vector3::zeros());
+        for (v, p) in vertices.iter_mut().enumerate() {
+            *p += shifts[self.component[v]];
+        }
+        Ok(vertices)
+    }
+
     /// As [`Reconstructor::reconstruct`], then translated so that the mesh's
     /// centroid is `centroid`.
     ///
@@ -277,23 +298,30 @@ impl Reconstructor {
             .collect())
     }
 
+    /// Per component, the shift that moves its centroid to `target(c)`.
+    fn shifts_to(
+        &self,
+        vertices: &[Vector3<f64>],
+        target: impl Fn(usize) -> Vector3<f64>,
+    ) -> Vec<Vector3<f64>> {
+        let mut sums = vec![(Vector3::zeros(), 0usize); self.template_centroids.len()];
+        for (v, p) in vertices.iter().enumerate() {
+            sums[self.component[v]].0 += p;
+            sums[self.component[v]].1 += 1;
+        }
+        sums.iter()
+            .enumerate()
+            .map(|(c, (s, k))| target(c) - s / *k as f64)
+            .collect()
+    }
+
     /// Applies the translation rule and builds the mesh.
     fn finish(
         &self,
         mut vertices: Vec<Vector3<f64>>,
         centroid: Option<Vector3<f64>>,
     ) -> Result<Mesh, ReconstructionError> {
-        let count = self.template_centroids.len();
-        let mut sums = vec![(Vector3::zeros(), 0usize); count];
-        for (v, p) in vertices.iter().enumerate() {
-            sums[self.component[v]].0 += p;
-            sums[self.component[v]].1 += 1;
-        }
-        let shifts: Vec<Vector3<f64>> = sums
-            .iter()
-            .zip(&self.template_centroids)
-            .map(|((s, k), target)| target - s / *k as f64)
-            .collect();
+        let shifts = self.shifts_to(&vertices, |c| self.template_centroids[c]);
         for (v, p) in vertices.iter_mut().enumerate() {
             *p += shifts[self.component[v]];
         }

@@ -896,8 +896,7 @@ impl<G: LieGroup> PgaBatch<'_, G> {
     ///
     /// # Errors
     /// As [`Pga::synthesize`] (converted into `E`), naming the list, and the
-    /// first error of `use_element` (in index order within a block, and the
-    /// blocks in order).
+    /// first error of `use_element` (in index order).
     ///
     /// # Example
     ///
@@ -918,9 +917,49 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         coefficients: &[&[G::Scalar]],
         use_element: impl Fn(usize, G) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
+        let mut out = Vec::with_capacity(coefficients.len());
+        self.synthesize_blocks::<E>(coefficients, |first, _, elements| {
+            let indexed: Vec<(usize, G)> = (first..).zip(elements).collect();
+            out.extend(split::try_map(indexed, |_, (i, g)| use_element(i, g))?);
+            Ok(())
+        })?;
+        Ok(out)
+    }
+
+    /// The elements of the coefficient lists a block of at most 64 at a
+    /// time (made in parallel, one tangent buffer for all blocks), each
+    /// block handed to `use_block(first, lists, elements)` with the index of
+    /// its first list and its lists: for work that is itself batched over a
+    /// block (a product of the block's coefficients with a matrix of one's
+    /// own, say).
+    ///
+    /// # Errors
+    /// As [`Pga::synthesize`] (converted into `E`), naming the list, and
+    /// `use_block`'s first error; no later block is made.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::GS;
+    /// use lie_stats::{Pga, PgaOptions, StatsError};
+    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let lists: Vec<&[f64]> = vec![&[0.5]; 100];
+    /// let mut blocks = Vec::new();
+    /// pga.batch().synthesize_blocks(&lists, |first, lists, elements| {
+    ///     blocks.push((first, lists.len(), elements.len()));
+    ///     Ok::<_, StatsError<GS>>(())
+    /// })?;
+    /// assert_eq!(blocks, [(0, 64, 64), (64, 36, 36)]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn synthesize_blocks<E: From<StatsError<G>> + Send>(
+        &self,
+        coefficients: &[&[G::Scalar]],
+        mut use_block: impl FnMut(usize, &[&[G::Scalar]], Vec<G>) -> Result<(), E>,
+    ) -> Result<(), E> {
         let directions = &self.matrices.directions;
         let (d, k) = (directions.nrows(), directions.ncols());
-        let mut out = Vec::with_capacity(coefficients.len());
         // One buffer for every block's tangents (a fresh one per block would
         // be mapped and faulted in anew: 123 MB for a block of meshes).
         let mut tangents = Mat::<f64>::zeros(d, BLOCK.min(coefficients.len()));
@@ -959,16 +998,15 @@ impl<G: LieGroup> PgaBatch<'_, G> {
                 .subcols(0, block.len())
                 .col_iter()
                 .collect();
-            let results = split::try_map(columns, |i, column| {
+            let elements = split::try_map(columns, |i, column| {
                 let mut tangent = G::Tangent::zeros(d);
                 for (t, &c) in tangent.as_mut_slice().iter_mut().zip(column.iter()) {
                     *t = G::Scalar::constant(c);
                 }
-                let index = b * BLOCK + i;
-                use_element(index, synthesized(exps.element(&tangent), index)?)
+                synthesized(exps.element(&tangent), b * BLOCK + i)
             })?;
-            out.extend(results);
+            use_block(b * BLOCK, block, elements)?;
         }
-        Ok(out)
+        Ok(())
     }
 }

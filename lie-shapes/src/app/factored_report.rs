@@ -191,21 +191,6 @@ pub(crate) fn measure(
     let factored_pca = fit(Encoding::LieMatrices)?;
     drop(fit_poses);
     clock.lap("factored: fit PCA");
-    let rest_of = |i: usize| assets.body(&population.parameters[i], i);
-    let rest_fit: Vec<Mesh> = (0..n_fit)
-        .into_par_iter()
-        .map(rest_of)
-        .collect::<Result<_, _>>()?;
-    let rest_model = |encoding| {
-        ShapeModel::fit(template, &rest_fit, encoding, ComponentCount::Count(k_max))
-            .map_err(ExperimentError::from)
-    };
-    clock.lap("factored: rest bodies");
-    let rest_pga = rest_model(Encoding::Lie)?;
-    clock.lap("factored: fit PGA unposed");
-    let rest_pca = rest_model(Encoding::LieMatrices)?;
-    drop(rest_fit);
-    clock.lap("factored: fit PCA unposed");
 
     // Held-out bodies: the estimated poses, then every column's errors per k.
     let estimated: Vec<Pose> = held
@@ -230,14 +215,24 @@ pub(crate) fn measure(
     );
     clock.lap("factored: Kabsch poses");
     let edges = template.edges();
-    let rest: Vec<Mesh> = held
-        .par_iter()
-        .map(|&i| rest_of(i))
-        .collect::<Result<_, _>>()?;
+    // Every (body, k) of a column at once, so that synthesis is batched; by
+    // k first, so that a batch's lists have one length and its product
+    // uses only the directions they use.
+    let cells: Vec<(usize, usize)> = ks
+        .iter()
+        .flat_map(|&k| (0..held.len()).map(move |j| (j, k)))
+        .collect();
+    let mut table = vec![[0.0; 6]; ks.len()];
+    let mut add_column = |column: usize, errors: Vec<f64>| {
+        for (cell, e) in cells.iter().zip(errors) {
+            let row = ks.iter().position(|&k| k == cell.1).unwrap_or(0);
+            table[row][column] += e * mm / held.len() as f64;
+        }
+    };
     // Per pose source (known, Kabsch), each held-out body's triangle pose and
-    // its coefficients on the factored PGA and PCA.
+    // its coefficients on the factored PGA and PCA (columns 2 s + m).
     let mut poses: Vec<Vec<TrianglePose>> = Vec::with_capacity(2);
-    let mut coefficients: Vec<Vec<Vec<f64>>> = Vec::with_capacity(6);
+    let mut coefficients: Vec<Vec<Vec<f64>>> = Vec::with_capacity(4);
     for source in [
         held.iter().map(|&i| known_of(i)).collect::<Vec<_>>(),
         estimated.iter().collect(),
@@ -255,44 +250,23 @@ pub(crate) fn measure(
         coefficients.push(factored_pca.project_shapes(&shapes)?);
         poses.push(triangle_poses);
     }
-    for model in [&rest_pga, &rest_pca] {
-        coefficients.push(model.project_many(&rest).map_err(ExperimentError::from)?);
-    }
     clock.lap("factored: project");
-    // Every (body, k) of a column at once, so that synthesis is batched; by
-    // k first, so that a batch's lists have one length and its product
-    // uses only the directions they use.
-    let cells: Vec<(usize, usize)> = ks
-        .iter()
-        .flat_map(|&k| (0..held.len()).map(move |j| (j, k)))
-        .collect();
-    let mut table = vec![[0.0; 6]; ks.len()];
     for (column, c) in coefficients.iter().enumerate() {
         let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
-        let errors: Vec<f64> = if column < 4 {
-            let model = [&factored_pga, &factored_pca][column % 2];
-            let own: Vec<&TrianglePose> =
-                cells.iter().map(|&(j, _)| &poses[column / 2][j]).collect();
+        let model = [&factored_pga, &factored_pca][column % 2];
+        let own: Vec<&TrianglePose> = cells.iter().map(|&(j, _)| &poses[column / 2][j]).collect();
+        add_column(
+            column,
             model.synthesize_many_with(&prefixes, &own, |cell, mesh| {
                 Ok::<_, ReproduceError>(rms_edge_error_on(
                     &edges,
                     &mesh,
                     &bodies[held[cells[cell].0]],
                 )?)
-            })?
-        } else {
-            let model = [&rest_pga, &rest_pca][column - 4];
-            model.synthesize_many_with(&prefixes, |cell, _, mesh| {
-                Ok::<_, ExperimentError>(rms_edge_error_on(&edges, &mesh, &rest[cells[cell].0])?)
-            })?
-        };
-        for (cell, e) in cells.iter().zip(errors) {
-            let row = ks.iter().position(|&k| k == cell.1).unwrap_or(0);
-            table[row][column] += e * mm / held.len() as f64;
-        }
+            })?,
+        );
     }
     clock.lap("factored: Table 1");
-
     // Pose transfer: A = held[j] in B = held[j + 1]'s pose, at the largest k.
     let pairs = TRANSFER_PAIRS.min(held.len().saturating_sub(1));
     let deformation = factored_pga.shape_model().encoder().deformation();
@@ -386,7 +360,39 @@ pub(crate) fn measure(
             .save_png(&options.out.join("factored_transfer.png"))
             .map_err(ExperimentError::from)?;
     }
+    let transfer_k = factored_pga.shape_model().component_count();
     clock.lap("factored: pose transfer");
+    drop((factored_pga, factored_pca, poses));
+
+    // The models fitted unposed, one at a time (each dropped once its column
+    // is measured): on the training bodies' rest shapes, measured on the
+    // held-out ones'.
+    let rest_of = |i: usize| assets.body(&population.parameters[i], i);
+    let rest_fit: Vec<Mesh> = (0..n_fit)
+        .into_par_iter()
+        .map(rest_of)
+        .collect::<Result<_, _>>()?;
+    let rest: Vec<Mesh> = held
+        .par_iter()
+        .map(|&i| rest_of(i))
+        .collect::<Result<_, _>>()?;
+    clock.lap("factored: rest bodies");
+    for (column, encoding, stage) in [
+        (4, Encoding::Lie, "factored: PGA unposed"),
+        (5, Encoding::LieMatrices, "factored: PCA unposed"),
+    ] {
+        let model = ShapeModel::fit(template, &rest_fit, encoding, ComponentCount::Count(k_max))
+            .map_err(ExperimentError::from)?;
+        let c = model.project_many(&rest).map_err(ExperimentError::from)?;
+        let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
+        add_column(
+            column,
+            model.synthesize_many_with(&prefixes, |cell, _, mesh| {
+                Ok::<_, ExperimentError>(rms_edge_error_on(&edges, &mesh, &rest[cells[cell].0])?)
+            })?,
+        );
+        clock.lap(stage);
+    }
     Ok(Factored {
         fit_bodies: n_fit,
         train_bodies: n_train,
@@ -396,7 +402,7 @@ pub(crate) fn measure(
         table,
         transfers,
         pairs,
-        transfer_k: factored_pga.shape_model().component_count(),
+        transfer_k,
         pose_angle,
         parts: labelled.len(),
     })

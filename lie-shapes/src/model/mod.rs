@@ -5,6 +5,7 @@
 mod encoder;
 mod error;
 mod file;
+mod linear;
 mod paths;
 mod streamed;
 
@@ -241,6 +242,9 @@ pub struct ShapeModel {
     encoder: MeshEncoder,
     reconstructor: Reconstructor,
     statistics: ModelStatistics,
+    /// A Euclidean model's mean mesh and direction vertex fields, built on
+    /// the first synthesis of meshes.
+    linear: std::sync::OnceLock<linear::LinearMeshes>,
 }
 
 /// # Fitting
@@ -390,6 +394,7 @@ impl ShapeModel {
             reconstructor: Reconstructor::new(encoder.template())?,
             encoder,
             statistics,
+            linear: std::sync::OnceLock::new(),
         })
     }
 }
@@ -545,6 +550,16 @@ enum Failure<E> {
     Use(E),
 }
 
+impl<E: From<ModelError>> Failure<E> {
+    /// The caller's error type.
+    fn into_error(self) -> E {
+        match self {
+            Failure::Model(e) => E::from(e),
+            Failure::Use(e) => e,
+        }
+    }
+}
+
 impl<E, G: std::fmt::Debug> From<lie_stats::StatsError<G>> for Failure<E>
 where
     ModelError: From<lie_stats::StatsError<G>>,
@@ -693,6 +708,9 @@ impl ShapeModel {
         coefficients: &[&[f64]],
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
+        if let ModelStatistics::Euclidean(pca) = &self.statistics {
+            return self.synthesize_linear(pca, coefficients, measure);
+        }
         self.matrices_many_with(coefficients, |i, matrices| {
             let mesh = self
                 .reconstructor
@@ -700,6 +718,46 @@ impl ShapeModel {
                 .map_err(ModelError::from)?;
             measure(i, &matrices, mesh)
         })
+    }
+
+    /// [`ShapeModel::synthesize_many_with`] of a Euclidean model: each mesh
+    /// from the mean's mesh and the directions' vertex fields by one matrix
+    /// product per block (`model/linear.rs`), without a solve.
+    fn synthesize_linear<R: Send, E: From<ModelError> + Send>(
+        &self,
+        pca: &Pga<Rn>,
+        coefficients: &[&[f64]],
+        measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E> {
+        let linear = match self.linear.get() {
+            Some(linear) => linear,
+            None => {
+                let built = linear::LinearMeshes::new(self, pca)?;
+                self.linear.get_or_init(|| built)
+            }
+        };
+        let template = self.template();
+        let mut out = Vec::with_capacity(coefficients.len());
+        let mut vertices = faer::Mat::<f64>::zeros(0, 0);
+        let made = pca.batch().synthesize_blocks(coefficients, |first, lists, elements| {
+            linear.vertices_into(lists, &mut vertices);
+            let vertices = &vertices;
+            out.extend(try_map_each(&elements, |i, g| {
+                let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
+                let column = vertices.col_as_slice(i);
+                let points = column
+                    .chunks_exact(3)
+                    .map(|p| nalgebra::Vector3::new(p[0], p[1], p[2]))
+                    .collect();
+                let mesh = template
+                    .with_vertices(points)
+                    .map_err(|e| Failure::Model(e.into()))?;
+                measure(first + i, &matrices, mesh).map_err(Failure::Use)
+            })?);
+            Ok(())
+        });
+        made.map_err(Failure::into_error)?;
+        Ok(out)
     }
 
     /// The per-triangle matrices of many coefficient lists (batched by
@@ -716,10 +774,7 @@ impl ShapeModel {
                 use_matrices(i, matrices).map_err(Failure::Use)
             })
         });
-        synthesized.map_err(|failure| match failure {
-            Failure::Model(e) => E::from(e),
-            Failure::Use(e) => e,
-        })
+        synthesized.map_err(Failure::into_error)
     }
 
     /// A mesh rebuilt from its first `k` coefficients.
