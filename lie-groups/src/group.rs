@@ -237,6 +237,30 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized + 'static {
     /// # Errors
     /// [`LieError`] naming the first invalid part.
     fn validate(&self) -> Result<(), LieError>;
+
+    /// [`LieGroup::validate`] of an element this group's own closed forms
+    /// computed (`exp`, `compose` of valid elements), whose structure holds
+    /// by construction (up to rounding), so that only the floating-point
+    /// range can fail: non-finite entries, and a `V` or scale that
+    /// underflowed to 0. By default all of `validate`; SO(3) (and every
+    /// product and power holding it) skips the orthogonality test.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieGroup, SO3};
+    /// let skewed = SO3::from_matrix_unchecked(nalgebra::Matrix3::identity() * 2.0);
+    /// assert!(skewed.validate().is_err()); // not a rotation
+    /// assert!(skewed.validate_computed().is_ok()); // but finite
+    /// let overflowed = SO3::from_matrix_unchecked(nalgebra::Matrix3::identity() * f64::INFINITY);
+    /// assert!(overflowed.validate_computed().is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// [`LieError`] naming the first part out of range.
+    fn validate_computed(&self) -> Result<(), LieError> {
+        self.validate()
+    }
     /// `act(self, p)` with its Jacobians with respect to the element (right
     /// perturbation: `act(a exp(t), p) = act(a, p) + J_a t + O(|t|^2)`) and
     /// to the point.

@@ -404,6 +404,13 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
             .try_for_each(|(i, g)| g.validate().map_err(|e| e.in_factor(i)))
     }
 
+    fn validate_computed(&self) -> Result<(), LieError> {
+        self.factors
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, g)| g.validate_computed().map_err(|e| e.in_factor(i)))
+    }
+
     fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
         (0..self.len())
             .map(|i| i * G::DIM..(i + 1) * G::DIM)

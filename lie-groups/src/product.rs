@@ -269,6 +269,11 @@ where
         self.second.validate()
     }
 
+    fn validate_computed(&self) -> Result<(), LieError> {
+        self.first.validate_computed()?;
+        self.second.validate_computed()
+    }
+
     fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
         let mut ranges = self.first.factor_ranges();
         ranges.extend(

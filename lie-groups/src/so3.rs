@@ -554,15 +554,21 @@ impl<T: Real> LieGroup for SO3<T> {
     }
 
     fn validate(&self) -> Result<(), LieError> {
-        for &entry in self.matrix.iter() {
-            check_finite("rotation matrix entry", entry)?;
-        }
+        self.validate_computed()?;
         let error = self.orthogonality_error();
         if error > T::ORTHONORMAL_TOLERANCE {
             return Err(LieError::NotOrthonormal {
                 error: error.as_f64(),
                 tolerance: T::ORTHONORMAL_TOLERANCE.as_f64(),
             });
+        }
+        Ok(())
+    }
+
+    /// The entries' finiteness only.
+    fn validate_computed(&self) -> Result<(), LieError> {
+        for &entry in self.matrix.iter() {
+            check_finite("rotation matrix entry", entry)?;
         }
         Ok(())
     }

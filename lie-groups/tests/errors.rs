@@ -167,6 +167,28 @@ fn power_errors_name_the_factor() {
         bad.validate(),
         Err(LieError::InFactor { index: 2, .. })
     ));
+    // The range check of computed elements names the same factor, and lets
+    // a finite rotation that is not orthonormal pass (factor 0 here).
+    assert_eq!(bad.validate_computed(), bad.validate());
+    let skewed = Power::new(vec![GT::from_parts(
+        SO3::from_matrix_unchecked(nalgebra::Matrix3::identity() * 2.0),
+        GA::identity(),
+        GS::identity(),
+    )]);
+    assert!(skewed.validate().is_err());
+    assert!(skewed.validate_computed().is_ok());
+    let overflowed = Power::new(vec![
+        GT::identity(),
+        GT::from_parts(
+            SO3::from_matrix_unchecked(nalgebra::Matrix3::identity() * f64::NAN),
+            GA::identity(),
+            GS::identity(),
+        ),
+    ]);
+    assert!(matches!(
+        overflowed.validate_computed(),
+        Err(LieError::InFactor { index: 1, .. })
+    ));
     assert_eq!(
         bad.validate().unwrap_err().to_string(),
         "factor 2: G_A entry V must be > 0 (found 0)"

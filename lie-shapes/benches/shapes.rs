@@ -6,7 +6,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use lie_groups::batch::Backend;
 use lie_shapes::{
-    DeformationTemplate, Reconstructor, RegularizedGradients, sumner_popovic_gradients,
+    DeformationTemplate, Reconstructor, RegularizedGradients, SumnerPopovicGradients,
+    sumner_popovic_gradients,
 };
 use std::hint::black_box;
 
@@ -25,6 +26,7 @@ fn shapes(c: &mut Criterion) {
     let deformation = template.encode(&target).unwrap();
     let matrices = template.decode(&deformation).unwrap();
     let solver = Reconstructor::new(&body).unwrap();
+    let prepared = SumnerPopovicGradients::new(&body).unwrap();
     let all = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut group = c.benchmark_group("makehuman_body_26756");
     for threads in [1, all] {
@@ -43,6 +45,10 @@ fn shapes(c: &mut Criterion) {
                 b.iter(|| black_box(sumner_popovic_gradients(&body, black_box(&target)).unwrap()))
             })
         });
+        // The template's frames inverted once (as the model's encoder does).
+        group.bench_function(format!("sumner_popovic_prepared/{threads}_threads"), |b| {
+            pool.install(|| b.iter(|| black_box(prepared.gradients(black_box(&target)).unwrap())))
+        });
     }
     let smooth = RegularizedGradients::new(&body).unwrap();
     group.bench_function("regularized_gradients", |b| {
@@ -57,6 +63,12 @@ fn shapes(c: &mut Criterion) {
     });
     group.bench_function("solve_xyz", |b| {
         b.iter(|| black_box(solver.reconstruct(black_box(&matrices)).unwrap()))
+    });
+    // Four meshes side by side (one read of the factor): per iteration four
+    // solves, against four of `solve_xyz`.
+    let four: [&[nalgebra::Matrix3<f64>]; 4] = [&matrices; 4];
+    group.bench_function("solve_xyz_four_side_by_side", |b| {
+        b.iter(|| black_box(solver.reconstruct_many(black_box(&four))))
     });
     group.finish();
 }

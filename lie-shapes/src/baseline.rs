@@ -41,28 +41,82 @@ pub fn sumner_popovic_gradients(
     template: &Mesh,
     target: &Mesh,
 ) -> Result<Vec<Matrix3<f64>>, DeformationError> {
-    if !template.same_topology(target) {
-        return Err(DeformationError::SizeMismatch {
-            what: "target mesh (same vertex count and triangles as the template)",
-            expected: template.triangle_count(),
-            found: target.triangle_count(),
-        });
+    check_topology(template, target)?;
+    SumnerPopovicGradients::new(template)?.gradients(target)
+}
+
+/// [`sumner_popovic_gradients`] against one template whose frames are
+/// inverted once, for encoding many targets: each target then costs its own
+/// frames and one matrix product per triangle.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{Mesh, SumnerPopovicGradients, sumner_popovic_gradients};
+/// use nalgebra::Vector3;
+/// let template = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// let target = template.with_vertices(vec![Vector3::zeros(), Vector3::x() * 2.0, Vector3::new(0.3, 1.0, 0.2)])?;
+/// let prepared = SumnerPopovicGradients::new(&template)?;
+/// assert_eq!(prepared.gradients(&target)?, sumner_popovic_gradients(&template, &target)?);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct SumnerPopovicGradients {
+    template: Mesh,
+    /// Each template triangle's `V_X^-1`.
+    inverses: Vec<Matrix3<f64>>,
+}
+
+impl SumnerPopovicGradients {
+    /// Inverts the template's frames.
+    ///
+    /// # Errors
+    /// [`DeformationError::DegenerateTemplate`] naming the first zero-area
+    /// template triangle.
+    pub fn new(template: &Mesh) -> Result<Self, DeformationError> {
+        let inverses = try_map(template.triangle_count(), |t| {
+            frame(template.triangle_edges(t))
+                .and_then(|x| x.try_inverse())
+                .ok_or(DeformationError::DegenerateTemplate {
+                    triangle: t,
+                    reason: "zero area",
+                })
+        })?;
+        Ok(SumnerPopovicGradients {
+            template: template.clone(),
+            inverses,
+        })
     }
-    try_map(template.triangle_count(), |t| {
-        let degenerate = || DeformationError::DegenerateTemplate {
-            triangle: t,
-            reason: "zero area",
-        };
-        let x = frame(template.triangle_edges(t)).ok_or_else(degenerate)?;
-        let inverse = x.try_inverse().ok_or_else(degenerate)?;
-        let [f1, f2] = target.triangle_edges(t);
-        let cross = f1.cross(&f2);
-        let length = cross.norm();
-        let normal = if length > 0.0 {
-            cross / length.sqrt()
-        } else {
-            Vector3::zeros()
-        };
-        Ok(Matrix3::from_columns(&[f1, f2, normal]) * inverse)
+
+    /// The gradients `Q_t = V_Y V_X^-1` of a target (as
+    /// [`sumner_popovic_gradients`], bit for bit).
+    ///
+    /// # Errors
+    /// [`DeformationError::SizeMismatch`] when the topologies differ.
+    pub fn gradients(&self, target: &Mesh) -> Result<Vec<Matrix3<f64>>, DeformationError> {
+        check_topology(&self.template, target)?;
+        try_map(self.inverses.len(), |t| {
+            let [f1, f2] = target.triangle_edges(t);
+            let cross = f1.cross(&f2);
+            let length = cross.norm();
+            let normal = if length > 0.0 {
+                cross / length.sqrt()
+            } else {
+                Vector3::zeros()
+            };
+            Ok(Matrix3::from_columns(&[f1, f2, normal]) * self.inverses[t])
+        })
+    }
+}
+
+/// That `target` has `template`'s topology.
+fn check_topology(template: &Mesh, target: &Mesh) -> Result<(), DeformationError> {
+    if template.same_topology(target) {
+        return Ok(());
+    }
+    Err(DeformationError::SizeMismatch {
+        what: "target mesh (same vertex count and triangles as the template)",
+        expected: template.triangle_count(),
+        found: target.triangle_count(),
     })
 }

@@ -9,7 +9,8 @@
 //!   a point of `GT^N_t`, and back to 3x3 matrices.
 //! - [`Reconstructor`]: the least-squares mesh from per-triangle matrices,
 //!   factored once per template.
-//! - [`sumner_popovic_gradients`] and [`RegularizedGradients`]: the Euclidean
+//! - [`sumner_popovic_gradients`] ([`SumnerPopovicGradients`] prepared once)
+//!   and [`RegularizedGradients`]: the Euclidean
 //!   baselines (Sumner-Popovic's, and the paper's smoothness-regularized one).
 //! - [`rms_edge_error`], [`mean_vertex_error`], [`LengthUnit`]: the paper's
 //!   error measures.
@@ -67,7 +68,7 @@ mod reconstruction;
 mod regularized;
 mod sparse;
 
-pub use baseline::sumner_popovic_gradients;
+pub use baseline::{SumnerPopovicGradients, sumner_popovic_gradients};
 pub use canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, Degeneracy, SMALLEST_EDGE};
 pub use deformation::{DeformationTemplate, deformation_matrix, encode_triangle};
 pub use error::{DeformationError, Location, MeshError, ReconstructionError};

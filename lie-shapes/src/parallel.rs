@@ -24,6 +24,29 @@ pub(crate) fn try_map_each<T: Sync, R: Send, E: Send>(
     try_map_from(items.len(), 2, 1, |i| f(i, &items[i]))
 }
 
+/// [`try_map_each`] taking the items, each dropped once mapped (so that the
+/// items and the results are not all held together).
+pub(crate) fn try_map_owned<T: Send, R: Send, E: Send>(
+    items: Vec<T>,
+    f: impl Fn(usize, T) -> Result<R, E> + Sync + Send,
+) -> Result<Vec<R>, E> {
+    #[cfg(feature = "parallel")]
+    if rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        let results: Vec<Result<R, E>> = items
+            .into_par_iter()
+            .enumerate()
+            .map(|(i, item)| f(i, item))
+            .collect();
+        return results.into_iter().collect();
+    }
+    items
+        .into_iter()
+        .enumerate()
+        .map(|(i, item)| f(i, item))
+        .collect()
+}
+
 fn try_map_from<R: Send, E: Send>(
     n: usize,
     min_items: usize,

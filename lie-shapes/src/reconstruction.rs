@@ -5,6 +5,9 @@ use crate::sparse::SpdFactor;
 use crate::{Mesh, ReconstructionError};
 use nalgebra::{Matrix3, Vector3};
 
+/// Meshes [`Reconstructor::reconstruct_many`] solves at once.
+pub(crate) const SIDE_BY_SIDE: usize = 4;
+
 /// Finds vertex positions whose edges best match deformed template edges,
 /// with the sparse normal matrix factored once per template.
 ///
@@ -151,6 +154,61 @@ impl Reconstructor {
         self.finish(vertices, None)
     }
 
+    /// [`Reconstructor::reconstruct`] of many meshes' matrices, each mesh's
+    /// own result: four meshes are solved at once, their
+    /// coordinates side by side, so that the factor is read once for all of
+    /// them (the solve is bound by reading it). Each mesh's vertices are
+    /// those [`Reconstructor::reconstruct`] gives, bit for bit.
+    ///
+    /// # Errors
+    /// Per mesh, as [`Reconstructor::reconstruct`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Mesh, Reconstructor};
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let mesh = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+    /// let solver = Reconstructor::new(&mesh)?;
+    /// let (one, two, bad) = ([Matrix3::identity()], [Matrix3::identity() * 2.0], [Matrix3::from_element(f64::NAN)]);
+    /// let meshes = solver.reconstruct_many(&[&one, &two, &bad]);
+    /// assert_eq!(meshes[1].as_ref().unwrap(), &solver.reconstruct(&two)?);
+    /// assert!(meshes[2].is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn reconstruct_many(
+        &self,
+        deformations: &[&[Matrix3<f64>]],
+    ) -> Vec<Result<Mesh, ReconstructionError>> {
+        let mut meshes = Vec::with_capacity(deformations.len());
+        let mut x = vec![[0.0; 3 * SIDE_BY_SIDE]; self.factor.size() + 1];
+        for group in deformations.chunks(SIDE_BY_SIDE) {
+            x.iter_mut().for_each(|row| *row = [0.0; 3 * SIDE_BY_SIDE]);
+            let added: Vec<Result<(), ReconstructionError>> = group
+                .iter()
+                .enumerate()
+                .map(|(m, q)| {
+                    check_count(
+                        "deformation matrices (one per triangle)",
+                        self.template.triangle_count(),
+                        q.len(),
+                    )?;
+                    let first = 3 * m;
+                    self.add_right_hand_side(&mut x, first, |t| self.corners(q, t))
+                        .inspect_err(|_| {
+                            // A failed mesh's columns solve as zeros.
+                            x.iter_mut().for_each(|row| row[first..first + 3].fill(0.0));
+                        })
+                })
+                .collect();
+            self.factor.solve_permuted(&mut x);
+            for (m, result) in added.into_iter().enumerate() {
+                meshes.push(result.and_then(|()| self.finish(self.vertices_of(&x, 3 * m), None)));
+            }
+        }
+        meshes
+    }
+
     /// The linear part `L` of the reconstruction, which is affine in the
     /// matrices: [`Reconstructor::reconstruct`]`(Q)` is `L Q` plus the
     /// template components' centroids, where `L Q` is the least-squares
@@ -241,11 +299,15 @@ impl Reconstructor {
             self.template.triangle_count(),
             deformations.len(),
         )?;
-        self.solve_with(|t| {
-            let [wa, wb] = &self.corner_weights[t];
-            let (at_a, at_b) = (deformations[t] * wa, deformations[t] * wb);
-            [at_a, at_b, -(at_a + at_b)]
-        })
+        self.solve_with(|t| self.corners(deformations, t))
+    }
+
+    /// What triangle `t`'s matrix adds at its corners `a, b, c`: `Q_t` times
+    /// `2 x_a - x_b - x_c`, `2 x_b - x_c - x_a`, and minus their sum.
+    fn corners(&self, deformations: &[Matrix3<f64>], t: usize) -> [Vector3<f64>; 3] {
+        let [wa, wb] = &self.corner_weights[t];
+        let (at_a, at_b) = (deformations[t] * wa, deformations[t] * wb);
+        [at_a, at_b, -(at_a + at_b)]
     }
 
     fn solve_edges(
@@ -265,15 +327,28 @@ impl Reconstructor {
 
     /// Solves the normal equations whose right-hand side gets `corners(t)`
     /// at the corners of each triangle `t`; the vertices, pinned ones at 0.
-    ///
-    /// A non-finite `Q_t` or target makes a contribution non-finite
-    /// (`inf * 0` and `inf - inf` are NaN), so checking the contributions
-    /// names the first bad triangle.
     fn solve_with(
         &self,
         corners: impl Fn(usize) -> [Vector3<f64>; 3],
     ) -> Result<Vec<Vector3<f64>>, ReconstructionError> {
         let mut x = vec![[0.0; 3]; self.factor.size() + 1];
+        self.add_right_hand_side(&mut x, 0, corners)?;
+        self.factor.solve_permuted(&mut x);
+        Ok(self.vertices_of(&x, 0))
+    }
+
+    /// Adds the right-hand side whose triangle `t` gets `corners(t)` at its
+    /// corners into coordinates `first..first + 3` of `x`.
+    ///
+    /// A non-finite `Q_t` or target makes a contribution non-finite
+    /// (`inf * 0` and `inf - inf` are NaN), so checking the contributions
+    /// names the first bad triangle.
+    fn add_right_hand_side<const W: usize>(
+        &self,
+        x: &mut [[f64; W]],
+        first: usize,
+        corners: impl Fn(usize) -> [Vector3<f64>; 3],
+    ) -> Result<(), ReconstructionError> {
         for (t, slots) in self.corner_slots.iter().enumerate() {
             let contributions = corners(t);
             // One test of the sum in the common case; a finite overflow of
@@ -285,17 +360,24 @@ impl Reconstructor {
             for (&s, c) in slots.iter().zip(&contributions) {
                 let xs = &mut x[s as usize];
                 for k in 0..3 {
-                    xs[k] += c[k];
+                    xs[first + k] += c[k];
                 }
             }
         }
-        self.factor.solve_permuted(&mut x);
-        x[self.factor.size()] = [0.0; 3];
-        Ok(self
-            .slot
+        Ok(())
+    }
+
+    /// The vertices in coordinates `first..first + 3` of a solved `x`
+    /// (pinned ones at 0).
+    fn vertices_of<const W: usize>(&self, x: &[[f64; W]], first: usize) -> Vec<Vector3<f64>> {
+        let pinned = self.factor.size();
+        self.slot
             .iter()
-            .map(|&s| Vector3::from(x[s as usize]))
-            .collect())
+            .map(|&s| match s as usize {
+                s if s == pinned => Vector3::zeros(),
+                s => Vector3::new(x[s][first], x[s][first + 1], x[s][first + 2]),
+            })
+            .collect()
     }
 
     /// Per component, the shift that moves its centroid to `target(c)`.

@@ -137,10 +137,13 @@ impl SpdFactor {
         self.values.len() + self.size()
     }
 
-    /// Solves `A X = B` for three right-hand sides given in the permuted
+    /// Solves `A X = B` for `W` right-hand sides given in the permuted
     /// order: `x[position(i)]` holds row `i` of `B` on entry and of `X` on
-    /// return. Entries past `size()` are left alone.
-    pub(crate) fn solve_permuted(&self, x: &mut [[f64; 3]]) {
+    /// return. Entries past `size()` are left alone. Each column gets the
+    /// same operations in the same order whatever `W` is (so a column's
+    /// result does not depend on the others beside it); several meshes'
+    /// coordinates side by side read the factor once for all.
+    pub(crate) fn solve_permuted<const W: usize>(&self, x: &mut [[f64; W]]) {
         let x = &mut x[..self.size()];
         // L y = b, column by column.
         for (j, &inverse) in self.inverse_diagonal.iter().enumerate() {
@@ -149,7 +152,7 @@ impl SpdFactor {
             let range = self.column_start[j]..self.column_start[j + 1];
             for (&i, &l) in self.rows[range.clone()].iter().zip(&self.values[range]) {
                 let xi = &mut x[i as usize];
-                for k in 0..3 {
+                for k in 0..W {
                     xi[k] -= l * yj[k];
                 }
             }
@@ -160,7 +163,7 @@ impl SpdFactor {
             let range = self.column_start[j]..self.column_start[j + 1];
             for (&i, &l) in self.rows[range.clone()].iter().zip(&self.values[range]) {
                 let xi = x[i as usize];
-                for k in 0..3 {
+                for k in 0..W {
                     sum[k] -= l * xi[k];
                 }
             }

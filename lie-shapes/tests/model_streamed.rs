@@ -104,57 +104,24 @@ fn the_lie_fit_of_meshes_is_the_fit_of_their_encodings_bit_for_bit() {
     shown_are_the_encodings(shown, model.encoder(), &meshes);
 }
 
-/// The Euclidean means are summed in another order than the Karcher
-/// iteration's, so the models agree to rounding. Bound: each mean
-/// coordinate is within `(n + 2) u max|x|` of the exact one in either sum,
-/// so the whitened tangent matrices (`d x n`, entries `t_ij / sqrt(n)`)
-/// differ entrywise by at most `delta = (2 (n + 2) + 2) u max|x| /
-/// sqrt(n)` (with the subtraction's rounding), in Frobenius norm by
-/// `e = sqrt(d n) delta`; by Weyl's inequality each singular value moves by
-/// at most `e`, each variance `s^2` by `2 s e + e^2`; and each eigensolver
-/// (of the `n x n` Gram matrix) adds its backward error, taken as
-/// `10 n u T` (T the total variance).
+/// The Euclidean fits sum the mean in the same order whether the encodings
+/// are held or not: the same model and coefficients exactly.
 #[test]
-fn a_euclidean_fit_of_meshes_agrees_with_the_fit_of_their_encodings() {
+fn a_euclidean_fit_of_meshes_is_the_fit_of_their_encodings_bit_for_bit() {
     let meshes = warps(&grid(46), 12);
     for encoding in [
         Encoding::SumnerPopovic,
         Encoding::LieMatrices,
         Encoding::Regularized,
     ] {
-        let ((model, _), shown, (held, _)) = both_fits(&meshes, encoding);
+        let ((model, coefficients), shown, (held, held_coefficients)) =
+            both_fits(&meshes, encoding);
         shown_are_the_encodings(shown, model.encoder(), &meshes);
-        let (ModelStatistics::Euclidean(a), ModelStatistics::Euclidean(b)) =
-            (model.statistics(), held.statistics())
-        else {
-            panic!("{encoding:?}: Euclidean statistics expected");
-        };
-        let EncodedMeshes::Euclidean(samples) = held.encoder().encode_all(&meshes).unwrap() else {
-            panic!("Euclidean encodings expected");
-        };
-        let largest = samples
-            .iter()
-            .flat_map(|s| s.vector().iter().map(|c| c.abs()))
-            .fold(0.0, f64::max);
-        let (n, d) = (meshes.len() as f64, a.mean().vector().len() as f64);
-        let u = f64::EPSILON / 2.0;
-        let delta = (2.0 * (n + 2.0) + 2.0) * u * largest / n.sqrt();
-        let e = (d * n).sqrt() * delta;
-        let total = b.total_variance();
-        for (k, (x, y)) in a.eigenvalues().iter().zip(b.eigenvalues()).enumerate() {
-            let bound = 2.0 * y.sqrt() * e + e * e + 2.0 * 10.0 * n * u * total;
-            assert!(
-                (x - y).abs() <= bound,
-                "{encoding:?} variance {k}: {x} vs {y} (bound {bound})"
-            );
+        match (model.statistics(), held.statistics()) {
+            (ModelStatistics::Euclidean(a), ModelStatistics::Euclidean(b)) => assert_eq!(a, b),
+            other => panic!("{encoding:?}: {other:?}"),
         }
-        assert_eq!(a.eigenvalues().len(), b.eigenvalues().len());
-        let mean_bound = 2.0 * (n + 2.0) * u * largest;
-        let mean_gap = (a.mean().vector() - b.mean().vector()).amax();
-        assert!(
-            mean_gap <= mean_bound,
-            "{encoding:?} mean: {mean_gap} (bound {mean_bound})"
-        );
+        assert_eq!(coefficients, held_coefficients, "{encoding:?}");
     }
 }
 

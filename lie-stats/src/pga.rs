@@ -683,9 +683,10 @@ fn finite_coefficients<G: LieGroup>(
     }
 }
 
-/// The synthesized element `index`, if it is valid.
+/// The synthesized element `index`, if it is in the floating-point range
+/// (it is `mu exp(x)`: valid by construction otherwise).
 fn synthesized<G: LieGroup>(element: G, index: usize) -> Result<G, StatsError<G>> {
-    element.validate().map_err(|e| {
+    element.validate_computed().map_err(|e| {
         StatsError::InvalidInput(format!(
             "coefficient list {index} leaves the floating-point range: {e}"
         ))

@@ -308,6 +308,24 @@ where
         let ones = vec![1.0; layout.len()];
         let plain = scaled(&ones, tol);
 
+        // What `validate` accepts, `validate_computed` accepts; so does it
+        // every element the closed forms make.
+        for (element, what) in [
+            (a.clone(), "a sample"),
+            (G::exp(x), "exp(x)"),
+            (a.compose(b), "a b"),
+        ] {
+            if element.validate().is_ok() && element.validate_computed().is_err() {
+                return Err(fail(
+                    "validate_computed",
+                    format!("{what} passes validate only"),
+                ));
+            }
+            if let Err(e) = element.validate_computed() {
+                return Err(fail("validate_computed", format!("{what}: {e}")));
+            }
+        }
+
         // Group laws.
         blocks(
             &m(&a.compose(b).compose(c)),

@@ -17,8 +17,8 @@ use super::makehuman::{Assets, BodyParameters, MakeHumanError, Pose as RigPose, 
 use super::reproduce::ReproduceError;
 use super::sheet;
 use crate::{
-    Blend, Encoding, FactoredModel, Mesh, MeshError, ModelOptions, PartLabels, Pose, ShapeModel,
-    TrianglePose, estimate_pose, repose_mesh, rms_edge_error_on, unpose,
+    Blend, Encoding, FactoredModel, Mesh, MeshEncoder, MeshError, ModelOptions, PartLabels, Pose,
+    ShapeModel, TrianglePose, estimate_pose, repose_mesh, rms_edge_error_on, unpose,
 };
 use lie_groups::LieGroup;
 use lie_stats::ComponentCount;
@@ -381,7 +381,9 @@ pub(crate) fn measure(
         (4, Encoding::Lie, "factored: PGA unposed"),
         (5, Encoding::LieMatrices, "factored: PCA unposed"),
     ] {
-        let model = ShapeModel::fit(template, &rest_fit, encoding, ComponentCount::Count(k_max))
+        let options = ModelOptions::new(encoding, ComponentCount::Count(k_max));
+        let encoder = MeshEncoder::new(template, encoding).map_err(ExperimentError::from)?;
+        let (model, _) = ShapeModel::fit_and_project_meshes(encoder, &rest_fit, &options, |_| {})
             .map_err(ExperimentError::from)?;
         let c = model.project_many(&rest).map_err(ExperimentError::from)?;
         let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();

@@ -4,7 +4,7 @@
 use super::parts::check_count;
 use super::{FactoringError, TrianglePose, unpose};
 use crate::model::matrices_vector;
-use crate::parallel::try_map_each;
+use crate::parallel::{try_map_each, try_map_owned};
 use crate::{EncodedMeshes, Encoding, Mesh, MeshEncoder, ModelError, ModelOptions, ShapeModel};
 use lie_groups::{GT, Power, Rn};
 use nalgebra::Matrix3;
@@ -281,9 +281,11 @@ impl FactoredModel {
             poses.len(),
         )?;
         // The model's errors stop the batches; `measure`'s come out after.
-        let measured = self.shape.matrices_many_with(coefficients, |i, matrices| {
-            Ok::<_, FactoringError>(measure(i, self.posed_mesh(matrices, poses[i])?))
-        })?;
+        let measured = self.shape.meshes_many_with(
+            coefficients,
+            |i, matrices| pose_matrices(matrices, poses[i]),
+            |i, _, mesh| Ok::<_, FactoringError>(measure(i, mesh)),
+        )?;
         measured.into_iter().collect()
     }
 
@@ -294,15 +296,7 @@ impl FactoredModel {
         mut matrices: Vec<Matrix3<f64>>,
         pose: &TrianglePose,
     ) -> Result<Mesh, FactoringError> {
-        let rotations = pose.rotations();
-        check_count(
-            "pose rotations (one per triangle)",
-            matrices.len(),
-            rotations.len(),
-        )?;
-        for (q, r) in matrices.iter_mut().zip(rotations) {
-            *q = r.as_matrix() * *q;
-        }
+        pose_matrices(&mut matrices, pose)?;
         Ok(self.shape.reconstructor().reconstruct(&matrices)?)
     }
 
@@ -353,6 +347,20 @@ fn shape_part(
 
 /// Shape parts in the encoder's space: as they are for the Lie encoding,
 /// decoded to their matrices `R_t^T Q_t` for the Euclidean one.
+/// A shape's matrices `Q_t` turned to `R_t Q_t` by a pose's rotations.
+fn pose_matrices(matrices: &mut [Matrix3<f64>], pose: &TrianglePose) -> Result<(), FactoringError> {
+    let rotations = pose.rotations();
+    check_count(
+        "pose rotations (one per triangle)",
+        matrices.len(),
+        rotations.len(),
+    )?;
+    for (q, r) in matrices.iter_mut().zip(rotations) {
+        *q = r.as_matrix() * *q;
+    }
+    Ok(())
+}
+
 fn shape_samples(
     encoder: &MeshEncoder,
     shapes: Vec<Power<GT>>,
@@ -360,10 +368,12 @@ fn shape_samples(
     if encoder.encoding() == Encoding::Lie {
         return Ok(EncodedMeshes::Lie(shapes));
     }
-    let vectors = try_map_each(&shapes, |i, shape| {
+    // Each shape is dropped once decoded: the shapes and the vectors are
+    // not held together.
+    let vectors = try_map_owned(shapes, |i, shape| {
         let matrices = encoder
             .deformation()
-            .decode(shape)
+            .decode(&shape)
             .map_err(|source| ModelError::Deformation { mesh: i, source })?;
         Ok::<_, ModelError>(Rn::new(matrices_vector(&matrices)))
     })?;

@@ -4,7 +4,7 @@
 use super::{Encoding, ModelError};
 use crate::parallel::try_map_each;
 use crate::{
-    DeformationError, DeformationTemplate, Mesh, RegularizedGradients, sumner_popovic_gradients,
+    DeformationError, DeformationTemplate, Mesh, RegularizedGradients, SumnerPopovicGradients,
 };
 use lie_groups::{GT, Power, Rn};
 use nalgebra::{DVector, Matrix3};
@@ -36,6 +36,7 @@ pub struct MeshEncoder {
     encoding: Encoding,
     deformation: DeformationTemplate,
     regularized: Option<RegularizedGradients>,
+    sumner_popovic: Option<SumnerPopovicGradients>,
 }
 
 /// Meshes in one encoding's space, in the order given.
@@ -111,10 +112,16 @@ impl MeshEncoder {
         } else {
             None
         };
+        let sumner_popovic = if encoding == Encoding::SumnerPopovic {
+            Some(SumnerPopovicGradients::new(template).map_err(ModelError::Template)?)
+        } else {
+            None
+        };
         Ok(MeshEncoder {
             encoding,
             deformation,
             regularized,
+            sumner_popovic,
         })
     }
 
@@ -179,9 +186,9 @@ impl MeshEncoder {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn matrices(&self, mesh: &Mesh) -> Result<Vec<Matrix3<f64>>, DeformationError> {
-        match (self.encoding, &self.regularized) {
-            (Encoding::SumnerPopovic, _) => sumner_popovic_gradients(self.template(), mesh),
-            (Encoding::Regularized, Some(solver)) => solver.gradients(mesh),
+        match (&self.sumner_popovic, &self.regularized) {
+            (Some(gradients), _) => gradients.gradients(mesh),
+            (_, Some(solver)) => solver.gradients(mesh),
             _ => self.deformation.decode(&self.deformation.encode(mesh)?),
         }
     }

@@ -32,7 +32,11 @@ impl LinearMeshes {
         let rows = 3 * mean.vertex_count();
         let directions = Mat::from_fn(rows, fields.len(), |r, k| fields[k][r / 3][r % 3]);
         Ok(LinearMeshes {
-            mean: mean.vertices().iter().flat_map(|p| [p.x, p.y, p.z]).collect(),
+            mean: mean
+                .vertices()
+                .iter()
+                .flat_map(|p| [p.x, p.y, p.z])
+                .collect(),
             directions,
         })
     }

@@ -331,7 +331,8 @@ impl ShapeModel {
                 ModelStatistics::Lie(Pga::fit(samples, &pga_options(options, Some(mean)))?)
             }
             EncodedMeshes::Euclidean(samples) => {
-                ModelStatistics::Euclidean(Pga::fit(samples, &pga_options(options, None))?)
+                let mean = euclidean_mean(samples)?;
+                ModelStatistics::Euclidean(Pga::fit(samples, &pga_options(options, mean))?)
             }
         };
         Self::from_parts(encoder, statistics)
@@ -377,7 +378,8 @@ impl ShapeModel {
                 (ModelStatistics::Lie(pga), c)
             }
             EncodedMeshes::Euclidean(samples) => {
-                let (pga, c) = Pga::fit_and_project(samples, &pga_options(options, None))?;
+                let mean = euclidean_mean(&samples)?;
+                let (pga, c) = Pga::fit_and_project(samples, &pga_options(options, mean))?;
                 (ModelStatistics::Euclidean(pga), c)
             }
         };
@@ -518,6 +520,16 @@ fn check_encoder(encoder: &MeshEncoder, options: &ModelOptions) -> Result<(), Mo
 fn lie_mean(samples: &[Power<GT>], options: &ModelOptions) -> Result<Power<GT>, ModelError> {
     let mean_options = lie_mean_options(options);
     Ok(lie_stats::karcher_mean_of_power(samples, None, &mean_options)?.mean)
+}
+
+/// The arithmetic mean of a Euclidean model's samples, as the fit of
+/// meshes encoded batch by batch computes it (`None` below two samples,
+/// which the fit refuses).
+fn euclidean_mean(samples: &[Rn]) -> Result<Option<Rn>, ModelError> {
+    if samples.len() < 2 {
+        return Ok(None);
+    }
+    Ok(Some(streamed::VectorMean::of(samples)?))
 }
 
 /// The options of a Lie model's mean: the model's, in the model's metric.
@@ -711,13 +723,7 @@ impl ShapeModel {
         if let ModelStatistics::Euclidean(pca) = &self.statistics {
             return self.synthesize_linear(pca, coefficients, measure);
         }
-        self.matrices_many_with(coefficients, |i, matrices| {
-            let mesh = self
-                .reconstructor
-                .reconstruct(&matrices)
-                .map_err(ModelError::from)?;
-            measure(i, &matrices, mesh)
-        })
+        self.meshes_many_with(coefficients, |_, _| Ok(()), measure)
     }
 
     /// [`ShapeModel::synthesize_many_with`] of a Euclidean model: each mesh
@@ -739,42 +745,70 @@ impl ShapeModel {
         let template = self.template();
         let mut out = Vec::with_capacity(coefficients.len());
         let mut vertices = faer::Mat::<f64>::zeros(0, 0);
-        let made = pca.batch().synthesize_blocks(coefficients, |first, lists, elements| {
-            linear.vertices_into(lists, &mut vertices);
-            let vertices = &vertices;
-            out.extend(try_map_each(&elements, |i, g| {
-                let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
-                let column = vertices.col_as_slice(i);
-                let points = column
-                    .chunks_exact(3)
-                    .map(|p| nalgebra::Vector3::new(p[0], p[1], p[2]))
-                    .collect();
-                let mesh = template
-                    .with_vertices(points)
-                    .map_err(|e| Failure::Model(e.into()))?;
-                measure(first + i, &matrices, mesh).map_err(Failure::Use)
-            })?);
-            Ok(())
-        });
+        let made = pca
+            .batch()
+            .synthesize_blocks(coefficients, |first, lists, elements| {
+                linear.vertices_into(lists, &mut vertices);
+                let vertices = &vertices;
+                out.extend(try_map_each(&elements, |i, g| {
+                    let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
+                    let column = vertices.col_as_slice(i);
+                    let points = column
+                        .chunks_exact(3)
+                        .map(|p| nalgebra::Vector3::new(p[0], p[1], p[2]))
+                        .collect();
+                    let mesh = template
+                        .with_vertices(points)
+                        .map_err(|e| Failure::Model(e.into()))?;
+                    measure(first + i, &matrices, mesh).map_err(Failure::Use)
+                })?);
+                Ok(())
+            });
         made.map_err(Failure::into_error)?;
         Ok(out)
     }
 
-    /// The per-triangle matrices of many coefficient lists (batched by
-    /// matrix products, as [`ShapeModel::synthesize_many_with`]), each handed
-    /// to `use_matrices` with its index, in parallel.
-    pub(crate) fn matrices_many_with<R: Send, E: From<ModelError> + Send>(
+    /// The meshes of many coefficient lists (batched by matrix products, as
+    /// [`ShapeModel::synthesize_many_with`]): each list's per-triangle
+    /// matrices, changed in place by `adjust(i, matrices)` (a pose, say),
+    /// reconstructed four side by side ([`Reconstructor::reconstruct_many`])
+    /// and handed to `measure(i, matrices, mesh)`, in parallel; the results
+    /// in order, or the first error (in index order within a block, blocks
+    /// in order).
+    pub(crate) fn meshes_many_with<R: Send, E: From<ModelError> + Send>(
         &self,
         coefficients: &[&[f64]],
-        use_matrices: impl Fn(usize, Vec<Matrix3<f64>>) -> Result<R, E> + Sync + Send,
+        adjust: impl Fn(usize, &mut Vec<Matrix3<f64>>) -> Result<(), E> + Sync + Send,
+        measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
-        let synthesized = with_statistics!(&self.statistics, p => {
-            p.batch().synthesize_each(coefficients, |i, g| {
-                let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
-                use_matrices(i, matrices).map_err(Failure::Use)
+        let side = crate::reconstruction::SIDE_BY_SIDE;
+        let mut out = Vec::with_capacity(coefficients.len());
+        let made = with_statistics!(&self.statistics, p => {
+            p.batch().synthesize_blocks(coefficients, |first, _, elements| {
+                let groups: Vec<&[_]> = elements.chunks(side).collect();
+                let measured = try_map_each(&groups, |g, group| {
+                    let start = first + g * side;
+                    let mut matrices = Vec::with_capacity(group.len());
+                    for (k, element) in group.iter().enumerate() {
+                        let mut q = element.matrices(&self.encoder).map_err(Failure::Model)?;
+                        adjust(start + k, &mut q).map_err(Failure::Use)?;
+                        matrices.push(q);
+                    }
+                    let lists: Vec<&[Matrix3<f64>]> = matrices.iter().map(|q| &q[..]).collect();
+                    let meshes = self.reconstructor.reconstruct_many(&lists);
+                    let mut results = Vec::with_capacity(group.len());
+                    for (k, (mesh, q)) in meshes.into_iter().zip(&matrices).enumerate() {
+                        let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
+                        results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
+                    }
+                    Ok::<_, Failure<E>>(results)
+                })?;
+                out.extend(measured.into_iter().flatten());
+                Ok(())
             })
         });
-        synthesized.map_err(Failure::into_error)
+        made.map_err(Failure::into_error)?;
+        Ok(out)
     }
 
     /// A mesh rebuilt from its first `k` coefficients.

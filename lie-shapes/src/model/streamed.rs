@@ -138,28 +138,66 @@ fn euclidean_mean(
     meshes: &[Mesh],
     each_batch: &mut dyn FnMut(&EncodedMeshes),
 ) -> Result<Rn, ModelError> {
-    let mut sum: Option<DVector<f64>> = None;
+    let mut mean = VectorMean::default();
     for (b, chunk) in meshes.chunks(MEAN_BATCH).enumerate() {
         let first = b * MEAN_BATCH;
         let encoded = encoder.encode_from(chunk, first)?;
         each_batch(&encoded);
         for (k, sample) in Rn::take(encoded)?.iter().enumerate() {
-            let invalid = |source| StatsError::<Rn>::InvalidSample {
-                index: first + k,
-                source,
-            };
-            sample.validate().map_err(invalid)?;
-            match &mut sum {
-                Some(sum) => *sum += sample.vector(),
-                None => sum = Some(sample.vector().clone()),
-            }
+            mean.add(first + k, sample)?;
         }
     }
-    let mean = sum.unwrap_or_default() / meshes.len() as f64;
-    if mean.iter().any(|c| !c.is_finite()) {
-        return Err(
-            StatsError::<Rn>::InvalidInput("the sum of the samples overflows".to_string()).into(),
-        );
+    mean.finish()
+}
+
+/// The arithmetic mean of vectors added in index order: the Karcher mean of
+/// `R^n` in closed form (one pass; the iteration takes two), the same
+/// whether the vectors are held or encoded batch by batch.
+#[derive(Default)]
+pub(super) struct VectorMean {
+    sum: Option<DVector<f64>>,
+    count: usize,
+}
+
+impl VectorMean {
+    /// The mean of held vectors.
+    pub(super) fn of(samples: &[Rn]) -> Result<Rn, ModelError> {
+        let mut mean = VectorMean::default();
+        for (i, sample) in samples.iter().enumerate() {
+            mean.add(i, sample)?;
+        }
+        mean.finish()
     }
-    Ok(Rn::new(mean))
+
+    /// Adds sample `index` (checked: finite, of the first one's dimension).
+    fn add(&mut self, index: usize, sample: &Rn) -> Result<(), ModelError> {
+        sample
+            .validate()
+            .map_err(|source| StatsError::<Rn>::InvalidSample { index, source })?;
+        match &mut self.sum {
+            Some(sum) if sum.len() != sample.dim() => {
+                return Err(StatsError::<Rn>::DimensionMismatch {
+                    index,
+                    expected: sum.len(),
+                    found: sample.dim(),
+                }
+                .into());
+            }
+            Some(sum) => *sum += sample.vector(),
+            None => self.sum = Some(sample.vector().clone()),
+        }
+        self.count += 1;
+        Ok(())
+    }
+
+    fn finish(self) -> Result<Rn, ModelError> {
+        let mean = self.sum.unwrap_or_default() / self.count.max(1) as f64;
+        if mean.iter().any(|c| !c.is_finite()) {
+            return Err(StatsError::<Rn>::InvalidInput(
+                "the sum of the samples overflows".to_string(),
+            )
+            .into());
+        }
+        Ok(Rn::new(mean))
+    }
 }
