@@ -193,12 +193,9 @@ impl Reconstructor {
                         self.template.triangle_count(),
                         q.len(),
                     )?;
-                    let first = 3 * m;
-                    self.add_right_hand_side(&mut x, first, |t| self.corners(q, t))
-                        .inspect_err(|_| {
-                            // A failed mesh's columns solve as zeros.
-                            x.iter_mut().for_each(|row| row[first..first + 3].fill(0.0));
-                        })
+                    // A failed mesh's columns are solved and dropped: the
+                    // columns do not mix.
+                    self.add_right_hand_side(&mut x, 3 * m, |t| self.corners(q, t))
                 })
                 .collect();
             self.factor.solve_permuted(&mut x);

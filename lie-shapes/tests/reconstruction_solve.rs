@@ -334,3 +334,121 @@ fn the_makehuman_body_turns_rigidly() {
     );
     assert!(difference <= body.vertex_count() as f64 * f64::EPSILON * 16.0 * body.size());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Meshes solved four side by side are each the single solve, bit for
+    /// bit (every column gets the same operations in the same order), in
+    /// whole and partial groups; a mesh with a non-finite matrix or the
+    /// wrong matrix count gets its own error and leaves the others alone.
+    #[test]
+    fn meshes_solved_side_by_side_are_the_single_solves(
+        count in 1usize..11,
+        entries in proptest::collection::vec(-2.0f64..2.0, 9..=90),
+        bad in proptest::option::of(0usize..11),
+        short in proptest::option::of(0usize..11),
+    ) {
+        let mesh = pieces(&[(3, 2), (1, 1)], &[0.1, -0.2, 0.3], true);
+        let solver = Reconstructor::new(&mesh).unwrap();
+        let sets: Vec<Vec<Matrix3<f64>>> = (0..count)
+            .map(|m| {
+                let mut q: Vec<Matrix3<f64>> = (0..mesh.triangle_count())
+                    .map(|t| {
+                        let start = (9 * t + 5 * m) % (entries.len() - 8);
+                        matrix(&entries[start..start + 9])
+                    })
+                    .collect();
+                if bad == Some(m) {
+                    let t = m % q.len();
+                    q[t][(1, 2)] = f64::NAN;
+                }
+                if short == Some(m) {
+                    q.pop();
+                }
+                q
+            })
+            .collect();
+        let lists: Vec<&[Matrix3<f64>]> = sets.iter().map(|q| &q[..]).collect();
+        let together = solver.reconstruct_many(&lists);
+        prop_assert_eq!(together.len(), count);
+        for (m, (got, q)) in together.iter().zip(&sets).enumerate() {
+            prop_assert_eq!(got, &solver.reconstruct(q), "mesh {}", m);
+        }
+    }
+}
+
+/// A Euclidean model's meshes come from the mean's mesh and the
+/// directions' vertex fields (one product, no solve per mesh); they match
+/// the solve of each synthesized list's matrices. Both are solves of the
+/// same system, each accurate to `4 n u kappa^2` of the size of what it
+/// solves (as above): the generic mesh, and the mean's mesh plus the
+/// coefficient-weighted direction fields, so the two differ by at most that
+/// bound over the sum of those sizes.
+#[test]
+fn a_euclidean_models_meshes_are_the_solves_of_its_matrices() {
+    use lie_shapes::{Encoding, ShapeModel};
+    use lie_stats::ComponentCount;
+    let template = pieces(&[(4, 3)], &[0.2, -0.1, 0.3, 0.0], false);
+    let meshes: Vec<Mesh> = (0..9)
+        .map(|k| {
+            let a = k as f64 / 9.0;
+            let r = Rotation3::from_euler_angles(0.4 * a, -0.3 * a, 0.2);
+            let vertices = template
+                .vertices()
+                .iter()
+                .map(|p| {
+                    r * Vector3::new(p.x * (1.0 + a), p.y + 0.2 * a * p.x * p.x, p.z - a * p.y)
+                })
+                .collect();
+            template.with_vertices(vertices).unwrap()
+        })
+        .collect();
+    let (_, kappa) = dense_reference(
+        &template,
+        &vec![Matrix3::identity(); template.triangle_count()],
+    );
+    let n = template.vertex_count() as f64;
+    let unit = 4.0 * n * f64::EPSILON * kappa * kappa;
+    for encoding in [Encoding::SumnerPopovic, Encoding::LieMatrices] {
+        let model = ShapeModel::fit(&template, &meshes, encoding, ComponentCount::All).unwrap();
+        let k = model.component_count();
+        let lists: Vec<Vec<f64>> = (0..6)
+            .map(|i| (0..k).map(|j| ((i * 7 + j * 3) % 5) as f64 - 2.0).collect())
+            .collect();
+        let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
+        let linear = model
+            .synthesize_many_with(&slices, |_, _, mesh| Ok::<_, lie_shapes::ModelError>(mesh))
+            .unwrap();
+        let solve = |c: &[f64]| {
+            model
+                .reconstructor()
+                .reconstruct(&model.matrices(c).unwrap())
+                .unwrap()
+        };
+        let mean = solve(&[]);
+        let field_sizes: Vec<f64> = (0..k)
+            .map(|j| {
+                let mut unit_list = vec![0.0; k];
+                unit_list[j] = 1.0;
+                let direction = solve(&unit_list);
+                largest_difference(direction.vertices(), mean.vertices())
+            })
+            .collect();
+        for (c, mesh) in lists.iter().zip(&linear) {
+            let generic = solve(c);
+            let size = largest_entry(generic.vertices())
+                + largest_entry(mean.vertices())
+                + c.iter()
+                    .zip(&field_sizes)
+                    .map(|(a, s)| a.abs() * s)
+                    .sum::<f64>();
+            let difference = largest_difference(mesh.vertices(), generic.vertices());
+            assert!(
+                difference <= unit * size,
+                "{encoding:?}: difference {difference:e} > {:e}",
+                unit * size
+            );
+        }
+    }
+}

@@ -545,3 +545,43 @@ fn fit_and_project_reports_what_fit_reports() {
     );
     assert_eq!(fit.to_string(), owned.to_string());
 }
+
+/// `synthesize_blocks` hands over blocks of at most 64 lists, in order, with
+/// the elements `synthesize` makes (bit for bit), and stops at the first
+/// error of its function: no later block is made.
+#[test]
+fn synthesize_blocks_hands_over_each_block_once_and_stops_at_an_error() {
+    let (samples, mean) = low_rank_meshes(5, 12);
+    let options = PgaOptions {
+        mean: Some(mean),
+        ..PgaOptions::default()
+    };
+    let pga = Pga::fit(&samples, &options).unwrap();
+    let k = pga.components().len();
+    let lists: Vec<Vec<f64>> = (0..150)
+        .map(|i| (0..(i % (k + 1))).map(|j| 0.1 * (i + j) as f64).collect())
+        .collect();
+    let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
+    let whole = pga.batch().synthesize(&slices).unwrap();
+    let mut seen = Vec::new();
+    pga.batch()
+        .synthesize_blocks(&slices, |first, block, elements| {
+            assert_eq!(block, &slices[first..first + block.len()]);
+            assert_eq!(elements, whole[first..first + block.len()]);
+            seen.push((first, block.len()));
+            Ok::<_, StatsError<Power<GT>>>(())
+        })
+        .unwrap();
+    assert_eq!(seen, [(0, 64), (64, 64), (128, 22)]);
+    let mut made = 0;
+    let stopped = pga.batch().synthesize_blocks(&slices, |first, _, _| {
+        made += 1;
+        if first == 64 {
+            Err(StatsError::InvalidInput("stop".into()))
+        } else {
+            Ok(())
+        }
+    });
+    assert_eq!(stopped, Err(StatsError::InvalidInput("stop".into())));
+    assert_eq!(made, 2);
+}
