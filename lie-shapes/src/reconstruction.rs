@@ -188,11 +188,7 @@ impl Reconstructor {
                 .iter()
                 .enumerate()
                 .map(|(m, q)| {
-                    check_count(
-                        "deformation matrices (one per triangle)",
-                        self.template.triangle_count(),
-                        q.len(),
-                    )?;
+                    self.check_deformations(q)?;
                     // A failed mesh's columns are solved and dropped: the
                     // columns do not mix.
                     self.add_right_hand_side(&mut x, 3 * m, |t| self.corners(q, t))
@@ -291,12 +287,17 @@ impl Reconstructor {
         &self,
         deformations: &[Matrix3<f64>],
     ) -> Result<Vec<Vector3<f64>>, ReconstructionError> {
+        self.check_deformations(deformations)?;
+        self.solve_with(|t| self.corners(deformations, t))
+    }
+
+    /// That there is one matrix per triangle.
+    fn check_deformations(&self, deformations: &[Matrix3<f64>]) -> Result<(), ReconstructionError> {
         check_count(
             "deformation matrices (one per triangle)",
             self.template.triangle_count(),
             deformations.len(),
-        )?;
-        self.solve_with(|t| self.corners(deformations, t))
+        )
     }
 
     /// What triangle `t`'s matrix adds at its corners `a, b, c`: `Q_t` times

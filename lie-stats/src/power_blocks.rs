@@ -84,6 +84,7 @@ where
             ))
             .into());
         }
+        // The block's own part of a given start (not a copy of the whole).
         let block_options = MeanOptions {
             start: match &options.start {
                 MeanStart::Given(start) => {
@@ -92,7 +93,10 @@ where
                 MeanStart::FirstSample => MeanStart::FirstSample,
                 MeanStart::ExpOfMeanLog => MeanStart::ExpOfMeanLog,
             },
-            ..options.clone()
+            tolerance: options.tolerance,
+            max_iterations: options.max_iterations,
+            metric: options.metric.clone(),
+            spread_margin: options.spread_margin,
         };
         let result = karcher_mean_of_power(&samples, weights, &block_options);
         merged.add(result, range.start)?;

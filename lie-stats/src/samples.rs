@@ -4,6 +4,7 @@
 
 use crate::StatsError;
 use crate::mean::check_samples;
+use crate::split;
 use lie_groups::LieGroup;
 use std::ops::Range;
 
@@ -63,8 +64,8 @@ impl<G: LieGroup, E: From<StatsError<G>>> Samples<'_, G, E> {
             }
             Samples::Owned(samples) => visit(0, samples),
             Samples::Batches { count, produce } => {
-                for first in (0..*count).step_by(BATCH) {
-                    let range = first..(first + BATCH).min(*count);
+                for (first, len) in split::pieces(*count, BATCH) {
+                    let range = first..first + len;
                     let batch = produce(range.clone())?;
                     check_batch(&batch, range, dim)?;
                     visit(first, &batch)?;

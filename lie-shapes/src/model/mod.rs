@@ -778,7 +778,7 @@ impl ShapeModel {
     pub(crate) fn meshes_many_with<R: Send, E: From<ModelError> + Send>(
         &self,
         coefficients: &[&[f64]],
-        adjust: impl Fn(usize, &mut Vec<Matrix3<f64>>) -> Result<(), E> + Sync + Send,
+        adjust: impl Fn(usize, &mut [Matrix3<f64>]) -> Result<(), E> + Sync + Send,
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
         let side = crate::reconstruction::SIDE_BY_SIDE;

@@ -33,10 +33,9 @@ impl ShapeModel {
     /// data and one batch of encodings are held: about half the memory of
     /// [`ShapeModel::fit_and_project`] with its encodings. `each_batch` sees
     /// every mesh's encoding once, batch by batch in order (for a statistic
-    /// of one's own without a third encoding). The Lie model is
-    /// [`ShapeModel::fit_and_project`]'s bit for bit; a Euclidean model's
-    /// mean is summed in another order than the Karcher iteration's, so its
-    /// numbers agree to rounding.
+    /// of one's own without a third encoding). The model and coefficients
+    /// are [`ShapeModel::fit_and_project`]'s bit for bit (a Euclidean mean is
+    /// summed in mesh order both ways).
     ///
     /// # Errors
     /// As [`ShapeModel::fit_and_project`]: [`ModelError::EncodingMismatch`]
