@@ -58,12 +58,17 @@ proptest! {
         x0 in vector(1.0), x1 in vector(1.0), thinness in 1e-9f64..1e-2,
     ) {
         prop_assume!(x0.norm() > 0.1 && x1.norm() > 0.1 && x0.cross(&x1).norm() > 1e-2);
-        // A template of width `thinness` has a condition number of about
-        // 1/thinness: any Q mapping it onto a fat triangle has |Q| of that
-        // order, and Q X carries rounding of eps |Q| |X|.
+        // A template of relative width `w = |e1 x e2| / max |e_i|^2` has a
+        // condition number of about 1/w: any Q mapping it onto a fat triangle
+        // has |Q| of that order, and Q X carries rounding of eps |Q| |X|. The
+        // width is `thinness |x0 x x1| / |x0|^2`, which is `thinness` only
+        // for perpendicular unit edges (nearly parallel `x0`, `x1` make the
+        // sliver far thinner).
         let sliver = [x0, x0 * 0.5 + x1 * thinness];
         let error = round_trip_error(sliver, [x0, x1]);
-        let conditioning = f64::EPSILON / thinness;
+        let width = sliver[0].cross(&sliver[1]).norm()
+            / sliver[0].norm_squared().max(sliver[1].norm_squared());
+        let conditioning = f64::EPSILON / width;
         prop_assert!(error < 1e-13_f64.max(100.0 * conditioning), "error {error:e} at thinness {thinness:e}");
     }
 
