@@ -21,7 +21,15 @@ pub(crate) fn try_map_each<T: Sync, R: Send, E: Send>(
     items: &[T],
     f: impl Fn(usize, &T) -> Result<R, E> + Sync + Send,
 ) -> Result<Vec<R>, E> {
-    try_map_from(items.len(), 2, 1, |i| f(i, &items[i]))
+    try_map_indices(items.len(), |i| f(i, &items[i]))
+}
+
+/// [`try_map_each`] over the indices `0..n`: heavy work per index.
+pub(crate) fn try_map_indices<R: Send, E: Send>(
+    n: usize,
+    f: impl Fn(usize) -> Result<R, E> + Sync + Send,
+) -> Result<Vec<R>, E> {
+    try_map_from(n, 2, 1, f)
 }
 
 /// [`try_map_each`] taking the items, each dropped once mapped (so that the

@@ -5,11 +5,11 @@
 mod common;
 
 use lie_groups::testing::strategies::{ga, gs, power, so3};
-use lie_groups::{GT, LieGroup, Power, SO3};
+use lie_groups::{FixedLieGroup, GT, LieGroup, Power, Rn, SO3};
 use lie_shapes::{
-    Blend, DeformationTemplate, Encoding, FactoredModel, FactoringError, Mesh, ModelOptions,
-    PartLabels, Pose, Reconstructor, ShapeModel, TrianglePose, encode_triangle, estimate_pose,
-    repose, repose_mesh, rms_edge_error, unpose,
+    Blend, DeformationTemplate, EncodedMeshes, Encoding, FactoredModel, FactoringError, Mesh,
+    MeshEncoder, ModelOptions, PartLabels, Pose, Reconstructor, ShapeModel, TrianglePose,
+    encode_triangle, estimate_pose, repose, repose_mesh, rms_edge_error, unpose,
 };
 use lie_stats::{ComponentCount, MeanOptions, karcher_mean, karcher_mean_of_power};
 use nalgebra::Vector3;
@@ -508,6 +508,112 @@ fn factored_models_of_turned_bodies_are_the_models_of_the_unturned_ones() {
             assert!(rms_edge_error(&rebuilt, &posed[k]).unwrap() < 1e-8 * body.size());
         }
     }
+}
+
+/// The factored fit makes each body's shape part as it needs it (by
+/// blocks of triangles for the Lie mean, by batches for the tangents): its
+/// model is the fit of the held shape parts, bit for bit, for both
+/// encodings. The body has 16,218 triangles, so the Lie mean runs over
+/// several blocks; every part has its own rotation, some near pi.
+#[test]
+fn factored_fits_are_the_fits_of_the_held_shape_parts_bit_for_bit() {
+    let Some(body) = common::makehuman_body() else {
+        return;
+    };
+    let parts = PartLabels::from_vertex_weights(&body, &position_weights(&body), PARTS).unwrap();
+    // More bodies than a batch (64), so that batches start past body 0.
+    let count = 70;
+    let posed: Vec<Mesh> = (0..count)
+        .map(|k| {
+            let shape = bent(&body, k % 7);
+            let grown = 1.0 + 0.01 * k as f64;
+            turned(
+                &shape
+                    .with_vertices(shape.vertices().iter().map(|v| v * grown).collect())
+                    .unwrap(),
+                &hard_pose().rotations()[k % PARTS],
+            )
+        })
+        .collect();
+    let poses: Vec<TrianglePose> = (0..count)
+        .map(|k| {
+            let turn = rotation(0.3 * k as f64, 1.0, 0.04 * k as f64);
+            let rotations = hard_pose()
+                .rotations()
+                .iter()
+                .map(|r| r.compose(&turn))
+                .collect();
+            TrianglePose::new(&parts, &Pose::new(rotations).unwrap(), Blend::Skinning).unwrap()
+        })
+        .collect();
+    for encoding in [Encoding::Lie, Encoding::LieMatrices] {
+        let options = ModelOptions::new(encoding, ComponentCount::All);
+        let model = FactoredModel::fit(&body, &posed, &poses, &options).unwrap();
+        let shapes: Vec<Power<GT>> = posed
+            .iter()
+            .zip(&poses)
+            .map(|(b, p)| model.shape_part(b, p).unwrap())
+            .collect();
+        let encoder = MeshEncoder::new(&body, encoding).unwrap();
+        let samples = if encoding == Encoding::Lie {
+            EncodedMeshes::Lie(shapes.clone())
+        } else {
+            // Each shape part's matrices, flattened row-major.
+            let deformation = DeformationTemplate::new(&body).unwrap();
+            EncodedMeshes::Euclidean(
+                shapes
+                    .iter()
+                    .map(|s| {
+                        let matrices = deformation.decode(s).unwrap();
+                        let flat = matrices
+                            .iter()
+                            .flat_map(|q| (0..9).map(move |e| q[(e / 3, e % 3)]));
+                        Rn::new(nalgebra::DVector::from_iterator(9 * matrices.len(), flat))
+                    })
+                    .collect(),
+            )
+        };
+        let held = ShapeModel::fit_encoded(encoder, &samples, &options).unwrap();
+        assert_eq!(
+            model.shape_model().eigenvalues(),
+            held.eigenvalues(),
+            "{encoding:?}"
+        );
+        assert_eq!(
+            model.project_shapes(&shapes).unwrap(),
+            held.project_encoded(&samples).unwrap(),
+            "{encoding:?}"
+        );
+        let mean = model.shape_model().matrices(&[]).unwrap();
+        assert_eq!(mean, held.matrices(&[]).unwrap(), "{encoding:?}");
+    }
+    // A body that cannot be encoded is named by its index in the whole,
+    // from the Lie mean's blocks and from the Euclidean mean's batches.
+    let mut flattened = posed.clone();
+    flattened[66] = body
+        .with_vertices(vec![Vector3::zeros(); body.vertices().len()])
+        .unwrap();
+    for encoding in [Encoding::Lie, Encoding::LieMatrices] {
+        let options = ModelOptions::new(encoding, ComponentCount::All);
+        assert!(
+            matches!(
+                FactoredModel::fit(&body, &flattened, &poses, &options),
+                Err(FactoringError::Model(lie_shapes::ModelError::Deformation {
+                    mesh: 66,
+                    ..
+                }))
+            ),
+            "{encoding:?}"
+        );
+    }
+    // A pose of the wrong size is refused before any body is encoded.
+    let mut short = poses.clone();
+    short[3] = TrianglePose::from_rotations(vec![SO3::identity(); 7]).unwrap();
+    let options = ModelOptions::new(Encoding::Lie, ComponentCount::All);
+    assert!(matches!(
+        FactoredModel::fit(&body, &posed, &short, &options),
+        Err(FactoringError::SizeMismatch { expected, found: 7, .. }) if expected == body.triangle_count()
+    ));
 }
 
 #[test]

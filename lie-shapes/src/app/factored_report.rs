@@ -229,46 +229,62 @@ pub(crate) fn measure(
             table[row][column] += e * mm / held.len() as f64;
         }
     };
-    // Per pose source (known, Kabsch), each held-out body's triangle pose and
-    // its coefficients on the factored PGA and PCA (columns 2 s + m).
+    // Pose transfer: A = held[j] in B = held[j + 1]'s pose, at the largest k.
+    let pairs = TRANSFER_PAIRS.min(held.len().saturating_sub(1));
+    // Per pose source (known, Kabsch): each held-out body's triangle pose,
+    // its coefficients on the factored PGA and PCA and their Table 1
+    // columns (2 s + m); then only the poses the transfers use are kept.
     let mut poses: Vec<Vec<TrianglePose>> = Vec::with_capacity(2);
     let mut coefficients: Vec<Vec<Vec<f64>>> = Vec::with_capacity(4);
-    for source in [
+    for (s, source) in [
         held.iter().map(|&i| known_of(i)).collect::<Vec<_>>(),
         estimated.iter().collect(),
-    ] {
-        let triangle_poses: Vec<TrianglePose> = source
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut triangle_poses: Vec<TrianglePose> = source
             .into_par_iter()
             .map(triangle_pose)
             .collect::<Result<_, _>>()?;
-        let shapes: Vec<_> = held
-            .par_iter()
-            .zip(&triangle_poses)
-            .map(|(&i, pose)| factored_pga.shape_part(&bodies[i], pose))
-            .collect::<Result<_, _>>()?;
-        coefficients.push(factored_pga.project_shapes(&shapes)?);
-        coefficients.push(factored_pca.project_shapes(&shapes)?);
+        // A batch of shape parts at a time (as the projections batch them).
+        let (mut on_pga, mut on_pca) = (Vec::new(), Vec::new());
+        for (bodies_of, poses_of) in held
+            .chunks(crate::model::BATCH)
+            .zip(triangle_poses.chunks(crate::model::BATCH))
+        {
+            let shapes: Vec<_> = bodies_of
+                .par_iter()
+                .zip(poses_of)
+                .map(|(&i, pose)| factored_pga.shape_part(&bodies[i], pose))
+                .collect::<Result<_, _>>()?;
+            on_pga.extend(factored_pga.project_shapes(&shapes)?);
+            on_pca.extend(factored_pca.project_shapes(&shapes)?);
+        }
+        clock.lap("factored: project");
+        let own: Vec<&TrianglePose> = cells.iter().map(|&(j, _)| &triangle_poses[j]).collect();
+        for (m, (model, c)) in [(&factored_pga, &on_pga), (&factored_pca, &on_pca)]
+            .into_iter()
+            .enumerate()
+        {
+            let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
+            add_column(
+                2 * s + m,
+                model.synthesize_many_with(&prefixes, &own, |cell, mesh| {
+                    Ok::<_, ReproduceError>(rms_edge_error_on(
+                        &edges,
+                        &mesh,
+                        &bodies[held[cells[cell].0]],
+                    )?)
+                })?,
+            );
+        }
+        drop(own);
+        clock.lap("factored: Table 1");
+        coefficients.extend([on_pga, on_pca]);
+        triangle_poses.truncate(pairs + 1);
         poses.push(triangle_poses);
     }
-    clock.lap("factored: project");
-    for (column, c) in coefficients.iter().enumerate() {
-        let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
-        let model = [&factored_pga, &factored_pca][column % 2];
-        let own: Vec<&TrianglePose> = cells.iter().map(|&(j, _)| &poses[column / 2][j]).collect();
-        add_column(
-            column,
-            model.synthesize_many_with(&prefixes, &own, |cell, mesh| {
-                Ok::<_, ReproduceError>(rms_edge_error_on(
-                    &edges,
-                    &mesh,
-                    &bodies[held[cells[cell].0]],
-                )?)
-            })?,
-        );
-    }
-    clock.lap("factored: Table 1");
-    // Pose transfer: A = held[j] in B = held[j + 1]'s pose, at the largest k.
-    let pairs = TRANSFER_PAIRS.min(held.len().saturating_sub(1));
     let deformation = factored_pga.shape_model().encoder().deformation();
     let reconstructor = factored_pga.shape_model().reconstructor();
     let truths: Vec<Mesh> = (0..pairs)

@@ -2,12 +2,16 @@
 //! population, reposed on synthesis.
 
 use super::parts::check_count;
+use super::unpose::turned;
 use super::{FactoringError, TrianglePose, unpose};
-use crate::model::matrices_vector;
-use crate::parallel::{try_map_each, try_map_owned};
+use crate::model::BATCH;
+use crate::model::{SampleSource, matrices_vector};
+use crate::parallel::{try_map_each, try_map_indices, try_map_owned};
 use crate::{EncodedMeshes, Encoding, Mesh, MeshEncoder, ModelError, ModelOptions, ShapeModel};
-use lie_groups::{GT, Power, Rn};
+use lie_groups::batch::Backend;
+use lie_groups::{GT, Power, Rn, SO3};
 use nalgebra::Matrix3;
+use std::ops::Range;
 
 /// A shape model of posed bodies with the pose composed away: the
 /// statistics live in the shape space (of unposed bodies), and synthesis
@@ -104,12 +108,16 @@ impl FactoredModel {
             .into());
         }
         let encoder = MeshEncoder::new(template, options.encoding)?;
-        let shapes = try_map_each(bodies, |i, body| {
-            shape_part(&encoder, body, &poses[i]).map_err(|e| body_error(i, e))
-        })?;
-        let samples = shape_samples(&encoder, shapes)?;
-        // Taking the samples: each is dropped once its tangent is stored.
-        let (shape, _) = ShapeModel::fit_and_project(encoder, samples, options)?;
+        for pose in poses {
+            check_count(
+                "pose rotations (one per triangle)",
+                template.triangle_count(),
+                pose.rotations().len(),
+            )?;
+        }
+        // The shape parts are made as the fit needs them, never all held.
+        let source = PosedBodies { bodies, poses };
+        let (shape, _) = ShapeModel::fit_and_project_source(encoder, &source, options, |_| {})?;
         Ok(FactoredModel { shape })
     }
 
@@ -203,8 +211,21 @@ impl FactoredModel {
     ///
     /// See [`FactoredModel::shape_part`].
     pub fn project_shapes(&self, shapes: &[Power<GT>]) -> Result<Vec<Vec<f64>>, FactoringError> {
-        let samples = shape_samples(self.shape.encoder(), shapes.to_vec())?;
-        Ok(self.shape.project_encoded(&samples)?)
+        let encoder = self.shape.encoder();
+        if encoder.encoding() == Encoding::Lie {
+            return Ok(self.shape.project_lie(shapes)?);
+        }
+        // A batch decoded at a time: the shapes' vectors are never all held.
+        let mut out = Vec::with_capacity(shapes.len());
+        for (b, chunk) in shapes.chunks(BATCH).enumerate() {
+            let first = b * BATCH;
+            let vectors = try_map_each(chunk, |i, shape| shape_vector(encoder, shape, first + i))?;
+            out.extend(
+                self.shape
+                    .project_encoded(&EncodedMeshes::Euclidean(vectors))?,
+            );
+        }
+        Ok(out)
     }
 
     /// The mesh of coefficients in a pose: the shape's matrices `Q_t`
@@ -345,8 +366,6 @@ fn shape_part(
     unpose(&encoder.deformation().encode(body)?, pose)
 }
 
-/// Shape parts in the encoder's space: as they are for the Lie encoding,
-/// decoded to their matrices `R_t^T Q_t` for the Euclidean one.
 /// A shape's matrices `Q_t` turned to `R_t Q_t` by a pose's rotations.
 fn pose_matrices(matrices: &mut [Matrix3<f64>], pose: &TrianglePose) -> Result<(), FactoringError> {
     let rotations = pose.rotations();
@@ -361,29 +380,79 @@ fn pose_matrices(matrices: &mut [Matrix3<f64>], pose: &TrianglePose) -> Result<(
     Ok(())
 }
 
-fn shape_samples(
-    encoder: &MeshEncoder,
-    shapes: Vec<Power<GT>>,
-) -> Result<EncodedMeshes, FactoringError> {
-    if encoder.encoding() == Encoding::Lie {
-        return Ok(EncodedMeshes::Lie(shapes));
-    }
-    // Each shape is dropped once decoded: the shapes and the vectors are
-    // not held together.
-    let vectors = try_map_owned(shapes, |i, shape| {
-        let matrices = encoder
+/// A shape part decoded to its matrices `R_t^T Q_t`, flattened: its vector
+/// in the Euclidean encoding (errors naming it as shape `index`).
+fn shape_vector(encoder: &MeshEncoder, shape: &Power<GT>, index: usize) -> Result<Rn, ModelError> {
+    let matrices =
+        encoder
             .deformation()
-            .decode(&shape)
-            .map_err(|source| ModelError::Deformation { mesh: i, source })?;
-        Ok::<_, ModelError>(Rn::new(matrices_vector(&matrices)))
-    })?;
-    Ok(EncodedMeshes::Euclidean(vectors))
+            .decode(shape)
+            .map_err(|source| ModelError::Deformation {
+                mesh: index,
+                source,
+            })?;
+    Ok(Rn::new(matrices_vector(&matrices)))
 }
 
-/// Names the body whose encoding or unposing failed.
-fn body_error(mesh: usize, error: FactoringError) -> FactoringError {
-    match error {
-        FactoringError::Deformation(source) => ModelError::Deformation { mesh, source }.into(),
-        other => other,
+/// Posed bodies as the samples of a streamed fit: each body's shape part
+/// (its encoding unposed), of a block of triangles or whole.
+struct PosedBodies<'a> {
+    bodies: &'a [Mesh],
+    /// One per body, each of one rotation per triangle (checked).
+    poses: &'a [TrianglePose],
+}
+
+impl SampleSource for PosedBodies<'_> {
+    fn len(&self) -> usize {
+        self.bodies.len()
     }
+
+    fn triangles(
+        &self,
+        encoder: &MeshEncoder,
+        mesh: usize,
+        triangles: Range<usize>,
+    ) -> Result<Vec<GT>, ModelError> {
+        let rotations = &self.poses[mesh].rotations()[triangles.clone()];
+        let encoded = encoder
+            .deformation()
+            .encode_triangles(Backend::best(), &self.bodies[mesh], triangles)
+            .map_err(|source| ModelError::Deformation { mesh, source })?;
+        Ok(unposed(&encoded, rotations))
+    }
+
+    fn batch(
+        &self,
+        encoder: &MeshEncoder,
+        range: Range<usize>,
+    ) -> Result<EncodedMeshes, ModelError> {
+        let first = range.start;
+        let shapes = try_map_indices(range.len(), |k| {
+            let mesh = first + k;
+            let encoded = encoder
+                .deformation()
+                .encode(&self.bodies[mesh])
+                .map_err(|source| ModelError::Deformation { mesh, source })?;
+            Ok::<_, ModelError>(Power::new(unposed(
+                encoded.factors(),
+                self.poses[mesh].rotations(),
+            )))
+        })?;
+        if encoder.encoding() == Encoding::Lie {
+            return Ok(EncodedMeshes::Lie(shapes));
+        }
+        // Each shape is dropped once decoded.
+        let vectors = try_map_owned(shapes, |i, shape| shape_vector(encoder, &shape, first + i))?;
+        Ok(EncodedMeshes::Euclidean(vectors))
+    }
+}
+
+/// Factors unposed by their rotations (as many, checked by the caller), on
+/// this thread: the same bits as [`unpose`].
+fn unposed(factors: &[GT], rotations: &[SO3]) -> Vec<GT> {
+    factors
+        .iter()
+        .zip(rotations)
+        .map(|(g, r)| turned(g, r, true))
+        .collect()
 }

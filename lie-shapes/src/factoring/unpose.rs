@@ -5,7 +5,7 @@ use super::parts::check_count;
 use super::{FactoringError, TrianglePose};
 use crate::parallel::try_map;
 use crate::{DeformationTemplate, Mesh, Reconstructor};
-use lie_groups::{GT, LieGroup, Power};
+use lie_groups::{GT, LieGroup, Power, SO3};
 
 /// The shape part of a deformation: each triangle's `(R, A, S)` becomes
 /// `(R_t^T R, A, S)`, the left composition with the inverse of its pose
@@ -111,17 +111,14 @@ fn turn(
     )?;
     let factors = deformation.factors();
     let turned = try_map(factors.len(), |t| {
-        let g = &factors[t];
-        let by = if inverse {
-            rotations[t].inverse()
-        } else {
-            rotations[t]
-        };
-        Ok::<_, FactoringError>(GT::from_parts(
-            by.compose(g.rotation()),
-            *g.affine(),
-            *g.scale(),
-        ))
+        Ok::<_, FactoringError>(turned(&factors[t], &rotations[t], inverse))
     })?;
     Ok(Power::new(turned))
+}
+
+/// A triangle's deformation turned by its pose rotation `r`: `(r^T R, A, S)`
+/// when unposing (`inverse`), `(r R, A, S)` when reposing.
+pub(super) fn turned(g: &GT, r: &SO3, inverse: bool) -> GT {
+    let by = if inverse { r.inverse() } else { *r };
+    GT::from_parts(by.compose(g.rotation()), *g.affine(), *g.scale())
 }

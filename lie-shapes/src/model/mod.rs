@@ -8,6 +8,7 @@ mod file;
 mod linear;
 mod paths;
 mod streamed;
+pub(crate) use streamed::SampleSource;
 
 pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};
@@ -214,7 +215,7 @@ impl ModelSpace for Rn {
 
 /// How many meshes are encoded, projected or synthesized at a time in the
 /// batched maps (bounds the memory of one batch).
-const BATCH: usize = 64;
+pub(crate) const BATCH: usize = 64;
 
 /// A statistical shape model of registered meshes.
 ///
@@ -540,6 +541,22 @@ fn lie_mean_options(options: &ModelOptions) -> MeanOptions<Power<GT>> {
     }
 }
 
+/// The coefficients of samples, [`BATCH`] at a time.
+fn project_in_batches<G: ModelSpace>(
+    pga: &Pga<G>,
+    samples: &[G],
+) -> Result<Vec<Vec<f64>>, ModelError>
+where
+    ModelError: From<lie_stats::StatsError<G>>,
+{
+    let batch = pga.batch();
+    let mut out = Vec::with_capacity(samples.len());
+    for chunk in samples.chunks(BATCH) {
+        out.extend(batch.project(chunk)?);
+    }
+    Ok(out)
+}
+
 /// The error for samples of the other kind than `encoding` needs.
 fn mismatch(encoding: Encoding, samples: &EncodedMeshes) -> ModelError {
     let space = |lie: bool| {
@@ -633,21 +650,24 @@ impl ShapeModel {
     /// [`ModelError::EncodingMismatch`] for samples of the other space; the
     /// statistics' error for samples of another size.
     pub fn project_encoded(&self, samples: &EncodedMeshes) -> Result<Vec<Vec<f64>>, ModelError> {
-        fn in_batches<G: ModelSpace>(p: &Pga<G>, s: &[G]) -> Result<Vec<Vec<f64>>, ModelError>
-        where
-            ModelError: From<lie_stats::StatsError<G>>,
-        {
-            let batch = p.batch();
-            let mut out = Vec::with_capacity(s.len());
-            for chunk in s.chunks(BATCH) {
-                out.extend(batch.project(chunk)?);
-            }
-            Ok(out)
-        }
         match (&self.statistics, samples) {
-            (ModelStatistics::Lie(p), EncodedMeshes::Lie(s)) => in_batches(p, s),
-            (ModelStatistics::Euclidean(p), EncodedMeshes::Euclidean(s)) => in_batches(p, s),
+            (ModelStatistics::Lie(p), EncodedMeshes::Lie(s)) => project_in_batches(p, s),
+            (ModelStatistics::Euclidean(p), EncodedMeshes::Euclidean(s)) => {
+                project_in_batches(p, s)
+            }
             (_, samples) => Err(mismatch(self.encoding(), samples)),
+        }
+    }
+
+    /// [`ShapeModel::project_encoded`] of Lie samples held elsewhere,
+    /// without a copy into [`EncodedMeshes`].
+    pub(crate) fn project_lie(&self, samples: &[Power<GT>]) -> Result<Vec<Vec<f64>>, ModelError> {
+        match &self.statistics {
+            ModelStatistics::Lie(p) => project_in_batches(p, samples),
+            ModelStatistics::Euclidean(_) => Err(ModelError::EncodingMismatch {
+                expected: "vectors of R^(9N)",
+                found: "points of GT^N",
+            }),
         }
     }
 

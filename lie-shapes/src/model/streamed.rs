@@ -8,11 +8,12 @@ use super::{
     ShapeModel, pga_options,
 };
 use crate::Mesh;
-use crate::parallel::try_map_each;
+use crate::parallel::try_map_indices;
 use lie_groups::batch::Backend;
 use lie_groups::{GT, LieGroup, Power, Rn};
 use lie_stats::{Pga, PgaOptions, StatsError, karcher_mean_of_power_blocks};
 use nalgebra::DVector;
+use std::ops::Range;
 
 /// Triangles per block of the Lie mean: every mesh's factors of one block
 /// are held at once (for 986 meshes, 2048 triangles x 96 bytes each: 194 MB).
@@ -63,66 +64,136 @@ impl ShapeModel {
         encoder: MeshEncoder,
         meshes: &[Mesh],
         options: &ModelOptions,
+        each_batch: impl FnMut(&EncodedMeshes),
+    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
+        Self::fit_and_project_source(encoder, &Meshes(meshes), options, each_batch)
+    }
+
+    /// [`ShapeModel::fit_and_project_meshes`] of any [`SampleSource`]: the
+    /// samples produced twice (for the mean, then for the tangents), never
+    /// all held.
+    pub(crate) fn fit_and_project_source(
+        encoder: MeshEncoder,
+        source: &impl SampleSource,
+        options: &ModelOptions,
         mut each_batch: impl FnMut(&EncodedMeshes),
     ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
         super::check_encoder(&encoder, options)?;
         let lie = options.encoding == Encoding::Lie;
-        if meshes.len() < 2 {
-            let found = meshes.len();
+        let count = source.len();
+        if count < 2 {
             return Err(if lie {
-                StatsError::<Power<GT>>::TooFewSamples { needed: 2, found }.into()
+                StatsError::<Power<GT>>::TooFewSamples {
+                    needed: 2,
+                    found: count,
+                }
+                .into()
             } else {
-                StatsError::<Rn>::TooFewSamples { needed: 2, found }.into()
+                StatsError::<Rn>::TooFewSamples {
+                    needed: 2,
+                    found: count,
+                }
+                .into()
             });
         }
         let (statistics, coefficients) = if lie {
-            let mean = lie_mean(&encoder, meshes, options)?;
+            let mean = lie_mean(&encoder, source, options)?;
             let options = pga_options(options, Some(mean));
-            let (pga, c) = fit_batches(&encoder, meshes, &options, &mut each_batch)?;
+            let (pga, c) = fit_batches(&encoder, source, &options, &mut each_batch)?;
             (ModelStatistics::Lie(pga), c)
         } else {
-            let mean = euclidean_mean(&encoder, meshes, &mut each_batch)?;
+            let mean = euclidean_mean(&encoder, source, &mut each_batch)?;
             let options = pga_options(options, Some(mean));
-            let (pga, c) = fit_batches(&encoder, meshes, &options, &mut |_| {})?;
+            let (pga, c) = fit_batches(&encoder, source, &options, &mut |_| {})?;
             (ModelStatistics::Euclidean(pga), c)
         };
         Ok((Self::from_parts(encoder, statistics)?, coefficients))
     }
 }
 
-/// The fit of `meshes` encoded batch by batch about the given mean, each
-/// batch shown to `each_batch`.
+/// Where a streamed fit's samples come from, produced as often as the fit
+/// needs them: a block of triangles of one sample as Lie elements (for the
+/// Lie mean), or a run of whole samples in the encoder's space. Both must
+/// give the same bits each time, and a sample's triangles must be those of
+/// its whole encoding.
+pub(crate) trait SampleSource: Sync {
+    /// The number of samples.
+    fn len(&self) -> usize;
+    /// Sample `index`'s Lie elements of `triangles` (errors naming it).
+    fn triangles(
+        &self,
+        encoder: &MeshEncoder,
+        index: usize,
+        triangles: Range<usize>,
+    ) -> Result<Vec<GT>, ModelError>;
+    /// Samples `range` in the encoder's space (errors naming the sample).
+    fn batch(
+        &self,
+        encoder: &MeshEncoder,
+        range: Range<usize>,
+    ) -> Result<EncodedMeshes, ModelError>;
+}
+
+/// Meshes, encoded against the encoder's template.
+struct Meshes<'a>(&'a [Mesh]);
+
+impl SampleSource for Meshes<'_> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    fn triangles(
+        &self,
+        encoder: &MeshEncoder,
+        mesh: usize,
+        triangles: Range<usize>,
+    ) -> Result<Vec<GT>, ModelError> {
+        encoder
+            .deformation()
+            .encode_triangles(Backend::best(), &self.0[mesh], triangles)
+            .map_err(|source| ModelError::Deformation { mesh, source })
+    }
+
+    fn batch(
+        &self,
+        encoder: &MeshEncoder,
+        range: Range<usize>,
+    ) -> Result<EncodedMeshes, ModelError> {
+        encoder.encode_from(&self.0[range.clone()], range.start)
+    }
+}
+
+/// The fit of the source's samples, batch by batch about the given mean,
+/// each batch shown to `each_batch`.
 #[allow(clippy::type_complexity)]
 fn fit_batches<G: ModelSpace>(
     encoder: &MeshEncoder,
-    meshes: &[Mesh],
+    source: &impl SampleSource,
     options: &PgaOptions<G>,
     each_batch: &mut dyn FnMut(&EncodedMeshes),
 ) -> Result<(Pga<G>, Vec<Vec<f64>>), ModelError>
 where
     ModelError: From<StatsError<G>>,
 {
-    Pga::fit_and_project_batches(meshes.len(), options, |range| {
-        let encoded = encoder.encode_from(&meshes[range.clone()], range.start)?;
+    Pga::fit_and_project_batches(source.len(), options, |range| {
+        let encoded = source.batch(encoder, range)?;
         each_batch(&encoded);
         G::take(encoded)
     })
 }
 
-/// The Karcher mean of the meshes' Lie encodings, a block of triangles of
-/// every mesh at a time.
+/// The Karcher mean of the source's Lie samples, a block of triangles of
+/// every sample at a time.
 fn lie_mean(
     encoder: &MeshEncoder,
-    meshes: &[Mesh],
+    source: &impl SampleSource,
     options: &ModelOptions,
 ) -> Result<Power<GT>, ModelError> {
-    let deformation = encoder.deformation();
-    let block = |triangles: std::ops::Range<usize>| {
-        try_map_each(meshes, |mesh, m| {
-            deformation
-                .encode_triangles(Backend::best(), m, triangles.clone())
+    let block = |triangles: Range<usize>| {
+        try_map_indices(source.len(), |sample| {
+            source
+                .triangles(encoder, sample, triangles.clone())
                 .map(Power::new)
-                .map_err(|source| ModelError::Deformation { mesh, source })
         })
     };
     let triangles = encoder.template().triangle_count();
@@ -130,17 +201,16 @@ fn lie_mean(
     Ok(karcher_mean_of_power_blocks(triangles, MEAN_TRIANGLES, block, None, &mean_options)?.mean)
 }
 
-/// The arithmetic mean of the meshes' Euclidean encodings (summed in mesh
-/// order), each batch shown to `each_batch`.
+/// The arithmetic mean of the source's Euclidean samples (summed in order),
+/// each batch shown to `each_batch`.
 fn euclidean_mean(
     encoder: &MeshEncoder,
-    meshes: &[Mesh],
+    source: &impl SampleSource,
     each_batch: &mut dyn FnMut(&EncodedMeshes),
 ) -> Result<Rn, ModelError> {
     let mut mean = VectorMean::default();
-    for (b, chunk) in meshes.chunks(MEAN_BATCH).enumerate() {
-        let first = b * MEAN_BATCH;
-        let encoded = encoder.encode_from(chunk, first)?;
+    for first in (0..source.len()).step_by(MEAN_BATCH) {
+        let encoded = source.batch(encoder, first..source.len().min(first + MEAN_BATCH))?;
         each_batch(&encoded);
         for (k, sample) in Rn::take(encoded)?.iter().enumerate() {
             mean.add(first + k, sample)?;

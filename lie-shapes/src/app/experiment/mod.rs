@@ -303,8 +303,12 @@ impl Stopwatch {
 
     pub(crate) fn lap(&mut self, stage: &str) {
         let now = Instant::now();
-        self.stages
-            .push((stage.to_string(), (now - self.start).as_secs_f64()));
+        let seconds = (now - self.start).as_secs_f64();
+        // A stage timed in parts (lapped more than once) is one row.
+        match self.stages.iter_mut().find(|(name, _)| name == stage) {
+            Some((_, total)) => *total += seconds,
+            None => self.stages.push((stage.to_string(), seconds)),
+        }
         self.start = now;
     }
 }
@@ -838,4 +842,25 @@ fn plot_regression(
     )
     .save_png(&out.join("figure6.png"))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Stopwatch;
+
+    #[test]
+    fn a_stage_lapped_in_parts_is_one_row_with_their_sum() {
+        let mut clock = Stopwatch::new();
+        clock.lap("a");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        clock.lap("b");
+        let first_b = clock.stages[1].1;
+        clock.lap("a");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        clock.lap("b");
+        let names: Vec<&str> = clock.stages.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        // Each part of b slept 20 ms: the row holds both.
+        assert!(first_b >= 0.02 && clock.stages[1].1 >= first_b + 0.02);
+    }
 }
