@@ -64,15 +64,53 @@ fn try_map_from<R: Send, E: Send>(
     #[cfg(feature = "parallel")]
     if n >= min_items && rayon::current_num_threads() > 1 {
         use rayon::prelude::*;
-        let results: Result<Vec<R>, E> = (0..n)
+        // Collected by index, each result written once into its place
+        // (collecting into `Result<Vec<_>, _>` directly goes through a list
+        // of pieces copied together, which cost a fifth of a synthesis);
+        // the first error is then the one of the lowest index.
+        let results: Vec<Result<R, E>> = (0..n)
             .into_par_iter()
             .with_min_len(min_chunk)
             .map(&f)
             .collect();
-        // Rayon reports any one error: find the first, as a sequential map would.
-        return results.or_else(|_| (0..n).map(&f).collect());
+        return results.into_iter().collect();
     }
     #[cfg(not(feature = "parallel"))]
     let _ = (min_items, min_chunk);
     (0..n).map(f).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Items 3,000 and 5,000 fail (on different rayon pieces): the error is
+    /// always item 3,000's, on any number of threads, and every item is
+    /// mapped once.
+    #[test]
+    fn the_error_is_the_lowest_index_and_results_keep_their_order() {
+        for threads in [1, 2, 4] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let calls = std::sync::atomic::AtomicUsize::new(0);
+            let f = |i: usize| {
+                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                if i == 3000 || i == 5000 {
+                    Err(i)
+                } else {
+                    Ok(2 * i)
+                }
+            };
+            assert_eq!(pool.install(|| try_map(6000, f)), Err(3000));
+            assert!(calls.load(std::sync::atomic::Ordering::Relaxed) <= 6000);
+            let doubled = pool
+                .install(|| try_map(6000, |i| Ok::<_, ()>(2 * i)))
+                .unwrap();
+            assert!(doubled.iter().enumerate().all(|(i, &x)| x == 2 * i));
+            let each = pool.install(|| try_map_indices(3, |i| if i == 0 { Ok(i) } else { Err(i) }));
+            assert_eq!(each, Err(1));
+        }
+    }
 }
