@@ -5,10 +5,9 @@ use super::parts::check_count;
 use super::unpose::turned;
 use super::{FactoringError, TrianglePose, unpose};
 use crate::model::BATCH;
-use crate::model::{SampleSource, matrices_vector};
+use crate::model::{Meshes, SampleSource, matrices_vector};
 use crate::parallel::{try_map_each, try_map_indices, try_map_owned};
 use crate::{EncodedMeshes, Encoding, Mesh, MeshEncoder, ModelError, ModelOptions, ShapeModel};
-use lie_groups::batch::Backend;
 use lie_groups::{GT, Power, Rn, SO3};
 use nalgebra::Matrix3;
 use std::ops::Range;
@@ -59,15 +58,23 @@ impl FactoredModel {
     /// Fits a model to posed bodies: each is encoded against the template
     /// and unposed with its pose ([`unpose`]), then the statistics of the
     /// shape parts are fitted as [`ShapeModel::fit_encoded`] does (with
-    /// `options`' metric, components and mean iteration).
+    /// `options`' metric, components and mean iteration). The shape parts
+    /// are made as the fit needs them, as in
+    /// [`ShapeModel::fit_and_project_meshes`] (for the Lie mean a block of
+    /// triangles of every body at a time, then a batch of bodies at a time
+    /// for the tangents), so they are never all held; the model is the fit
+    /// of the held shape parts bit for bit.
     ///
     /// # Errors
     /// [`FactoringError::SizeMismatch`] for a pose count other than the body
-    /// count; [`ModelError::EncodingMismatch`] (in [`FactoringError::Model`])
-    /// for an encoding other than [`Encoding::Lie`] and
-    /// [`Encoding::LieMatrices`]; [`ModelError::Deformation`] naming a body
-    /// that cannot be encoded, a pose that does not fit it, or the
-    /// statistics' error (fewer than two bodies, too many components).
+    /// count or a pose without one rotation per template triangle (before
+    /// any body is encoded); [`ModelError::EncodingMismatch`] (in
+    /// [`FactoringError::Model`]) for an encoding other than
+    /// [`Encoding::Lie`] and [`Encoding::LieMatrices`];
+    /// [`ModelError::Deformation`] naming a body that cannot be encoded (for
+    /// the Lie encoding, the first in the first block of triangles that has
+    /// one); the statistics' error (fewer than two bodies, too many
+    /// components).
     ///
     /// # Example
     ///
@@ -116,7 +123,10 @@ impl FactoredModel {
             )?;
         }
         // The shape parts are made as the fit needs them, never all held.
-        let source = PosedBodies { bodies, poses };
+        let source = PosedBodies {
+            bodies: Meshes(bodies),
+            poses,
+        };
         let (shape, _) = ShapeModel::fit_and_project_source(encoder, &source, options, |_| {})?;
         Ok(FactoredModel { shape })
     }
@@ -397,7 +407,7 @@ fn shape_vector(encoder: &MeshEncoder, shape: &Power<GT>, index: usize) -> Resul
 /// Posed bodies as the samples of a streamed fit: each body's shape part
 /// (its encoding unposed), of a block of triangles or whole.
 struct PosedBodies<'a> {
-    bodies: &'a [Mesh],
+    bodies: Meshes<'a>,
     /// One per body, each of one rotation per triangle (checked).
     poses: &'a [TrianglePose],
 }
@@ -414,10 +424,7 @@ impl SampleSource for PosedBodies<'_> {
         triangles: Range<usize>,
     ) -> Result<Vec<GT>, ModelError> {
         let rotations = &self.poses[mesh].rotations()[triangles.clone()];
-        let encoded = encoder
-            .deformation()
-            .encode_triangles(Backend::best(), &self.bodies[mesh], triangles)
-            .map_err(|source| ModelError::Deformation { mesh, source })?;
+        let encoded = self.bodies.triangles(encoder, mesh, triangles)?;
         Ok(unposed(&encoded, rotations))
     }
 
@@ -431,7 +438,7 @@ impl SampleSource for PosedBodies<'_> {
             let mesh = first + k;
             let encoded = encoder
                 .deformation()
-                .encode(&self.bodies[mesh])
+                .encode(&self.bodies.0[mesh])
                 .map_err(|source| ModelError::Deformation { mesh, source })?;
             Ok::<_, ModelError>(Power::new(unposed(
                 encoded.factors(),

@@ -8,7 +8,7 @@ mod file;
 mod linear;
 mod paths;
 mod streamed;
-pub(crate) use streamed::SampleSource;
+pub(crate) use streamed::{Meshes, SampleSource};
 
 pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};

@@ -135,7 +135,7 @@ pub(crate) trait SampleSource: Sync {
 }
 
 /// Meshes, encoded against the encoder's template.
-struct Meshes<'a>(&'a [Mesh]);
+pub(crate) struct Meshes<'a>(pub(crate) &'a [Mesh]);
 
 impl SampleSource for Meshes<'_> {
     fn len(&self) -> usize {
