@@ -66,7 +66,7 @@ fn try_map_from<R: Send, E: Send>(
         use rayon::prelude::*;
         // Collected by index, each result written once into its place
         // (collecting into `Result<Vec<_>, _>` directly goes through a list
-        // of pieces copied together, which cost a fifth of a synthesis);
+        // of pieces copied together: 17% of a profile of the Lie Table 1);
         // the first error is then the one of the lowest index.
         let results: Vec<Result<R, E>> = (0..n)
             .into_par_iter()
@@ -85,8 +85,8 @@ mod tests {
     use super::*;
 
     /// Items 3,000 and 5,000 fail (on different rayon pieces): the error is
-    /// always item 3,000's, on any number of threads, and every item is
-    /// mapped once.
+    /// always item 3,000's, on any number of threads, and no item is mapped
+    /// twice (one thread stops at the error; more map every item once).
     #[test]
     fn the_error_is_the_lowest_index_and_results_keep_their_order() {
         for threads in [1, 2, 4] {

@@ -279,7 +279,6 @@ pub(crate) fn measure(
                 })?,
             );
         }
-        drop(own);
         clock.lap("factored: Table 1");
         coefficients.extend([on_pga, on_pca]);
         triangle_poses.truncate(pairs + 1);

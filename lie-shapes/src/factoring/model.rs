@@ -4,8 +4,7 @@
 use super::parts::check_count;
 use super::unpose::turned;
 use super::{FactoringError, TrianglePose, unpose};
-use crate::model::BATCH;
-use crate::model::{Meshes, SampleSource, matrices_vector};
+use crate::model::{BATCH, Meshes, SampleSource, matrices_vector};
 use crate::parallel::{try_map_each, try_map_indices, try_map_owned};
 use crate::{EncodedMeshes, Encoding, Mesh, MeshEncoder, ModelError, ModelOptions, ShapeModel};
 use lie_groups::{GT, Power, Rn, SO3};

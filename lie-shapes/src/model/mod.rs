@@ -559,6 +559,15 @@ where
 
 /// The error for samples of the other kind than `encoding` needs.
 fn mismatch(encoding: Encoding, samples: &EncodedMeshes) -> ModelError {
+    space_mismatch(
+        encoding == Encoding::Lie,
+        matches!(samples, EncodedMeshes::Lie(_)),
+    )
+}
+
+/// The error for samples of one space given where another is needed
+/// (each `GT^N` when its flag is set, else `R^(9N)`).
+fn space_mismatch(expected_lie: bool, found_lie: bool) -> ModelError {
     let space = |lie: bool| {
         if lie {
             "points of GT^N"
@@ -567,8 +576,8 @@ fn mismatch(encoding: Encoding, samples: &EncodedMeshes) -> ModelError {
         }
     };
     ModelError::EncodingMismatch {
-        expected: space(encoding == Encoding::Lie),
-        found: space(matches!(samples, EncodedMeshes::Lie(_))),
+        expected: space(expected_lie),
+        found: space(found_lie),
     }
 }
 
@@ -664,10 +673,7 @@ impl ShapeModel {
     pub(crate) fn project_lie(&self, samples: &[Power<GT>]) -> Result<Vec<Vec<f64>>, ModelError> {
         match &self.statistics {
             ModelStatistics::Lie(p) => project_in_batches(p, samples),
-            ModelStatistics::Euclidean(_) => Err(ModelError::EncodingMismatch {
-                expected: "vectors of R^(9N)",
-                found: "points of GT^N",
-            }),
+            ModelStatistics::Euclidean(_) => Err(space_mismatch(false, true)),
         }
     }
 

@@ -80,20 +80,12 @@ impl ShapeModel {
     ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
         super::check_encoder(&encoder, options)?;
         let lie = options.encoding == Encoding::Lie;
-        let count = source.len();
-        if count < 2 {
+        let found = source.len();
+        if found < 2 {
             return Err(if lie {
-                StatsError::<Power<GT>>::TooFewSamples {
-                    needed: 2,
-                    found: count,
-                }
-                .into()
+                StatsError::<Power<GT>>::TooFewSamples { needed: 2, found }.into()
             } else {
-                StatsError::<Rn>::TooFewSamples {
-                    needed: 2,
-                    found: count,
-                }
-                .into()
+                StatsError::<Rn>::TooFewSamples { needed: 2, found }.into()
             });
         }
         let (statistics, coefficients) = if lie {
