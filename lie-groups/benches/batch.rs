@@ -5,11 +5,13 @@
 //!
 //! `soa/*` time the kernels alone on storage that is already struct-of-arrays
 //! (the output buffers reused); `via_power/*` add the conversions from and to
-//! `Power<GT>` and flat tangents.
+//! `Power<GT>` and flat tangents. `synthesis_16218_GT` times a shape
+//! model's synthesis of one mesh: the matrices of `mu exp(x)` in each
+//! triangle's frame, staged or in one kernel pass.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use lie_groups::batch::{Backend, GtBatch, TangentBatch};
-use lie_groups::{GT, LieGroup, Power};
+use lie_groups::batch::{Backend, FramedMesh, GtBatch, TangentBatch};
+use lie_groups::{GT, LieGroup, Power, SO3};
 use nalgebra::{DVector, Vector3};
 use std::hint::black_box;
 
@@ -78,6 +80,58 @@ fn mesh_batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// A shape model's synthesis of one mesh, one thread: the matrices
+/// `R F^T (s A) F` of `mu_i exp(x_i)` in each element's frame, staged
+/// (`exp_mesh`, then `compose`, then the matrix of each factor, each step
+/// writing a whole mesh) against `FramedMesh::exp_matrices_into` (one kernel
+/// pass, the matrices reused).
+fn synthesis(c: &mut Criterion) {
+    let x = tangents(PAPER_TRIANGLES, 4);
+    let mean = Power::<GT>::exp(&tangents(PAPER_TRIANGLES, 5));
+    let frames: Vec<SO3> = (0..PAPER_TRIANGLES)
+        .map(|i| SO3::exp(&Vector3::new(0.3, -0.2 * i as f64, 0.001 * i as f64)))
+        .collect();
+    let framed = FramedMesh::new(&mean, &frames).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut group = c.benchmark_group("synthesis_16218_GT");
+    group.throughput(Throughput::Elements(PAPER_TRIANGLES as u64));
+    group.bench_function("staged", |b| {
+        pool.install(|| {
+            b.iter(|| {
+                let g = mean.compose(&lie_groups::batch::exp_mesh(black_box(&x)).unwrap());
+                let matrices: Vec<_> = g
+                    .factors()
+                    .iter()
+                    .zip(&frames)
+                    .map(|(h, f)| {
+                        let f = f.as_matrix();
+                        let back = h.rotation().as_matrix() * f.transpose();
+                        back * (h.affine().matrix3() * h.scale().scale()) * f
+                    })
+                    .collect();
+                black_box(matrices)
+            })
+        })
+    });
+    for backend in Backend::available() {
+        if backend == Backend::Portable {
+            continue;
+        }
+        let mut out = Vec::new();
+        group.bench_function(BenchmarkId::new("framed", format!("{backend:?}")), |b| {
+            b.iter(|| {
+                framed
+                    .exp_matrices_into(black_box(x.as_slice()), &mut out, backend)
+                    .unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
 /// The kernels on 2,048 elements, whose columns stay in the L1/L2 caches:
 /// the difference to the mesh's per-element time is the cost of memory.
 fn cache_resident(c: &mut Criterion) {
@@ -99,5 +153,5 @@ fn cache_resident(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, mesh_batch, cache_resident);
+criterion_group!(benches, mesh_batch, synthesis, cache_resident);
 criterion_main!(benches);

@@ -7,10 +7,10 @@
 //! `Backend::Scalar` is the crate's scalar code itself, so each test compares
 //! every SIMD backend this processor has against it.
 
-use lie_groups::batch::{Backend, GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch};
+use lie_groups::batch::{Backend, FramedMesh, GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch};
 use lie_groups::testing::SplitMix64;
 use lie_groups::testing::strategies::so3;
-use lie_groups::{FixedLieGroup, GT, LieGroup, Power, Real, SO3};
+use lie_groups::{FixedLieGroup, GT, LieError, LieGroup, Power, Real, SO3};
 use nalgebra::{DVector, Matrix3, Vector3};
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -633,6 +633,130 @@ fn compose_log_mesh_names_a_length_mismatch() {
     assert!(matches!(
         left.compose_log_mesh_into(&right, &mut out[..17], Backend::best()),
         Err(lie_groups::LieError::DimensionMismatch {
+            expected: 18,
+            found: 17,
+            ..
+        })
+    ));
+}
+
+/// What [`FramedMesh::exp_matrices_into`] replaces, step by step on one
+/// backend: the batch exp, each product with the mean (scalar `compose`),
+/// then the matrix in the frame as nalgebra forms it; `None` where the
+/// product's `V` or `s` is not positive or the matrix not finite.
+fn staged_matrices(
+    mean: &[GT],
+    x: &TangentBatch<6>,
+    frames: &[SO3],
+    backend: Backend,
+) -> Vec<Option<Matrix3<f64>>> {
+    let mut exp = GtBatch::default();
+    exp.exp_into(x, backend);
+    exp.to_elements()
+        .iter()
+        .zip(mean)
+        .zip(frames)
+        .map(|((e, mu), f)| {
+            let g = mu.compose(e);
+            let f = f.as_matrix();
+            let back = g.rotation().as_matrix() * f.transpose();
+            let q = back * (g.affine().matrix3() * g.scale().scale()) * f;
+            let fine =
+                g.affine().v() > 0.0 && g.scale().scale() > 0.0 && q.iter().all(|v| v.is_finite());
+            fine.then_some(q)
+        })
+        .collect()
+}
+
+/// The framed matrices equal the staged ones bit for bit, or the error
+/// names the first product the staged path finds out of range.
+fn assert_framed_is_staged(mean: &[GT], tangents: &[[f64; 6]], frames: &[SO3]) {
+    let x = batch_of(tangents);
+    let framed = FramedMesh::new(&Power::new(mean.to_vec()), frames).unwrap();
+    for backend in Backend::available() {
+        let staged = staged_matrices(mean, &x, frames, backend);
+        let mut out = Vec::new();
+        let result = framed.exp_matrices_into(&tangents.concat(), &mut out, backend);
+        let first_bad = staged.iter().position(Option::is_none);
+        match (result, first_bad) {
+            (Ok(()), None) => {
+                assert_eq!(out.len(), staged.len());
+                for (i, (q, s)) in out.iter().zip(&staged).enumerate() {
+                    let s = s.unwrap();
+                    assert!(
+                        q.iter()
+                            .zip(s.iter())
+                            .all(|(a, b)| a.to_bits() == b.to_bits()),
+                        "{backend:?}, element {i} of {}: {q} against {s}, tangent {:?}",
+                        staged.len(),
+                        tangents[i]
+                    );
+                }
+            }
+            (Err(LieError::InFactor { index, .. }), Some(bad)) => {
+                assert_eq!(index, bad, "{backend:?}");
+                assert_eq!(out.len(), bad, "{backend:?}: the matrices before it");
+            }
+            (result, bad) => panic!("{backend:?}: {result:?}, staged first failure {bad:?}"),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// Over the whole input range (angles near 0 and pi, V and s near 1,
+    /// huge and tiny, past the kernels' domain) and about means of every
+    /// kind, the fused kernel is the staged path bit for bit on every
+    /// backend: the same registers go to the scalar code, and product and
+    /// matrix are formed operation for operation as the scalar code forms
+    /// them.
+    #[test]
+    fn framed_matrices_are_the_staged_ones_bit_for_bit(
+        elements in prop::collection::vec((gt_element(), gt_tangent(), so3::<f64>()), 1..40)
+    ) {
+        let mean: Vec<GT> = elements.iter().map(|e| e.0).collect();
+        let tangents: Vec<[f64; 6]> = elements.iter().map(|e| e.1).collect();
+        let frames: Vec<SO3> = elements.iter().map(|e| e.2).collect();
+        assert_framed_is_staged(&mean, &tangents, &frames);
+    }
+}
+
+/// Past one block of 256 (5,000 elements, not a multiple of it), with an
+/// element that overflows in the last block, then without it.
+#[test]
+fn framed_matrices_cover_every_block_and_name_the_failing_element() {
+    let n = 5000;
+    let value = |i: usize, phase: f64| 2.0 * (i as f64 * 0.37 + phase).sin();
+    let mean: Vec<GT> = (0..n)
+        .map(|i| GT::exp(&nalgebra::Vector6::from_fn(|k, _| value(6 * i + k, 0.5))))
+        .collect();
+    let frames: Vec<SO3> = (0..n)
+        .map(|i| SO3::exp(&Vector3::from_fn(|k, _| value(3 * i + k, 2.0))))
+        .collect();
+    let mut tangents: Vec<[f64; 6]> = (0..n)
+        .map(|i| std::array::from_fn(|k| value(6 * i + k, 1.0)))
+        .collect();
+    assert_framed_is_staged(&mean, &tangents, &frames);
+    tangents[4900][5] = 720.0; // s = e^720 times the mean's: the matrix overflows
+    assert_framed_is_staged(&mean, &tangents, &frames);
+}
+
+#[test]
+fn framed_mesh_names_length_mismatches() {
+    let mean = Power::<GT>::identity(3);
+    assert!(matches!(
+        FramedMesh::new(&mean, &[SO3::identity(); 2]),
+        Err(LieError::DimensionMismatch {
+            expected: 3,
+            found: 2,
+            ..
+        })
+    ));
+    let framed = FramedMesh::new(&mean, &[SO3::identity(); 3]).unwrap();
+    assert!(matches!(
+        framed.exp_matrices_into(&[0.0; 17], &mut Vec::new(), Backend::best()),
+        Err(LieError::DimensionMismatch {
             expected: 18,
             found: 17,
             ..

@@ -302,13 +302,18 @@ impl<G: LieGroup> Pga<G> {
         // the covariance.
         let relative_logs = RelativeLogs::new(&mean);
         let root_n = (n as f64).sqrt();
-        let mut total = 0.0;
-        let mut whitened = |i: usize, sample: &G, column: &mut [f64]| {
+        // A sample's column and its sum of squares.
+        let whiten = |sample: &G, column: &mut [f64]| {
             relative_logs.write(sample, column);
             for (c, s) in column.iter_mut().zip(&scale) {
                 *c = s * *c / root_n;
             }
-            let squares: f64 = column.iter().map(|c| c * c).sum();
+            column.iter().map(|c| c * c).sum::<f64>()
+        };
+        // The running sum in sample order, so that the first sample to
+        // overflow it is named whatever ran in parallel.
+        let mut total = 0.0;
+        let mut add_squares = |i: usize, squares: f64| {
             total += squares;
             if total.is_finite() {
                 Ok(())
@@ -323,16 +328,25 @@ impl<G: LieGroup> Pga<G> {
         // goes. The primal one streams it.
         let (decomposition, tangents, gram) = if d > n {
             let mut tangents = TangentBlocks::reserved(d, n, options.storage);
-            let mut column = vec![0.0; d];
+            // A few samples' columns made at once, in parallel (one at a
+            // time, this loop held the fits to one thread for half their
+            // time), then stored in order.
+            let mut columns: Vec<Vec<f64>> = Vec::new();
             samples.visit(true, d, |first, chunk| {
-                for (k, sample) in chunk.iter().enumerate() {
-                    let i = first + k;
-                    whitened(i, sample, &mut column)?;
-                    tangents.push_column(&column).map_err(|j| {
-                        StatsError::InvalidInput(format!(
-                            "sample {i}: tangent coordinate {j} is beyond the f32 range of the tangent storage"
-                        ))
-                    })?;
+                for (start, count) in split::pieces(chunk.len(), WHITENED_AT_ONCE) {
+                    let part = &chunk[start..start + count];
+                    columns.resize_with(count.max(columns.len()), || vec![0.0; d]);
+                    let jobs: Vec<(&G, &mut Vec<f64>)> = part.iter().zip(&mut columns).collect();
+                    let squares = split::map(jobs, |(sample, column)| whiten(sample, column));
+                    for (k, (squares, column)) in squares.into_iter().zip(&columns).enumerate() {
+                        let i = first + start + k;
+                        add_squares(i, squares)?;
+                        tangents.push_column(column).map_err(|j| {
+                            StatsError::InvalidInput(format!(
+                                "sample {i}: tangent coordinate {j} is beyond the f32 range of the tangent storage"
+                            ))
+                        })?;
+                    }
                 }
                 Ok(())
             })?;
@@ -343,7 +357,8 @@ impl<G: LieGroup> Pga<G> {
             let mut covariance = StreamedCovariance::new(d, n);
             samples.visit(false, d, |first, chunk| {
                 for (k, sample) in chunk.iter().enumerate() {
-                    whitened(first + k, sample, covariance.next_column())?;
+                    let squares = whiten(sample, covariance.next_column());
+                    add_squares(first + k, squares)?;
                 }
                 Ok(())
             })?;
@@ -812,6 +827,11 @@ pub struct PgaBatch<'a, G: LieGroup> {
 /// Elements per matrix product.
 const BLOCK: usize = 64;
 
+/// Samples whitened at once by a dual fit: enough to keep every thread busy,
+/// few enough that their columns (2 MB each for a body) stay a small part of
+/// the fit's memory.
+const WHITENED_AT_ONCE: usize = 8;
+
 impl<G: LieGroup> PgaBatch<'_, G> {
     /// The coefficients of each element.
     ///
@@ -959,55 +979,151 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         coefficients: &[&[G::Scalar]],
         mut use_block: impl FnMut(usize, &[&[G::Scalar]], Vec<G>) -> Result<(), E>,
     ) -> Result<(), E> {
+        self.synthesize_tangents(coefficients, |first, lists, tangents| {
+            let elements = split::try_map(tangents.to_vec(), |i, tangent| {
+                self.element(tangent, first + i)
+            })?;
+            use_block(first, lists, elements)
+        })
+    }
+
+    /// What [`PgaBatch::synthesize_blocks`] does before the exponential:
+    /// each block's tangents `x = sum_k a_k V_k` (column `i` for list
+    /// `first + i`, `f64` coordinates), handed to `use_block(first, lists,
+    /// tangents)`; [`PgaBatch::element`] of a column is its element. For
+    /// callers that go from the tangent straight to something else (a
+    /// mesh's matrices in one pass, say).
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] (converted into `E`) naming the list
+    /// with more coefficients than directions or a non-finite one, and
+    /// `use_block`'s first error; no later block is made.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use lie_groups::{GS, LieGroup};
+    /// use lie_stats::{Pga, PgaOptions, StatsError};
+    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let lists: [&[f64]; 2] = [&[0.5], &[]];
+    /// let batch = pga.batch();
+    /// batch.synthesize_tangents(&lists, |first, _, tangents| {
+    ///     for (i, x) in tangents.iter().enumerate() {
+    ///         let direct = pga.synthesize(lists[first + i])?;
+    ///         assert_relative_eq!(batch.element(x, first + i)?.scale(), direct.scale(), max_relative = 1e-15);
+    ///     }
+    ///     assert_eq!(tangents[1], [0.0]);
+    ///     Ok::<_, StatsError<GS>>(())
+    /// })?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn synthesize_tangents<E: From<StatsError<G>>>(
+        &self,
+        coefficients: &[&[G::Scalar]],
+        mut use_block: impl FnMut(usize, &[&[G::Scalar]], &[&[f64]]) -> Result<(), E>,
+    ) -> Result<(), E> {
         let directions = &self.matrices.directions;
-        let (d, k) = (directions.nrows(), directions.ncols());
+        let d = directions.nrows();
         // One buffer for every block's tangents (a fresh one per block would
         // be mapped and faulted in anew: 123 MB for a block of meshes).
         let mut tangents = Mat::<f64>::zeros(d, BLOCK.min(coefficients.len()));
-        let exps = MeanExps::new(&self.pga.mean);
         for (b, block) in coefficients.chunks(BLOCK).enumerate() {
+            self.check_coefficients(block, b * BLOCK)?;
             // Only the directions some list of the block uses enter the product.
             let used = block.iter().map(|c| c.len()).max().unwrap_or(0);
-            let mut a = Mat::<f64>::zeros(used, block.len());
-            for (i, c) in block.iter().enumerate() {
-                if c.len() > k {
-                    return Err(StatsError::InvalidInput(format!(
-                        "list {}: {} coefficients for {k} directions",
-                        b * BLOCK + i,
-                        c.len()
-                    ))
-                    .into());
-                }
-                for (j, v) in c.iter().enumerate() {
-                    if !v.is_finite() {
-                        return Err(StatsError::InvalidInput(format!(
-                            "list {}: coefficient {j} is not finite",
-                            b * BLOCK + i
-                        ))
-                        .into());
-                    }
-                    a[(j, i)] = v.as_f64();
-                }
-            }
+            let a = Mat::<f64>::from_fn(used, block.len(), |j, i| {
+                block[i].get(j).map_or(0.0, |v| v.as_f64())
+            });
             split::times_into(
                 tangents.as_mut().subcols_mut(0, block.len()),
                 directions.as_ref().subcols(0, used),
                 a.as_ref(),
             );
-            let columns: Vec<_> = tangents
-                .as_ref()
-                .subcols(0, block.len())
-                .col_iter()
-                .collect();
-            let elements = split::try_map(columns, |i, column| {
-                let mut tangent = G::Tangent::zeros(d);
-                for (t, &c) in tangent.as_mut_slice().iter_mut().zip(column.iter()) {
-                    *t = G::Scalar::constant(c);
-                }
-                synthesized(exps.element(&tangent), b * BLOCK + i)
-            })?;
-            use_block(b * BLOCK, block, elements)?;
+            let columns: Vec<&[f64]> = (0..block.len()).map(|i| tangents.col_as_slice(i)).collect();
+            use_block(b * BLOCK, block, &columns)?;
         }
         Ok(())
+    }
+
+    /// That every list holds at most as many coefficients as there are
+    /// directions, all finite, as the syntheses check them (list `i` is
+    /// number `first + i` in the error): for a caller that uses the lists
+    /// without synthesizing the elements (a linear model's meshes, say).
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] naming the first list that fails.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::GS;
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert!(pga.batch().check_coefficients(&[&[1.0], &[]], 0).is_ok());
+    /// let error = pga.batch().check_coefficients(&[&[1.0], &[f64::NAN]], 10).unwrap_err();
+    /// assert!(error.to_string().contains("list 11: coefficient 0 is not finite"));
+    /// assert!(pga.batch().check_coefficients(&[&[1.0, 2.0]], 0).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn check_coefficients(
+        &self,
+        coefficients: &[&[G::Scalar]],
+        first: usize,
+    ) -> Result<(), StatsError<G>> {
+        let k = self.matrices.directions.ncols();
+        for (i, c) in coefficients.iter().enumerate() {
+            if c.len() > k {
+                return Err(StatsError::InvalidInput(format!(
+                    "list {}: {} coefficients for {k} directions",
+                    first + i,
+                    c.len()
+                )));
+            }
+            if let Some(j) = c.iter().position(|v| !v.is_finite()) {
+                return Err(StatsError::InvalidInput(format!(
+                    "list {}: coefficient {j} is not finite",
+                    first + i
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The element `mu exp(x)` of a tangent that
+    /// [`PgaBatch::synthesize_tangents`] handed out for list `index`: what
+    /// [`PgaBatch::synthesize_blocks`] makes of it.
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] naming list `index` when `x` has the
+    /// wrong length or the element leaves the floating-point range.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::GS;
+    /// use lie_stats::{Pga, PgaOptions};
+    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert_eq!(pga.batch().element(&[0.0], 0)?, *pga.mean());
+    /// assert!(pga.batch().element(&[800.0], 3).unwrap_err().to_string().contains("list 3"));
+    /// assert!(pga.batch().element(&[0.0, 0.0], 0).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn element(&self, x: &[f64], index: usize) -> Result<G, StatsError<G>> {
+        let d = self.pga.mean.dim();
+        if x.len() != d {
+            return Err(StatsError::InvalidInput(format!(
+                "coefficient list {index}: a tangent of {} coordinates for dimension {d}",
+                x.len()
+            )));
+        }
+        let mut tangent = G::Tangent::zeros(d);
+        for (t, &c) in tangent.as_mut_slice().iter_mut().zip(x) {
+            *t = G::Scalar::constant(c);
+        }
+        synthesized(MeanExps::new(&self.pga.mean).element(&tangent), index)
     }
 }

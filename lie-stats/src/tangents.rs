@@ -67,6 +67,24 @@ impl Block {
     /// Calls `f` on consecutive row panels of the block, filled with all
     /// its `columns`, as f64 matrices (the block itself for f64; converted
     /// panels of `panel_rows`, one buffer reused, for f32).
+    /// Appends a column's rows (the first at `start` of the whole), the
+    /// first coordinate beyond f32's range of f32 storage as an error.
+    fn push(&mut self, start: usize, part: &[f64]) -> Result<(), usize> {
+        match &mut self.values {
+            Values::F64(v) => v.extend_from_slice(part),
+            Values::F32(v) => {
+                for (j, &c) in part.iter().enumerate() {
+                    let stored = c as f32;
+                    if !stored.is_finite() {
+                        return Err(start + j);
+                    }
+                    v.push(stored);
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn for_each_panel(
         &self,
         columns: usize,
@@ -133,24 +151,20 @@ impl TangentBlocks {
     /// the products need all of them). For f32 storage, the first
     /// coordinate beyond f32's range is returned as an error.
     pub(crate) fn push_column(&mut self, x: &[f64]) -> Result<(), usize> {
+        // The blocks in parallel: one at a time this copy (and the first
+        // touch of the blocks' pages) held the fits' threads back.
+        let mut parts = Vec::with_capacity(self.blocks.len());
         let mut start = 0;
         for block in &mut self.blocks {
-            let part = &x[start..start + block.rows];
-            match &mut block.values {
-                Values::F64(v) => v.extend_from_slice(part),
-                Values::F32(v) => {
-                    for (j, &c) in part.iter().enumerate() {
-                        let stored = c as f32;
-                        if !stored.is_finite() {
-                            return Err(start + j);
-                        }
-                        v.push(stored);
-                    }
-                }
-            }
-            start += block.rows;
+            let rows = block.rows;
+            parts.push((start, block));
+            start += rows;
         }
-        Ok(())
+        split::map(parts, |(start, block)| {
+            block.push(start, &x[start..start + block.rows])
+        })
+        .into_iter()
+        .collect()
     }
 
     /// The lower half of the Gram matrix `X^T X` (`n x n`), accumulated

@@ -6,7 +6,10 @@
 //! and tangents as a [`TangentBatch`]; `exp` and `log` then map whole
 //! registers of elements, and [`GtBatch::left_compose_log_into`] and
 //! [`GtBatch::compose_log_mesh_into`] form products and take their logs in
-//! one pass (the relative logs `log(mu^-1 p)` of statistics).
+//! one pass (the relative logs `log(mu^-1 p)` of statistics);
+//! [`FramedMesh::exp_matrices_into`] goes the other way, from tangents to
+//! the matrices of `mu exp(x)` in each element's frame (a shape model's
+//! synthesis).
 //! [`Backend::best`] picks AVX-512 or AVX2 (with FMA) when the processor has
 //! them (a binary needs no `-C target-cpu`), and the scalar closed forms
 //! otherwise.
@@ -40,6 +43,7 @@
 
 mod dispatch;
 mod elementary;
+mod framed;
 mod gt;
 mod lanes;
 mod scaling;
@@ -47,4 +51,5 @@ mod so3;
 mod storage;
 
 pub use dispatch::Backend;
+pub use framed::FramedMesh;
 pub use storage::{GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch, exp_mesh, log_mesh};

@@ -190,12 +190,12 @@ impl<const D: usize> TangentBatch<D> {
         (i < self.len()).then(|| SVector::from_fn(|k, _| self.columns[k][i]))
     }
 
-    fn columns(&self) -> [&[f64]; D] {
+    pub(crate) fn columns(&self) -> [&[f64]; D] {
         self.columns.each_ref().map(Vec::as_slice)
     }
 
     /// The columns, resized to `len` for writing.
-    fn columns_mut(&mut self, len: usize) -> [&mut [f64]; D] {
+    pub(crate) fn columns_mut(&mut self, len: usize) -> [&mut [f64]; D] {
         self.columns.each_mut().map(|c| {
             c.resize(len, 0.0);
             c.as_mut_slice()
@@ -294,6 +294,11 @@ impl So3Batch {
     /// ```
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
+    }
+
+    /// The nine entry columns, row by row.
+    pub(crate) fn columns(&self) -> [&[f64]; 9] {
+        self.entries.columns()
     }
 
     /// Entry `(row, col)` of every rotation matrix.
@@ -819,7 +824,7 @@ impl GtBatch {
     }
 
     /// The twelve columns: the rotation entries row by row, `U`, `V`, `s`.
-    fn columns(&self) -> [&[f64]; 12] {
+    pub(crate) fn columns(&self) -> [&[f64]; 12] {
         let [r00, r01, r02, r10, r11, r12, r20, r21, r22] = self.rotation.entries.columns();
         let [u, v] = self.affine.entries.columns();
         let [s] = self.scale.entries.columns();
@@ -1091,7 +1096,7 @@ const PARALLEL_MESH: usize = 4096;
 
 /// Elements per block of [`exp_mesh`] and [`log_mesh`]: the block's 18
 /// columns (36 KiB) stay in the L1 cache between the conversions and the kernel.
-const MESH_BLOCK: usize = 256;
+pub(crate) const MESH_BLOCK: usize = 256;
 
 /// `Power::<GT>::exp(x)` through the batch kernels on [`Backend::best`], block
 /// by block (each converted to struct-of-arrays storage and back in cache).

@@ -15,10 +15,11 @@ pub use encoder::{EncodedMeshes, MeshEncoder};
 pub use error::ModelError;
 pub use paths::{GeodesicPath, geodesic_distance, interpolate_meshes};
 
-use crate::parallel::try_map_each;
+use crate::parallel::{try_map_each, try_map_indices};
 use crate::{Mesh, Reconstructor};
 use encoder::vector_matrices;
-use lie_groups::{GT, Metric, Power, Rn};
+use lie_groups::batch::FramedMesh;
+use lie_groups::{GT, Metric, Power, Rn, SO3};
 use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, TangentStorage};
 use nalgebra::Matrix3;
 
@@ -761,14 +762,7 @@ impl ShapeModel {
         coefficients: &[&[f64]],
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
-        let linear = match self.linear.get() {
-            Some(linear) => linear,
-            None => {
-                let built = linear::LinearMeshes::new(self, pca)?;
-                self.linear.get_or_init(|| built)
-            }
-        };
-        let template = self.template();
+        let linear = self.linear_meshes(pca)?;
         let mut out = Vec::with_capacity(coefficients.len());
         let mut vertices = faer::Mat::<f64>::zeros(0, 0);
         let made = pca
@@ -778,20 +772,67 @@ impl ShapeModel {
                 let vertices = &vertices;
                 out.extend(try_map_each(&elements, |i, g| {
                     let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
-                    let column = vertices.col_as_slice(i);
-                    let points = column
-                        .chunks_exact(3)
-                        .map(|p| nalgebra::Vector3::new(p[0], p[1], p[2]))
-                        .collect();
-                    let mesh = template
-                        .with_vertices(points)
-                        .map_err(|e| Failure::Model(e.into()))?;
+                    let mesh = self.vertex_mesh(vertices, i).map_err(Failure::Model)?;
                     measure(first + i, &matrices, mesh).map_err(Failure::Use)
                 })?);
                 Ok(())
             });
         made.map_err(Failure::into_error)?;
         Ok(out)
+    }
+
+    /// [`ShapeModel::synthesize_many_with`] for a measure that needs no
+    /// matrices: a Euclidean model's meshes then come from its vertex fields
+    /// alone, with no element synthesized (a third of the work of a
+    /// held-out Table 1 cell's). The same meshes, bit for bit.
+    ///
+    /// # Errors
+    /// As [`ShapeModel::synthesize_many_with`].
+    pub(crate) fn synthesize_meshes_with<R: Send, E: From<ModelError> + Send>(
+        &self,
+        coefficients: &[&[f64]],
+        measure: impl Fn(usize, Mesh) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E> {
+        let ModelStatistics::Euclidean(pca) = &self.statistics else {
+            return self.synthesize_many_with(coefficients, |i, _, mesh| measure(i, mesh));
+        };
+        let linear = self.linear_meshes(pca)?;
+        let batch = pca.batch();
+        let mut out = Vec::with_capacity(coefficients.len());
+        let mut vertices = faer::Mat::<f64>::zeros(0, 0);
+        for (b, lists) in coefficients.chunks(BATCH).enumerate() {
+            let first = b * BATCH;
+            batch
+                .check_coefficients(lists, first)
+                .map_err(|e| E::from(e.into()))?;
+            linear.vertices_into(lists, &mut vertices);
+            let vertices = &vertices;
+            out.extend(try_map_indices(lists.len(), |i| {
+                measure(first + i, self.vertex_mesh(vertices, i)?)
+            })?);
+        }
+        Ok(out)
+    }
+
+    /// The Euclidean model's vertex fields, made on first use.
+    fn linear_meshes(&self, pca: &Pga<Rn>) -> Result<&linear::LinearMeshes, ModelError> {
+        Ok(match self.linear.get() {
+            Some(linear) => linear,
+            None => {
+                let built = linear::LinearMeshes::new(self, pca)?;
+                self.linear.get_or_init(|| built)
+            }
+        })
+    }
+
+    /// The mesh of column `i` of [`linear::LinearMeshes::vertices_into`]'s output.
+    fn vertex_mesh(&self, vertices: &faer::Mat<f64>, i: usize) -> Result<Mesh, ModelError> {
+        let points = vertices
+            .col_as_slice(i)
+            .chunks_exact(3)
+            .map(|p| nalgebra::Vector3::new(p[0], p[1], p[2]))
+            .collect();
+        Ok(self.template().with_vertices(points)?)
     }
 
     /// The meshes of many coefficient lists (batched by matrix products, as
@@ -809,32 +850,92 @@ impl ShapeModel {
     ) -> Result<Vec<R>, E> {
         let side = crate::reconstruction::SIDE_BY_SIDE;
         let mut out = Vec::with_capacity(coefficients.len());
-        let made = with_statistics!(&self.statistics, p => {
-            p.batch().synthesize_blocks(coefficients, |first, _, elements| {
-                let groups: Vec<&[_]> = elements.chunks(side).collect();
-                let measured = try_map_each(&groups, |g, group| {
-                    let start = first + g * side;
-                    let mut matrices = Vec::with_capacity(group.len());
-                    for (k, element) in group.iter().enumerate() {
-                        let mut q = element.matrices(&self.encoder).map_err(Failure::Model)?;
-                        adjust(start + k, &mut q).map_err(Failure::Use)?;
-                        matrices.push(q);
-                    }
-                    let lists: Vec<&[Matrix3<f64>]> = matrices.iter().map(|q| &q[..]).collect();
-                    let meshes = self.reconstructor.reconstruct_many(&lists);
-                    let mut results = Vec::with_capacity(group.len());
-                    for (k, (mesh, q)) in meshes.into_iter().zip(&matrices).enumerate() {
-                        let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
-                        results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
-                    }
-                    Ok::<_, Failure<E>>(results)
-                })?;
-                out.extend(measured.into_iter().flatten());
-                Ok(())
-            })
-        });
+        // List `start + k`'s matrices, changed by `adjust`; then the group's
+        // meshes, reconstructed side by side and measured.
+        let adjusted = |start: usize, k: usize, mut q: Vec<Matrix3<f64>>| {
+            adjust(start + k, &mut q).map_err(Failure::Use)?;
+            Ok::<_, Failure<E>>(q)
+        };
+        let rebuilt = |start: usize, matrices: Vec<Vec<Matrix3<f64>>>| {
+            let lists: Vec<&[Matrix3<f64>]> = matrices.iter().map(|q| &q[..]).collect();
+            let meshes = self.reconstructor.reconstruct_many(&lists);
+            let mut results = Vec::with_capacity(matrices.len());
+            for (k, (mesh, q)) in meshes.into_iter().zip(&matrices).enumerate() {
+                let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
+                results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
+            }
+            Ok::<_, Failure<E>>(results)
+        };
+        let made = match &self.statistics {
+            // From each tangent straight to the triangles' matrices (one
+            // kernel pass: no mesh of elements between); a list whose
+            // element leaves the range takes the staged path, which names
+            // what failed as a single synthesis does.
+            ModelStatistics::Lie(p) => {
+                let batch = p.batch();
+                let framed = self.framed_mean(p).map_err(E::from)?;
+                let backend = lie_groups::batch::Backend::best();
+                batch.synthesize_tangents(coefficients, |first, _, tangents| {
+                    let groups: Vec<&[&[f64]]> = tangents.chunks(side).collect();
+                    let measured = try_map_each(&groups, |g, group| {
+                        let start = first + g * side;
+                        let mut matrices = Vec::with_capacity(group.len());
+                        for (k, x) in group.iter().enumerate() {
+                            let mut q = Vec::new();
+                            if framed.exp_matrices_into(x, &mut q, backend).is_err() {
+                                q = batch
+                                    .element(x, start + k)?
+                                    .matrices(&self.encoder)
+                                    .map_err(Failure::Model)?;
+                            }
+                            matrices.push(adjusted(start, k, q)?);
+                        }
+                        rebuilt(start, matrices)
+                    })?;
+                    out.extend(measured.into_iter().flatten());
+                    Ok(())
+                })
+            }
+            ModelStatistics::Euclidean(p) => {
+                p.batch()
+                    .synthesize_blocks(coefficients, |first, _, elements| {
+                        let groups: Vec<&[_]> = elements.chunks(side).collect();
+                        let measured = try_map_each(&groups, |g, group| {
+                            let start = first + g * side;
+                            let mut matrices = Vec::with_capacity(group.len());
+                            for (k, element) in group.iter().enumerate() {
+                                let q = element.matrices(&self.encoder).map_err(Failure::Model)?;
+                                matrices.push(adjusted(start, k, q)?);
+                            }
+                            rebuilt(start, matrices)
+                        })?;
+                        out.extend(measured.into_iter().flatten());
+                        Ok(())
+                    })
+            }
+        };
         made.map_err(Failure::into_error)?;
         Ok(out)
+    }
+
+    /// The Lie model's mean with each triangle's canonical frame, for
+    /// synthesis in one pass (`lie_groups::batch::FramedMesh`).
+    fn framed_mean(&self, pga: &Pga<Power<GT>>) -> Result<FramedMesh, ModelError> {
+        let frames: Vec<SO3> = self
+            .encoder
+            .deformation()
+            .canonical()
+            .iter()
+            .map(|c| SO3::from_matrix_unchecked(*c.rotation()))
+            .collect();
+        // The one failure: the sizes, named as decoding names them.
+        FramedMesh::new(pga.mean(), &frames).map_err(|_| {
+            ModelError::Decode(crate::DeformationError::SizeMismatch {
+                what: "deformation factors (one per template triangle)",
+                expected: frames.len(),
+                found: pga.mean().len(),
+            })
+        })
     }
 
     /// A mesh rebuilt from its first `k` coefficients.

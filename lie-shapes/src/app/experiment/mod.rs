@@ -489,37 +489,52 @@ pub(crate) fn run_timed(
         if let Some(v) = variance {
             variances.push((encoding, v));
         }
-        // Every cell (k, split) in one synthesis, k by k (one tangent
-        // buffer for all, and each block of lists uses about one k's
-        // directions): list `j` is mesh `lists[j].2`'s first `ks[lists[j].0]`
-        // coefficients, reconstructed and measured against the original (mean
-        // edge error in mm) and, for held-out meshes, checked for triangles
-        // that flip orientation (det Q <= 0 or a reversed normal) from the
-        // same synthesized matrices.
-        let mut lists: Vec<(usize, usize, usize)> = Vec::new();
-        for c in 0..ks.len() {
-            for (s, split) in splits.iter().enumerate() {
-                lists.extend(split.iter().map(|&i| (c, s, i)));
-            }
-        }
-        let prefixes: Vec<&[f64]> = lists
+        // Every cell (k, split) of a split in one synthesis, k by k (one
+        // tangent buffer for all, and each block of lists uses about one
+        // k's directions): list `j` of split `s` is mesh `lists[s][j].1`'s
+        // first `ks[lists[s][j].0]` coefficients, reconstructed and measured
+        // against the original (mean edge error in mm). Held-out meshes are
+        // also checked for triangles that flip orientation (det Q <= 0 or a
+        // reversed normal) from the same synthesized matrices; training
+        // meshes need no matrices (a linear model then makes none).
+        let lists: Vec<Vec<(usize, usize)>> = splits
             .iter()
-            .map(|&(c, _, i)| &coefficients[i][..ks[c]])
+            .map(|split| {
+                (0..ks.len())
+                    .flat_map(|c| split.iter().map(move |&i| (c, i)))
+                    .collect()
+            })
             .collect();
-        let progress = bar(lists.len(), &format!("Table 1 of {name}"));
-        let per_list = model.synthesize_many_with(&prefixes, |j, q, mesh| {
-            let (_, split, i) = lists[j];
-            let original = &meshes[i];
-            let flips = if split == 1 {
-                let flips = super::orientation_flips(original, &mesh, Some(q))?;
-                (flips.flipped, flips.triangles)
-            } else {
-                (0, 0)
-            };
+        let prefixes = |lists: &[(usize, usize)]| -> Vec<&[f64]> {
+            lists
+                .iter()
+                .map(|&(c, i)| &coefficients[i][..ks[c]])
+                .collect()
+        };
+        let progress = bar(
+            lists[0].len() + lists[1].len(),
+            &format!("Table 1 of {name}"),
+        );
+        let train_errors = model.synthesize_meshes_with(&prefixes(&lists[0]), |j, mesh| {
+            let error = rms_edge_error_on(&edges, &mesh, &meshes[lists[0][j].1])?;
+            progress.inc(1);
+            Ok::<_, ExperimentError>((error, (0, 0)))
+        })?;
+        let test_errors = model.synthesize_many_with(&prefixes(&lists[1]), |j, q, mesh| {
+            let original = &meshes[lists[1][j].1];
+            let flips = super::orientation_flips(original, &mesh, Some(q))?;
             let error = rms_edge_error_on(&edges, &mesh, original)?;
             progress.inc(1);
-            Ok::<_, ExperimentError>((error, flips))
+            Ok::<_, ExperimentError>((error, (flips.flipped, flips.triangles)))
         })?;
+        // Back in the order (k, split, mesh).
+        let (n0, n1) = (splits[0].len(), splits[1].len());
+        let per_list: Vec<(f64, Flips)> = (0..ks.len())
+            .flat_map(|c| {
+                let train = train_errors[c * n0..(c + 1) * n0].iter();
+                train.chain(&test_errors[c * n1..(c + 1) * n1]).copied()
+            })
+            .collect();
         let mut rows = Vec::with_capacity(ks.len());
         let mut flips = Vec::with_capacity(ks.len());
         // Both splits hold at least one mesh (`check_options`).
