@@ -3,54 +3,15 @@
 //! held encodings (bit for bit for the Lie encoding, to rounding for the
 //! Euclidean ones), every encoding shown once, errors naming the mesh.
 
-use lie_groups::testing::SplitMix64;
+mod common;
+
+use common::{grid, warps};
 use lie_shapes::{
     EncodedMeshes, Encoding, Mesh, MeshEncoder, ModelError, ModelOptions, ModelStatistics,
     ShapeModel,
 };
 use lie_stats::{ComponentCount, StatsError};
 use nalgebra::Vector3;
-
-/// A bumpy `side x side` grid: `2 (side - 1)^2` triangles (4,050 for 46,
-/// so that the Lie mean runs in two blocks of triangles, 2,048 and 2,002).
-fn grid(side: usize) -> Mesh {
-    let vertices = (0..side * side)
-        .map(|k| {
-            let (x, y) = ((k % side) as f64 * 0.1, (k / side) as f64 * 0.1);
-            Vector3::new(x, y, 0.1 * (3.0 * x).sin() * (2.0 * y).cos())
-        })
-        .collect();
-    let mut triangles = Vec::new();
-    for r in 0..side - 1 {
-        for c in 0..side - 1 {
-            let v = (r * side + c) as u32;
-            let s = side as u32;
-            triangles.push([v, v + 1, v + s]);
-            triangles.push([v + 1, v + s + 1, v + s]);
-        }
-    }
-    Mesh::new(vertices, triangles).expect("a valid grid")
-}
-
-/// `n` smooth warps of `template` (bend, stretch, twist) with small noise.
-fn warps(template: &Mesh, n: usize) -> Vec<Mesh> {
-    let mut numbers = SplitMix64(7);
-    (0..n)
-        .map(|k| {
-            let a = 0.2 + k as f64 / n as f64;
-            let vertices = template
-                .vertices()
-                .iter()
-                .map(|p| {
-                    let twist = nalgebra::Rotation3::from_euler_angles(0.3 * a * p.y, 0.0, 0.2 * a);
-                    let noise = Vector3::from_fn(|_, _| 0.002 * numbers.next_signed());
-                    twist * Vector3::new(p.x * (1.0 + a), p.y, p.z + 0.2 * a * p.x * p.x) + noise
-                })
-                .collect();
-            template.with_vertices(vertices).expect("finite warp")
-        })
-        .collect()
-}
 
 /// A model and its training meshes' coefficients.
 type Fitted = (ShapeModel, Vec<Vec<f64>>);

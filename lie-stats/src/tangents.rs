@@ -362,6 +362,10 @@ mod tests {
         let mut column = vec![1.0; 6];
         column[5] = 1e39;
         assert_eq!(blocks().push_column(&column), Err(5));
+        // Both blocks (filled in parallel) hold one: the first is named.
+        column[1] = -1e39;
+        assert_eq!(blocks().push_column(&column), Err(1));
+        column[1] = 1.0;
         column[5] = 3e38;
         assert_eq!(blocks().push_column(&column), Ok(()));
     }

@@ -983,3 +983,70 @@ impl ShapeModel {
         interpolate_meshes(self.encoder.deformation(), &self.reconstructor, a, b, ts)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    /// A tetrahedron stretched, sheared and turned by `a`.
+    fn tetrahedra() -> (Mesh, Vec<Mesh>) {
+        let template = Mesh::new(
+            vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
+            vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        )
+        .unwrap();
+        let meshes = (0..8)
+            .map(|i| {
+                let a = i as f64 / 8.0;
+                let r = nalgebra::Rotation3::from_euler_angles(0.3 * a, -0.2 * a, 0.1);
+                let vertices = template.vertices().iter();
+                let moved = vertices.map(|v| r * Vector3::new(v.x * (1.0 + a), v.y + a * v.z, v.z));
+                template.with_vertices(moved.collect()).unwrap()
+            })
+            .collect();
+        (template, meshes)
+    }
+
+    /// Meshes made without matrices are those made with them, bit for bit,
+    /// for both kinds of model; a bad list is named as synthesis names it.
+    #[test]
+    fn meshes_without_matrices_are_the_meshes_with_them() {
+        let (template, meshes) = tetrahedra();
+        for encoding in [Encoding::LieMatrices, Encoding::Lie] {
+            let model = ShapeModel::fit(&template, &meshes, encoding, ComponentCount::All).unwrap();
+            let k = model.component_count();
+            let lists: Vec<Vec<f64>> = (0..70)
+                .map(|i| {
+                    (0..i % (k + 1))
+                        .map(|j| 0.1 * (i + j) as f64 - 2.0)
+                        .collect()
+                })
+                .collect();
+            let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
+            let vertices = |mesh: Mesh| -> Vec<u64> {
+                let coordinates = mesh.vertices().iter().flat_map(|v| v.iter().copied());
+                coordinates.map(f64::to_bits).collect()
+            };
+            let with = model
+                .synthesize_many_with(&slices, |i, _, mesh| {
+                    Ok::<_, ModelError>((i, vertices(mesh)))
+                })
+                .unwrap();
+            let without = model
+                .synthesize_meshes_with(&slices, |i, mesh| Ok::<_, ModelError>((i, vertices(mesh))))
+                .unwrap();
+            assert_eq!(with, without, "{encoding:?}");
+            let mut bad = slices.clone();
+            let too_long = vec![0.0; k + 1];
+            bad[65] = &too_long;
+            let named = |result: Result<Vec<()>, ModelError>| result.unwrap_err().to_string();
+            let expected = named(model.synthesize_many_with(&bad, |_, _, _| Ok(())));
+            assert!(expected.contains("list 65"), "{expected}");
+            assert_eq!(
+                named(model.synthesize_meshes_with(&bad, |_, _| Ok(()))),
+                expected
+            );
+        }
+    }
+}
