@@ -158,13 +158,21 @@ impl FramedMesh {
                 &FramedExp,
             );
             let r = results.columns();
-            #[allow(clippy::needless_range_loop)] // eleven columns at one index
-            for i in 0..range.len() {
-                let q = Matrix3::new(
+            let done = out.len();
+            out.extend((0..range.len()).map(|i| {
+                Matrix3::new(
                     r[0][i], r[1][i], r[2][i], r[3][i], r[4][i], r[5][i], r[6][i], r[7][i], r[8][i],
-                );
-                check_product(&q, r[9][i], r[10][i]).map_err(|e| e.in_factor(range.start + i))?;
-                out.push(q);
+                )
+            }));
+            for (i, q) in out[done..].iter().enumerate() {
+                // A finite sum has finite terms: one test in the common case.
+                let (v, s) = (r[9][i], r[10][i]);
+                if !(v > 0.0 && s > 0.0 && q.iter().sum::<f64>().is_finite())
+                    && let Err(e) = check_product(q, v, s)
+                {
+                    out.truncate(done + i);
+                    return Err(e.in_factor(range.start + i));
+                }
             }
         }
         Ok(())
