@@ -11,7 +11,6 @@ use lie_shapes::{
     ShapeModel,
 };
 use lie_stats::{ComponentCount, StatsError};
-use nalgebra::Vector3;
 
 /// A model and its training meshes' coefficients.
 type Fitted = (ShapeModel, Vec<Vec<f64>>);
