@@ -701,12 +701,13 @@ impl ShapeModel {
     }
 
     /// The meshes of many coefficient lists (batched: [`ShapeModel::synthesize`]
-    /// of each), reconstructed in parallel.
+    /// of each), reconstructed in parallel; a Euclidean model's from its vertex
+    /// fields, with no element made.
     ///
     /// # Errors
     /// As [`ShapeModel::synthesize`].
     pub fn synthesize_many(&self, coefficients: &[&[f64]]) -> Result<Vec<Mesh>, ModelError> {
-        self.synthesize_many_with(coefficients, |_, _, mesh| Ok::<_, ModelError>(mesh))
+        self.synthesize_meshes_with(coefficients, |_, mesh| Ok::<_, ModelError>(mesh))
     }
 
     /// [`ShapeModel::synthesize_many`], handing each mesh to `measure` with
