@@ -136,6 +136,9 @@ fn scene() -> &'static Path {
         // SAFETY: the setup runs once, before any other thread of this process
         // reads the environment.
         unsafe { std::env::remove_var("LIE_SHAPES_DATA") };
+        // Outputs a command writes by default (`lie-bodies-out`, say) land
+        // here too, not in the folder the fuzzer was started from.
+        std::env::set_current_dir(&dir).unwrap();
         let at = |name: &str| dir.join(name).to_string_lossy().into_owned();
         run(
             [

@@ -507,6 +507,31 @@ fn factored_models_of_turned_bodies_are_the_models_of_the_unturned_ones() {
             let rebuilt = model.reconstruct(&posed[k], &poses[k], c.len()).unwrap();
             assert!(rms_edge_error(&rebuilt, &posed[k]).unwrap() < 1e-8 * body.size());
         }
+        // Batched synthesis (the shape model's tangents in one product,
+        // meshes four side by side, each in its own pose) is the single
+        // synthesis of each list: they differ only in the order of the
+        // coefficient sums, a few eps relative, which the exponential and the
+        // solve carry over with no growth worth 1e-11 of the body's size.
+        let lists: Vec<Vec<f64>> = (0..5)
+            .map(|k| model.project(&posed[k], &poses[k]).unwrap())
+            .collect();
+        let slices: Vec<&[f64]> = (0..7)
+            .map(|i| &lists[i % 5][..i.min(lists[0].len())])
+            .collect();
+        let into: Vec<&TrianglePose> = (0..7).map(|i| &poses[(i + 1) % 5]).collect();
+        let batched = model
+            .synthesize_many_with(&slices, &into, |i, mesh| Ok::<_, FactoringError>((i, mesh)))
+            .unwrap();
+        assert_eq!(batched.len(), slices.len());
+        for (i, (index, mesh)) in batched.iter().enumerate() {
+            assert_eq!(*index, i);
+            let one = model.synthesize(slices[i], into[i]).unwrap();
+            let error = rms_edge_error(mesh, &one).unwrap();
+            assert!(
+                error < 1e-11 * body.size(),
+                "{factored:?} list {i}: {error}"
+            );
+        }
     }
 }
 

@@ -849,25 +849,7 @@ impl ShapeModel {
         adjust: impl Fn(usize, &mut [Matrix3<f64>]) -> Result<(), E> + Sync + Send,
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
-        let side = crate::reconstruction::SIDE_BY_SIDE;
-        let mut out = Vec::with_capacity(coefficients.len());
-        // List `start + k`'s matrices, changed by `adjust`; then the group's
-        // meshes, reconstructed side by side and measured.
-        let adjusted = |start: usize, k: usize, mut q: Vec<Matrix3<f64>>| {
-            adjust(start + k, &mut q).map_err(Failure::Use)?;
-            Ok::<_, Failure<E>>(q)
-        };
-        let rebuilt = |start: usize, matrices: Vec<Vec<Matrix3<f64>>>| {
-            let lists: Vec<&[Matrix3<f64>]> = matrices.iter().map(|q| &q[..]).collect();
-            let meshes = self.reconstructor.reconstruct_many(&lists);
-            let mut results = Vec::with_capacity(matrices.len());
-            for (k, (mesh, q)) in meshes.into_iter().zip(&matrices).enumerate() {
-                let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
-                results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
-            }
-            Ok::<_, Failure<E>>(results)
-        };
-        let made = match &self.statistics {
+        match &self.statistics {
             // From each tangent straight to the triangles' matrices (one
             // kernel pass: no mesh of elements between); a list whose
             // element leaves the range takes the staged path, which names
@@ -876,45 +858,72 @@ impl ShapeModel {
                 let batch = p.batch();
                 let framed = self.framed_mean(p).map_err(E::from)?;
                 let backend = lie_groups::batch::Backend::best();
-                batch.synthesize_tangents(coefficients, |first, _, tangents| {
-                    let groups: Vec<&[&[f64]]> = tangents.chunks(side).collect();
-                    let measured = try_map_each(&groups, |g, group| {
-                        let start = first + g * side;
-                        let mut matrices = Vec::with_capacity(group.len());
-                        for (k, x) in group.iter().enumerate() {
-                            let mut q = Vec::new();
-                            if framed.exp_matrices_into(x, &mut q, backend).is_err() {
-                                q = batch
-                                    .element(x, start + k)?
-                                    .matrices(&self.encoder)
-                                    .map_err(Failure::Model)?;
-                            }
-                            matrices.push(adjusted(start, k, q)?);
-                        }
-                        rebuilt(start, matrices)
-                    })?;
-                    out.extend(measured.into_iter().flatten());
-                    Ok(())
-                })
+                let matrices = |index: usize, x: &[f64]| {
+                    let mut q = Vec::new();
+                    if framed.exp_matrices_into(x, &mut q, backend).is_err() {
+                        q = batch
+                            .element(x, index)?
+                            .matrices(&self.encoder)
+                            .map_err(Failure::Model)?;
+                    }
+                    Ok(q)
+                };
+                self.meshes_from_tangents(&batch, coefficients, matrices, adjust, measure)
             }
             ModelStatistics::Euclidean(p) => {
-                p.batch()
-                    .synthesize_blocks(coefficients, |first, _, elements| {
-                        let groups: Vec<&[_]> = elements.chunks(side).collect();
-                        let measured = try_map_each(&groups, |g, group| {
-                            let start = first + g * side;
-                            let mut matrices = Vec::with_capacity(group.len());
-                            for (k, element) in group.iter().enumerate() {
-                                let q = element.matrices(&self.encoder).map_err(Failure::Model)?;
-                                matrices.push(adjusted(start, k, q)?);
-                            }
-                            rebuilt(start, matrices)
-                        })?;
-                        out.extend(measured.into_iter().flatten());
-                        Ok(())
-                    })
+                let batch = p.batch();
+                let matrices = |index: usize, x: &[f64]| {
+                    batch
+                        .element(x, index)?
+                        .matrices(&self.encoder)
+                        .map_err(Failure::Model)
+                };
+                self.meshes_from_tangents(&batch, coefficients, matrices, adjust, measure)
             }
-        };
+        }
+    }
+
+    /// [`ShapeModel::meshes_many_with`] once each tangent has its way to
+    /// the triangles' matrices (`matrices(index, tangent)`): block by block,
+    /// groups of [`crate::reconstruction::SIDE_BY_SIDE`] lists in parallel,
+    /// each list's matrices adjusted, the group reconstructed side by side
+    /// and each mesh measured.
+    fn meshes_from_tangents<G, R: Send, E: From<ModelError> + Send>(
+        &self,
+        batch: &lie_stats::PgaBatch<'_, G>,
+        coefficients: &[&[f64]],
+        matrices: impl Fn(usize, &[f64]) -> Result<Vec<Matrix3<f64>>, Failure<E>> + Sync + Send,
+        adjust: impl Fn(usize, &mut [Matrix3<f64>]) -> Result<(), E> + Sync + Send,
+        measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
+    ) -> Result<Vec<R>, E>
+    where
+        G: ModelSpace,
+        ModelError: From<lie_stats::StatsError<G>>,
+    {
+        let side = crate::reconstruction::SIDE_BY_SIDE;
+        let mut out = Vec::with_capacity(coefficients.len());
+        let made = batch.synthesize_tangents(coefficients, |first, _, tangents| {
+            let groups: Vec<&[&[f64]]> = tangents.chunks(side).collect();
+            let measured = try_map_each(&groups, |g, group| {
+                let start = first + g * side;
+                let mut lists = Vec::with_capacity(group.len());
+                for (k, x) in group.iter().enumerate() {
+                    let mut q = matrices(start + k, x)?;
+                    adjust(start + k, &mut q).map_err(Failure::Use)?;
+                    lists.push(q);
+                }
+                let views: Vec<&[Matrix3<f64>]> = lists.iter().map(|q| &q[..]).collect();
+                let meshes = self.reconstructor.reconstruct_many(&views);
+                let mut results = Vec::with_capacity(lists.len());
+                for (k, (mesh, q)) in meshes.into_iter().zip(&lists).enumerate() {
+                    let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
+                    results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
+                }
+                Ok::<_, Failure<E>>(results)
+            })?;
+            out.extend(measured.into_iter().flatten());
+            Ok(())
+        });
         made.map_err(Failure::into_error)?;
         Ok(out)
     }
