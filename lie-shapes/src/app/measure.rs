@@ -168,16 +168,20 @@ fn slice_loop(mesh: &Mesh, landmark: u32, stature: f64) -> Vec<Vector2<f64>> {
     let mut links: Vec<(u64, u64)> = Vec::new();
     let key = |a: u32, b: u32| (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
     for &[a, b, c] in mesh.triangles() {
-        let mut crossing = Vec::with_capacity(2);
+        // On the stack: with a heap buffer per triangle, malloc and free
+        // were about 40% of the measurements stage in a profile.
+        let mut crossing = [0u64; 3];
+        let mut crossings = 0;
         for (i, j) in [(a, b), (b, c), (c, a)] {
             let (p, q) = (v[i as usize], v[j as usize]);
             if (p.y - height) * (q.y - height) < 0.0 {
                 let t = (height - p.y) / (q.y - p.y);
                 points.push((key(i, j), p + (q - p) * t));
-                crossing.push(key(i, j));
+                crossing[crossings] = key(i, j);
+                crossings += 1;
             }
         }
-        if crossing.len() == 2 {
+        if crossings == 2 {
             links.push((crossing[0], crossing[1]));
         }
     }
