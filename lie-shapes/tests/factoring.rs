@@ -490,6 +490,7 @@ fn factored_models_of_turned_bodies_are_the_models_of_the_unturned_ones() {
             );
         }
         let scale = theirs[0].sqrt();
+        let mut lists: Vec<Vec<f64>> = Vec::new();
         for k in 0..5 {
             let c = model.project(&posed[k], &poses[k]).unwrap();
             let d = reference.project(&shapes[k]).unwrap();
@@ -506,15 +507,15 @@ fn factored_models_of_turned_bodies_are_the_models_of_the_unturned_ones() {
             assert!(rms_edge_error(&transferred, &truth).unwrap() < 1e-8 * body.size());
             let rebuilt = model.reconstruct(&posed[k], &poses[k], c.len()).unwrap();
             assert!(rms_edge_error(&rebuilt, &posed[k]).unwrap() < 1e-8 * body.size());
+            lists.push(c);
         }
         // Batched synthesis (the shape model's tangents in one product,
         // meshes four side by side, each in its own pose) is the single
         // synthesis of each list: they differ only in the order of the
-        // coefficient sums, a few eps relative, which the exponential and the
-        // solve carry over with no growth worth 1e-11 of the body's size.
-        let lists: Vec<Vec<f64>> = (0..5)
-            .map(|k| model.project(&posed[k], &poses[k]).unwrap())
-            .collect();
+        // coefficient sums (at most 4 terms), a few eps relative, which the
+        // exponential and the solve carry over: seen under 1e-16 of the
+        // body's size, so 1e-13 leaves the solve's conditioning a factor of
+        // 1000 (a wrong pose is off by 5e-3 of it).
         let slices: Vec<&[f64]> = (0..7)
             .map(|i| &lists[i % 5][..i.min(lists[0].len())])
             .collect();
@@ -528,7 +529,7 @@ fn factored_models_of_turned_bodies_are_the_models_of_the_unturned_ones() {
             let one = model.synthesize(slices[i], into[i]).unwrap();
             let error = rms_edge_error(mesh, &one).unwrap();
             assert!(
-                error < 1e-11 * body.size(),
+                error < 1e-13 * body.size(),
                 "{factored:?} list {i}: {error}"
             );
         }

@@ -858,41 +858,29 @@ impl ShapeModel {
                 let batch = p.batch();
                 let framed = self.framed_mean(p).map_err(E::from)?;
                 let backend = lie_groups::batch::Backend::best();
-                let matrices = |index: usize, x: &[f64]| {
-                    let mut q = Vec::new();
-                    if framed.exp_matrices_into(x, &mut q, backend).is_err() {
-                        q = batch
-                            .element(x, index)?
-                            .matrices(&self.encoder)
-                            .map_err(Failure::Model)?;
-                    }
-                    Ok(q)
+                let framed_matrices = |x: &[f64], q: &mut Vec<Matrix3<f64>>| {
+                    framed.exp_matrices_into(x, q, backend).is_ok()
                 };
-                self.meshes_from_tangents(&batch, coefficients, matrices, adjust, measure)
+                self.meshes_from_tangents(&batch, coefficients, framed_matrices, adjust, measure)
             }
             ModelStatistics::Euclidean(p) => {
-                let batch = p.batch();
-                let matrices = |index: usize, x: &[f64]| {
-                    batch
-                        .element(x, index)?
-                        .matrices(&self.encoder)
-                        .map_err(Failure::Model)
-                };
-                self.meshes_from_tangents(&batch, coefficients, matrices, adjust, measure)
+                let staged_only = |_: &[f64], _: &mut Vec<Matrix3<f64>>| false;
+                self.meshes_from_tangents(&p.batch(), coefficients, staged_only, adjust, measure)
             }
         }
     }
 
-    /// [`ShapeModel::meshes_many_with`] once each tangent has its way to
-    /// the triangles' matrices (`matrices(index, tangent)`): block by block,
-    /// groups of [`crate::reconstruction::SIDE_BY_SIDE`] lists in parallel,
-    /// each list's matrices adjusted, the group reconstructed side by side
-    /// and each mesh measured.
+    /// [`ShapeModel::meshes_many_with`] from the block's tangents: block by
+    /// block, groups of [`crate::reconstruction::SIDE_BY_SIDE`] lists in
+    /// parallel; each tangent's matrices by `fast(tangent, matrices)` where
+    /// it returns true, else by the staged path (the element `mu exp(x)`,
+    /// checked and named, then its matrices); each list's matrices adjusted,
+    /// the group reconstructed side by side and each mesh measured.
     fn meshes_from_tangents<G, R: Send, E: From<ModelError> + Send>(
         &self,
         batch: &lie_stats::PgaBatch<'_, G>,
         coefficients: &[&[f64]],
-        matrices: impl Fn(usize, &[f64]) -> Result<Vec<Matrix3<f64>>, Failure<E>> + Sync + Send,
+        fast: impl Fn(&[f64], &mut Vec<Matrix3<f64>>) -> bool + Sync + Send,
         adjust: impl Fn(usize, &mut [Matrix3<f64>]) -> Result<(), E> + Sync + Send,
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E>
@@ -908,7 +896,13 @@ impl ShapeModel {
                 let start = first + g * side;
                 let mut lists = Vec::with_capacity(group.len());
                 for (k, x) in group.iter().enumerate() {
-                    let mut q = matrices(start + k, x)?;
+                    let mut q = Vec::new();
+                    if !fast(x, &mut q) {
+                        q = batch
+                            .element(x, start + k)?
+                            .matrices(&self.encoder)
+                            .map_err(Failure::Model)?;
+                    }
                     adjust(start + k, &mut q).map_err(Failure::Use)?;
                     lists.push(q);
                 }
