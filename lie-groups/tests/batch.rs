@@ -281,7 +281,8 @@ proptest! {
     }
 
     /// Within the kernels' domain no register runs the scalar code, so the
-    /// lane count cannot matter: 1, 4 and 8 lanes give the same bits.
+    /// lane count cannot matter: 1 lane (portable), 8 (AVX2, two registers
+    /// a step; AVX-512, one) give the same bits.
     #[test]
     fn simd_backends_agree_bit_for_bit(tangents in prop::collection::vec(gt_tangent().prop_map(in_domain), 1..40)) {
         let x = batch_of(&tangents);

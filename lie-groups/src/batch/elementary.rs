@@ -138,8 +138,9 @@ pub(crate) fn atan_of_ratio<S: Arch>(y: F<S>, x: F<S>) -> F<S> {
     let (a, b) = (y.abs(), x.abs());
     let near_zero = a.lt(b * c(7.0 / 16.0));
     let near_half = a.lt(b * c(11.0 / 16.0));
-    let numerator = a.or_where(near_zero, (c(2.0) * a - b).or_where(near_half, a - b));
-    let denominator = b.or_where(near_zero, (c(2.0) * b + a).or_where(near_half, a + b));
+    // (`2 a` as `a + a`: the same bits, on the idler adders.)
+    let numerator = a.or_where(near_zero, ((a + a) - b).or_where(near_half, a - b));
+    let denominator = b.or_where(near_zero, ((b + b) + a).or_where(near_half, a + b));
     let t = numerator / denominator;
     let base_hi = c(0.0).or_where(near_zero, c(ATAN_HALF.0).or_where(near_half, c(ATAN_ONE.0)));
     let base_lo = c(0.0).or_where(near_zero, c(ATAN_HALF.1).or_where(near_half, c(ATAN_ONE.1)));

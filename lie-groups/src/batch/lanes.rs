@@ -51,6 +51,26 @@ impl Arch for pulp::x86::V3 {
     }
 }
 
+/// AVX2 two registers at a time (`pulp` runs each operation on both halves).
+#[cfg(target_arch = "x86_64")]
+impl Arch for pulp::x86::V3_512b {
+    #[inline(always)]
+    fn shl52(self, a: Self::u64s) -> Self::u64s {
+        let [low, high]: [pulp::u64x4; 2] = pulp::cast(a);
+        pulp::cast([self.0.shl52(low), self.0.shl52(high)])
+    }
+    #[inline(always)]
+    fn shr52(self, a: Self::u64s) -> Self::u64s {
+        let [low, high]: [pulp::u64x4; 2] = pulp::cast(a);
+        pulp::cast([self.0.shr52(low), self.0.shr52(high)])
+    }
+    #[inline(always)]
+    fn any(self, mask: Self::m64s) -> bool {
+        let [low, high]: [pulp::m64x4; 2] = pulp::cast(mask);
+        self.0.any(self.0.or_m64s(low, high))
+    }
+}
+
 #[cfg(target_arch = "x86_64")]
 impl Arch for pulp::x86::V4 {
     #[inline(always)]

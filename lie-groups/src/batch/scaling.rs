@@ -84,9 +84,16 @@ pub(crate) fn ga_exp<S: Arch>([u, v]: [F<S>; 2]) -> Checked<S, 2> {
     let phi = expm1.or_where(near_one, e - one) / v;
     let e = (one + expm1).or_where(near_one, e);
     let small = magnitude.lt(c(f64::SMALL_V));
-    // (v * (1/6) for the scalar v / 6: see `so3::exp`.)
-    let phi = (one + v * (c(0.5) + v * c(1.0 / 6.0))).or_where(small, phi);
-    let e = (one + v * (one + v * c(0.5))).or_where(small, e);
+    // The series only for a register with a lane that needs it (as in
+    // `so3::exp`); (v * (1/6) for the scalar v / 6: see there).
+    let (phi, e) = if small.any() {
+        (
+            (one + v * (c(0.5) + v * c(1.0 / 6.0))).or_where(small, phi),
+            (one + v * (one + v * c(0.5))).or_where(small, e),
+        )
+    } else {
+        (phi, e)
+    };
     Checked {
         valid,
         values: [u * phi, e],

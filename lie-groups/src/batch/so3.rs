@@ -52,25 +52,37 @@ pub(crate) fn exp<S: Arch>(w: [F<S>; 3]) -> Checked<S, 9> {
     let theta2 = x * x + y * y + z * z;
     let valid = theta2.lt(c(4.0 * SIN_COS_LIMIT * SIN_COS_LIMIT)); // false for NaN
     let one = c(1.0);
-    // The Taylor branch: R = I + a [w]x + b (w w^T - t^2 I).
-    let small = theta2.lt(c(f64::SMALL_ANGLE * f64::SMALL_ANGLE));
-    // (Multiplying by 1/6 where the scalar code divides by 6 changes these
-    // terms, below 1e-7 of the result, by an ulp of theirs: far below an ulp
-    // of the result; divisions cost as much as the rest of the kernel.)
-    let a = one - theta2 * c(1.0 / 6.0) + theta2 * theta2 * c(1.0 / 120.0);
-    let b = c(0.5) - theta2 * c(1.0 / 24.0) + theta2 * theta2 * c(1.0 / 720.0);
     // Rodrigues with the half-angle forms.
     let theta = theta2.sqrt();
     let inverse = one / theta;
     let (sin_half, cos_half) = sin_cos(theta * c(0.5));
-    let sine = c(2.0) * sin_half * cos_half;
-    let one_minus_cosine = c(2.0) * sin_half * sin_half;
-    let n = [x * inverse, y * inverse, z * inverse];
-    let pick = |series: F<S>, closed: F<S>| series.or_where(small, closed);
-    let n = [pick(x, n[0]), pick(y, n[1]), pick(z, n[2])];
-    let s = pick(a, sine);
-    let d = pick(b, one_minus_cosine);
-    let cosine = pick(one - b * theta2, one - one_minus_cosine);
+    // (`2 x` as `x + x`, the same bits: on the adders, which this kernel
+    // leaves idler than the multipliers.)
+    let twice_sin_half = sin_half + sin_half;
+    let mut n = [x * inverse, y * inverse, z * inverse];
+    let mut s = twice_sin_half * cos_half;
+    let mut d = twice_sin_half * sin_half;
+    let mut cosine = one - d;
+    // The Taylor branch, R = I + a [w]x + b (w w^T - t^2 I), only for a
+    // register that has a lane in it (each lane's value is its branch's
+    // either way).
+    let small = theta2.lt(c(f64::SMALL_ANGLE * f64::SMALL_ANGLE));
+    if small.any() {
+        // (Multiplying by 1/6 where the scalar code divides by 6 changes
+        // these terms, below 1e-7 of the result, by an ulp of theirs: far
+        // below an ulp of the result; divisions cost as much as the rest of
+        // the kernel.)
+        let a = one - theta2 * c(1.0 / 6.0) + theta2 * theta2 * c(1.0 / 120.0);
+        let b = c(0.5) - theta2 * c(1.0 / 24.0) + theta2 * theta2 * c(1.0 / 720.0);
+        n = [
+            x.or_where(small, n[0]),
+            y.or_where(small, n[1]),
+            z.or_where(small, n[2]),
+        ];
+        s = a.or_where(small, s);
+        d = b.or_where(small, d);
+        cosine = (one - b * theta2).or_where(small, cosine);
+    }
     Checked {
         valid,
         values: rodrigues(n, s, d, cosine),
