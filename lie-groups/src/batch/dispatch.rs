@@ -30,8 +30,9 @@ pub enum Backend {
     /// arithmetic as the SIMD backends, lane for lane (for testing; slow
     /// where fused multiply-adds are emulated in software).
     Portable,
-    /// AVX2 with FMA: four lanes per register, and the crate's kernels step
-    /// two registers (eight lanes) at a time.
+    /// AVX2 with FMA: four lanes per register. The crate's kernels step two
+    /// registers (eight lanes) at a time; [`Backend::vectorize`] hands out
+    /// one.
     Avx2,
     /// AVX-512 (F, BW, CD, DQ, VL), eight lanes.
     Avx512,
@@ -160,7 +161,7 @@ pub(crate) fn map_columns<const I: usize, const O: usize>(
         // AVX2 steps two registers at a time (`pulp`'s 512-bit view of it):
         // the kernels are long chains of dependent operations, and two
         // independent chains per step kept the adders and multipliers busier
-        // (13-15% faster on a Zen 3 core; bit for bit the same lanes).
+        // (7-20% faster on a Zen 3 core; within the domain the same bits).
         Backend::Avx2 => match pulp::x86::V3::try_new() {
             Some(simd) => simd.vectorize(
                 #[inline(always)]
