@@ -30,16 +30,20 @@ binaries="${target_dir[1]}/$(rustc -vV | sed -n 's/^host: //p')/release"
 
 # One target's run: its summary line, or its log's tail and a failure.
 run_target() {
-    local target=$1 log="work/$1.log" runs time
+    local target=$1 log="work/$1.log" scratch="$PWD/work/tmp-$1" runs time
     mkdir -p "work/$target" "artifacts/$target"
+    # A temporary folder of the run's own (a target's scratch files go there,
+    # removed after a clean run, kept after a failure).
+    rm -rf "$scratch" && mkdir -p "$scratch"
     # Absolute paths: a target may change its working folder.
-    if ! "$binaries/$target" "$PWD/work/$target" "$PWD/corpus/$target" \
+    if ! TMPDIR="$scratch" "$binaries/$target" "$PWD/work/$target" "$PWD/corpus/$target" \
         -artifact_prefix="$PWD/artifacts/$target/" -max_total_time="$seconds" -timeout=10 \
         -rss_limit_mb=2048 -print_final_stats=1 >"$log" 2>&1; then
         tail -n 60 "$log" >&2
-        echo "fuzz $target: FAILED (input saved under fuzz/artifacts/$target; log $log)" >&2
+        echo "fuzz $target: FAILED (input saved under fuzz/artifacts/$target; log $log; scratch files in $scratch)" >&2
         return 1
     fi
+    rm -rf "$scratch"
     runs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$')
     time=$(grep -Eo 'Done [0-9]+ runs in [0-9]+ second' "$log" | grep -Eo '[0-9]+ second' | grep -Eo '[0-9]+')
     echo "fuzz $target: ${runs} executions in ${time} s, no crash"
