@@ -7,7 +7,7 @@
 //! 16,000 for the cost of one call (criterion's throughput line does).
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use lie_groups::{GA, GS, GT, LieGroup, Power, SO3};
+use lie_groups::{ClosedForms, GA, GS, GT, LieGroup, Power, SO3};
 use nalgebra::{DVector, SMatrix, SVector, Vector1, Vector2, Vector3, Vector6};
 use std::hint::black_box;
 
@@ -44,7 +44,7 @@ fn bench_group<G, const D: usize, const M: usize>(
     xs: &[SVector<f64, D>],
     pade: fn(SMatrix<f64, M, M>) -> SMatrix<f64, M, M>,
 ) where
-    G: LieGroup<Scalar = f64, Tangent = SVector<f64, D>, Matrix = SMatrix<f64, M, M>>,
+    G: ClosedForms<Scalar = f64, Tangent = SVector<f64, D>, Matrix = SMatrix<f64, M, M>>,
 {
     let elements: Vec<G> = xs.iter().map(G::exp).collect();
     let others: Vec<G> = xs.iter().rev().map(G::exp).collect();

@@ -7,7 +7,7 @@
 //! `groups.rs`); criterion's throughput line gives the cost of one call.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use lie_groups::{LieGroup, SE2, SE3, SE23, SO2, Sim3};
+use lie_groups::{ClosedForms, LieGroup, SE2, SE3, SE23, SO2, Sim3};
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3, Vector6};
 use std::hint::black_box;
 

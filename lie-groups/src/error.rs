@@ -85,6 +85,31 @@ impl LieError {
             source: Box::new(self),
         }
     }
+
+    /// The same error with "right" and "left" exchanged in a singular
+    /// Jacobian (inside any factor): what `J_r^-1(-x)` reports becomes the
+    /// error of `J_l^-1(x)`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::LieError;
+    /// let e = LieError::SingularJacobian { which: "right" }.in_factor(2);
+    /// assert_eq!(e.mirrored().to_string(), "factor 2: the left Jacobian is singular at this tangent vector");
+    /// ```
+    #[must_use]
+    pub fn mirrored(self) -> LieError {
+        match self {
+            LieError::SingularJacobian { which } => LieError::SingularJacobian {
+                which: if which == "right" { "left" } else { "right" },
+            },
+            LieError::InFactor { index, source } => LieError::InFactor {
+                index,
+                source: Box::new(source.mirrored()),
+            },
+            other => other,
+        }
+    }
 }
 
 /// Checks that `value` is finite, naming it in the error.

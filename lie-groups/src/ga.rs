@@ -2,7 +2,7 @@
 
 use crate::error::{check_finite, check_positive, check_tangent_finite};
 use crate::so3::series;
-use crate::{FixedLieGroup, LieError, LieGroup, Real};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real};
 use nalgebra::{Matrix2, Matrix3, Vector2};
 
 /// An element `[[1, U], [0, V]]`, `V > 0`, of the group G_A of Definition 5
@@ -193,11 +193,6 @@ impl<T: Real> LieGroup for GA<T> {
         2
     }
 
-    #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
     /// `(U1, V1)(U2, V2) = (U2 + U1 V2, V1 V2)`.
     #[inline]
     fn compose(&self, other: &Self) -> Self {
@@ -283,6 +278,20 @@ impl<T: Real> LieGroup for GA<T> {
         Matrix2::new(phi, -x[0] * psi(x[1]), T::zero(), T::one())
     }
 
+    /// `Ad_(U, V) = [[1/V, U/V], [0, 1]]`.
+    #[inline]
+    fn adjoint(&self) -> Matrix2<T> {
+        let inverse_v = T::one() / self.v;
+        Matrix2::new(inverse_v, self.u * inverse_v, T::zero(), T::one())
+    }
+
+    fn validate(&self) -> Result<(), LieError> {
+        check_finite("G_A entry U", self.u)?;
+        check_positive("G_A entry V", self.v)
+    }
+}
+
+impl<T: Real> ClosedForms for GA<T> {
     /// `J_r^-1 = [[1/phi, u psi/phi], [0, 1]]` (never singular: `phi > 0`),
     /// finite for every finite tangent: `1/phi = v/(e^v - 1)` and `psi/phi`
     /// are taken in forms that do not overflow.
@@ -302,11 +311,6 @@ impl<T: Real> LieGroup for GA<T> {
         ))
     }
 
-    /// `J_l^-1(x) = J_r^-1(-x)`, in the same closed form.
-    fn left_jacobian_inverse(x: &Vector2<T>) -> Result<Matrix2<T>, LieError> {
-        Self::right_jacobian_inverse(&-x)
-    }
-
     /// exp and `J_r` sharing `phi(v) = (e^v - 1)/v`.
     #[inline]
     fn exp_with_jacobian(x: &Vector2<T>) -> (Self, Matrix2<T>) {
@@ -320,24 +324,16 @@ impl<T: Real> LieGroup for GA<T> {
             jacobian,
         )
     }
+}
 
-    /// `Ad_(U, V) = [[1/V, U/V], [0, 1]]`.
-    #[inline]
-    fn adjoint(&self) -> Matrix2<T> {
-        let inverse_v = T::one() / self.v;
-        Matrix2::new(inverse_v, self.u * inverse_v, T::zero(), T::one())
-    }
-
+impl<T: Real> FrobeniusMetric for GA<T> {
     #[inline]
     fn frobenius_weight(&self, _coordinate: usize) -> T {
         T::one()
     }
-
-    fn validate(&self) -> Result<(), LieError> {
-        check_finite("G_A entry U", self.u)?;
-        check_positive("G_A entry V", self.v)
-    }
 }
+
+impl<T: Real> Factored for GA<T> {}
 
 impl<T: Real> FixedLieGroup for GA<T> {
     const DIM: usize = 2;

@@ -1,7 +1,7 @@
 //! G_S, the positive reals under multiplication.
 
 use crate::error::{check_positive, check_tangent_finite};
-use crate::{FixedLieGroup, LieError, LieGroup, Real};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real};
 use nalgebra::{Matrix1, Vector1};
 
 /// A positive scale `s > 0` (the group G_S of the paper), with tangent
@@ -83,11 +83,6 @@ impl<T: Real> LieGroup for GS<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         GS {
             scale: self.scale * other.scale,
@@ -143,38 +138,32 @@ impl<T: Real> LieGroup for GS<T> {
         Matrix1::identity()
     }
 
-    /// The identity: G_S is abelian.
-    #[inline]
-    fn left_jacobian(_x: &Vector1<T>) -> Matrix1<T> {
-        Matrix1::identity()
-    }
-
-    /// The identity (after the finiteness check of every group).
-    fn right_jacobian_inverse(x: &Vector1<T>) -> Result<Matrix1<T>, LieError> {
-        check_tangent_finite(x)?;
-        Ok(Matrix1::identity())
-    }
-
-    /// The identity (after the finiteness check of every group).
-    fn left_jacobian_inverse(x: &Vector1<T>) -> Result<Matrix1<T>, LieError> {
-        check_tangent_finite(x)?;
-        Ok(Matrix1::identity())
-    }
-
     #[inline]
     fn adjoint(&self) -> Matrix1<T> {
         Matrix1::identity()
-    }
-
-    #[inline]
-    fn frobenius_weight(&self, _coordinate: usize) -> T {
-        T::one()
     }
 
     fn validate(&self) -> Result<(), LieError> {
         check_positive("scale", self.scale)
     }
 }
+
+impl<T: Real> ClosedForms for GS<T> {
+    /// The identity (after the finiteness check of every group).
+    fn right_jacobian_inverse(x: &Vector1<T>) -> Result<Matrix1<T>, LieError> {
+        check_tangent_finite(x)?;
+        Ok(Matrix1::identity())
+    }
+}
+
+impl<T: Real> FrobeniusMetric for GS<T> {
+    #[inline]
+    fn frobenius_weight(&self, _coordinate: usize) -> T {
+        T::one()
+    }
+}
+
+impl<T: Real> Factored for GS<T> {}
 
 impl<T: Real> FixedLieGroup for GS<T> {
     const DIM: usize = 1;

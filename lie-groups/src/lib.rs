@@ -49,7 +49,7 @@
 //!
 //! ```
 //! use approx::assert_relative_eq;
-//! use lie_groups::{GT, LieGroup};
+//! use lie_groups::{GT, LieGroup, LieGroupExt};
 //! use nalgebra::Vector6;
 //!
 //! let a = GT::exp(&Vector6::new(0.1, 0.2, 0.3, 0.1, -0.2, 0.05));
@@ -60,7 +60,9 @@
 //! ```
 
 pub mod batch;
+mod closed_forms;
 mod error;
+mod factored;
 mod ga;
 mod group;
 mod gs;
@@ -77,17 +79,20 @@ mod se3;
 mod sim3;
 mod so2;
 mod so3;
+mod vocabulary;
 
 #[cfg(feature = "testing")]
 pub mod testing;
 
+pub use closed_forms::ClosedForms;
 pub use error::LieError;
+pub use factored::Factored;
 pub use ga::GA;
 pub use group::{FixedLieGroup, LieGroup};
 pub use gs::GS;
 pub use gt::GT;
 pub use linear::{DenseMatrix, PointCoordinates, SquareMatrix, TangentVector};
-pub use metric::Metric;
+pub use metric::{FrobeniusMetric, Metric};
 pub use power::Power;
 pub use product::Product;
 pub use real::Real;
@@ -98,3 +103,9 @@ pub use se23::SE23;
 pub use sim3::Sim3;
 pub use so2::SO2;
 pub use so3::SO3;
+pub use vocabulary::LieGroupExt;
+
+/// Every trait of the crate, for a glob import: `use lie_groups::prelude::*;`.
+pub mod prelude {
+    pub use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieGroup, LieGroupExt};
+}

@@ -1,6 +1,42 @@
-//! The inner product on tangent spaces that distances and statistics share.
+//! The inner product on tangent spaces that distances and statistics share:
+//! the [`FrobeniusMetric`] weights a group gives, and the [`Metric`] chosen
+//! from them.
 
-use crate::{LieError, LieGroup, Real, TangentVector};
+use crate::{LieError, LieGroup, Real, SquareMatrix, TangentVector};
+use num_traits::One;
+
+/// The weights of the Frobenius inner product of algebra matrices in a
+/// group's tangent coordinates: the paper's metric (Eq. 6-7).
+///
+/// The default derives each weight from `hat`; groups whose weights are
+/// constants (or, for powers, their factors') give them directly, which
+/// matters for a mesh group, whose `hat` is a matrix of thousands of rows.
+/// `impl FrobeniusMetric for MyGroup {}` takes the derivation.
+///
+/// # Laws
+///
+/// The hat basis is orthogonal in the Frobenius inner product, and
+/// `|hat x|_F^2 = sum_i frobenius_weight(i) x_i^2` for every tangent `x`.
+pub trait FrobeniusMetric: LieGroup {
+    /// The Frobenius weight of tangent coordinate `coordinate`: `|hat(e_i)|_F^2`.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{FixedLieGroup, FrobeniusMetric, GT};
+    /// let weights: Vec<f64> = (0..6).map(|i| GT::identity().frobenius_weight(i)).collect();
+    /// assert_eq!(weights, [2.0, 2.0, 2.0, 1.0, 1.0, 1.0]);
+    /// ```
+    ///
+    /// # Panics
+    /// When `coordinate >= self.dim()`.
+    fn frobenius_weight(&self, coordinate: usize) -> Self::Scalar {
+        let mut basis = Self::Tangent::zeros(self.dim());
+        basis.as_mut_slice()[coordinate] = Self::Scalar::one();
+        let m = Self::hat(&basis).to_dmatrix();
+        m.norm_squared()
+    }
+}
 
 /// A diagonal inner product on tangent coordinates.
 ///
@@ -20,7 +56,7 @@ use crate::{LieError, LieGroup, Real, TangentVector};
 ///
 /// ```
 /// use approx::assert_relative_eq;
-/// use lie_groups::{LieGroup, Metric, SO3};
+/// use lie_groups::{LieGroup, LieGroupExt, Metric, SO3};
 /// use nalgebra::Vector3;
 ///
 /// let r = SO3::exp(&Vector3::new(0.0, 0.0, 0.5));
@@ -120,7 +156,7 @@ impl<T: Real> Metric<T> {
     /// For a diagonal metric whose weight count does not divide `group.dim()`,
     /// or when `coordinate >= group.dim()` for the Frobenius metric.
     #[inline]
-    pub fn weight<G: LieGroup<Scalar = T>>(&self, group: &G, coordinate: usize) -> T {
+    pub fn weight<G: FrobeniusMetric<Scalar = T>>(&self, group: &G, coordinate: usize) -> T {
         match &self.kind {
             MetricKind::Frobenius => group.frobenius_weight(coordinate),
             MetricKind::Coordinate => T::one(),
@@ -140,7 +176,12 @@ impl<T: Real> Metric<T> {
     ///
     /// # Panics
     /// As [`Metric::weight`], and when `x` and `y` differ in length.
-    pub fn inner<G: LieGroup<Scalar = T>>(&self, group: &G, x: &G::Tangent, y: &G::Tangent) -> T {
+    pub fn inner<G: FrobeniusMetric<Scalar = T>>(
+        &self,
+        group: &G,
+        x: &G::Tangent,
+        y: &G::Tangent,
+    ) -> T {
         let (xs, ys) = (x.as_slice(), y.as_slice());
         assert_eq!(
             xs.len(),
@@ -159,7 +200,7 @@ impl<T: Real> Metric<T> {
     ///
     /// # Panics
     /// As [`Metric::weight`].
-    pub fn norm_squared<G: LieGroup<Scalar = T>>(&self, group: &G, x: &G::Tangent) -> T {
+    pub fn norm_squared<G: FrobeniusMetric<Scalar = T>>(&self, group: &G, x: &G::Tangent) -> T {
         self.inner(group, x, x)
     }
 
@@ -167,7 +208,7 @@ impl<T: Real> Metric<T> {
     ///
     /// # Panics
     /// As [`Metric::weight`].
-    pub fn norm<G: LieGroup<Scalar = T>>(&self, group: &G, x: &G::Tangent) -> T {
+    pub fn norm<G: FrobeniusMetric<Scalar = T>>(&self, group: &G, x: &G::Tangent) -> T {
         self.norm_squared(group, x).sqrt()
     }
 }

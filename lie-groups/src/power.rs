@@ -1,7 +1,10 @@
 //! The power group `G^N` of runtime length `N`: a mesh is a point of `GT^N`.
 
 use crate::linear::{dense_block_diagonal, put_diagonal_block, take_diagonal_block};
-use crate::{DenseMatrix, FixedLieGroup, LieError, LieGroup, SquareMatrix, TangentVector};
+use crate::{
+    ClosedForms, DenseMatrix, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup,
+    SquareMatrix, TangentVector,
+};
 use nalgebra::{DMatrix, DVector};
 
 /// Below this many factors the per-factor work runs on one thread.
@@ -24,7 +27,7 @@ const PARALLEL_MIN_FACTORS: usize = 2048;
 ///
 /// ```
 /// use approx::assert_relative_eq;
-/// use lie_groups::{GT, LieGroup, Power};
+/// use lie_groups::{GT, LieGroup, LieGroupExt, Power};
 /// use nalgebra::DVector;
 ///
 /// let x = DVector::from_fn(12, |i, _| 0.05 * i as f64);
@@ -195,19 +198,21 @@ impl<G: FixedLieGroup> Power<G> {
 
 impl<G: FixedLieGroup> LieGroup for Power<G> {
     type Scalar = G::Scalar;
+
     type Tangent = DVector<G::Scalar>;
+
     type Matrix = DMatrix<G::Scalar>;
+
     type Jacobian = DMatrix<G::Scalar>;
+
     type Point = Vec<G::Point>;
+
     type ActElementJacobian = DMatrix<G::Scalar>;
+
     type ActPointJacobian = DMatrix<G::Scalar>;
 
     fn dim(&self) -> usize {
         self.len() * G::DIM
-    }
-
-    fn identity_like(&self) -> Self {
-        Self::identity(self.len())
     }
 
     fn compose(&self, other: &Self) -> Self {
@@ -234,19 +239,6 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
                 G::exp(&G::Tangent::from_slice(chunk))
             }),
         }
-    }
-
-    fn compose_log(&self, other: &Self) -> DVector<G::Scalar> {
-        assert_eq!(
-            self.len(),
-            other.len(),
-            "composing powers of different lengths"
-        );
-        let mut x = DVector::zeros(self.dim());
-        for_each_chunk(x.as_mut_slice(), G::DIM, |i, chunk| {
-            chunk.copy_from_slice(self.factors[i].compose(&other.factors[i]).log().as_slice());
-        });
-        x
     }
 
     fn log(&self) -> DVector<G::Scalar> {
@@ -332,13 +324,30 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
         )
     }
 
-    fn left_jacobian(x: &DVector<G::Scalar>) -> DMatrix<G::Scalar> {
-        let n = Self::expect_factors_in(x);
-        Self::block_diagonal(
-            (0..n).map(|i| G::left_jacobian(&Self::factor_tangent(x, i))),
-            G::DIM,
-            n,
-        )
+    fn adjoint(&self) -> DMatrix<G::Scalar> {
+        Self::block_diagonal(self.factors.iter().map(G::adjoint), G::DIM, self.len())
+    }
+
+    fn validate(&self) -> Result<(), LieError> {
+        self.factors
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, g)| g.validate().map_err(|e| e.in_factor(i)))
+    }
+}
+
+impl<G: FixedLieGroup + ClosedForms> ClosedForms for Power<G> {
+    fn compose_log(&self, other: &Self) -> DVector<G::Scalar> {
+        assert_eq!(
+            self.len(),
+            other.len(),
+            "composing powers of different lengths"
+        );
+        let mut x = DVector::zeros(self.dim());
+        for_each_chunk(x.as_mut_slice(), G::DIM, |i, chunk| {
+            chunk.copy_from_slice(self.factors[i].compose(&other.factors[i]).log().as_slice());
+        });
+        x
     }
 
     fn right_jacobian_inverse(x: &DVector<G::Scalar>) -> Result<DMatrix<G::Scalar>, LieError> {
@@ -346,16 +355,6 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
         let blocks = (0..n)
             .map(|i| {
                 G::right_jacobian_inverse(&Self::factor_tangent(x, i)).map_err(|e| e.in_factor(i))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(Self::block_diagonal(blocks.into_iter(), G::DIM, n))
-    }
-
-    fn left_jacobian_inverse(x: &DVector<G::Scalar>) -> Result<DMatrix<G::Scalar>, LieError> {
-        let n = Self::factors_in(x)?;
-        let blocks = (0..n)
-            .map(|i| {
-                G::left_jacobian_inverse(&Self::factor_tangent(x, i)).map_err(|e| e.in_factor(i))
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self::block_diagonal(blocks.into_iter(), G::DIM, n))
@@ -373,37 +372,6 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
         )
     }
 
-    /// The factors' `log_with_jacobian`, block-diagonally; an error names
-    /// the factor.
-    fn log_with_jacobian(&self) -> Result<(DVector<G::Scalar>, DMatrix<G::Scalar>), LieError> {
-        let mut x = DVector::zeros(self.dim());
-        let mut blocks = Vec::with_capacity(self.len());
-        for (i, g) in self.factors.iter().enumerate() {
-            let (xi, ji) = g.log_with_jacobian().map_err(|e| e.in_factor(i))?;
-            x.as_mut_slice()[i * G::DIM..(i + 1) * G::DIM].copy_from_slice(xi.as_slice());
-            blocks.push(ji);
-        }
-        Ok((
-            x,
-            Self::block_diagonal(blocks.into_iter(), G::DIM, self.len()),
-        ))
-    }
-
-    fn adjoint(&self) -> DMatrix<G::Scalar> {
-        Self::block_diagonal(self.factors.iter().map(G::adjoint), G::DIM, self.len())
-    }
-
-    fn frobenius_weight(&self, coordinate: usize) -> G::Scalar {
-        self.factors[coordinate / G::DIM].frobenius_weight(coordinate % G::DIM)
-    }
-
-    fn validate(&self) -> Result<(), LieError> {
-        self.factors
-            .iter()
-            .enumerate()
-            .try_for_each(|(i, g)| g.validate().map_err(|e| e.in_factor(i)))
-    }
-
     fn validate_computed(&self) -> Result<(), LieError> {
         self.factors
             .iter()
@@ -411,6 +379,23 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
             .try_for_each(|(i, g)| g.validate_computed().map_err(|e| e.in_factor(i)))
     }
 
+    /// Checked per factor: an error names the factor (the triangle of a mesh).
+    fn try_exp(x: &DVector<G::Scalar>) -> Result<Self, LieError> {
+        let n = Self::factors_in(x)?;
+        let factors = (0..n)
+            .map(|i| G::try_exp(&Self::factor_tangent(x, i)).map_err(|e| e.in_factor(i)))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Power { factors })
+    }
+}
+
+impl<G: FixedLieGroup + FrobeniusMetric> FrobeniusMetric for Power<G> {
+    fn frobenius_weight(&self, coordinate: usize) -> G::Scalar {
+        self.factors[coordinate / G::DIM].frobenius_weight(coordinate % G::DIM)
+    }
+}
+
+impl<G: FixedLieGroup + Factored> Factored for Power<G> {
     fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
         (0..self.len())
             .map(|i| i * G::DIM..(i + 1) * G::DIM)
@@ -426,15 +411,6 @@ impl<G: FixedLieGroup> LieGroup for Power<G> {
                 Some((_, w)) if w <= m => worst,
                 _ => Some((i, m)),
             })
-    }
-
-    /// Checked per factor: an error names the factor (the triangle of a mesh).
-    fn try_exp(x: &DVector<G::Scalar>) -> Result<Self, LieError> {
-        let n = Self::factors_in(x)?;
-        let factors = (0..n)
-            .map(|i| G::try_exp(&Self::factor_tangent(x, i)).map_err(|e| e.in_factor(i)))
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(Power { factors })
     }
 }
 

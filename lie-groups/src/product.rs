@@ -1,7 +1,10 @@
 //! The direct product `A x B` of two fixed-size groups, nestable.
 
 use crate::linear::{dense_block_diagonal, put_diagonal_block, take_diagonal_block};
-use crate::{DenseMatrix, FixedLieGroup, LieError, LieGroup, SquareMatrix, TangentVector};
+use crate::{
+    ClosedForms, DenseMatrix, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup,
+    SquareMatrix, TangentVector,
+};
 use nalgebra::{DMatrix, SMatrix, SVector};
 
 /// The direct product `A x B`: pairs composed factor by factor.
@@ -137,11 +140,6 @@ where
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         Product {
             first: self.first.compose(&other.first),
@@ -210,24 +208,26 @@ where
         Self::block_diagonal(&A::right_jacobian(&a), &B::right_jacobian(&b))
     }
 
-    fn left_jacobian(x: &Self::Tangent) -> Self::Jacobian {
-        let (a, b) = Self::split(x);
-        Self::block_diagonal(&A::left_jacobian(&a), &B::left_jacobian(&b))
+    fn adjoint(&self) -> Self::Jacobian {
+        Self::block_diagonal(&self.first.adjoint(), &self.second.adjoint())
     }
 
+    fn validate(&self) -> Result<(), LieError> {
+        self.first.validate()?;
+        self.second.validate()
+    }
+}
+
+impl<A, B, const D: usize, const M: usize> ClosedForms for Product<A, B, D, M>
+where
+    A: FixedLieGroup + ClosedForms,
+    B: FixedLieGroup<Scalar = A::Scalar> + ClosedForms,
+{
     fn right_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
         let (a, b) = Self::split(x);
         Ok(Self::block_diagonal(
             &A::right_jacobian_inverse(&a)?,
             &B::right_jacobian_inverse(&b)?,
-        ))
-    }
-
-    fn left_jacobian_inverse(x: &Self::Tangent) -> Result<Self::Jacobian, LieError> {
-        let (a, b) = Self::split(x);
-        Ok(Self::block_diagonal(
-            &A::left_jacobian_inverse(&a)?,
-            &B::left_jacobian_inverse(&b)?,
         ))
     }
 
@@ -244,17 +244,17 @@ where
         )
     }
 
-    /// The factors' `log_with_jacobian`, block-diagonally.
-    fn log_with_jacobian(&self) -> Result<(Self::Tangent, Self::Jacobian), LieError> {
-        let (xa, ja) = self.first.log_with_jacobian()?;
-        let (xb, jb) = self.second.log_with_jacobian()?;
-        Ok((Self::join(&xa, &xb), Self::block_diagonal(&ja, &jb)))
+    fn validate_computed(&self) -> Result<(), LieError> {
+        self.first.validate_computed()?;
+        self.second.validate_computed()
     }
+}
 
-    fn adjoint(&self) -> Self::Jacobian {
-        Self::block_diagonal(&self.first.adjoint(), &self.second.adjoint())
-    }
-
+impl<A, B, const D: usize, const M: usize> FrobeniusMetric for Product<A, B, D, M>
+where
+    A: FixedLieGroup + FrobeniusMetric,
+    B: FixedLieGroup<Scalar = A::Scalar> + FrobeniusMetric,
+{
     #[inline]
     fn frobenius_weight(&self, coordinate: usize) -> Self::Scalar {
         if coordinate < A::DIM {
@@ -263,17 +263,13 @@ where
             self.second.frobenius_weight(coordinate - A::DIM)
         }
     }
+}
 
-    fn validate(&self) -> Result<(), LieError> {
-        self.first.validate()?;
-        self.second.validate()
-    }
-
-    fn validate_computed(&self) -> Result<(), LieError> {
-        self.first.validate_computed()?;
-        self.second.validate_computed()
-    }
-
+impl<A, B, const D: usize, const M: usize> Factored for Product<A, B, D, M>
+where
+    A: FixedLieGroup + Factored,
+    B: FixedLieGroup<Scalar = A::Scalar> + Factored,
+{
     fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
         let mut ranges = self.first.factor_ranges();
         ranges.extend(

@@ -2,7 +2,7 @@
 //! statistics run through the same code as the Lie ones.
 
 use crate::error::check_tangent_finite;
-use crate::{LieError, LieGroup, Real};
+use crate::{ClosedForms, Factored, FrobeniusMetric, LieError, LieGroup, Real};
 use nalgebra::{DMatrix, DVector};
 
 /// A vector of R^n as an element of the translation group (`compose` is
@@ -16,7 +16,7 @@ use nalgebra::{DMatrix, DVector};
 /// # Example
 ///
 /// ```
-/// use lie_groups::{LieGroup, Rn};
+/// use lie_groups::{LieGroup, LieGroupExt, Rn};
 /// use nalgebra::DVector;
 /// let a = Rn::new(DVector::from_vec(vec![1.0, 2.0]));
 /// let b = Rn::new(DVector::from_vec(vec![4.0, 6.0]));
@@ -80,12 +80,6 @@ impl<T: Real> LieGroup for Rn<T> {
         self.vector.len()
     }
 
-    fn identity_like(&self) -> Self {
-        Rn {
-            vector: DVector::zeros(self.vector.len()),
-        }
-    }
-
     fn compose(&self, other: &Self) -> Self {
         assert_eq!(
             self.dim(),
@@ -105,18 +99,6 @@ impl<T: Real> LieGroup for Rn<T> {
 
     fn exp(x: &DVector<T>) -> Self {
         Rn { vector: x.clone() }
-    }
-
-    /// `self + x` (`compose(exp(x))` without the copy of `x`).
-    fn rplus(&self, x: &DVector<T>) -> Self {
-        assert_eq!(
-            self.dim(),
-            x.len(),
-            "composing vectors of different lengths"
-        );
-        Rn {
-            vector: &self.vector + x,
-        }
     }
 
     fn log(&self) -> DVector<T> {
@@ -168,29 +150,8 @@ impl<T: Real> LieGroup for Rn<T> {
         DMatrix::identity(x.len(), x.len())
     }
 
-    /// The identity: R^n is abelian.
-    fn left_jacobian(x: &DVector<T>) -> DMatrix<T> {
-        DMatrix::identity(x.len(), x.len())
-    }
-
-    /// The identity (after the finiteness check of every group).
-    fn right_jacobian_inverse(x: &DVector<T>) -> Result<DMatrix<T>, LieError> {
-        check_tangent_finite(x)?;
-        Ok(DMatrix::identity(x.len(), x.len()))
-    }
-
-    /// The identity (after the finiteness check of every group).
-    fn left_jacobian_inverse(x: &DVector<T>) -> Result<DMatrix<T>, LieError> {
-        check_tangent_finite(x)?;
-        Ok(DMatrix::identity(x.len(), x.len()))
-    }
-
     fn adjoint(&self) -> DMatrix<T> {
         DMatrix::identity(self.dim(), self.dim())
-    }
-
-    fn frobenius_weight(&self, _coordinate: usize) -> T {
-        T::one()
     }
 
     fn validate(&self) -> Result<(), LieError> {
@@ -213,3 +174,19 @@ impl<T: Real> LieGroup for Rn<T> {
         }
     }
 }
+
+impl<T: Real> ClosedForms for Rn<T> {
+    /// The identity (after the finiteness check of every group).
+    fn right_jacobian_inverse(x: &DVector<T>) -> Result<DMatrix<T>, LieError> {
+        check_tangent_finite(x)?;
+        Ok(DMatrix::identity(x.len(), x.len()))
+    }
+}
+
+impl<T: Real> FrobeniusMetric for Rn<T> {
+    fn frobenius_weight(&self, _coordinate: usize) -> T {
+        T::one()
+    }
+}
+
+impl<T: Real> Factored for Rn<T> {}

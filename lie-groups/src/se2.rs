@@ -3,7 +3,7 @@
 use crate::error::{check_finite, check_tangent_finite};
 use crate::so2::v_coefficients;
 use crate::so3::{one_minus_cos_over_square, theta_minus_sin_over_cube};
-use crate::{FixedLieGroup, LieError, LieGroup, Real, SO2};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real, SO2};
 use nalgebra::{Isometry2, Matrix2, Matrix2x3, Matrix3, Translation2, Vector2, Vector3};
 
 /// A rigid motion of the plane `p -> R p + t`, with matrix `[[R, t], [0, 1]]`.
@@ -211,11 +211,6 @@ impl<T: Real> LieGroup for SE2<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         SE2 {
             rotation: self.rotation.compose(&other.rotation),
@@ -304,18 +299,6 @@ impl<T: Real> LieGroup for SE2<T> {
         Self::jacobian(x, T::one())
     }
 
-    fn left_jacobian(x: &Vector3<T>) -> Matrix3<T> {
-        Self::jacobian(x, -T::one())
-    }
-
-    fn right_jacobian_inverse(x: &Vector3<T>) -> Result<Matrix3<T>, LieError> {
-        Self::jacobian_inverse(x, T::one(), "right")
-    }
-
-    fn left_jacobian_inverse(x: &Vector3<T>) -> Result<Matrix3<T>, LieError> {
-        Self::jacobian_inverse(x, -T::one(), "left")
-    }
-
     /// `[[R, perp(t)], [0, 1]]` with `perp(t) = (t_y, -t_x)`.
     #[inline]
     fn adjoint(&self) -> Matrix3<T> {
@@ -325,6 +308,22 @@ impl<T: Real> LieGroup for SE2<T> {
         Matrix3::new(c, -s, p[0], s, c, p[1], zero, zero, one)
     }
 
+    fn validate(&self) -> Result<(), LieError> {
+        self.rotation.validate()?;
+        for &c in self.translation.iter() {
+            check_finite("SE(2) translation coordinate", c)?;
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> ClosedForms for SE2<T> {
+    fn right_jacobian_inverse(x: &Vector3<T>) -> Result<Matrix3<T>, LieError> {
+        Self::jacobian_inverse(x, T::one(), "right")
+    }
+}
+
+impl<T: Real> FrobeniusMetric for SE2<T> {
     #[inline]
     fn frobenius_weight(&self, coordinate: usize) -> T {
         if coordinate == 2 {
@@ -333,17 +332,11 @@ impl<T: Real> LieGroup for SE2<T> {
             T::one()
         }
     }
+}
 
+impl<T: Real> Factored for SE2<T> {
     fn log_margin(&self) -> Option<(usize, T)> {
         self.rotation.log_margin()
-    }
-
-    fn validate(&self) -> Result<(), LieError> {
-        self.rotation.validate()?;
-        for &c in self.translation.iter() {
-            check_finite("SE(2) translation coordinate", c)?;
-        }
-        Ok(())
     }
 }
 

@@ -3,7 +3,9 @@
 
 use crate::error::{check_finite, check_tangent_finite};
 use crate::se3::{apply_left_jacobian, apply_left_jacobian_inverse, q_block};
-use crate::{FixedLieGroup, LieError, LieGroup, Real, SE3, SO3};
+use crate::{
+    ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real, SE3, SO3,
+};
 use nalgebra::{Matrix3, Matrix5, SMatrix, SVector, Vector3};
 
 /// The tangent coordinates of SE_2(3): `(rho, theta, nu)`.
@@ -204,11 +206,6 @@ impl<T: Real> LieGroup for SE23<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         SE23 {
             rotation: self.rotation.compose(&other.rotation),
@@ -300,18 +297,6 @@ impl<T: Real> LieGroup for SE23<T> {
         jacobian(x, -T::one())
     }
 
-    fn left_jacobian(x: &Vector9<T>) -> Matrix9<T> {
-        jacobian(x, T::one())
-    }
-
-    fn right_jacobian_inverse(x: &Vector9<T>) -> Result<Matrix9<T>, LieError> {
-        jacobian_inverse(x, -T::one(), "right")
-    }
-
-    fn left_jacobian_inverse(x: &Vector9<T>) -> Result<Matrix9<T>, LieError> {
-        jacobian_inverse(x, T::one(), "left")
-    }
-
     /// `[[R, [p]x R, 0], [0, R, 0], [0, [v]x R, R]]`.
     fn adjoint(&self) -> Matrix9<T> {
         let r = self.rotation.as_matrix();
@@ -320,19 +305,6 @@ impl<T: Real> LieGroup for SE23<T> {
             &(self.position.cross_matrix() * r),
             &(self.velocity.cross_matrix() * r),
         )
-    }
-
-    #[inline]
-    fn frobenius_weight(&self, coordinate: usize) -> T {
-        if (3..6).contains(&coordinate) {
-            T::constant(2.0)
-        } else {
-            T::one()
-        }
-    }
-
-    fn log_margin(&self) -> Option<(usize, T)> {
-        self.rotation.log_margin()
     }
 
     fn validate(&self) -> Result<(), LieError> {
@@ -344,6 +316,29 @@ impl<T: Real> LieGroup for SE23<T> {
             check_finite("SE_2(3) velocity coordinate", c)?;
         }
         Ok(())
+    }
+}
+
+impl<T: Real> ClosedForms for SE23<T> {
+    fn right_jacobian_inverse(x: &Vector9<T>) -> Result<Matrix9<T>, LieError> {
+        jacobian_inverse(x, -T::one(), "right")
+    }
+}
+
+impl<T: Real> FrobeniusMetric for SE23<T> {
+    #[inline]
+    fn frobenius_weight(&self, coordinate: usize) -> T {
+        if (3..6).contains(&coordinate) {
+            T::constant(2.0)
+        } else {
+            T::one()
+        }
+    }
+}
+
+impl<T: Real> Factored for SE23<T> {
+    fn log_margin(&self) -> Option<(usize, T)> {
+        self.rotation.log_margin()
     }
 }
 

@@ -3,7 +3,7 @@
 use crate::error::{check_finite, check_tangent_finite};
 use crate::so3::theta_minus_sin_over_cube;
 use crate::so3::{inverse_jacobian_gamma, one_minus_cos_over_square, series};
-use crate::{FixedLieGroup, LieError, LieGroup, Real, SO3};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real, SO3};
 use nalgebra::{Isometry3, Matrix3, Matrix3x6, Matrix4, Matrix6, Translation3, Vector3, Vector6};
 
 /// A rigid motion of space `p -> R p + t`, with matrix `[[R, t], [0, 1]]`.
@@ -311,11 +311,6 @@ impl<T: Real> LieGroup for SE3<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         SE3 {
             rotation: self.rotation.compose(&other.rotation),
@@ -396,6 +391,23 @@ impl<T: Real> LieGroup for SE3<T> {
         jacobian(x, -T::one())
     }
 
+    /// `[[R, [t]x R], [0, R]]`.
+    #[inline]
+    fn adjoint(&self) -> Matrix6<T> {
+        let r = self.rotation.as_matrix();
+        block_upper_triangular(r, &(self.translation.cross_matrix() * r))
+    }
+
+    fn validate(&self) -> Result<(), LieError> {
+        self.rotation.validate()?;
+        for &c in self.translation.iter() {
+            check_finite("SE(3) translation coordinate", c)?;
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> ClosedForms for SE3<T> {
     /// `exp(x)` and `J_r(x)` from one evaluation of the SO(3) coefficients.
     fn exp_with_jacobian(x: &Vector6<T>) -> (Self, Matrix6<T>) {
         let (rho, w) = split(x);
@@ -410,25 +422,12 @@ impl<T: Real> LieGroup for SE3<T> {
         (g, block_upper_triangular(&j, &q))
     }
 
-    fn left_jacobian(x: &Vector6<T>) -> Matrix6<T> {
-        jacobian(x, T::one())
-    }
-
     fn right_jacobian_inverse(x: &Vector6<T>) -> Result<Matrix6<T>, LieError> {
         jacobian_inverse(x, -T::one(), "right")
     }
+}
 
-    fn left_jacobian_inverse(x: &Vector6<T>) -> Result<Matrix6<T>, LieError> {
-        jacobian_inverse(x, T::one(), "left")
-    }
-
-    /// `[[R, [t]x R], [0, R]]`.
-    #[inline]
-    fn adjoint(&self) -> Matrix6<T> {
-        let r = self.rotation.as_matrix();
-        block_upper_triangular(r, &(self.translation.cross_matrix() * r))
-    }
-
+impl<T: Real> FrobeniusMetric for SE3<T> {
     #[inline]
     fn frobenius_weight(&self, coordinate: usize) -> T {
         if coordinate < 3 {
@@ -437,17 +436,11 @@ impl<T: Real> LieGroup for SE3<T> {
             T::constant(2.0)
         }
     }
+}
 
+impl<T: Real> Factored for SE3<T> {
     fn log_margin(&self) -> Option<(usize, T)> {
         self.rotation.log_margin()
-    }
-
-    fn validate(&self) -> Result<(), LieError> {
-        self.rotation.validate()?;
-        for &c in self.translation.iter() {
-            check_finite("SE(3) translation coordinate", c)?;
-        }
-        Ok(())
     }
 }
 

@@ -3,7 +3,7 @@
 
 use crate::error::{check_finite, check_positive};
 use crate::so3::scaled_norm;
-use crate::{FixedLieGroup, LieError, LieGroup, Real, SO3};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real, SO3};
 use nalgebra::{Complex, Matrix3, Matrix4, SMatrix, SVector, Similarity3, Translation3, Vector3};
 
 /// The tangent coordinates of Sim(3): `(rho, theta, sigma)`.
@@ -260,11 +260,6 @@ impl<T: Real> LieGroup for Sim3<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         Sim3 {
             rotation: self.rotation.compose(&other.rotation),
@@ -365,10 +360,6 @@ impl<T: Real> LieGroup for Sim3<T> {
         integrated_adjoint(&-x)
     }
 
-    fn left_jacobian(x: &Vector7<T>) -> Matrix7<T> {
-        integrated_adjoint(x)
-    }
-
     /// `[[s R, [t]x R, -t], [0, R, 0], [0, 0, 1]]`.
     fn adjoint(&self) -> Matrix7<T> {
         let r = self.rotation.as_matrix();
@@ -382,6 +373,18 @@ impl<T: Real> LieGroup for Sim3<T> {
         m
     }
 
+    fn validate(&self) -> Result<(), LieError> {
+        self.rotation.validate()?;
+        for &c in self.translation.iter() {
+            check_finite("Sim(3) translation coordinate", c)?;
+        }
+        check_positive("Sim(3) scale", self.scale)
+    }
+}
+
+impl<T: Real> ClosedForms for Sim3<T> {}
+
+impl<T: Real> FrobeniusMetric for Sim3<T> {
     #[inline]
     fn frobenius_weight(&self, coordinate: usize) -> T {
         match coordinate {
@@ -390,17 +393,11 @@ impl<T: Real> LieGroup for Sim3<T> {
             _ => T::constant(3.0),
         }
     }
+}
 
+impl<T: Real> Factored for Sim3<T> {
     fn log_margin(&self) -> Option<(usize, T)> {
         self.rotation.log_margin()
-    }
-
-    fn validate(&self) -> Result<(), LieError> {
-        self.rotation.validate()?;
-        for &c in self.translation.iter() {
-            check_finite("Sim(3) translation coordinate", c)?;
-        }
-        check_positive("Sim(3) scale", self.scale)
     }
 }
 
@@ -421,6 +418,7 @@ impl<T: Real> FixedLieGroup for Sim3<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::LieGroupExt;
 
     /// The quadrature against the series `sum_k ad^k/(k+1)!`, summed far
     /// past convergence, at a moderate tangent.

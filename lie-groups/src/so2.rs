@@ -2,7 +2,7 @@
 
 use crate::error::{check_finite, check_tangent_finite};
 use crate::so3::{angle_of, series};
-use crate::{FixedLieGroup, LieError, LieGroup, Real};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real};
 use nalgebra::{Matrix1, Matrix2, Matrix2x1, Rotation2, UnitComplex, Vector1, Vector2};
 
 /// A rotation of the plane, stored as `(cos theta, sin theta)`.
@@ -254,11 +254,6 @@ impl<T: Real> LieGroup for SO2<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         SO2 {
             cos: self.cos * other.cos - self.sin * other.sin,
@@ -320,32 +315,8 @@ impl<T: Real> LieGroup for SO2<T> {
     }
 
     #[inline]
-    fn left_jacobian(_x: &Vector1<T>) -> Matrix1<T> {
-        Matrix1::identity()
-    }
-
-    fn right_jacobian_inverse(x: &Vector1<T>) -> Result<Matrix1<T>, LieError> {
-        check_tangent_finite(x)?;
-        Ok(Matrix1::identity())
-    }
-
-    fn left_jacobian_inverse(x: &Vector1<T>) -> Result<Matrix1<T>, LieError> {
-        check_tangent_finite(x)?;
-        Ok(Matrix1::identity())
-    }
-
-    #[inline]
     fn adjoint(&self) -> Matrix1<T> {
         Matrix1::identity()
-    }
-
-    #[inline]
-    fn frobenius_weight(&self, _coordinate: usize) -> T {
-        T::constant(2.0)
-    }
-
-    fn log_margin(&self) -> Option<(usize, T)> {
-        Some((0, T::pi() - self.angle().abs()))
     }
 
     fn validate(&self) -> Result<(), LieError> {
@@ -359,6 +330,26 @@ impl<T: Real> LieGroup for SO2<T> {
             });
         }
         Ok(())
+    }
+}
+
+impl<T: Real> ClosedForms for SO2<T> {
+    fn right_jacobian_inverse(x: &Vector1<T>) -> Result<Matrix1<T>, LieError> {
+        check_tangent_finite(x)?;
+        Ok(Matrix1::identity())
+    }
+}
+
+impl<T: Real> FrobeniusMetric for SO2<T> {
+    #[inline]
+    fn frobenius_weight(&self, _coordinate: usize) -> T {
+        T::constant(2.0)
+    }
+}
+
+impl<T: Real> Factored for SO2<T> {
+    fn log_margin(&self) -> Option<(usize, T)> {
+        Some((0, T::pi() - self.angle().abs()))
     }
 }
 

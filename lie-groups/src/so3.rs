@@ -1,7 +1,7 @@
 //! SO(3), the rotations of R^3, stored as rotation matrices.
 
 use crate::error::{check_finite, check_tangent_finite};
-use crate::{FixedLieGroup, LieError, LieGroup, Real};
+use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real};
 use nalgebra::{Matrix3, Vector3};
 
 /// A rotation of R^3: an orthonormal 3x3 matrix with determinant +1.
@@ -429,11 +429,6 @@ impl<T: Real> LieGroup for SO3<T> {
     }
 
     #[inline]
-    fn identity_like(&self) -> Self {
-        Self::identity()
-    }
-
-    #[inline]
     fn compose(&self, other: &Self) -> Self {
         SO3 {
             matrix: self.matrix * other.matrix,
@@ -500,10 +495,25 @@ impl<T: Real> LieGroup for SO3<T> {
         Self::jacobian(w, -T::one())
     }
 
-    fn left_jacobian(w: &Vector3<T>) -> Matrix3<T> {
-        Self::jacobian(w, T::one())
+    #[inline]
+    fn adjoint(&self) -> Matrix3<T> {
+        self.matrix
     }
 
+    fn validate(&self) -> Result<(), LieError> {
+        self.validate_computed()?;
+        let error = self.orthogonality_error();
+        if error > T::ORTHONORMAL_TOLERANCE {
+            return Err(LieError::NotOrthonormal {
+                error: error.as_f64(),
+                tolerance: T::ORTHONORMAL_TOLERANCE.as_f64(),
+            });
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> ClosedForms for SO3<T> {
     /// Rodrigues' formula and `J_r` from one `sin_and_cos` of the half
     /// angle: `alpha = (1 - cos t)/t^2` and `beta = (t - sin t)/t^3` reuse
     /// exp's `sin t` and `1 - cos t` above `T::JACOBIAN_SERIES_ANGLE`; below,
@@ -535,42 +545,25 @@ impl<T: Real> LieGroup for SO3<T> {
         Self::jacobian_inverse(w, T::one(), "right")
     }
 
-    fn left_jacobian_inverse(w: &Vector3<T>) -> Result<Matrix3<T>, LieError> {
-        Self::jacobian_inverse(w, -T::one(), "left")
-    }
-
-    #[inline]
-    fn adjoint(&self) -> Matrix3<T> {
-        self.matrix
-    }
-
-    #[inline]
-    fn frobenius_weight(&self, _coordinate: usize) -> T {
-        T::constant(2.0)
-    }
-
-    fn log_margin(&self) -> Option<(usize, T)> {
-        Some((0, T::pi() - self.angle()))
-    }
-
-    fn validate(&self) -> Result<(), LieError> {
-        self.validate_computed()?;
-        let error = self.orthogonality_error();
-        if error > T::ORTHONORMAL_TOLERANCE {
-            return Err(LieError::NotOrthonormal {
-                error: error.as_f64(),
-                tolerance: T::ORTHONORMAL_TOLERANCE.as_f64(),
-            });
-        }
-        Ok(())
-    }
-
     /// The entries' finiteness only.
     fn validate_computed(&self) -> Result<(), LieError> {
         for &entry in self.matrix.iter() {
             check_finite("rotation matrix entry", entry)?;
         }
         Ok(())
+    }
+}
+
+impl<T: Real> FrobeniusMetric for SO3<T> {
+    #[inline]
+    fn frobenius_weight(&self, _coordinate: usize) -> T {
+        T::constant(2.0)
+    }
+}
+
+impl<T: Real> Factored for SO3<T> {
+    fn log_margin(&self) -> Option<(usize, T)> {
+        Some((0, T::pi() - self.angle()))
     }
 }
 

@@ -2,7 +2,7 @@
 
 use approx::assert_relative_eq;
 use lie_groups::testing::strategies::rotation_from_quaternion;
-use lie_groups::{FixedLieGroup, GA, GS, GT, LieGroup, Real, SO3};
+use lie_groups::{ClosedForms, FixedLieGroup, GA, GS, GT, LieGroup, LieGroupExt, Real, SO3};
 use nalgebra::{Matrix3, Matrix6, Vector2, Vector3, Vector6};
 use proptest::prelude::*;
 use std::f64::consts::PI;

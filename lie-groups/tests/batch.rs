@@ -10,7 +10,9 @@
 use lie_groups::batch::{Backend, FramedMesh, GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch};
 use lie_groups::testing::SplitMix64;
 use lie_groups::testing::strategies::so3;
-use lie_groups::{FixedLieGroup, GT, LieError, LieGroup, Power, Real, SO3};
+use lie_groups::{
+    ClosedForms, FixedLieGroup, GT, LieError, LieGroup, LieGroupExt, Power, Real, SO3,
+};
 use nalgebra::{DVector, Matrix3, Vector3};
 use proptest::prelude::*;
 use std::f64::consts::PI;

@@ -1,6 +1,8 @@
 //! Bad input gives typed errors that name what was wrong, never a panic or NaN.
 
-use lie_groups::{FixedLieGroup, GA, GS, GT, LieError, LieGroup, Power, SO3};
+use lie_groups::{
+    ClosedForms, FixedLieGroup, GA, GS, GT, LieError, LieGroup, LieGroupExt, Power, SO3,
+};
 use nalgebra::{DVector, Matrix3, Vector1, Vector2, Vector3, Vector6};
 
 #[test]

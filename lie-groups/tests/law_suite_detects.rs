@@ -5,8 +5,8 @@
 
 use lie_groups::testing::{LawSuite, Sampled, Tolerance};
 use lie_groups::{
-    DenseMatrix, GT, LieError, LieGroup, PointCoordinates, Power, Product, Real, SO3, SquareMatrix,
-    TangentVector,
+    ClosedForms, DenseMatrix, Factored, FrobeniusMetric, GT, LieError, LieGroup, LieGroupExt,
+    PointCoordinates, Power, Product, Real, SO3, SquareMatrix, TangentVector,
 };
 use nalgebra::{ComplexField, DMatrix};
 use num_traits::{One, Zero};
@@ -19,7 +19,6 @@ enum Defect {
     Exp,
     Log,
     RightJacobian,
-    LeftJacobian,
     Adjoint,
     Act,
     Weight,
@@ -27,10 +26,14 @@ enum Defect {
     Inverse,
     Vee,
     RightJacobianInverse,
-    LeftJacobianInverse,
-    Distance,
+    RightJacobianInverseRefuses,
+    ExpWithJacobian,
+    ComposeLog,
+    TryExp,
+    ValidateComputed,
+    FactorRanges,
+    LogMargin,
     ActJacobian,
-    ComposeJacobian,
     None,
 }
 
@@ -84,7 +87,7 @@ fn transpose<T: Real, J: SquareMatrix<T>>(j: &J) -> J {
 #[derive(Clone, Debug, PartialEq)]
 struct Mutant<G>(G);
 
-impl<G: LieGroup> LieGroup for Mutant<G> {
+impl<G: LieGroupExt + Factored> LieGroup for Mutant<G> {
     type Scalar = G::Scalar;
     type Tangent = G::Tangent;
     type Matrix = G::Matrix;
@@ -95,9 +98,6 @@ impl<G: LieGroup> LieGroup for Mutant<G> {
 
     fn dim(&self) -> usize {
         self.0.dim()
-    }
-    fn identity_like(&self) -> Self {
-        Mutant(self.0.identity_like())
     }
     fn compose(&self, other: &Self) -> Self {
         if defect() == Defect::Compose {
@@ -193,30 +193,6 @@ impl<G: LieGroup> LieGroup for Mutant<G> {
             j
         }
     }
-    fn left_jacobian(x: &G::Tangent) -> G::Jacobian {
-        if defect() == Defect::LeftJacobian {
-            // The right Jacobian in its place.
-            G::right_jacobian(x)
-        } else {
-            G::left_jacobian(x)
-        }
-    }
-    fn right_jacobian_inverse(x: &G::Tangent) -> Result<G::Jacobian, LieError> {
-        let j = G::right_jacobian_inverse(x)?;
-        if defect() == Defect::RightJacobianInverse {
-            Ok(scale(&j, G::Scalar::one() + jacobian_delta()))
-        } else {
-            Ok(j)
-        }
-    }
-    fn left_jacobian_inverse(x: &G::Tangent) -> Result<G::Jacobian, LieError> {
-        if defect() == Defect::LeftJacobianInverse {
-            // Refuses everywhere, as if always singular.
-            Err(LieError::SingularJacobian { which: "left" })
-        } else {
-            G::left_jacobian_inverse(x)
-        }
-    }
     fn adjoint(&self) -> G::Jacobian {
         let a = self.0.adjoint();
         if defect() == Defect::Adjoint {
@@ -225,15 +201,61 @@ impl<G: LieGroup> LieGroup for Mutant<G> {
             a
         }
     }
-    fn compose_with_jacobians(&self, other: &Self) -> (Self, G::Jacobian, G::Jacobian) {
-        let (_, ja, jb) = self.0.compose_with_jacobians(&other.0);
-        let ja = if defect() == Defect::ComposeJacobian {
-            scale(&ja, G::Scalar::one() + jacobian_delta())
-        } else {
-            ja
-        };
-        (self.compose(other), ja, jb)
+    fn validate(&self) -> Result<(), LieError> {
+        self.0.validate()
     }
+}
+
+impl<G: LieGroupExt + Factored> ClosedForms for Mutant<G> {
+    fn right_jacobian_inverse(x: &G::Tangent) -> Result<G::Jacobian, LieError> {
+        let j = G::right_jacobian_inverse(x)?;
+        match defect() {
+            Defect::RightJacobianInverse => Ok(scale(&j, G::Scalar::one() + jacobian_delta())),
+            // Refuses everywhere, as if always singular.
+            Defect::RightJacobianInverseRefuses => {
+                Err(LieError::SingularJacobian { which: "right" })
+            }
+            _ => Ok(j),
+        }
+    }
+    fn exp_with_jacobian(x: &G::Tangent) -> (Self, G::Jacobian) {
+        let (_, j) = G::exp_with_jacobian(x);
+        let j = if defect() == Defect::ExpWithJacobian {
+            scale(&j, G::Scalar::one() + jacobian_delta())
+        } else {
+            j
+        };
+        (Mutant::exp(x), j)
+    }
+    fn compose_log(&self, other: &Self) -> G::Tangent {
+        let x = self.0.compose_log(&other.0);
+        if defect() == Defect::ComposeLog {
+            x * (G::Scalar::one() + delta())
+        } else {
+            x
+        }
+    }
+    fn try_exp(x: &G::Tangent) -> Result<Self, LieError> {
+        if defect() == Defect::TryExp {
+            // No check at all.
+            Ok(Mutant::exp(x))
+        } else {
+            G::try_exp(x).map(|_| Mutant::exp(x))
+        }
+    }
+    fn validate_computed(&self) -> Result<(), LieError> {
+        if defect() == Defect::ValidateComputed {
+            Err(LieError::NotPositive {
+                what: "everything",
+                value: 0.0,
+            })
+        } else {
+            self.0.validate_computed()
+        }
+    }
+}
+
+impl<G: LieGroupExt + Factored> FrobeniusMetric for Mutant<G> {
     fn frobenius_weight(&self, coordinate: usize) -> G::Scalar {
         let w = self.0.frobenius_weight(coordinate);
         if defect() == Defect::Weight {
@@ -242,26 +264,27 @@ impl<G: LieGroup> LieGroup for Mutant<G> {
             w
         }
     }
-    fn distance(&self, other: &Self) -> G::Scalar {
-        let d = self.0.distance(&other.0);
-        if defect() == Defect::Distance {
-            d * (G::Scalar::one() + delta())
-        } else {
-            d
-        }
-    }
+}
+
+impl<G: LieGroupExt + Factored> Factored for Mutant<G> {
     fn factor_ranges(&self) -> Vec<std::ops::Range<usize>> {
-        self.0.factor_ranges()
+        let mut ranges = self.0.factor_ranges();
+        if defect() == Defect::FactorRanges {
+            // The last factor forgotten.
+            ranges.pop();
+        }
+        ranges
     }
     fn log_margin(&self) -> Option<(usize, G::Scalar)> {
-        self.0.log_margin()
-    }
-    fn validate(&self) -> Result<(), LieError> {
-        self.0.validate()
+        if defect() == Defect::LogMargin {
+            Some((0, -G::Scalar::one()))
+        } else {
+            self.0.log_margin()
+        }
     }
 }
 
-fn suite<G: Sampled>() -> LawSuite<Mutant<G>>
+fn suite<G: Sampled + LieGroupExt + Factored>() -> LawSuite<Mutant<G>>
 where
     G::Tangent: 'static,
     G::Point: 'static,
@@ -277,7 +300,7 @@ where
 
 /// The law that caught `defect` on each of the four groups.
 fn caught(defect: Defect) -> Vec<String> {
-    fn one<G: Sampled>(name: &str) -> String
+    fn one<G: Sampled + LieGroupExt + Factored>(name: &str) -> String
     where
         G::Tangent: 'static,
         G::Point: 'static,
@@ -326,8 +349,11 @@ fn wrong_compose_order_is_caught() {
 
 #[test]
 fn inexact_exp_is_caught() {
+    // interpolate(a, b, 1) = a exp(log(a^-1 b)) goes through exp too.
     assert_all(&caught(Defect::Exp), |l| {
-        l.contains("exp") || l == "right Jacobian = finite differences"
+        l.contains("exp")
+            || l.starts_with("interpolate")
+            || l == "right Jacobian = finite differences"
     });
 }
 
@@ -344,13 +370,6 @@ fn inexact_log_is_caught() {
 fn one_percent_right_jacobian_error_is_caught() {
     assert_all(&caught(Defect::RightJacobian), |l| {
         l == "right Jacobian = finite differences"
-    });
-}
-
-#[test]
-fn swapped_left_jacobian_is_caught() {
-    assert_all(&caught(Defect::LeftJacobian), |l| {
-        l == "left Jacobian = finite differences"
     });
 }
 
@@ -396,16 +415,53 @@ fn inexact_right_jacobian_inverse_is_caught() {
 }
 
 #[test]
-fn left_jacobian_inverse_failing_where_invertible_is_caught() {
-    assert_all(&caught(Defect::LeftJacobianInverse), |l| {
-        l == "left Jacobian inverse fails only where J is singular"
+fn right_jacobian_inverse_failing_where_invertible_is_caught() {
+    assert_all(&caught(Defect::RightJacobianInverseRefuses), |l| {
+        l == "right Jacobian inverse fails only where J is singular"
     });
 }
 
 #[test]
-fn inexact_distance_is_caught() {
-    assert_all(&caught(Defect::Distance), |l| {
-        l == "distance = |hat log(a^-1 b)|_F"
+fn inexact_exp_with_jacobian_is_caught() {
+    assert_all(&caught(Defect::ExpWithJacobian), |l| {
+        l == "exp_with_jacobian = finite differences"
+    });
+}
+
+#[test]
+fn inexact_compose_log_is_caught() {
+    // The distance is |compose_log(a^-1, b)|: where a b is the identity
+    // (a hard case), the defect shows only there.
+    assert_all(&caught(Defect::ComposeLog), |l| {
+        l == "compose_log(a, b) = log(a b)" || l == "distance = |hat log(a^-1 b)|_F"
+    });
+}
+
+#[test]
+fn unchecked_try_exp_is_caught() {
+    assert_all(&caught(Defect::TryExp), |l| {
+        l == "try_exp refuses a NaN tangent"
+    });
+}
+
+#[test]
+fn validate_computed_refusing_valid_elements_is_caught() {
+    assert_all(&caught(Defect::ValidateComputed), |l| {
+        l == "validate_computed"
+    });
+}
+
+#[test]
+fn missing_factor_range_is_caught() {
+    assert_all(&caught(Defect::FactorRanges), |l| {
+        l == "factor ranges partition the coordinates"
+    });
+}
+
+#[test]
+fn negative_log_margin_is_caught() {
+    assert_all(&caught(Defect::LogMargin), |l| {
+        l == "log margin names a factor and is >= 0"
     });
 }
 
@@ -413,12 +469,5 @@ fn inexact_distance_is_caught() {
 fn inexact_action_jacobian_is_caught() {
     assert_all(&caught(Defect::ActJacobian), |l| {
         l == "act Jacobian wrt the element = finite differences"
-    });
-}
-
-#[test]
-fn inexact_compose_jacobian_is_caught() {
-    assert_all(&caught(Defect::ComposeJacobian), |l| {
-        l == "compose Jacobian wrt a = finite differences"
     });
 }

@@ -2,7 +2,7 @@
 
 use approx::assert_relative_eq;
 use lie_groups::testing::Sampled;
-use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, Real, SO3};
+use lie_groups::{GA, GS, GT, LieGroup, LieGroupExt, Metric, Power, Real, SO3};
 use nalgebra::{DVector, Vector2, Vector3, Vector6};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;

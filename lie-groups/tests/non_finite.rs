@@ -10,8 +10,8 @@
 use lie_groups::testing::Sampled;
 use lie_groups::testing::strategies::{non_finite, poisoned};
 use lie_groups::{
-    FixedLieGroup, GA, GS, GT, LieError, LieGroup, Metric, Power, Real, Rn, SO3, SquareMatrix,
-    TangentVector,
+    FixedLieGroup, GA, GS, GT, LieError, LieGroup, LieGroupExt, Metric, Power, Real, Rn, SO3,
+    SquareMatrix, TangentVector,
 };
 use nalgebra::{DVector, Matrix3, Vector2, Vector3};
 use proptest::prelude::*;
@@ -48,7 +48,7 @@ fn propagates_or_ignores(poisoned_output: &[f64], clean_output: &[f64], what: &s
 
 /// Every map of `G` that takes a tangent, with coordinate `index` poisoned
 /// (for either scalar type).
-fn check_tangent_maps<G: LieGroup>(clean: G::Tangent, index: usize, value: G::Scalar) {
+fn check_tangent_maps<G: LieGroupExt>(clean: G::Tangent, index: usize, value: G::Scalar) {
     let bad = poisoned(clean.clone(), index, value);
     let error = G::try_exp(&bad).expect_err("try_exp accepted a non-finite tangent");
     assert!(is_non_finite(&error), "try_exp: {error:?}");
@@ -91,7 +91,13 @@ fn check_tangent_maps<G: LieGroup>(clean: G::Tangent, index: usize, value: G::Sc
 
 /// The maps that take an element and a scalar, with `t` non-finite, and
 /// those that take elements built unchecked from a poisoned tangent.
-fn check_element_maps<G: LieGroup<Scalar = f64>>(a: G, b: G, t: f64, x: G::Tangent, index: usize) {
+fn check_element_maps<G: LieGroupExt<Scalar = f64>>(
+    a: G,
+    b: G,
+    t: f64,
+    x: G::Tangent,
+    index: usize,
+) {
     let error = a
         .try_interpolate(&b, t)
         .expect_err("try_interpolate accepted t");

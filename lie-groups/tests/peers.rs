@@ -6,7 +6,7 @@
 use approx::assert_relative_eq;
 use lie_groups::testing::strategies::rotation_from_quaternion;
 use lie_groups::testing::{LawSuite, Sampled};
-use lie_groups::{LieGroup, Real, SO3};
+use lie_groups::{ClosedForms, LieGroup, LieGroupExt, Real, SO3};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 

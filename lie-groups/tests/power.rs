@@ -1,7 +1,7 @@
 //! The power group: per-factor results, identical on one thread and many.
 
 use approx::assert_relative_eq;
-use lie_groups::{GT, LieGroup, Power};
+use lie_groups::{GT, LieGroup, LieGroupExt, Power};
 use nalgebra::{DVector, Vector6};
 
 fn mesh_tangent(n: usize) -> DVector<f64> {

@@ -3,7 +3,10 @@
 //! matrix exponential, and at the hard places (thresholds, angles near pi).
 
 use approx::assert_relative_eq;
-use lie_groups::{FixedLieGroup, LieError, LieGroup, SE2, SE3, SE23, SO2, SO3, Sim3};
+use lie_groups::{
+    ClosedForms, Factored, FixedLieGroup, LieError, LieGroup, LieGroupExt, SE2, SE3, SE23, SO2,
+    SO3, Sim3,
+};
 use nalgebra::{
     DMatrix, Isometry2, Isometry3, Matrix4, Rotation2, Rotation3, SVector, Similarity3,
     UnitComplex, UnitQuaternion, Vector1, Vector2, Vector3, Vector6,
@@ -255,7 +258,7 @@ fn series_right_jacobian<G: LieGroup<Scalar = f64>>(x: &G::Tangent) -> DMatrix<f
     sum
 }
 
-fn check_jacobians_against_series<G: LieGroup<Scalar = f64>>(x: &G::Tangent, what: &str) {
+fn check_jacobians_against_series<G: LieGroupExt<Scalar = f64>>(x: &G::Tangent, what: &str) {
     use lie_groups::SquareMatrix;
     let reference = series_right_jacobian::<G>(x);
     // Each side of a threshold the closed forms and their series agree to a
@@ -487,7 +490,7 @@ fn bad_input_gets_named_errors() {
 
 /// The action Jacobians against central differences (right perturbation of
 /// the element, plain perturbation of the point).
-fn check_act_jacobians<G: LieGroup<Scalar = f64, Point = Vector3<f64>>>(
+fn check_act_jacobians<G: LieGroupExt<Scalar = f64, Point = Vector3<f64>>>(
     g: &G,
     p: &Vector3<f64>,
     what: &str,

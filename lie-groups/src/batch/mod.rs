@@ -28,7 +28,7 @@
 //! ```
 //! use approx::assert_relative_eq;
 //! use lie_groups::batch::{GtBatch, TangentBatch};
-//! use lie_groups::{GT, LieGroup, Power};
+//! use lie_groups::{GT, LieGroup, LieGroupExt, Power};
 //! use nalgebra::DVector;
 //!
 //! let x = DVector::from_fn(6 * 1000, |i, _| ((i * 7919) % 1000) as f64 / 400.0 - 1.25);

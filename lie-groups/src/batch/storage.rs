@@ -721,7 +721,7 @@ impl GsBatch {
 /// ```
 /// use approx::assert_relative_eq;
 /// use lie_groups::batch::{GtBatch, TangentBatch};
-/// use lie_groups::{GT, LieGroup, Power};
+/// use lie_groups::{GT, LieGroup, LieGroupExt, Power};
 /// use nalgebra::DVector;
 ///
 /// let x = DVector::from_fn(6 * 100, |i, _| ((i * 37) % 101) as f64 / 40.0 - 1.2);
@@ -1000,7 +1000,7 @@ impl GtBatch {
     /// ```
     /// use approx::assert_relative_eq;
     /// use lie_groups::batch::{Backend, GtBatch, TangentBatch};
-    /// use lie_groups::{GT, LieGroup};
+    /// use lie_groups::{ClosedForms, GT, LieGroup};
     /// use nalgebra::Vector6;
     /// let a = GT::exp(&Vector6::new(0.3, -0.2, 2.5, 0.4, -0.5, 0.6));
     /// let g = GT::exp(&Vector6::new(-1.0, 0.2, 0.1, 0.0, 0.3, -0.2));
@@ -1029,7 +1029,7 @@ impl GtBatch {
     /// ```
     /// use approx::assert_relative_eq;
     /// use lie_groups::batch::{Backend, GtBatch};
-    /// use lie_groups::{GT, LieGroup, Power};
+    /// use lie_groups::{ClosedForms, GT, LieGroup, Power};
     /// use nalgebra::DVector;
     /// let a = Power::<GT>::exp(&DVector::from_fn(600, |i, _| (i as f64 * 0.7).sin()));
     /// let b = Power::<GT>::exp(&DVector::from_fn(600, |i, _| (i as f64 * 1.3).cos()));
@@ -1107,7 +1107,7 @@ pub(crate) const MESH_BLOCK: usize = 256;
 /// # Example
 ///
 /// ```
-/// use lie_groups::{GT, LieGroup, Power, batch};
+/// use lie_groups::{batch, GT, LieGroup, LieGroupExt, Power};
 /// use nalgebra::DVector;
 /// let x = DVector::from_fn(600, |i, _| (i as f64 * 0.7).sin());
 /// assert!(batch::exp_mesh(&x)?.distance(&Power::<GT>::exp(&x)) < 1e-14);

@@ -3,13 +3,13 @@
 //! by that factor's own condition number (never the whole product's, which
 //! grows with the number of factors and mixes their scales).
 
-use super::laws::{Failure, fail};
-use crate::{DenseMatrix, LieGroup, PointCoordinates, Real, SquareMatrix, TangentVector};
+use super::failure::{Failure, fail};
+use crate::{DenseMatrix, Factored, LieGroup, PointCoordinates, Real, SquareMatrix, TangentVector};
 use nalgebra::DMatrix;
 use num_traits::{One, Zero};
 
 /// The coordinates each factor owns: tangent coordinates (from
-/// [`LieGroup::factor_ranges`]), rows and columns of the matrix (those its
+/// [`Factored::factor_ranges`]), rows and columns of the matrix (those its
 /// `hat` basis touches) and point coordinates (those its tangent moves under
 /// the action).
 #[derive(Clone, Debug)]
@@ -21,7 +21,7 @@ pub(super) struct Layout {
 
 impl Layout {
     /// The layout of groups of `sample`'s size, acting on points like `point`.
-    pub(super) fn of<G: LieGroup>(sample: &G, point: &G::Point) -> Layout {
+    pub(super) fn of<G: Factored>(sample: &G, point: &G::Point) -> Layout {
         let n = sample.dim();
         let tangent: Vec<Vec<usize>> = sample
             .factor_ranges()

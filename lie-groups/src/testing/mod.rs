@@ -1,7 +1,10 @@
 //! The group-law suite and proptest strategies (feature `testing`).
 //!
-//! [`LawSuite`] checks every law of [`LieGroup`](crate::LieGroup) (see its
-//! `# Laws`) on samples of four kinds: random elements, `exp` of `N(0, 1)`
+//! [`LawSuite`] checks every law of the layered traits (the `# Laws` of
+//! [`LieGroup`](crate::LieGroup), [`ClosedForms`](crate::ClosedForms),
+//! [`LieGroupExt`](crate::LieGroupExt),
+//! [`FrobeniusMetric`](crate::FrobeniusMetric) and
+//! [`Factored`](crate::Factored), one module each) on samples of four kinds: random elements, `exp` of `N(0, 1)`
 //! tangents, elements near the identity (`exp(1e-7 N(0, 1))`), and the group's
 //! numerically hard places (angles near `pi`, `v` near 0, each side of every
 //! series threshold). [`Sampled`] supplies those samples for the groups of this
@@ -17,14 +20,17 @@
 //! LawSuite::<GT<f32>>::for_group().with_cases(64).run().unwrap();
 //! ```
 
+mod case;
+mod failure;
 mod jacobians;
 mod laws;
 mod layout;
 mod sampled;
 pub mod strategies;
+mod suite;
 
-pub use laws::{LawSuite, LawViolation, Tolerance};
 pub use sampled::Sampled;
+pub use suite::{LawSuite, LawViolation, Tolerance};
 
 /// A tiny deterministic generator (SplitMix64) for benchmarks and examples
 /// that need many distinct inputs without a random-number dependency.

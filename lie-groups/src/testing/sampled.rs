@@ -2,8 +2,8 @@
 
 use super::strategies;
 use crate::{
-    FixedLieGroup, GA, GS, LieGroup, Power, Product, Real, Rn, SE2, SE3, SE23, SO2, SO3, Sim3,
-    TangentVector,
+    Factored, FixedLieGroup, GA, GS, LieGroup, LieGroupExt, Power, Product, Real, Rn, SE2, SE3,
+    SE23, SO2, SO3, Sim3, TangentVector,
 };
 use nalgebra::{SVector, Vector1, Vector2, Vector3, Vector6};
 use proptest::prelude::*;
@@ -18,7 +18,7 @@ use proptest::prelude::*;
 /// // v = 0, each side of the series thresholds, each side of |v| = 1, ...
 /// assert!(GA::<f64>::hard_tangents().len() > 20);
 /// ```
-pub trait Sampled: LieGroup + 'static {
+pub trait Sampled: LieGroupExt + Factored + 'static {
     /// Random elements spread over a bounded part of the group.
     fn uniform() -> BoxedStrategy<Self>;
     /// Points the group acts on.
