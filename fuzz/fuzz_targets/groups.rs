@@ -9,13 +9,14 @@
 mod numbers;
 
 use libfuzzer_sys::fuzz_target;
-use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, Rn, SO3, SquareMatrix, TangentVector};
+use lie_groups::prelude::*;
+use lie_groups::{GA, GS, GT, Metric, Power, Rn, SO3, SquareMatrix, TangentVector};
 use nalgebra::{DVector, Matrix3, Vector2, Vector3, Vector6};
 use numbers::numbers;
 
 /// The unchecked vocabulary must not panic on any element and tangent; the
 /// checked maps must agree with each other where both succeed.
-fn exercise<G: LieGroup<Scalar = f64>>(x: &G::Tangent, point: &G::Point, t: f64) {
+fn exercise<G: LieGroupExt<Scalar = f64>>(x: &G::Tangent, point: &G::Point, t: f64) {
     let _ = G::exp(x);
     let _ = G::vee(&G::hat(x));
     let _ = G::right_jacobian(x);

@@ -8,7 +8,9 @@
 mod numbers;
 
 use libfuzzer_sys::fuzz_target;
-use lie_groups::{GA, GS, GT, LieGroup, Metric, Power};
+use lie_groups::prelude::*;
+use lie_groups::{GA, GS, GT, Metric, Power};
+use lie_shapes::MeshKernels;
 use lie_stats::{
     ComponentCount, MeanOptions, Pga, PgaOptions, approximate_mean, ga_mean, geodesic_path,
     gs_mean, karcher_mean, karcher_mean_of_power, pairwise_distances, total_variance,
@@ -74,7 +76,7 @@ fuzz_target!(|data: &[u8]| {
             max_iterations: 20,
             ..MeanOptions::default()
         };
-        if let Ok(result) = karcher_mean_of_power(&powers, None, &power_options) {
+        if let Ok(result) = karcher_mean_of_power(&powers, None, &power_options, &MeshKernels) {
             assert!(result.mean.validate().is_ok());
         }
     }

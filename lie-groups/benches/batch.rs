@@ -10,7 +10,7 @@
 //! triangle's frame, staged or in one kernel pass.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use lie_groups::batch::{Backend, FramedMesh, GtBatch, TangentBatch};
+use lie_groups::batch::{Backend, GtBatch, So3Batch, TangentBatch};
 use lie_groups::{GT, LieGroup, Power, SO3};
 use nalgebra::{DVector, Vector3};
 use std::hint::black_box;
@@ -83,7 +83,7 @@ fn mesh_batch(c: &mut Criterion) {
 /// A shape model's synthesis of one mesh, one thread: the matrices
 /// `R F^T (s A) F` of `mu_i exp(x_i)` in each element's frame, staged
 /// (`exp_mesh`, then `compose`, then the matrix of each factor, each step
-/// writing a whole mesh) against `FramedMesh::exp_matrices_into` (one kernel
+/// writing a whole mesh) against `GtBatch::exp_matrices_in_frames_into` (one kernel
 /// pass, the matrices reused).
 fn synthesis(c: &mut Criterion) {
     let x = tangents(PAPER_TRIANGLES, 4);
@@ -91,7 +91,7 @@ fn synthesis(c: &mut Criterion) {
     let frames: Vec<SO3> = (0..PAPER_TRIANGLES)
         .map(|i| SO3::exp(&Vector3::new(0.3, -0.2 * i as f64, 0.001 * i as f64)))
         .collect();
-    let framed = FramedMesh::new(&mean, &frames).unwrap();
+    let (means, frames_batch) = (GtBatch::from(&mean), So3Batch::from_elements(&frames));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -123,8 +123,13 @@ fn synthesis(c: &mut Criterion) {
         let mut out = Vec::new();
         group.bench_function(BenchmarkId::new("framed", format!("{backend:?}")), |b| {
             b.iter(|| {
-                framed
-                    .exp_matrices_into(black_box(x.as_slice()), &mut out, backend)
+                means
+                    .exp_matrices_in_frames_into(
+                        &frames_batch,
+                        black_box(x.as_slice()),
+                        &mut out,
+                        backend,
+                    )
                     .unwrap()
             })
         });

@@ -24,7 +24,8 @@ use std::fmt::Debug;
 /// and [`Factored`](crate::Factored); it then has the whole vocabulary of
 /// [`LieGroupExt`](crate::LieGroupExt) (`rplus`, `rminus`, `between`,
 /// `interpolate`, `distance`, the Jacobians of every operation, the checked
-/// forms) and can be checked by the law suite (`lie-groups/examples/heisenberg.rs`).
+/// forms) and can be checked by the law suite (as `lie-groups/tests/law_suite_detects.rs`
+/// checks a group of its own).
 ///
 /// # Laws
 ///
@@ -119,7 +120,7 @@ pub trait LieGroup: Clone + Debug + PartialEq + Send + Sync + Sized {
     fn inverse(&self) -> Self;
     /// The exponential map, in closed form. It does not check its input: a
     /// non-finite tangent, or one whose exponential overflows, gives a
-    /// non-finite element; [`ClosedForms::try_exp`] checks.
+    /// non-finite element; [`ClosedForms::try_exp`](crate::ClosedForms::try_exp) checks.
     ///
     /// # Example
     ///

@@ -3,7 +3,7 @@
 use crate::error::check_tangent_finite;
 use crate::{ClosedForms, FrobeniusMetric, LieError, Metric, SquareMatrix, TangentVector};
 
-/// The operations every group has once it has the core [`LieGroup`], its
+/// The operations every group has once it has the core [`LieGroup`](crate::LieGroup), its
 /// [`ClosedForms`] and its [`FrobeniusMetric`]: manif's vocabulary
 /// (`rplus`/`rminus`/`lplus`/`lminus`, `between`), geodesics and distances,
 /// the left Jacobians, the checked forms, and the value of every operation
@@ -74,7 +74,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::right_jacobian`].
+    /// As [`LieGroup::right_jacobian`](crate::LieGroup::right_jacobian).
     fn left_jacobian(x: &Self::Tangent) -> Self::Jacobian {
         Self::right_jacobian(&-x.clone())
     }
@@ -168,11 +168,11 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     ///
     /// # Errors
     /// [`LieError::NonFinite`] for a non-finite `t` or a point beyond the
-    /// floating-point range; the ends' [`LieGroup::validate`] errors; the
+    /// floating-point range; the ends' [`LieGroup::validate`](crate::LieGroup::validate) errors; the
     /// errors of [`ClosedForms::try_exp`].
     ///
     /// # Panics
-    /// As [`LieGroup::compose`] (power groups of different lengths).
+    /// As [`LieGroup::compose`](crate::LieGroup::compose) (power groups of different lengths).
     ///
     /// # Example
     ///
@@ -205,7 +205,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Errors
-    /// The element's [`LieGroup::validate`] error.
+    /// The element's [`LieGroup::validate`](crate::LieGroup::validate) error.
     fn try_log(&self) -> Result<Self::Tangent, LieError> {
         self.validate()?;
         let x = self.log();
@@ -225,7 +225,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn rplus(&self, x: &Self::Tangent) -> Self {
         self.compose(&Self::exp(x))
     }
@@ -244,7 +244,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn rminus(&self, other: &Self) -> Self::Tangent {
         other.inverse().compose_log(self)
     }
@@ -261,7 +261,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn lplus(&self, x: &Self::Tangent) -> Self {
         Self::exp(x).compose(self)
     }
@@ -280,7 +280,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn lminus(&self, other: &Self) -> Self::Tangent {
         self.compose_log(&other.inverse())
     }
@@ -299,7 +299,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn compose_with_jacobians(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
         let n = self.dim();
         (
@@ -360,7 +360,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn between_with_jacobians(&self, other: &Self) -> (Self, Self::Jacobian, Self::Jacobian) {
         let n = self.dim();
         let between = self.between(other);
@@ -383,7 +383,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// ```
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     fn rplus_with_jacobians(&self, x: &Self::Tangent) -> (Self, Self::Jacobian, Self::Jacobian) {
         let (step, j_x) = Self::exp_with_jacobian(x);
         (self.compose(&step), step.inverse().adjoint(), j_x)
@@ -407,7 +407,7 @@ pub trait LieGroupExt: ClosedForms + FrobeniusMetric {
     /// As [`ClosedForms::right_jacobian_inverse`] at `d`.
     ///
     /// # Panics
-    /// As [`LieGroup::compose`].
+    /// As [`LieGroup::compose`](crate::LieGroup::compose).
     #[allow(clippy::type_complexity)] // the value and its two Jacobians, as manif returns them
     fn rminus_with_jacobians(
         &self,

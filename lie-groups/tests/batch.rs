@@ -7,7 +7,7 @@
 //! `Backend::Scalar` is the crate's scalar code itself, so each test compares
 //! every SIMD backend this processor has against it.
 
-use lie_groups::batch::{Backend, FramedMesh, GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch};
+use lie_groups::batch::{Backend, GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch};
 use lie_groups::testing::SplitMix64;
 use lie_groups::testing::strategies::so3;
 use lie_groups::{
@@ -69,13 +69,17 @@ impl Worst {
     }
 }
 
-/// Rotation matrices compared entry by entry (their norm is 1, so the
-/// absolute difference is the normwise relative one).
-fn rotation_error(a: &So3Batch, b: &So3Batch) -> Worst {
+/// Rotation matrices (the first nine columns of a batch, row by row)
+/// compared entry by entry (their norm is 1, so the absolute difference is
+/// the normwise relative one).
+fn rotation_error<E: lie_groups::batch::Stored<C>, const C: usize>(
+    a: &lie_groups::batch::Batch<E, C>,
+    b: &lie_groups::batch::Batch<E, C>,
+) -> Worst {
     let mut worst = Worst::default();
     for i in 0..b.len() {
         for k in 0..9 {
-            let (x, y) = (a.entry(k / 3, k % 3)[i], b.entry(k / 3, k % 3)[i]);
+            let (x, y) = (a.column(k)[i], b.column(k)[i]);
             worst.see(
                 if x == y || (x.is_nan() && y.is_nan()) {
                     0.0
@@ -125,10 +129,10 @@ fn exp_errors(x: &TangentBatch<6>, backend: Backend) -> [Worst; 4] {
     fast.exp_into(x, backend);
     reference.exp_into(x, Backend::Scalar);
     [
-        rotation_error(fast.rotation(), reference.rotation()),
-        slice_error(fast.affine().u(), reference.affine().u()),
-        slice_error(fast.affine().v(), reference.affine().v()),
-        slice_error(fast.scale().scale(), reference.scale().scale()),
+        rotation_error(&fast, &reference),
+        slice_error(fast.column(9), reference.column(9)),
+        slice_error(fast.column(10), reference.column(10)),
+        slice_error(fast.column(11), reference.column(11)),
     ]
 }
 
@@ -317,14 +321,9 @@ fn in_domain(mut t: [f64; 6]) -> [f64; 6] {
     t
 }
 
+/// The rotations row by row, `U`, `V`, `s`: every column in turn.
 fn flat(g: &GtBatch) -> Vec<f64> {
-    let mut values: Vec<f64> = (0..9)
-        .flat_map(|k| g.rotation().entry(k / 3, k % 3).to_vec())
-        .collect();
-    values.extend(g.affine().u());
-    values.extend(g.affine().v());
-    values.extend(g.scale().scale());
-    values
+    (0..12).flat_map(|k| g.column(k).to_vec()).collect()
 }
 
 /// Equal where either is not finite (NaN where the scalar code gives NaN),
@@ -643,7 +642,7 @@ fn compose_log_mesh_names_a_length_mismatch() {
     ));
 }
 
-/// What [`FramedMesh::exp_matrices_into`] replaces, step by step on one
+/// What [`GtBatch::exp_matrices_in_frames_into`] replaces, step by step on one
 /// backend: the batch exp, each product with the mean (scalar `compose`),
 /// then the matrix in the frame as nalgebra forms it; `None` where the
 /// product's `V` or `s` is not positive or the matrix not finite.
@@ -675,11 +674,15 @@ fn staged_matrices(
 /// names the first product the staged path finds out of range.
 fn assert_framed_is_staged(mean: &[GT], tangents: &[[f64; 6]], frames: &[SO3]) {
     let x = batch_of(tangents);
-    let framed = FramedMesh::new(&Power::new(mean.to_vec()), frames).unwrap();
+    let (means, frames_batch) = (
+        GtBatch::from_elements(mean),
+        So3Batch::from_elements(frames),
+    );
     for backend in Backend::available() {
         let staged = staged_matrices(mean, &x, frames, backend);
         let mut out = Vec::new();
-        let result = framed.exp_matrices_into(&tangents.concat(), &mut out, backend);
+        let result =
+            means.exp_matrices_in_frames_into(&frames_batch, &tangents.concat(), &mut out, backend);
         let first_bad = staged.iter().position(Option::is_none);
         match (result, first_bad) {
             (Ok(()), None) => {
@@ -746,19 +749,24 @@ fn framed_matrices_cover_every_block_and_name_the_failing_element() {
 }
 
 #[test]
-fn framed_mesh_names_length_mismatches() {
-    let mean = Power::<GT>::identity(3);
+fn framed_matrices_name_length_mismatches() {
+    let mean = GtBatch::from(&Power::<GT>::identity(3));
     assert!(matches!(
-        FramedMesh::new(&mean, &[SO3::identity(); 2]),
+        mean.exp_matrices_in_frames_into(
+            &So3Batch::from_elements(&[SO3::identity(); 2]),
+            &[0.0; 18],
+            &mut Vec::new(),
+            Backend::best()
+        ),
         Err(LieError::DimensionMismatch {
             expected: 3,
             found: 2,
             ..
         })
     ));
-    let framed = FramedMesh::new(&mean, &[SO3::identity(); 3]).unwrap();
+    let frames = So3Batch::from_elements(&[SO3::identity(); 3]);
     assert!(matches!(
-        framed.exp_matrices_into(&[0.0; 17], &mut Vec::new(), Backend::best()),
+        mean.exp_matrices_in_frames_into(&frames, &[0.0; 17], &mut Vec::new(), Backend::best()),
         Err(LieError::DimensionMismatch {
             expected: 18,
             found: 17,

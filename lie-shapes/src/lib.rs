@@ -61,6 +61,7 @@ mod error;
 mod factoring;
 pub mod io;
 mod mesh;
+mod mesh_kernels;
 mod metrics;
 mod model;
 mod parallel;
@@ -77,6 +78,7 @@ pub use factoring::{
     repose_mesh, unpose,
 };
 pub use mesh::Mesh;
+pub use mesh_kernels::{MeshColumns, MeshKernels, MeshLogs, TriangleColumn};
 pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error, rms_edge_error_on};
 pub use model::{
     EncodedMeshes, Encoding, GeodesicPath, MeshEncoder, ModelError, ModelOptions, ModelStatistics,

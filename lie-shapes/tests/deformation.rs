@@ -3,7 +3,8 @@
 mod common;
 
 use approx::assert_relative_eq;
-use lie_groups::{GA, GS, GT, LieGroup, SO3};
+use lie_groups::prelude::*;
+use lie_groups::{GA, GS, GT, SO3};
 use lie_shapes::{
     CanonicalTriangle, DeformationError, DeformationTemplate, Degeneracy, Mesh, deformation_matrix,
     encode_triangle,

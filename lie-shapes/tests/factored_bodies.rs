@@ -5,7 +5,8 @@
 
 mod common;
 
-use lie_groups::{FixedLieGroup, LieGroup, SO3};
+use lie_groups::SO3;
+use lie_groups::prelude::*;
 use lie_shapes::app::makehuman::{
     Assets, BODY_VERTICES, Pose as RigPose, Rig, posed_population, sample_parameters, sample_poses,
 };

@@ -4,12 +4,13 @@
 
 mod common;
 
+use lie_groups::prelude::*;
 use lie_groups::testing::strategies::{ga, gs, power, so3};
-use lie_groups::{FixedLieGroup, GT, LieGroup, Power, Rn, SO3};
+use lie_groups::{GT, Power, Rn, SO3};
 use lie_shapes::{
     Blend, DeformationTemplate, EncodedMeshes, Encoding, FactoredModel, FactoringError, Mesh,
-    MeshEncoder, ModelOptions, PartLabels, Pose, Reconstructor, ShapeModel, TrianglePose,
-    encode_triangle, estimate_pose, repose, repose_mesh, rms_edge_error, unpose,
+    MeshEncoder, MeshKernels, ModelOptions, PartLabels, Pose, Reconstructor, ShapeModel,
+    TrianglePose, encode_triangle, estimate_pose, repose, repose_mesh, rms_edge_error, unpose,
 };
 use lie_stats::{ComponentCount, MeanOptions, karcher_mean, karcher_mean_of_power};
 use nalgebra::Vector3;
@@ -189,8 +190,12 @@ fn karcher_mean_of_the_shape_parts_is_the_unposed_mean() {
         .collect();
     let posed: Vec<Power<GT>> = shapes.iter().map(|s| repose(s, &pose).unwrap()).collect();
     let options = MeanOptions::default();
-    let shape_mean = karcher_mean_of_power(&shapes, None, &options).unwrap().mean;
-    let posed_mean = karcher_mean_of_power(&posed, None, &options).unwrap().mean;
+    let shape_mean = karcher_mean_of_power(&shapes, None, &options, &MeshKernels)
+        .unwrap()
+        .mean;
+    let posed_mean = karcher_mean_of_power(&posed, None, &options, &MeshKernels)
+        .unwrap()
+        .mean;
     // From the first sample the iterates are left-equivariant, rounding
     // aside; at most one iteration more or less (an update below the 1e-10
     // tolerance) separates the two: 1e-9 bounds that.

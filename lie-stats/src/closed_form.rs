@@ -48,7 +48,8 @@ pub fn gs_mean<T: Real>(
 ///
 /// ```
 /// use approx::assert_relative_eq;
-/// use lie_groups::{GA, LieGroup};
+/// use lie_groups::prelude::*;
+/// use lie_groups::GA;
 /// let samples = [GA::new(1.0, 2.0)?, GA::new(-3.0, 0.5)?, GA::new(0.5, 1.0)?];
 /// let mean = lie_stats::ga_mean(&samples, None)?;
 /// let balance = samples.iter().fold(nalgebra::Vector2::zeros(), |s, p| s + mean.between(p).log());

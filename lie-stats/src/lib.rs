@@ -14,7 +14,8 @@
 //!
 //! ```
 //! use approx::assert_relative_eq;
-//! use lie_groups::{GT, LieGroup};
+//! use lie_groups::prelude::*;
+//! use lie_groups::GT;
 //! use lie_stats::{karcher_mean, total_variance, MeanOptions};
 //! use nalgebra::Vector6;
 //!
@@ -30,8 +31,8 @@
 
 mod closed_form;
 mod error;
+mod kernels;
 mod mean;
-mod mesh;
 mod paths;
 mod pga;
 mod power_blocks;
@@ -41,6 +42,10 @@ mod tangents;
 
 pub use closed_form::{ga_mean, gs_mean};
 pub use error::StatsError;
+pub use kernels::{
+    FactorColumns, Kernels, PowerKernels, RelativeLogs, SampleColumn, ScalarKernels, ScalarLogs,
+    spread_warnings,
+};
 pub use mean::{
     MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, SpreadWarning, approximate_mean,
     karcher_mean, karcher_mean_of_power,

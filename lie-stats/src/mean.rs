@@ -1,7 +1,10 @@
 //! The interior (Karcher) mean: `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
 
 use crate::StatsError;
-use lie_groups::{FixedLieGroup, LieGroup, Metric, Power, Real, TangentVector};
+use crate::kernels::{FactorColumns, PowerKernels, SampleColumn, weighted_log_sum};
+use lie_groups::{
+    Factored, FixedLieGroup, LieGroup, LieGroupExt, Metric, Power, Real, TangentVector,
+};
 use nalgebra::{ComplexField, RealField};
 use num_traits::{One, Zero};
 
@@ -31,7 +34,7 @@ pub enum MeanStart<G> {
 /// assert_eq!(options.max_iterations, 100);
 /// ```
 #[derive(Clone, Debug, PartialEq)]
-pub struct MeanOptions<G: LieGroup> {
+pub struct MeanOptions<G: LieGroupExt + Factored> {
     /// The start of the iteration.
     pub start: MeanStart<G>,
     /// Converged when every factor's update norm (in `metric`) is at most this.
@@ -47,7 +50,7 @@ pub struct MeanOptions<G: LieGroup> {
     pub spread_margin: G::Scalar,
 }
 
-impl<G: LieGroup> Default for MeanOptions<G> {
+impl<G: LieGroupExt + Factored> Default for MeanOptions<G> {
     fn default() -> Self {
         MeanOptions {
             start: MeanStart::default(),
@@ -76,7 +79,7 @@ pub const MAX_SPREAD_WARNINGS: usize = 100;
 
 /// A converged mean.
 #[derive(Clone, Debug, PartialEq)]
-pub struct MeanResult<G: LieGroup> {
+pub struct MeanResult<G: LieGroupExt + Factored> {
     /// The mean.
     pub mean: G,
     /// Iterations run.
@@ -93,7 +96,7 @@ pub struct MeanResult<G: LieGroup> {
 }
 
 /// The weights normalized to sum 1 (uniform when `None`), checked.
-pub(crate) fn normalized_weights<G: LieGroup>(
+pub(crate) fn normalized_weights<G: LieGroupExt + Factored>(
     count: usize,
     weights: Option<&[G::Scalar]>,
 ) -> Result<Vec<G::Scalar>, StatsError<G>> {
@@ -133,7 +136,7 @@ pub(crate) fn normalized_weights<G: LieGroup>(
 /// Checks that samples are valid and of one size (on rayon's pool, for
 /// large samples: validating a mesh costs as much as a log of it); an error
 /// names the first bad sample.
-pub(crate) fn check_samples<G: LieGroup>(samples: &[G]) -> Result<(), StatsError<G>> {
+pub(crate) fn check_samples<G: LieGroupExt + Factored>(samples: &[G]) -> Result<(), StatsError<G>> {
     let first = samples.first().ok_or(StatsError::Empty)?;
     let check = |(index, sample): (usize, &G)| -> Result<(), StatsError<G>> {
         if sample.dim() != first.dim() {
@@ -172,19 +175,6 @@ const FACTOR_BLOCK: usize = 64;
 #[cfg(feature = "parallel")]
 const PARALLEL_MIN_DIM: usize = 1024;
 
-/// The weighted sum `sum_i w_i log(base^-1 p_i)`, accumulated in place.
-fn weighted_log_sum<G: LieGroup>(base: &G, samples: &[G], weights: &[G::Scalar]) -> G::Tangent {
-    let base_inverse = base.inverse();
-    let mut sum = G::Tangent::zeros(base.dim());
-    for (p, &w) in samples.iter().zip(weights) {
-        let x = base_inverse.compose_log(p);
-        for (s, &c) in sum.as_mut_slice().iter_mut().zip(x.as_slice()) {
-            *s += w * c;
-        }
-    }
-    sum
-}
-
 /// The paper's closed-form approximation of the mean, `exp(sum_i w_i log p_i)`
 /// (exact on abelian groups such as G_S and R^n).
 ///
@@ -201,7 +191,7 @@ fn weighted_log_sum<G: LieGroup>(base: &G, samples: &[G], weights: &[G::Scalar])
 /// assert_relative_eq!(lie_stats::approximate_mean(&samples, None)?.scale(), 2.0, epsilon = 1e-15);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn approximate_mean<G: LieGroup>(
+pub fn approximate_mean<G: LieGroupExt + Factored>(
     samples: &[G],
     weights: Option<&[G::Scalar]>,
 ) -> Result<G, StatsError<G>> {
@@ -213,7 +203,7 @@ pub fn approximate_mean<G: LieGroup>(
 
 /// The mean if it is a valid element; an error saying it left the
 /// floating-point range otherwise (samples at the edges of that range).
-pub(crate) fn checked_mean<G: LieGroup>(mean: G) -> Result<G, StatsError<G>> {
+pub(crate) fn checked_mean<G: LieGroupExt + Factored>(mean: G) -> Result<G, StatsError<G>> {
     match mean.validate() {
         Ok(()) => Ok(mean),
         Err(e) => Err(StatsError::InvalidInput(format!(
@@ -257,7 +247,7 @@ pub(crate) fn checked_mean<G: LieGroup>(mean: G) -> Result<G, StatsError<G>> {
 /// assert!(result.worst_update.1 <= 1e-10);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn karcher_mean<G: LieGroup>(
+pub fn karcher_mean<G: LieGroupExt + Factored>(
     samples: &[G],
     weights: Option<&[G::Scalar]>,
     options: &MeanOptions<G>,
@@ -280,7 +270,7 @@ pub fn karcher_mean<G: LieGroup>(
 /// The mean iteration from `start` on checked samples, normalized weights
 /// and checked options (shared by [`karcher_mean`] and each factor of
 /// [`karcher_mean_of_power`], which checks once for all factors).
-fn iterate<G: LieGroup, C: Column<G> + ?Sized>(
+fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
     column: &mut C,
     weights: &[G::Scalar],
     options: &MeanOptions<G>,
@@ -347,7 +337,10 @@ pub(crate) fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {
 /// The options' own errors: a tolerance that is negative or not finite, a
 /// spread margin that is not finite, a given start of another dimension
 /// than the samples' (`dim`) or not a valid element.
-fn check_options<G: LieGroup>(options: &MeanOptions<G>, dim: usize) -> Result<(), StatsError<G>> {
+fn check_options<G: LieGroupExt + Factored>(
+    options: &MeanOptions<G>,
+    dim: usize,
+) -> Result<(), StatsError<G>> {
     let tolerance = options.tolerance;
     if !(tolerance.is_finite() && tolerance >= G::Scalar::zero()) {
         return Err(StatsError::InvalidOption(format!(
@@ -368,7 +361,7 @@ fn check_options<G: LieGroup>(options: &MeanOptions<G>, dim: usize) -> Result<()
 
 /// An element the caller gave as an option (a start, a mean): it must be
 /// valid and of the samples' dimension `dim`.
-pub(crate) fn check_given<G: LieGroup>(
+pub(crate) fn check_given<G: LieGroupExt + Factored>(
     element: &G,
     dim: usize,
     what: &str,
@@ -383,104 +376,17 @@ pub(crate) fn check_given<G: LieGroup>(
         .map_err(|e| StatsError::InvalidOption(format!("the given {what} is not valid: {e}")))
 }
 
-/// One factor's samples as the mean iteration reads them (the samples
-/// themselves, or a batch of meshes' triangles: `crate::mesh`).
-pub(crate) trait Column<G: LieGroup> {
-    /// `sum_i w_i log(base^-1 p_i)`.
-    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent;
-    /// The samples whose relative element from the mean is within `margin`
-    /// of the cut locus: the first [`MAX_SPREAD_WARNINGS`], and the count.
-    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize);
-}
-
-impl<G: LieGroup> Column<G> for &[G] {
-    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
-        weighted_log_sum(base, self, weights)
-    }
-
-    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
-        let mean_inverse = mean.inverse();
-        let margins = self.iter().map(|p| mean_inverse.compose(p).log_margin());
-        collect_spread(margins, margin)
-    }
-}
-
-/// Columns that consecutive factors of a power group's samples are
-/// gathered into, a block at a time (one set per thread, reused), so that
-/// each sample's factors of the block are read in one contiguous run.
-pub(crate) trait FactorColumns<G: FixedLieGroup>: Send {
-    /// Overwrites column `k` with factor `factors.start + k` of every
-    /// sample; whether every one of them is a valid element.
-    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) -> bool;
-    /// Column `k` of the last gather.
-    fn column(&mut self, k: usize) -> &mut dyn Column<G>;
-}
-
-impl<G: FixedLieGroup> Column<G> for Vec<G> {
-    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
-        weighted_log_sum(base, self, weights)
-    }
-
-    fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
-        (&mut self.as_slice()).spread(mean, margin)
-    }
-}
-
-impl<G: FixedLieGroup> FactorColumns<G> for Vec<Vec<G>> {
-    fn gather(&mut self, samples: &[Power<G>], factors: std::ops::Range<usize>) -> bool {
-        self.resize_with(factors.len(), Vec::new);
-        self.iter_mut().for_each(Vec::clear);
-        let mut valid = true;
-        for sample in samples {
-            for (column, g) in self.iter_mut().zip(&sample.factors()[factors.clone()]) {
-                valid &= g.validate().is_ok();
-                column.push(g.clone());
-            }
-        }
-        valid
-    }
-
-    fn column(&mut self, k: usize) -> &mut dyn Column<G> {
-        &mut self[k]
-    }
-}
-
-/// The warnings of samples (in order) whose margin, with its factor, is at
-/// most `margin`; `None` for a sample of a group without a cut locus.
-pub(crate) fn collect_spread<T: Real>(
-    margins: impl Iterator<Item = Option<(usize, T)>>,
-    margin: T,
-) -> (Vec<SpreadWarning>, usize) {
-    let mut warnings = Vec::new();
-    let mut count = 0;
-    for (sample, closest) in margins.enumerate() {
-        let Some((factor, closest)) = closest else {
-            continue;
-        };
-        if closest <= margin {
-            count += 1;
-            if warnings.len() < MAX_SPREAD_WARNINGS {
-                warnings.push(SpreadWarning {
-                    sample,
-                    factor,
-                    margin: closest.as_f64(),
-                });
-            }
-        }
-    }
-    (warnings, count)
-}
-
 /// The Karcher mean of samples of a power group `G^N` (a mesh group `GT^N_t`),
 /// with each factor's iteration run on its own, in parallel: every factor
 /// (triangle) iterates only until its own update reaches the tolerance, so the
 /// work is the sum of the factors' iteration counts rather than the largest
 /// times `N`. The result is the same as [`karcher_mean`]'s to the tolerance.
 ///
-/// For meshes (`Power<GT>`) on processors with AVX2 or AVX-512, each
-/// triangle's samples are gathered into struct-of-arrays storage and their
-/// relative logs computed by `lie_groups::batch`'s SIMD kernels (within
-/// 1e-15 relative error of the scalar code's).
+/// Each factor's samples are gathered into the columns of `kernels`:
+/// [`ScalarKernels`](crate::ScalarKernels) holds the samples themselves;
+/// lie-shapes' mesh kernels gather G_T triangles into struct-of-arrays
+/// storage for `lie_groups::batch`'s SIMD kernels (within 1e-15 relative
+/// error of the scalar code's).
 ///
 /// # Errors
 /// As [`karcher_mean`]; [`StatsError::NotConverged`] names the first factor
@@ -489,21 +395,27 @@ pub(crate) fn collect_spread<T: Real>(
 /// # Example
 ///
 /// ```
-/// use lie_groups::{GT, LieGroup, Power};
-/// use lie_stats::{karcher_mean, karcher_mean_of_power, MeanOptions};
+/// use lie_groups::{GT, LieGroup, LieGroupExt, Power};
+/// use lie_stats::{karcher_mean, karcher_mean_of_power, MeanOptions, ScalarKernels};
 /// let samples: Vec<Power<GT>> = (0..4)
 ///     .map(|i| Power::exp(&nalgebra::DVector::from_fn(12, |j, _| 0.05 * ((i * 7 + j) % 5) as f64)))
 ///     .collect();
-/// let per_factor = karcher_mean_of_power(&samples, None, &MeanOptions::default())?.mean;
+/// let per_factor = karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels)?.mean;
 /// let joint = karcher_mean(&samples, None, &MeanOptions::default())?.mean;
 /// assert!(per_factor.distance(&joint) < 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
+pub fn karcher_mean_of_power<G, T, K>(
     samples: &[Power<G>],
     weights: Option<&[T]>,
     options: &MeanOptions<Power<G>>,
-) -> Result<MeanResult<Power<G>>, StatsError<Power<G>>> {
+    kernels: &K,
+) -> Result<MeanResult<Power<G>>, StatsError<Power<G>>>
+where
+    G: FixedLieGroup<Scalar = T> + LieGroupExt + Factored,
+    T: Real,
+    K: PowerKernels<G>,
+{
     // The samples' elements are validated as they are gathered (one read of
     // them instead of two); any error here or there is the one
     // `check_samples` names, so that it comes first, as in `karcher_mean`.
@@ -529,7 +441,7 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
         metric: options.metric.clone(),
         spread_margin: options.spread_margin,
     };
-    let one = |column: &mut dyn Column<G>, t: usize| {
+    let one = |column: &mut dyn SampleColumn<G>, t: usize| {
         let start = match &options.start {
             MeanStart::Given(g) => g.factors()[t].clone(),
             MeanStart::ExpOfMeanLog => G::exp(&column.weighted_log_sum(&G::identity(), &weights)),
@@ -538,8 +450,8 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
         iterate(column, &weights, &factor_options, start)
     };
     // Factors in blocks, gathered into columns that each thread reuses
-    // (batches for meshes: `crate::mesh`).
-    let block = |columns: &mut Box<dyn FactorColumns<G>>, b: usize| {
+    // (the kernels' own: batches for meshes).
+    let block = |columns: &mut K::Columns, b: usize| {
         let range = b * FACTOR_BLOCK..((b + 1) * FACTOR_BLOCK).min(factors);
         if !columns.gather(samples, range.clone()) {
             return None;
@@ -547,7 +459,7 @@ pub fn karcher_mean_of_power<G: FixedLieGroup<Scalar = T>, T: Real>(
         let results = range.enumerate().map(|(k, t)| one(columns.column(k), t));
         Some(results.collect::<Vec<_>>())
     };
-    let new_columns = || crate::mesh::factor_columns::<G>();
+    let new_columns = || kernels.factor_columns();
     let blocks = factors.div_ceil(FACTOR_BLOCK);
     #[cfg(feature = "parallel")]
     let results: Option<Vec<BlockResults<G>>> = {

@@ -2,7 +2,7 @@
 
 use crate::StatsError;
 use crate::mean::{check_given, check_samples};
-use lie_groups::{LieGroup, Metric, Real};
+use lie_groups::{Factored, LieGroupExt, Metric, Real};
 use nalgebra::{ComplexField, DMatrix};
 use num_traits::Zero;
 
@@ -25,7 +25,11 @@ use num_traits::Zero;
 /// assert_relative_eq!(path[3].scale(), 8.0, epsilon = 1e-14);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn geodesic_path<G: LieGroup>(a: &G, b: &G, ts: &[G::Scalar]) -> Result<Vec<G>, StatsError<G>> {
+pub fn geodesic_path<G: LieGroupExt + Factored>(
+    a: &G,
+    b: &G,
+    ts: &[G::Scalar],
+) -> Result<Vec<G>, StatsError<G>> {
     check_samples(&[a.clone(), b.clone()])?;
     let direction = a.between(b).log();
     ts.iter()
@@ -59,7 +63,7 @@ pub fn geodesic_path<G: LieGroup>(a: &G, b: &G, ts: &[G::Scalar]) -> Result<Vec<
 /// assert!((d[(0, 1)] - 1.0).abs() < 1e-15 && d[(1, 0)] == d[(0, 1)] && d[(0, 0)] == 0.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn pairwise_distances<G: LieGroup>(
+pub fn pairwise_distances<G: LieGroupExt + Factored>(
     samples: &[G],
     metric: &Metric<G::Scalar>,
 ) -> Result<DMatrix<G::Scalar>, StatsError<G>> {
@@ -115,7 +119,7 @@ pub fn pairwise_distances<G: LieGroup>(
 /// assert!((v - 2f64.ln().powi(2)).abs() < 1e-15);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn total_variance<G: LieGroup>(
+pub fn total_variance<G: LieGroupExt + Factored>(
     mean: &G,
     samples: &[G],
     metric: &Metric<G::Scalar>,

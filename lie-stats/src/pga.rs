@@ -1,14 +1,14 @@
 //! Principal geodesic analysis, linearized: PCA of the samples' tangents at
 //! the mean, in the metric's inner product.
 
+use crate::kernels::{Kernels, RelativeLogs, ScalarKernels};
 use crate::mean::{check_given, check_samples};
-use crate::mesh::{MeanExps, RelativeLogs};
 use crate::samples::Samples;
 use crate::split;
 use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::{Mat, MatRef};
-use lie_groups::{LieGroup, Metric, Real, TangentVector};
+use lie_groups::{Factored, LieGroupExt, Metric, Real, TangentVector};
 use nalgebra::ComplexField;
 use num_traits::Zero;
 use std::ops::Range;
@@ -37,7 +37,7 @@ pub enum ComponentCount {
 /// assert!(options.mean.is_none());
 /// ```
 #[derive(Clone, Debug, PartialEq)]
-pub struct PgaOptions<G: LieGroup> {
+pub struct PgaOptions<G: LieGroupExt + Factored, K = ScalarKernels> {
     /// How many directions to keep.
     pub components: ComponentCount,
     /// The inner product (the same as the distances'; default Frobenius).
@@ -48,9 +48,12 @@ pub struct PgaOptions<G: LieGroup> {
     pub mean_options: MeanOptions<G>,
     /// The precision of the tangent data held during the fit.
     pub storage: TangentStorage,
+    /// The kernels of the samples' relative logs and of synthesis, kept by
+    /// the fitted analysis ([`ScalarKernels`] by default).
+    pub kernels: K,
 }
 
-impl<G: LieGroup> Default for PgaOptions<G> {
+impl<G: LieGroupExt + Factored> Default for PgaOptions<G> {
     fn default() -> Self {
         PgaOptions {
             components: ComponentCount::All,
@@ -58,6 +61,29 @@ impl<G: LieGroup> Default for PgaOptions<G> {
             mean: None,
             mean_options: MeanOptions::default(),
             storage: TangentStorage::default(),
+            kernels: ScalarKernels,
+        }
+    }
+}
+
+impl<G: LieGroupExt + Factored, K> PgaOptions<G, K> {
+    /// The same options with other kernels.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_stats::{PgaOptions, ScalarKernels};
+    /// let options = PgaOptions::<lie_groups::SO3>::default().with_kernels(ScalarKernels);
+    /// assert_eq!(options.kernels, ScalarKernels);
+    /// ```
+    pub fn with_kernels<L>(self, kernels: L) -> PgaOptions<G, L> {
+        PgaOptions {
+            components: self.components,
+            metric: self.metric,
+            mean: self.mean,
+            mean_options: self.mean_options,
+            storage: self.storage,
+            kernels,
         }
     }
 }
@@ -90,47 +116,50 @@ impl<G: LieGroup> Default for PgaOptions<G> {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
-pub struct Pga<G: LieGroup> {
+pub struct Pga<G: LieGroupExt + Factored, K: Kernels<G> = ScalarKernels> {
     mean: G,
     metric: Metric<G::Scalar>,
     components: Vec<G::Tangent>,
     eigenvalues: Vec<G::Scalar>,
     total_variance: G::Scalar,
-    batch: BatchCache<G>,
+    kernels: K,
+    batch: BatchCache<G, K>,
 }
 
 /// What [`Pga::batch`] builds on first use and keeps: the directions as one
 /// matrix, the metric's weights and the logs at the mean (its inverse). A clone starts
 /// without it and equality ignores it: it is derived from the other fields.
-struct BatchCache<G: LieGroup>(OnceLock<BatchMatrices<G>>);
+struct BatchCache<G: LieGroupExt + Factored, K: Kernels<G>>(
+    OnceLock<BatchMatrices<K::RelativeLogs>>,
+);
 
-struct BatchMatrices<G> {
+struct BatchMatrices<L> {
     /// Column `c` is direction `c`, in `f64`.
     directions: Mat<f64>,
     /// The metric's weight of each coordinate at the mean.
     weights: Vec<f64>,
-    logs: RelativeLogs<G>,
+    logs: L,
 }
 
-impl<G: LieGroup> Default for BatchCache<G> {
+impl<G: LieGroupExt + Factored, K: Kernels<G>> Default for BatchCache<G, K> {
     fn default() -> Self {
         BatchCache(OnceLock::new())
     }
 }
 
-impl<G: LieGroup> Clone for BatchCache<G> {
+impl<G: LieGroupExt + Factored, K: Kernels<G>> Clone for BatchCache<G, K> {
     fn clone(&self) -> Self {
         Self::default()
     }
 }
 
-impl<G: LieGroup> PartialEq for BatchCache<G> {
+impl<G: LieGroupExt + Factored, K: Kernels<G>> PartialEq for BatchCache<G, K> {
     fn eq(&self, _: &Self) -> bool {
         true
     }
 }
 
-impl<G: LieGroup> std::fmt::Debug for BatchCache<G> {
+impl<G: LieGroupExt + Factored, K: Kernels<G>> std::fmt::Debug for BatchCache<G, K> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(if self.0.get().is_some() {
             "built"
@@ -140,7 +169,7 @@ impl<G: LieGroup> std::fmt::Debug for BatchCache<G> {
     }
 }
 
-impl<G: LieGroup> Pga<G> {
+impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// Fits the analysis: the mean (computed or given), the tangents
     /// `log(mu^-1 p_i)`, and the eigen-decomposition of their covariance in
     /// the metric, by the dual (Gram-matrix, `n x n`) route when the
@@ -155,7 +184,7 @@ impl<G: LieGroup> Pga<G> {
     /// errors of [`karcher_mean`], [`StatsError::TooManyComponents`] when
     /// more directions are requested than have nonzero variance,
     /// [`StatsError::InvalidOption`] for a variance fraction outside `(0, 1]`.
-    pub fn fit(samples: &[G], options: &PgaOptions<G>) -> Result<Self, StatsError<G>> {
+    pub fn fit(samples: &[G], options: &PgaOptions<G, K>) -> Result<Self, StatsError<G>> {
         Ok(Self::fit_samples(
             Samples::<G, StatsError<G>>::Borrowed(samples),
             options,
@@ -201,7 +230,7 @@ impl<G: LieGroup> Pga<G> {
     #[allow(clippy::type_complexity)]
     pub fn fit_and_project(
         samples: Vec<G>,
-        options: &PgaOptions<G>,
+        options: &PgaOptions<G, K>,
     ) -> Result<(Self, Vec<Vec<G::Scalar>>), StatsError<G>> {
         let samples = Samples::<G, StatsError<G>>::Owned(samples);
         let (pga, coefficients) = Self::fit_samples(samples, options, true)?;
@@ -244,7 +273,7 @@ impl<G: LieGroup> Pga<G> {
     #[allow(clippy::type_complexity)]
     pub fn fit_and_project_batches<E: From<StatsError<G>>>(
         count: usize,
-        options: &PgaOptions<G>,
+        options: &PgaOptions<G, K>,
         mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
     ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
         let samples = Samples::Batches {
@@ -259,7 +288,7 @@ impl<G: LieGroup> Pga<G> {
     #[allow(clippy::type_complexity)]
     fn fit_samples<E: From<StatsError<G>>>(
         mut samples: Samples<'_, G, E>,
-        options: &PgaOptions<G>,
+        options: &PgaOptions<G, K>,
         project: bool,
     ) -> Result<(Self, Option<Vec<Vec<G::Scalar>>>), E> {
         let n = samples.count();
@@ -300,7 +329,7 @@ impl<G: LieGroup> Pga<G> {
             .collect();
         // Columns: metric-whitened tangents over sqrt(n), so that X X^T is
         // the covariance.
-        let relative_logs = RelativeLogs::new(&mean);
+        let relative_logs = options.kernels.relative_logs(&mean);
         let root_n = (n as f64).sqrt();
         // A sample's column and its sum of squares.
         let whiten = |sample: &G, column: &mut [f64]| {
@@ -417,6 +446,7 @@ impl<G: LieGroup> Pga<G> {
                 .map(|&v| G::Scalar::constant(v))
                 .collect(),
             total_variance: G::Scalar::constant(total),
+            kernels: options.kernels.clone(),
             batch: BatchCache::default(),
         };
         let coefficients = match gram {
@@ -435,45 +465,28 @@ impl<G: LieGroup> Pga<G> {
         Ok((pga, coefficients))
     }
 
-    /// An analysis from its parts (e.g. as stored by a saved model), checked.
+    /// The same analysis with other kernels.
     ///
-    /// # Errors
-    /// [`StatsError::InvalidInput`] when counts or sizes disagree, a value is
-    /// not finite, or a variance is negative.
-    pub fn from_parts(
-        mean: G,
-        metric: Metric<G::Scalar>,
-        components: Vec<G::Tangent>,
-        eigenvalues: Vec<G::Scalar>,
-        total_variance: G::Scalar,
-    ) -> Result<Self, StatsError<G>> {
-        let invalid = |m: &str| Err(StatsError::InvalidInput(m.to_string()));
-        if components.len() != eigenvalues.len() {
-            return invalid("one eigenvalue per component is needed");
-        }
-        if components
-            .iter()
-            .any(|c| c.dim() != mean.dim() || !c.is_finite())
-        {
-            return invalid("a component is not a finite tangent of the mean's dimension");
-        }
-        if eigenvalues
-            .iter()
-            .chain([&total_variance])
-            .any(|v| !(v.is_finite() && *v >= G::Scalar::zero()))
-        {
-            return invalid("variances must be finite and >= 0");
-        }
-        mean.validate()
-            .map_err(|source| StatsError::InvalidSample { index: 0, source })?;
-        Ok(Pga {
-            mean,
-            metric,
-            components,
-            eigenvalues,
-            total_variance,
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::GS;
+    /// use lie_stats::{Pga, PgaOptions, ScalarKernels};
+    /// let samples = [GS::new(0.5)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// assert_eq!(pga.clone().with_kernels(ScalarKernels), pga);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn with_kernels<L: Kernels<G>>(self, kernels: L) -> Pga<G, L> {
+        Pga {
+            mean: self.mean,
+            metric: self.metric,
+            components: self.components,
+            eigenvalues: self.eigenvalues,
+            total_variance: self.total_variance,
+            kernels,
             batch: BatchCache::default(),
-        })
+        }
     }
 
     /// The mean `mu`.
@@ -624,7 +637,7 @@ impl<G: LieGroup> Pga<G> {
     /// same numbers as [`Pga::project`] and [`Pga::synthesize`] of each, far
     /// faster for many elements of a large group: the directions are read
     /// once per block of elements instead of once per element).
-    pub fn batch(&self) -> PgaBatch<'_, G> {
+    pub fn batch(&self) -> PgaBatch<'_, G, K> {
         let matrices = self.batch.0.get_or_init(|| {
             let (d, k) = (self.mean.dim(), self.components.len());
             BatchMatrices {
@@ -634,7 +647,7 @@ impl<G: LieGroup> Pga<G> {
                 weights: (0..d)
                     .map(|j| self.metric.weight(&self.mean, j).as_f64())
                     .collect(),
-                logs: RelativeLogs::new(&self.mean),
+                logs: self.kernels.relative_logs(&self.mean),
             }
         });
         PgaBatch {
@@ -671,7 +684,7 @@ impl<G: LieGroup> Pga<G> {
                 *s += c * a;
             }
         }
-        synthesized(MeanExps::new(&self.mean).element(&x), 0)
+        synthesized(self.kernels.at_mean(&self.mean, &x), 0)
     }
 
     /// The element rebuilt from its first `k` coefficients.
@@ -684,8 +697,54 @@ impl<G: LieGroup> Pga<G> {
     }
 }
 
+/// # Construction from stored parts
+impl<G: LieGroupExt + Factored> Pga<G> {
+    /// An analysis from its parts (e.g. as stored by a saved model), checked,
+    /// on the scalar kernels (see [`Pga::with_kernels`]).
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] when counts or sizes disagree, a value is
+    /// not finite, or a variance is negative.
+    pub fn from_parts(
+        mean: G,
+        metric: Metric<G::Scalar>,
+        components: Vec<G::Tangent>,
+        eigenvalues: Vec<G::Scalar>,
+        total_variance: G::Scalar,
+    ) -> Result<Self, StatsError<G>> {
+        let invalid = |m: &str| Err(StatsError::InvalidInput(m.to_string()));
+        if components.len() != eigenvalues.len() {
+            return invalid("one eigenvalue per component is needed");
+        }
+        if components
+            .iter()
+            .any(|c| c.dim() != mean.dim() || !c.is_finite())
+        {
+            return invalid("a component is not a finite tangent of the mean's dimension");
+        }
+        if eigenvalues
+            .iter()
+            .chain([&total_variance])
+            .any(|v| !(v.is_finite() && *v >= G::Scalar::zero()))
+        {
+            return invalid("variances must be finite and >= 0");
+        }
+        mean.validate()
+            .map_err(|source| StatsError::InvalidSample { index: 0, source })?;
+        Ok(Pga {
+            mean,
+            metric,
+            components,
+            eigenvalues,
+            total_variance,
+            kernels: ScalarKernels,
+            batch: BatchCache::default(),
+        })
+    }
+}
+
 /// The coefficients of element `index`, if they are finite.
-fn finite_coefficients<G: LieGroup>(
+fn finite_coefficients<G: LieGroupExt + Factored>(
     coefficients: Vec<G::Scalar>,
     index: usize,
 ) -> Result<Vec<G::Scalar>, StatsError<G>> {
@@ -700,7 +759,7 @@ fn finite_coefficients<G: LieGroup>(
 
 /// The synthesized element `index`, if it is in the floating-point range
 /// (it is `mu exp(x)`: valid by construction otherwise).
-fn synthesized<G: LieGroup>(element: G, index: usize) -> Result<G, StatsError<G>> {
+fn synthesized<G: LieGroupExt + Factored>(element: G, index: usize) -> Result<G, StatsError<G>> {
     element.validate_computed().map_err(|e| {
         StatsError::InvalidInput(format!(
             "coefficient list {index} leaves the floating-point range: {e}"
@@ -819,9 +878,9 @@ impl Decomposition {
 }
 
 /// A fitted analysis with its directions as matrices: see [`Pga::batch`].
-pub struct PgaBatch<'a, G: LieGroup> {
-    pga: &'a Pga<G>,
-    matrices: &'a BatchMatrices<G>,
+pub struct PgaBatch<'a, G: LieGroupExt + Factored, K: Kernels<G> = ScalarKernels> {
+    pga: &'a Pga<G, K>,
+    matrices: &'a BatchMatrices<K::RelativeLogs>,
 }
 
 /// Elements per matrix product.
@@ -832,7 +891,7 @@ const BLOCK: usize = 64;
 /// the fit's memory.
 const WHITENED_AT_ONCE: usize = 8;
 
-impl<G: LieGroup> PgaBatch<'_, G> {
+impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
     /// The coefficients of each element.
     ///
     /// # Errors
@@ -1124,6 +1183,6 @@ impl<G: LieGroup> PgaBatch<'_, G> {
         for (t, &c) in tangent.as_mut_slice().iter_mut().zip(x) {
             *t = G::Scalar::constant(c);
         }
-        synthesized(MeanExps::new(&self.pga.mean).element(&tangent), index)
+        synthesized(self.pga.kernels.at_mean(&self.pga.mean, &tangent), index)
     }
 }

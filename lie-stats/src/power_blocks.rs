@@ -1,12 +1,13 @@
 //! The Karcher mean of power-group samples (meshes) that are too many to
 //! hold: the samples are produced one block of factors (triangles) at a time.
 
+use crate::kernels::PowerKernels;
 use crate::mean::{check_given, worst_of};
 use crate::{
     MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, SpreadWarning, StatsError,
     karcher_mean_of_power,
 };
-use lie_groups::{FixedLieGroup, LieError, Power, Real};
+use lie_groups::{Factored, FixedLieGroup, LieError, LieGroupExt, Power, Real};
 use std::ops::Range;
 
 /// [`karcher_mean_of_power`] of samples with `factors` factors each, which
@@ -30,31 +31,33 @@ use std::ops::Range;
 ///
 /// ```
 /// use lie_groups::{GT, LieGroup, Power};
-/// use lie_stats::{karcher_mean_of_power, karcher_mean_of_power_blocks, MeanOptions, StatsError};
+/// use lie_stats::{karcher_mean_of_power, karcher_mean_of_power_blocks, MeanOptions, ScalarKernels, StatsError};
 ///
 /// let samples: Vec<Power<GT>> = (0..4)
 ///     .map(|i| Power::exp(&nalgebra::DVector::from_fn(60, |j, _| 0.05 * ((i * 7 + j) % 5) as f64)))
 ///     .collect();
-/// let whole = karcher_mean_of_power(&samples, None, &MeanOptions::default())?;
+/// let whole = karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels)?;
 /// let blocks = karcher_mean_of_power_blocks(10, 3, |range| {
 ///     Ok::<_, StatsError<Power<GT>>>(
 ///         samples.iter().map(|s| Power::new(s.factors()[range.clone()].to_vec())).collect(),
 ///     )
-/// }, None, &MeanOptions::default())?;
+/// }, None, &MeanOptions::default(), &ScalarKernels)?;
 /// assert_eq!(blocks, whole);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn karcher_mean_of_power_blocks<G, T, E>(
+pub fn karcher_mean_of_power_blocks<G, T, E, K>(
     factors: usize,
     block: usize,
     mut produce: impl FnMut(Range<usize>) -> Result<Vec<Power<G>>, E>,
     weights: Option<&[T]>,
     options: &MeanOptions<Power<G>>,
+    kernels: &K,
 ) -> Result<MeanResult<Power<G>>, E>
 where
-    G: FixedLieGroup<Scalar = T>,
+    G: FixedLieGroup<Scalar = T> + LieGroupExt + Factored,
     T: Real,
     E: From<StatsError<Power<G>>>,
+    K: PowerKernels<G>,
 {
     if block == 0 {
         return Err(StatsError::InvalidOption("a block of 0 factors".to_string()).into());
@@ -98,7 +101,7 @@ where
             metric: options.metric.clone(),
             spread_margin: options.spread_margin,
         };
-        let result = karcher_mean_of_power(&samples, weights, &block_options);
+        let result = karcher_mean_of_power(&samples, weights, &block_options, kernels);
         merged.add(result, range.start)?;
         first = range.end;
         if first >= factors {
@@ -109,7 +112,7 @@ where
 }
 
 /// The blocks' results, joined in factor order.
-struct Merged<G: FixedLieGroup> {
+struct Merged<G: FixedLieGroup + LieGroupExt + Factored> {
     means: Vec<G>,
     updates: Vec<G::Scalar>,
     iterations: usize,
@@ -119,7 +122,7 @@ struct Merged<G: FixedLieGroup> {
     failure: Option<(usize, usize, f64)>,
 }
 
-impl<G: FixedLieGroup> Default for Merged<G> {
+impl<G: FixedLieGroup + LieGroupExt + Factored> Default for Merged<G> {
     fn default() -> Self {
         Merged {
             means: Vec::new(),
@@ -132,7 +135,7 @@ impl<G: FixedLieGroup> Default for Merged<G> {
     }
 }
 
-impl<G: FixedLieGroup> Merged<G> {
+impl<G: FixedLieGroup + LieGroupExt + Factored> Merged<G> {
     /// Adds the result of the block whose first factor is `offset`.
     fn add(
         &mut self,

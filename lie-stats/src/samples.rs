@@ -5,7 +5,7 @@
 use crate::StatsError;
 use crate::mean::check_samples;
 use crate::split;
-use lie_groups::LieGroup;
+use lie_groups::{Factored, LieGroupExt};
 use std::ops::Range;
 
 /// Samples a batch source is asked for at a time.
@@ -24,7 +24,7 @@ pub(crate) enum Samples<'a, G, E> {
     },
 }
 
-impl<G: LieGroup, E: From<StatsError<G>>> Samples<'_, G, E> {
+impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> Samples<'_, G, E> {
     /// How many samples there are.
     pub(crate) fn count(&self) -> usize {
         match self {
@@ -78,7 +78,7 @@ impl<G: LieGroup, E: From<StatsError<G>>> Samples<'_, G, E> {
 
 /// That a produced batch has the samples of `range`, each valid and of
 /// dimension `dim` (errors name the sample's index in the whole).
-fn check_batch<G: LieGroup>(
+fn check_batch<G: LieGroupExt + Factored>(
     batch: &[G],
     range: Range<usize>,
     dim: usize,

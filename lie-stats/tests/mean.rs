@@ -2,14 +2,15 @@
 
 use approx::assert_relative_eq;
 use lie_groups::testing::Sampled;
-use lie_groups::{GA, GS, GT, LieGroup, Power, Rn, SO3};
+use lie_groups::{Factored, GA, GS, GT, LieGroup, LieGroupExt, Power, Rn, SO3};
+use lie_stats::ScalarKernels;
 use lie_stats::{
     MeanOptions, MeanStart, StatsError, approximate_mean, ga_mean, gs_mean, karcher_mean,
 };
 use nalgebra::{DVector, Vector2, Vector3, Vector6};
 use proptest::prelude::*;
 
-fn mean_of<G: LieGroup>(samples: &[G], weights: Option<&[G::Scalar]>) -> G {
+fn mean_of<G: LieGroupExt + Factored>(samples: &[G], weights: Option<&[G::Scalar]>) -> G {
     karcher_mean(samples, weights, &MeanOptions::default())
         .expect("converges")
         .mean
@@ -270,7 +271,8 @@ fn the_per_factor_mean_of_a_power_equals_the_joint_one() {
         })
         .collect();
     let joint = karcher_mean(&samples, None, &MeanOptions::default()).unwrap();
-    let per_factor = karcher_mean_of_power(&samples, None, &MeanOptions::default()).unwrap();
+    let per_factor =
+        karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels).unwrap();
     assert!(joint.mean.distance(&per_factor.mean) < 1e-9);
     assert_eq!(per_factor.factor_updates.len(), 5);
     assert!(per_factor.factor_updates.iter().all(|&u| u <= 1e-10));
@@ -281,122 +283,8 @@ fn the_per_factor_mean_of_a_power_equals_the_joint_one() {
             max_iterations: 1,
             ..MeanOptions::default()
         },
+        &ScalarKernels,
     )
     .unwrap_err();
     assert!(matches!(err, StatsError::NotConverged { .. }));
-}
-
-/// The mesh mean runs each triangle's iteration through the SIMD batch
-/// kernels (on processors with AVX2 or AVX-512); the scalar path is
-/// `karcher_mean` on that triangle's column of G_T samples. Both iterate the
-/// same map from the same start, with relative logs within 1e-15 of each
-/// other, so they take the same steps to rounding (about 1e-15 per step);
-/// where a last update lies within rounding of the tolerance, one run may
-/// stop an iteration before the other, and the later one then moves by its
-/// last update, at most `rho` (< 1, the iteration's contraction) times one
-/// just above the tolerance. So the means differ by at most the tolerance
-/// (plus rounding far below it) in the metric of the update norms, which
-/// here is the distance's.
-#[test]
-fn the_batch_routed_mesh_mean_equals_the_scalar_path() {
-    use lie_stats::karcher_mean_of_power;
-    let (triangles, count) = (300, 37); // 37 samples: a partial register
-    let mut numbers = lie_groups::testing::SplitMix64(3);
-    let samples: Vec<Power<GT>> = (0..count)
-        .map(|_| {
-            let factors = (0..triangles)
-                .map(|t| {
-                    // Every 10th triangle widely spread (rotations up to
-                    // 2.4 rad: the log's branch beyond 2 pi/3, and spread
-                    // warnings), the others about 0.5.
-                    let spread = if t % 10 == 0 { 1.4 } else { 0.5 };
-                    let x = Vector6::from_fn(|_, _| spread * numbers.next_signed());
-                    GT::exp(&x)
-                })
-                .collect();
-            Power::new(factors)
-        })
-        .collect();
-    let weights: Vec<f64> = (0..count).map(|i| 1.0 + (i % 5) as f64).collect();
-    let tolerance = 1e-12;
-    let options = MeanOptions::<GT> {
-        tolerance,
-        ..MeanOptions::default()
-    };
-    let mesh_options = MeanOptions {
-        tolerance,
-        ..MeanOptions::default()
-    };
-    let mesh = karcher_mean_of_power(&samples, Some(&weights), &mesh_options).unwrap();
-    let mut warnings = Vec::new();
-    let mut warning_count = 0;
-    let mut iterations = 0;
-    for t in 0..triangles {
-        let column: Vec<GT> = samples.iter().map(|s| s.factors()[t]).collect();
-        let scalar = karcher_mean(&column, Some(&weights), &options).unwrap();
-        let distance = mesh.mean.factors()[t].distance(&scalar.mean);
-        assert!(distance <= tolerance, "triangle {t}: {distance:e}");
-        iterations = iterations.max(scalar.iterations);
-        warning_count += scalar.spread_warning_count;
-        warnings.extend(
-            scalar
-                .spread_warnings
-                .into_iter()
-                .map(|w| (w.sample, t, w.margin)),
-        );
-    }
-    assert_eq!(mesh.iterations, iterations);
-    assert!(warning_count > 0);
-    assert_eq!(mesh.spread_warning_count, warning_count);
-    assert_eq!(mesh.spread_warnings.len(), warnings.len().min(100));
-    for (w, (sample, factor, margin)) in mesh.spread_warnings.iter().zip(warnings) {
-        assert_eq!((w.sample, w.factor), (sample, factor));
-        // Margins `pi - angle` of relative rotations within 1e-15 of each
-        // other and of means within the tolerance: within twice it.
-        assert!((w.margin - margin).abs() <= 2.0 * tolerance);
-    }
-}
-
-/// The mesh mean validates the samples while gathering them; its errors are
-/// still `karcher_mean`'s, in its order: the first bad sample (invalid or of
-/// another size) before bad weights or options.
-#[test]
-fn the_mesh_mean_names_the_first_bad_sample() {
-    use lie_groups::FixedLieGroup;
-    use lie_stats::karcher_mean_of_power;
-    let good = |phase: f64| {
-        Power::<GT>::exp(&DVector::from_fn(600, |i, _| {
-            0.3 * (i as f64 + phase).sin()
-        }))
-    };
-    let mut samples: Vec<Power<GT>> = (0..5).map(|i| good(i as f64)).collect();
-    // Sample 1, triangle 70: a finite rotation that is not orthonormal.
-    let mut factors = samples[1].clone().into_factors();
-    let skewed = SO3::from_matrix_unchecked(nalgebra::Matrix3::new(
-        1.0, 0.1, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0,
-    ));
-    factors[70] = GT::from_parts(skewed, GA::identity(), GS::identity());
-    samples[1] = Power::new(factors);
-    let options = MeanOptions::default();
-    let invalid = |r: Result<_, StatsError<Power<GT>>>| match r {
-        Err(StatsError::InvalidSample { index, .. }) => index,
-        other => panic!("{other:?}"),
-    };
-    assert_eq!(invalid(karcher_mean_of_power(&samples, None, &options)), 1);
-    let bad_weights = [1.0, 1.0, -1.0, 1.0, 1.0];
-    assert_eq!(
-        invalid(karcher_mean_of_power(
-            &samples,
-            Some(&bad_weights),
-            &options
-        )),
-        1
-    );
-    samples[3] = Power::identity(99);
-    assert_eq!(invalid(karcher_mean_of_power(&samples, None, &options)), 1);
-    samples[1] = good(1.0);
-    assert!(matches!(
-        karcher_mean_of_power(&samples, None, &options),
-        Err(StatsError::DimensionMismatch { index: 3, .. })
-    ));
 }

@@ -5,7 +5,8 @@
 
 use lie_groups::testing::Sampled;
 use lie_groups::testing::strategies::{gaussian_tangent, non_finite, poisoned};
-use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, SO3};
+use lie_groups::{Factored, GA, GS, GT, LieGroup, LieGroupExt, Metric, Power, SO3};
+use lie_stats::ScalarKernels;
 use lie_stats::{
     ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, StatsError, approximate_mean, ga_mean,
     geodesic_path, gs_mean, karcher_mean, karcher_mean_of_power, pairwise_distances,
@@ -23,36 +24,44 @@ fn samples<G: Sampled>() -> impl Strategy<Value = Vec<G>> {
 }
 
 /// The element `exp` of `g`'s tangent with one coordinate poisoned: invalid.
-fn broken<G: LieGroup<Scalar = f64>>(g: &G, index: usize, value: f64) -> G {
+fn broken<G: LieGroupExt<Scalar = f64> + Factored>(g: &G, index: usize, value: f64) -> G {
     let bad = G::exp(&poisoned(g.log(), index, value));
     assert!(bad.validate().is_err());
     bad
 }
 
-fn invalid_sample<G: LieGroup>(result: Result<impl std::fmt::Debug, StatsError<G>>) -> usize {
+fn invalid_sample<G: LieGroupExt + Factored>(
+    result: Result<impl std::fmt::Debug, StatsError<G>>,
+) -> usize {
     match result {
         Err(StatsError::InvalidSample { index, .. }) => index,
         other => panic!("expected InvalidSample, got {other:?}"),
     }
 }
 
-fn bad_weight<G: LieGroup>(result: Result<impl std::fmt::Debug, StatsError<G>>) -> usize {
+fn bad_weight<G: LieGroupExt + Factored>(
+    result: Result<impl std::fmt::Debug, StatsError<G>>,
+) -> usize {
     match result {
         Err(StatsError::BadWeight { index, .. }) => index,
         other => panic!("expected BadWeight, got {other:?}"),
     }
 }
 
-fn is_invalid_option<G: LieGroup>(result: &Result<impl std::fmt::Debug, StatsError<G>>) -> bool {
+fn is_invalid_option<G: LieGroupExt + Factored>(
+    result: &Result<impl std::fmt::Debug, StatsError<G>>,
+) -> bool {
     matches!(result, Err(StatsError::InvalidOption(_)))
 }
 
-fn is_invalid_input<G: LieGroup>(result: &Result<impl std::fmt::Debug, StatsError<G>>) -> bool {
+fn is_invalid_input<G: LieGroupExt + Factored>(
+    result: &Result<impl std::fmt::Debug, StatsError<G>>,
+) -> bool {
     matches!(result, Err(StatsError::InvalidInput(_)))
 }
 
 /// Every mean of `samples`, with a poisoned weight and a poisoned sample.
-fn check_means<G: LieGroup<Scalar = f64>>(
+fn check_means<G: LieGroupExt<Scalar = f64> + Factored>(
     samples: &[G],
     pick: usize,
     coordinate: usize,
@@ -119,7 +128,12 @@ fn check_means<G: LieGroup<Scalar = f64>>(
 }
 
 /// PGA: fitting, rebuilding from parts, projecting and synthesizing.
-fn check_pga<G: LieGroup<Scalar = f64>>(samples: &[G], pick: usize, coordinate: usize, value: f64) {
+fn check_pga<G: LieGroupExt<Scalar = f64> + Factored>(
+    samples: &[G],
+    pick: usize,
+    coordinate: usize,
+    value: f64,
+) {
     let i = pick % samples.len();
     let mut bad = samples.to_vec();
     bad[i] = broken(&samples[i], coordinate, value);
@@ -222,16 +236,16 @@ proptest! {
         let i = pick % samples.len();
         let mut weights = vec![1.0; samples.len()];
         weights[i] = value;
-        assert_eq!(bad_weight(karcher_mean_of_power(&samples, Some(&weights), &MeanOptions::default())), i);
+        assert_eq!(bad_weight(karcher_mean_of_power(&samples, Some(&weights), &MeanOptions::default(), &ScalarKernels)), i);
         let mut bad = samples.clone();
         bad[i] = broken(&samples[i], coordinate, value);
-        assert_eq!(invalid_sample(karcher_mean_of_power(&bad, None, &MeanOptions::default())), i);
+        assert_eq!(invalid_sample(karcher_mean_of_power(&bad, None, &MeanOptions::default(), &ScalarKernels)), i);
         let options = MeanOptions { tolerance: value, ..MeanOptions::default() };
-        assert!(is_invalid_option(&karcher_mean_of_power(&samples, None, &options)));
+        assert!(is_invalid_option(&karcher_mean_of_power(&samples, None, &options, &ScalarKernels)));
         // A start with fewer factors than the samples (this used to panic).
         let short = Power::new(samples[0].factors()[..1].to_vec());
         let options = MeanOptions { start: MeanStart::Given(short), ..MeanOptions::default() };
-        assert!(is_invalid_option(&karcher_mean_of_power(&samples, None, &options)));
+        assert!(is_invalid_option(&karcher_mean_of_power(&samples, None, &options, &ScalarKernels)));
     }
 
     #[test]

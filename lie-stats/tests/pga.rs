@@ -2,7 +2,7 @@
 
 use approx::assert_relative_eq;
 use lie_groups::testing::Sampled;
-use lie_groups::{GT, LieGroup, Metric, Power, Rn, SO3, TangentVector};
+use lie_groups::{Factored, GT, LieGroup, LieGroupExt, Metric, Power, Rn, SO3, TangentVector};
 use lie_stats::{ComponentCount, Pga, PgaOptions, StatsError, total_variance};
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
@@ -282,9 +282,14 @@ fn low_rank_meshes(triangles: usize, n: usize) -> (Vec<Power<GT>>, Power<GT>) {
             Power::exp(&x)
         })
         .collect();
-    let mean = lie_stats::karcher_mean_of_power(&samples, None, &lie_stats::MeanOptions::default())
-        .unwrap()
-        .mean;
+    let mean = lie_stats::karcher_mean_of_power(
+        &samples,
+        None,
+        &lie_stats::MeanOptions::default(),
+        &lie_stats::ScalarKernels,
+    )
+    .unwrap()
+    .mean;
     (samples, mean)
 }
 
@@ -486,7 +491,7 @@ proptest! {
 
 /// Checks `fit_and_project` against `fit` and the batch projection of every
 /// sample, within the bound derived above (`unit`: the storage's rounding).
-fn coefficients_within_the_bound<G: LieGroup<Scalar = f64>>(
+fn coefficients_within_the_bound<G: LieGroupExt<Scalar = f64> + Factored>(
     samples: &[G],
     options: &PgaOptions<G>,
     unit: f64,

@@ -4,7 +4,9 @@
 //! Sim(3) and SE_2(3).
 
 use approx::assert_relative_eq;
-use lie_groups::{FixedLieGroup, LieGroup, Metric, SE2, SE3, SE23, SO3, Sim3};
+use lie_groups::{
+    Factored, FixedLieGroup, LieGroup, LieGroupExt, Metric, SE2, SE3, SE23, SO3, Sim3,
+};
 use lie_stats::{MeanOptions, Pga, PgaOptions, geodesic_path, karcher_mean, total_variance};
 use nalgebra::{Matrix4, SVector, Vector3, Vector6};
 
@@ -168,7 +170,7 @@ fn se3_geodesic_path_is_the_screw_motion() {
 
 /// The mean's fixed point on the other new groups: the weighted logs about
 /// the mean sum to zero.
-fn mean_is_a_barycenter<G: LieGroup<Scalar = f64>>(samples: &[G])
+fn mean_is_a_barycenter<G: LieGroupExt<Scalar = f64> + Factored>(samples: &[G])
 where
     G::Tangent: std::iter::Sum,
 {

@@ -3,7 +3,8 @@
 //! blocks (`karcher_mean_of_power_blocks`). Both must give what the held
 //! samples give, bit for bit, and name indices of the whole in errors.
 
-use lie_groups::{FixedLieGroup, GA, GS, GT, LieGroup, Power, Rn, SO3};
+use lie_groups::{Factored, FixedLieGroup, GA, GS, GT, LieGroup, LieGroupExt, Power, Rn, SO3};
+use lie_stats::ScalarKernels;
 use lie_stats::{
     ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, StatsError, karcher_mean_of_power,
     karcher_mean_of_power_blocks,
@@ -35,7 +36,7 @@ fn factors_of(samples: &[Power<GT>], range: Range<usize>) -> Vec<Power<GT>> {
 type Fitted<G> = Result<(Pga<G>, Vec<Vec<f64>>), StatsError<G>>;
 
 /// The fit of produced batches, with the ranges asked for.
-fn fit_batches<G: LieGroup<Scalar = f64>>(
+fn fit_batches<G: LieGroupExt<Scalar = f64> + Factored>(
     samples: &[G],
     options: &PgaOptions<G>,
 ) -> (Fitted<G>, Vec<Range<usize>>) {
@@ -60,7 +61,7 @@ proptest! {
     /// the fit and coefficients of the held samples exactly.
     #[test]
     fn produced_batches_fit_as_held_samples_do_dual(samples in meshes(40, 10, 0.4), f32 in any::<bool>()) {
-        let mean = karcher_mean_of_power(&samples, None, &MeanOptions::default()).unwrap().mean;
+        let mean = karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels).unwrap().mean;
         let options = PgaOptions {
             components: ComponentCount::Count(5),
             mean: Some(mean),
@@ -81,7 +82,7 @@ proptest! {
         let samples: Vec<Power<GT>> = (0..n)
             .map(|_| Power::exp(&DVector::from_fn(6, |_, _| 0.4 * numbers.next_signed())))
             .collect();
-        let mean = karcher_mean_of_power(&samples, None, &MeanOptions::default()).unwrap().mean;
+        let mean = karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels).unwrap().mean;
         let options = PgaOptions { mean: Some(mean), ..PgaOptions::default() };
         let held = Pga::fit_and_project(samples.clone(), &options).unwrap();
         let (produced, asked) = fit_batches(&samples, &options);
@@ -106,12 +107,12 @@ proptest! {
             },
             ..MeanOptions::default()
         };
-        let whole = karcher_mean_of_power(&samples, None, &options).unwrap();
+        let whole = karcher_mean_of_power(&samples, None, &options, &ScalarKernels).unwrap();
         let mut asked = Vec::new();
         let blocks = karcher_mean_of_power_blocks(13, block, |range| {
             asked.push(range.clone());
             Ok::<_, StatsError<Power<GT>>>(factors_of(&samples, range))
-        }, None, &options).unwrap();
+        }, None, &options, &ScalarKernels).unwrap();
         prop_assert_eq!(blocks, whole);
         let expected: Vec<Range<usize>> = (0..13).step_by(block).map(|s| s..(s + block).min(13)).collect();
         prop_assert_eq!(asked, expected);
@@ -234,7 +235,7 @@ fn a_factor_that_does_not_converge_is_named_in_the_whole() {
         max_iterations: 1,
         ..MeanOptions::default()
     };
-    let whole = karcher_mean_of_power(&samples, None, &options).unwrap_err();
+    let whole = karcher_mean_of_power(&samples, None, &options, &ScalarKernels).unwrap_err();
     assert!(
         matches!(
             whole,
@@ -251,6 +252,7 @@ fn a_factor_that_does_not_converge_is_named_in_the_whole() {
         |range| Ok::<_, StatsError<Power<GT>>>(factors_of(&samples, range)),
         None,
         &options,
+        &ScalarKernels,
     )
     .unwrap_err();
     assert_eq!(blocks, whole);
@@ -281,9 +283,11 @@ fn warnings_and_invalid_factors_name_factors_of_the_whole() {
             |range| Ok::<_, StatsError<Power<GT>>>(factors_of(samples, range)),
             None,
             &MeanOptions::default(),
+            &ScalarKernels,
         )
     };
-    let whole = karcher_mean_of_power(&samples, None, &MeanOptions::default()).unwrap();
+    let whole =
+        karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels).unwrap();
     let blocks = by_blocks(&samples).unwrap();
     assert!(whole.spread_warning_count > 0);
     assert!(blocks.spread_warnings.iter().all(|w| w.factor == 7));
@@ -296,7 +300,8 @@ fn warnings_and_invalid_factors_name_factors_of_the_whole() {
         GS::identity(),
     );
     samples[2] = Power::new(factors);
-    let whole = karcher_mean_of_power(&samples, None, &MeanOptions::default()).unwrap_err();
+    let whole =
+        karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels).unwrap_err();
     assert!(whole.to_string().contains("factor 9"), "{whole}");
     assert_eq!(by_blocks(&samples).unwrap_err(), whole);
 }
@@ -313,6 +318,7 @@ fn bad_blocks_and_options_are_typed_errors() {
             |r| Ok::<_, StatsError<Power<GT>>>(source(r)),
             None,
             options,
+            &ScalarKernels,
         )
         .unwrap_err()
         .to_string()

@@ -5,8 +5,9 @@
 
 use super::dispatch::LaneKernel;
 use super::lanes::{Arch, Checked, F};
+use super::storage::Stored;
 use super::{scaling, so3};
-use crate::{GA, GS, GT, LieGroup, SO3};
+use crate::{GT, LieGroup};
 use nalgebra::{Matrix3, Vector6};
 
 /// Tangent `(w, u, v, log s)` to the rotation's nine entries, `U`, `V`, `s`.
@@ -77,31 +78,12 @@ impl LaneKernel<12, 6> for Log {
 
 /// The twelve stored values of an element: the rotation row by row, `U`, `V`, `s`.
 pub(crate) fn values(g: &GT) -> [f64; 12] {
-    let m = g.rotation().as_matrix();
-    [
-        m[(0, 0)],
-        m[(0, 1)],
-        m[(0, 2)],
-        m[(1, 0)],
-        m[(1, 1)],
-        m[(1, 2)],
-        m[(2, 0)],
-        m[(2, 1)],
-        m[(2, 2)],
-        g.affine().u(),
-        g.affine().v(),
-        g.scale().scale(),
-    ]
+    g.to_numbers()
 }
 
 /// The element of twelve stored values (unchecked, as stored).
 pub(crate) fn element(v: [f64; 12]) -> GT {
-    let rotation = Matrix3::new(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
-    GT::from_parts(
-        SO3::from_matrix_unchecked(rotation),
-        GA::new_unchecked(v[9], v[10]),
-        GS::new_unchecked(v[11]),
-    )
+    GT::from_numbers(v)
 }
 
 /// The product `a b` of stored values, operation for operation as the

@@ -7,9 +7,10 @@
 //! registers of elements, and [`GtBatch::left_compose_log_into`] and
 //! [`GtBatch::compose_log_mesh_into`] form products and take their logs in
 //! one pass (the relative logs `log(mu^-1 p)` of statistics);
-//! [`FramedMesh::exp_matrices_into`] goes the other way, from tangents to
-//! the matrices of `mu exp(x)` in each element's frame (a shape model's
-//! synthesis).
+//! [`GtBatch::exp_matrices_in_frames_into`] goes the other way, from
+//! tangents to the matrices of `mu exp(x)` in each element's frame (a shape
+//! model's synthesis). Every batch is one generic struct-of-arrays type,
+//! [`Batch`], of values that say how they are [`Stored`].
 //! [`Backend::best`] picks AVX-512 or AVX2 (with FMA) when the processor has
 //! them (a binary needs no `-C target-cpu`), and the scalar closed forms
 //! otherwise.
@@ -43,13 +44,15 @@
 
 mod dispatch;
 mod elementary;
-mod framed;
+mod groups;
 mod gt;
 mod lanes;
+mod mesh;
 mod scaling;
 mod so3;
 mod storage;
 
 pub use dispatch::Backend;
-pub use framed::FramedMesh;
-pub use storage::{GaBatch, GsBatch, GtBatch, So3Batch, TangentBatch, exp_mesh, log_mesh};
+pub use groups::{GaBatch, GsBatch, GtBatch, So3Batch};
+pub use mesh::{exp_mesh, log_mesh};
+pub use storage::{Batch, Stored, TangentBatch};

@@ -20,7 +20,7 @@ use crate::{
     Blend, Encoding, FactoredModel, Mesh, MeshEncoder, MeshError, ModelOptions, PartLabels, Pose,
     ShapeModel, TrianglePose, estimate_pose, repose_mesh, rms_edge_error_on, unpose,
 };
-use lie_groups::LieGroup;
+use lie_groups::LieGroupExt;
 use lie_stats::ComponentCount;
 use rayon::prelude::*;
 use std::fmt::Write as _;

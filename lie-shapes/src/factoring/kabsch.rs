@@ -26,7 +26,8 @@ use nalgebra::{Matrix3, Vector3};
 ///
 /// ```
 /// use approx::assert_relative_eq;
-/// use lie_groups::{LieGroup, SO3};
+/// use lie_groups::prelude::*;
+/// use lie_groups::SO3;
 /// use lie_shapes::{Mesh, PartLabels, estimate_pose};
 /// use nalgebra::Vector3;
 ///

@@ -21,7 +21,8 @@ use lie_groups::{GT, LieGroup, Power, SO3};
 ///
 /// ```
 /// use approx::assert_relative_eq;
-/// use lie_groups::{GA, GS, GT, LieGroup, Power, SO3};
+/// use lie_groups::prelude::*;
+/// use lie_groups::{GA, GS, GT, Power, SO3};
 /// use lie_shapes::{TrianglePose, repose, unpose};
 /// use nalgebra::Vector3;
 ///

@@ -260,13 +260,10 @@ impl ShapeModel {
             let components = (0..k)
                 .map(|_| r.f64s(d).map(DVector::from_vec))
                 .collect::<Result<Vec<_>, _>>()?;
-            ModelStatistics::Lie(Pga::from_parts(
-                Power::new(factors),
-                metric,
-                components,
-                eigenvalues,
-                total,
-            )?)
+            ModelStatistics::Lie(
+                Pga::from_parts(Power::new(factors), metric, components, eigenvalues, total)?
+                    .with_kernels(crate::MeshKernels),
+            )
         } else {
             let mean = Rn::new(DVector::from_vec(r.f64s(d)?));
             let components = (0..k)

@@ -15,12 +15,15 @@ pub use encoder::{EncodedMeshes, MeshEncoder};
 pub use error::ModelError;
 pub use paths::{GeodesicPath, geodesic_distance, interpolate_meshes};
 
+use crate::MeshKernels;
 use crate::parallel::{try_map_each, try_map_indices};
 use crate::{Mesh, Reconstructor};
 use encoder::vector_matrices;
-use lie_groups::batch::FramedMesh;
-use lie_groups::{GT, Metric, Power, Rn, SO3};
-use lie_stats::{ComponentCount, MeanOptions, Pga, PgaOptions, TangentStorage};
+use lie_groups::batch::{GtBatch, So3Batch};
+use lie_groups::{Factored, GT, LieGroupExt, Metric, Power, Rn, SO3};
+use lie_stats::{
+    ComponentCount, Kernels, MeanOptions, Pga, PgaOptions, ScalarKernels, TangentStorage,
+};
 use nalgebra::Matrix3;
 
 /// How meshes are represented for the statistics.
@@ -156,7 +159,7 @@ impl ModelOptions {
 #[non_exhaustive]
 pub enum ModelStatistics {
     /// The Lie encoding's principal geodesic analysis.
-    Lie(Pga<Power<GT>>),
+    Lie(Pga<Power<GT>, MeshKernels>),
     /// A Euclidean encoding's principal component analysis.
     Euclidean(Pga<Rn>),
 }
@@ -174,7 +177,9 @@ macro_rules! with_statistics {
 
 /// What the statistics' groups have in common here: their elements come from
 /// meshes through an encoder and go back to per-triangle matrices.
-trait ModelSpace: lie_groups::LieGroup<Scalar = f64> {
+trait ModelSpace: LieGroupExt<Scalar = f64> + Factored {
+    /// The kernels the statistics run the samples through.
+    type Kernels: Kernels<Self>;
     fn encode(encoder: &MeshEncoder, mesh: &Mesh) -> Result<Self, crate::DeformationError>;
     fn matrices(&self, encoder: &MeshEncoder) -> Result<Vec<Matrix3<f64>>, ModelError>;
     /// The samples of encodings into this space (an error for the other).
@@ -182,6 +187,7 @@ trait ModelSpace: lie_groups::LieGroup<Scalar = f64> {
 }
 
 impl ModelSpace for Power<GT> {
+    type Kernels = MeshKernels;
     fn encode(encoder: &MeshEncoder, mesh: &Mesh) -> Result<Self, crate::DeformationError> {
         encoder.encode_lie(mesh)
     }
@@ -200,6 +206,7 @@ impl ModelSpace for Power<GT> {
 }
 
 impl ModelSpace for Rn {
+    type Kernels = ScalarKernels;
     fn encode(encoder: &MeshEncoder, mesh: &Mesh) -> Result<Self, crate::DeformationError> {
         encoder.encode_euclidean(mesh)
     }
@@ -479,16 +486,17 @@ impl ShapeModel {
 }
 
 /// The PGA options of a model's options (with the mean, when computed apart).
-fn pga_options<G: lie_groups::LieGroup<Scalar = f64>>(
+fn pga_options<G: ModelSpace>(
     options: &ModelOptions,
     mean: Option<G>,
-) -> PgaOptions<G> {
+) -> PgaOptions<G, G::Kernels> {
     PgaOptions {
         components: options.components,
         metric: options.metric.clone(),
         mean,
         mean_options: MeanOptions::default(),
         storage: options.storage,
+        kernels: G::Kernels::default(),
     }
 }
 
@@ -521,7 +529,7 @@ fn check_encoder(encoder: &MeshEncoder, options: &ModelOptions) -> Result<(), Mo
 /// its own (far faster on meshes than the joint iteration).
 fn lie_mean(samples: &[Power<GT>], options: &ModelOptions) -> Result<Power<GT>, ModelError> {
     let mean_options = lie_mean_options(options);
-    Ok(lie_stats::karcher_mean_of_power(samples, None, &mean_options)?.mean)
+    Ok(lie_stats::karcher_mean_of_power(samples, None, &mean_options, &MeshKernels)?.mean)
 }
 
 /// The arithmetic mean of a Euclidean model's samples, as the fit of
@@ -544,7 +552,7 @@ fn lie_mean_options(options: &ModelOptions) -> MeanOptions<Power<GT>> {
 
 /// The coefficients of samples, [`BATCH`] at a time.
 fn project_in_batches<G: ModelSpace>(
-    pga: &Pga<G>,
+    pga: &Pga<G, G::Kernels>,
     samples: &[G],
 ) -> Result<Vec<Vec<f64>>, ModelError>
 where
@@ -611,7 +619,7 @@ where
 /// Encodes `meshes` into the statistics' group (the mesh at `i` is number
 /// `first + i` in errors).
 fn encode_as<G: ModelSpace>(
-    _: &Pga<G>,
+    _: &Pga<G, G::Kernels>,
     encoder: &MeshEncoder,
     meshes: &[Mesh],
     first: usize,
@@ -856,10 +864,11 @@ impl ShapeModel {
             // what failed as a single synthesis does.
             ModelStatistics::Lie(p) => {
                 let batch = p.batch();
-                let framed = self.framed_mean(p).map_err(E::from)?;
+                let (mean, frames) = self.framed_mean(p).map_err(E::from)?;
                 let backend = lie_groups::batch::Backend::best();
                 let framed_matrices = |x: &[f64], q: &mut Vec<Matrix3<f64>>| {
-                    framed.exp_matrices_into(x, q, backend).is_ok()
+                    mean.exp_matrices_in_frames_into(&frames, x, q, backend)
+                        .is_ok()
                 };
                 self.meshes_from_tangents(&batch, coefficients, framed_matrices, adjust, measure)
             }
@@ -878,7 +887,7 @@ impl ShapeModel {
     /// the group reconstructed side by side and each mesh measured.
     fn meshes_from_tangents<G, R: Send, E: From<ModelError> + Send>(
         &self,
-        batch: &lie_stats::PgaBatch<'_, G>,
+        batch: &lie_stats::PgaBatch<'_, G, G::Kernels>,
         coefficients: &[&[f64]],
         fast: impl Fn(&[f64], &mut Vec<Matrix3<f64>>) -> bool + Sync + Send,
         adjust: impl Fn(usize, &mut [Matrix3<f64>]) -> Result<(), E> + Sync + Send,
@@ -922,9 +931,13 @@ impl ShapeModel {
         Ok(out)
     }
 
-    /// The Lie model's mean with each triangle's canonical frame, for
-    /// synthesis in one pass (`lie_groups::batch::FramedMesh`).
-    fn framed_mean(&self, pga: &Pga<Power<GT>>) -> Result<FramedMesh, ModelError> {
+    /// The Lie model's mean with each triangle's canonical frame, as
+    /// batches, for synthesis in one pass
+    /// (`GtBatch::exp_matrices_in_frames_into`).
+    fn framed_mean(
+        &self,
+        pga: &Pga<Power<GT>, MeshKernels>,
+    ) -> Result<(GtBatch, So3Batch), ModelError> {
         let frames: Vec<SO3> = self
             .encoder
             .deformation()
@@ -933,13 +946,14 @@ impl ShapeModel {
             .map(|c| SO3::from_matrix_unchecked(*c.rotation()))
             .collect();
         // The one failure: the sizes, named as decoding names them.
-        FramedMesh::new(pga.mean(), &frames).map_err(|_| {
-            ModelError::Decode(crate::DeformationError::SizeMismatch {
+        if frames.len() != pga.mean().len() {
+            return Err(ModelError::Decode(crate::DeformationError::SizeMismatch {
                 what: "deformation factors (one per template triangle)",
                 expected: frames.len(),
                 found: pga.mean().len(),
-            })
-        })
+            }));
+        }
+        Ok((GtBatch::from(pga.mean()), So3Batch::from_elements(&frames)))
     }
 
     /// A mesh rebuilt from its first `k` coefficients.

@@ -2,7 +2,7 @@
 
 use super::ModelError;
 use crate::{DeformationTemplate, Mesh, Reconstructor};
-use lie_groups::{GT, LieGroup, Power};
+use lie_groups::{GT, LieGroupExt, Power};
 
 /// The geodesic distance between two meshes of the template's topology: the
 /// distance of their Lie encodings in `GT^N_t`.
@@ -21,7 +21,8 @@ use lie_groups::{GT, LieGroup, Power};
 /// let template = DeformationTemplate::new(&a)?;
 /// // A uniform scale by e^2 is log S = 2 alone: the distance is 2 times the
 /// // norm of the scale coordinate's algebra element.
-/// use lie_groups::{FixedLieGroup, GT, LieGroup};
+/// use lie_groups::prelude::*;
+/// use lie_groups::GT;
 /// let unit_scale = GT::exp(&nalgebra::Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0));
 /// let weight = unit_scale.distance(&GT::identity());
 /// assert!((geodesic_distance(&template, &a, &b)? - 2.0 * weight).abs() < 1e-12);

@@ -161,9 +161,9 @@ impl SampleSource for Meshes<'_> {
 fn fit_batches<G: ModelSpace>(
     encoder: &MeshEncoder,
     source: &impl SampleSource,
-    options: &PgaOptions<G>,
+    options: &PgaOptions<G, G::Kernels>,
     each_batch: &mut dyn FnMut(&EncodedMeshes),
-) -> Result<(Pga<G>, Vec<Vec<f64>>), ModelError>
+) -> Result<(Pga<G, G::Kernels>, Vec<Vec<f64>>), ModelError>
 where
     ModelError: From<StatsError<G>>,
 {
@@ -190,7 +190,15 @@ fn lie_mean(
     };
     let triangles = encoder.template().triangle_count();
     let mean_options = super::lie_mean_options(options);
-    Ok(karcher_mean_of_power_blocks(triangles, MEAN_TRIANGLES, block, None, &mean_options)?.mean)
+    Ok(karcher_mean_of_power_blocks(
+        triangles,
+        MEAN_TRIANGLES,
+        block,
+        None,
+        &mean_options,
+        &crate::MeshKernels,
+    )?
+    .mean)
 }
 
 /// The arithmetic mean of the source's Euclidean samples (summed in order),

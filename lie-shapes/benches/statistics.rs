@@ -1,9 +1,10 @@
 //! The Karcher mean (`karcher_mean_of_power`) and a 100-component PGA fit of
 //! 500 samples of `GT^26756` (the MakeHuman body's triangle count), on one
 //! and on two threads. The samples are synthetic: `exp` of a random
-//! combination of 30 smooth directions plus noise (lie-stats cannot depend on
-//! lie-shapes, whose MakeHuman synthesizer the `reproduce` program uses for
-//! real bodies; their shape space is similarly low-dimensional).
+//! combination of 30 smooth directions plus noise (the `reproduce`
+//! program's MakeHuman bodies have a similarly low-dimensional shape space).
+//! Both run through the mesh kernels (`MeshKernels`), as the shape model's
+//! fit does.
 //!
 //! Before the timings, each step runs once with the peak resident memory
 //! (`VmHWM`) reset, and prints the memory it added above the samples as a
@@ -14,6 +15,7 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use lie_groups::{GT, LieGroup, Power};
+use lie_shapes::MeshKernels;
 use lie_stats::{
     ComponentCount, MeanOptions, Pga, PgaOptions, TangentStorage, karcher_mean_of_power,
 };
@@ -145,7 +147,7 @@ fn stats(c: &mut Criterion) {
     );
     let options = MeanOptions::default();
     let result = report_peak("karcher_mean_of_power", tangent_mb, || {
-        karcher_mean_of_power(&samples, None, &options).unwrap()
+        karcher_mean_of_power(&samples, None, &options, &MeshKernels).unwrap()
     });
     eprintln!(
         "mean: {} iterations at most, worst per-triangle update {:.1e} (triangle {})",
@@ -155,7 +157,8 @@ fn stats(c: &mut Criterion) {
         components: ComponentCount::Count(100),
         mean: Some(result.mean.clone()),
         ..PgaOptions::default()
-    };
+    }
+    .with_kernels(MeshKernels);
     let f64_fit = report_peak("pga_fit_100", tangent_mb, || {
         Pga::fit(&samples, &pga_options).unwrap()
     });
@@ -188,7 +191,14 @@ fn stats(c: &mut Criterion) {
         // rayon's current pool too).
         group.bench_function(BenchmarkId::new("karcher_mean_of_power", threads), |b| {
             pool.install(|| {
-                b.iter(|| black_box(karcher_mean_of_power(black_box(&samples), None, &options)))
+                b.iter(|| {
+                    black_box(karcher_mean_of_power(
+                        black_box(&samples),
+                        None,
+                        &options,
+                        &MeshKernels,
+                    ))
+                })
             })
         });
         group.bench_function(BenchmarkId::new("pga_fit_100", threads), |b| {
