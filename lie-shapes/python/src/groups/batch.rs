@@ -1,0 +1,998 @@
+//! A batch of group elements and every operation on it, generic over the
+//! group and its scalar type; the Python classes (`class.rs`) only dispatch
+//! here.
+
+use super::kinds::{Group, PointIo};
+use crate::arrays::{Float, Floats, Rows, array, broadcast};
+use crate::parallel;
+use lie_groups::{DenseMatrix, LieGroup, Metric, Real, SquareMatrix, TangentVector};
+use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyInt;
+use std::sync::Arc;
+
+/// `N` elements of `G` (or a single one), stored as `G::PARAMETERS` numbers
+/// each. Immutable: operations make new batches, and clones share the
+/// numbers.
+pub(crate) struct Batch<G: Group> {
+    parameters: Arc<Vec<G::Scalar>>,
+    /// `None` for a single element, `Some(n)` for a batch of `n`.
+    batch: Option<usize>,
+}
+
+impl<G: Group> Clone for Batch<G> {
+    fn clone(&self) -> Self {
+        Batch {
+            parameters: Arc::clone(&self.parameters),
+            batch: self.batch,
+        }
+    }
+}
+
+/// Converting batches to and from their Python class (implemented by the
+/// class macro for both scalar types).
+pub(crate) trait Wrap: Group {
+    /// The batch as a Python object of its class.
+    fn wrap(py: Python<'_>, batch: Batch<Self>) -> PyResult<Bound<'_, PyAny>>;
+    /// The batch held by `object`, which must be of this class and scalar
+    /// type (a `TypeError` otherwise).
+    fn unwrap(object: &Bound<'_, PyAny>) -> PyResult<Batch<Self>>;
+}
+
+type T<G> = <G as LieGroup>::Scalar;
+
+/// A failure at one element, as `(index, what was wrong)`.
+type Failure = (usize, String);
+
+/// The tangent with coordinates `x`.
+fn tangent<G: Group>(x: &[T<G>]) -> G::Tangent {
+    <G::Tangent as TangentVector<T<G>>>::from_slice(x)
+}
+
+/// Writes a square matrix row-major.
+fn write_square<S: Float, M: SquareMatrix<S>>(m: &M, out: &mut [S]) {
+    let n = m.size();
+    for i in 0..n {
+        for j in 0..n {
+            out[n * i + j] = m.entry(i, j);
+        }
+    }
+}
+
+/// Writes a rectangular matrix row-major.
+fn write_dense<S: Float, M: DenseMatrix<S>>(m: &M, out: &mut [S]) {
+    let dense = m.to_dense();
+    let columns = dense.ncols();
+    for i in 0..dense.nrows() {
+        for j in 0..columns {
+            out[columns * i + j] = dense[(i, j)];
+        }
+    }
+}
+
+fn finite_or<S: Float>(values: &[S], what: &str) -> Result<(), String> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(format!(
+            "{what} coordinate {k} is not finite (found {}): the result leaves the floating-point range",
+            values[k]
+        )),
+    }
+}
+
+/// The `ValueError` for a failure at element `index` of an operation.
+fn failed(operation: &str, noun: &str, batch: Option<usize>, (index, message): Failure) -> PyErr {
+    match batch {
+        Some(_) => PyValueError::new_err(format!("{operation}: {noun} {index}: {message}")),
+        None => PyValueError::new_err(format!("{operation}: {message}")),
+    }
+}
+
+/// Elements read with broadcasting.
+#[derive(Clone, Copy)]
+struct Elements<'a, G: Group> {
+    rows: Rows<'a, T<G>>,
+    _group: std::marker::PhantomData<G>,
+}
+
+impl<G: Group> Elements<'_, G> {
+    #[inline]
+    fn get(&self, i: usize) -> G {
+        G::from_parameters(self.rows.row(i))
+    }
+}
+
+impl<G: Wrap> Batch<G> {
+    const D: usize = G::DIM;
+    const N: usize = G::MATRIX_SIZE;
+    const P: usize = G::PARAMETERS;
+
+    /// A batch of these numbers, unchecked.
+    fn new(parameters: Vec<T<G>>, batch: Option<usize>) -> Self {
+        Batch {
+            parameters: Arc::new(parameters),
+            batch,
+        }
+    }
+
+    fn wrap_new<'py>(
+        py: Python<'py>,
+        parameters: Vec<T<G>>,
+        batch: Option<usize>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        G::wrap(py, Self::new(parameters, batch))
+    }
+
+    /// `None` for a single element, else the number of elements.
+    pub(crate) fn batch(&self) -> Option<usize> {
+        self.batch
+    }
+
+    /// The number of elements (1 for a single one).
+    pub(crate) fn len(&self) -> usize {
+        self.batch.unwrap_or(1)
+    }
+
+    /// Element `i`.
+    pub(crate) fn element(&self, i: usize) -> G {
+        G::from_parameters(&self.parameters[i * Self::P..(i + 1) * Self::P])
+    }
+
+    /// Every element, in order.
+    pub(crate) fn elements_vec(&self) -> Vec<G> {
+        (0..self.len()).map(|i| self.element(i)).collect()
+    }
+
+    /// A batch of these elements (`single`: one element, not a batch of one).
+    pub(crate) fn from_elements(elements: &[G], single: bool) -> Self {
+        let mut parameters = vec![T::<G>::default(); elements.len() * Self::P];
+        for (g, out) in elements.iter().zip(parameters.chunks_exact_mut(Self::P)) {
+            g.write_parameters(out);
+        }
+        let batch = if single { None } else { Some(elements.len()) };
+        Self::new(parameters, batch)
+    }
+
+    fn elements(&self) -> Elements<'_, G> {
+        Elements {
+            rows: Rows::new(&self.parameters, Self::P, self.batch),
+            _group: std::marker::PhantomData,
+        }
+    }
+
+    fn operation(name: &str) -> String {
+        format!("{}.{name}", G::NAME)
+    }
+
+    // Construction.
+
+    /// `exp(x)` of tangents `(N, d)` or `(d,)`, optionally with `J_r(x)`.
+    pub(crate) fn exp<'py>(
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        jacobian: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (x, n) = Floats::<T<G>>::read_finite(x, &[Self::D], "tangent")?;
+        let rows = Rows::new(x.slice(), Self::D, n);
+        let len = n.unwrap_or(1);
+        let (d, p) = (Self::D, Self::P);
+        let [parameters, jacobians] = py
+            .detach(|| {
+                parallel::fill(len, [p, if jacobian { d * d } else { 0 }], |i, [out, j]| {
+                    let x = tangent::<G>(rows.row(i));
+                    let g = if jacobian {
+                        let (g, jr) = G::exp_with_jacobian(&x);
+                        write_square(&jr, j);
+                        g
+                    } else {
+                        G::exp(&x)
+                    };
+                    g.validate_computed().map_err(|e| e.to_string())?;
+                    g.write_parameters(out);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("exp"), "tangent", n, f))?;
+        let g = Self::wrap_new(py, parameters, n)?;
+        if jacobian {
+            Ok((g, array(py, jacobians, n, &[d, d])?)
+                .into_pyobject(py)?
+                .into_any())
+        } else {
+            Ok(g)
+        }
+    }
+
+    /// The elements with these matrices `(N, n, n)` or `(n, n)`, checked.
+    pub(crate) fn from_matrix<'py>(
+        py: Python<'py>,
+        m: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let floats = Floats::<T<G>>::read(m, "matrix")?;
+        let n = floats.batch(&[Self::N, Self::N], "matrix")?;
+        let rows = Rows::new(floats.slice(), Self::N * Self::N, n);
+        let [parameters] = py
+            .detach(|| {
+                parallel::fill(n.unwrap_or(1), [Self::P], |i, [out]| {
+                    G::from_matrix(rows.row(i))?.write_parameters(out);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("from_matrix"), "matrix", n, f))?;
+        Self::wrap_new(py, parameters, n)
+    }
+
+    /// The elements stored as these numbers `(N, P)` or `(P,)`, validated.
+    pub(crate) fn from_parameters<'py>(
+        py: Python<'py>,
+        p: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let floats = Floats::<T<G>>::read(p, "parameters")?;
+        let n = floats.batch(&[Self::P], "parameters")?;
+        let rows = Rows::new(floats.slice(), Self::P, n);
+        let [parameters] = py
+            .detach(|| {
+                parallel::fill(n.unwrap_or(1), [Self::P], |i, [out]| {
+                    let row = rows.row(i);
+                    G::from_parameters(row)
+                        .validate()
+                        .map_err(|e| e.to_string())?;
+                    out.copy_from_slice(row);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("from_parameters"), "element", n, f))?;
+        Self::wrap_new(py, parameters, n)
+    }
+
+    /// `n` identities (`None`: a single one).
+    pub(crate) fn identity<'py>(py: Python<'py>, n: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
+        let mut one = vec![T::<G>::default(); Self::P];
+        G::identity().write_parameters(&mut one);
+        let parameters = one.repeat(n.unwrap_or(1));
+        Self::wrap_new(py, parameters, n)
+    }
+
+    /// The batches one after another.
+    pub(crate) fn concatenate<'py>(
+        py: Python<'py>,
+        batches: &[Self],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let mut parameters = Vec::with_capacity(batches.iter().map(|b| b.parameters.len()).sum());
+        for b in batches {
+            parameters.extend_from_slice(&b.parameters);
+        }
+        let n = parameters.len() / Self::P;
+        Self::wrap_new(py, parameters, Some(n))
+    }
+
+    /// A copy in scalar type `H` (the same group): the same numbers for the
+    /// same type; rounded (or widened) for the other, with every rotation
+    /// projected onto the nearest rotation there (a float32 rotation is
+    /// orthonormal only to float32's rounding), and validated.
+    pub(crate) fn convert<'py, H: Wrap>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let same = std::any::TypeId::of::<T<G>>() == std::any::TypeId::of::<T<H>>();
+        let mut converted: Vec<T<H>> = self
+            .parameters
+            .iter()
+            .map(|v| T::<H>::constant(v.as_f64()))
+            .collect();
+        let p = H::PARAMETERS;
+        for (i, row) in converted.chunks_exact_mut(p).enumerate() {
+            let element = H::from_parameters(row);
+            let element = if same { element } else { element.projected() };
+            element.validate().map_err(|e| {
+                failed(
+                    &format!("{}.astype", G::NAME),
+                    "element",
+                    self.batch,
+                    (i, e.to_string()),
+                )
+            })?;
+            element.write_parameters(row);
+        }
+        H::wrap(py, Batch::<H>::new(converted, self.batch))
+    }
+
+    /// The numbers of element `i`.
+    pub(crate) fn parameters_of(&self, i: usize) -> &[T<G>] {
+        &self.parameters[i * Self::P..(i + 1) * Self::P]
+    }
+
+    // Reading.
+
+    /// The numbers that store the elements, `(N, P)` or `(P,)` (a copy).
+    pub(crate) fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        array(py, self.parameters.to_vec(), self.batch, &[Self::P])
+    }
+
+    /// The matrices, `(N, n, n)` or `(n, n)`.
+    pub(crate) fn matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let elements = self.elements();
+        let n = Self::N;
+        let [out] = py
+            .detach(|| {
+                parallel::fill(self.len(), [n * n], |i, [out]| {
+                    write_square(&elements.get(i).matrix(), out);
+                    Ok::<(), String>(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("matrix"), "element", self.batch, f))?;
+        array(py, out, self.batch, &[n, n])
+    }
+
+    /// Element `index` (an integer) or a batch of the selected elements
+    /// (a slice, an integer array or a boolean mask, as numpy indexes).
+    pub(crate) fn get_item<'py>(
+        &self,
+        py: Python<'py>,
+        index: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let Some(len) = self.batch else {
+            return Err(PyTypeError::new_err(format!(
+                "a single {} element cannot be indexed",
+                G::NAME
+            )));
+        };
+        let p = Self::P;
+        if index.is_instance_of::<PyInt>()
+            || index.hasattr("__index__")? && !index.hasattr("shape")?
+        {
+            let i: isize = index.extract()?;
+            let position = if i < 0 { i + len as isize } else { i };
+            if position < 0 || position >= len as isize {
+                return Err(PyIndexError::new_err(format!(
+                    "index {i} is out of range for {len} elements"
+                )));
+            }
+            let k = position as usize;
+            return Self::wrap_new(py, self.parameters[k * p..(k + 1) * p].to_vec(), None);
+        }
+        let numpy = py.import("numpy")?;
+        let positions = numpy.getattr("arange")?.call1((len,))?.get_item(index)?;
+        let positions: Vec<i64> = numpy
+            .getattr("atleast_1d")?
+            .call1((positions,))?
+            .call_method1("astype", ("int64",))?
+            .call_method0("tolist")?
+            .extract()?;
+        let mut parameters = Vec::with_capacity(positions.len() * p);
+        for &k in &positions {
+            let k = k as usize;
+            parameters.extend_from_slice(&self.parameters[k * p..(k + 1) * p]);
+        }
+        Self::wrap_new(py, parameters, Some(positions.len()))
+    }
+
+    // Maps of one batch.
+
+    /// `log(g)`, optionally with `J_r^-1(log g)`.
+    pub(crate) fn log<'py>(&self, py: Python<'py>, jacobian: bool) -> PyResult<Bound<'py, PyAny>> {
+        let elements = self.elements();
+        let d = Self::D;
+        let [x, j] = py
+            .detach(|| {
+                parallel::fill(
+                    self.len(),
+                    [d, if jacobian { d * d } else { 0 }],
+                    |i, [x, j]| {
+                        let g = elements.get(i);
+                        let value = if jacobian {
+                            let (value, jacobian) =
+                                g.log_with_jacobian().map_err(|e| e.to_string())?;
+                            write_square(&jacobian, j);
+                            value
+                        } else {
+                            g.log()
+                        };
+                        x.copy_from_slice(value.as_slice());
+                        finite_or(x, "log")
+                    },
+                )
+            })
+            .map_err(|f| failed(&Self::operation("log"), "element", self.batch, f))?;
+        let x = array(py, x, self.batch, &[d])?;
+        if jacobian {
+            Ok((x, array(py, j, self.batch, &[d, d])?)
+                .into_pyobject(py)?
+                .into_any())
+        } else {
+            Ok(x)
+        }
+    }
+
+    /// `g^-1`, optionally with its Jacobian `-Ad(g)`.
+    pub(crate) fn inverse<'py>(
+        &self,
+        py: Python<'py>,
+        jacobian: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let elements = self.elements();
+        let (d, p) = (Self::D, Self::P);
+        let [out, j] = py
+            .detach(|| {
+                parallel::fill(
+                    self.len(),
+                    [p, if jacobian { d * d } else { 0 }],
+                    |i, [out, j]| {
+                        let g = elements.get(i);
+                        let inverse = if jacobian {
+                            let (inverse, jacobian) = g.inverse_with_jacobian();
+                            write_square(&jacobian, j);
+                            inverse
+                        } else {
+                            g.inverse()
+                        };
+                        inverse.validate_computed().map_err(|e| e.to_string())?;
+                        inverse.write_parameters(out);
+                        Ok(())
+                    },
+                )
+            })
+            .map_err(|f| failed(&Self::operation("inverse"), "element", self.batch, f))?;
+        self.with_jacobians(py, out, self.batch, jacobian.then_some(j))
+    }
+
+    /// The adjoint matrices `Ad(g)`, `(N, d, d)`.
+    pub(crate) fn adjoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let elements = self.elements();
+        let d = Self::D;
+        let [out] = py
+            .detach(|| {
+                parallel::fill(self.len(), [d * d], |i, [out]| {
+                    write_square(&elements.get(i).adjoint(), out);
+                    finite_or(out, "adjoint")
+                })
+            })
+            .map_err(|f| failed(&Self::operation("adjoint"), "element", self.batch, f))?;
+        array(py, out, self.batch, &[d, d])
+    }
+
+    /// The elements as a Python object, with the given Jacobians after it
+    /// (a tuple) when there are any.
+    fn with_jacobians<'py>(
+        &self,
+        py: Python<'py>,
+        parameters: Vec<T<G>>,
+        batch: Option<usize>,
+        jacobians: Option<Vec<T<G>>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = Self::wrap_new(py, parameters, batch)?;
+        match jacobians {
+            None => Ok(g),
+            Some(j) => Ok((g, array(py, j, batch, &[Self::D, Self::D])?)
+                .into_pyobject(py)?
+                .into_any()),
+        }
+    }
+
+    // Operations of two batches.
+
+    /// An operation of `self` and `other` (broadcast) that gives elements and,
+    /// when `jacobians`, the Jacobians with respect to both.
+    fn binary<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        name: &str,
+        jacobians: bool,
+        f: impl Fn(&G, &G) -> (G, Option<(G::Jacobian, G::Jacobian)>) + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let other = G::unwrap(other)?;
+        let batch = broadcast(self.batch, other.batch, &Self::operation(name))?;
+        let (a, b) = (self.elements(), other.elements());
+        let (d, p) = (Self::D, Self::P);
+        let width = if jacobians { d * d } else { 0 };
+        let [out, ja, jb] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [p, width, width], |i, [out, ja, jb]| {
+                    let (value, js) = f(&a.get(i), &b.get(i));
+                    if let Some((j_a, j_b)) = js {
+                        write_square(&j_a, ja);
+                        write_square(&j_b, jb);
+                    }
+                    value.validate_computed().map_err(|e| e.to_string())?;
+                    value.write_parameters(out);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
+        let g = Self::wrap_new(py, out, batch)?;
+        if jacobians {
+            let (ja, jb) = (
+                array(py, ja, batch, &[d, d])?,
+                array(py, jb, batch, &[d, d])?,
+            );
+            Ok((g, ja, jb).into_pyobject(py)?.into_any())
+        } else {
+            Ok(g)
+        }
+    }
+
+    /// `self other`, optionally with `(J_self, J_other)`.
+    pub(crate) fn compose<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.binary(py, other, "compose", jacobians, |a, b| {
+            if jacobians {
+                let (c, ja, jb) = a.compose_with_jacobians(b);
+                (c, Some((ja, jb)))
+            } else {
+                (a.compose(b), None)
+            }
+        })
+    }
+
+    /// `self^-1 other`, optionally with `(J_self, J_other)`.
+    pub(crate) fn between<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.binary(py, other, "between", jacobians, |a, b| {
+            if jacobians {
+                let (c, ja, jb) = a.between_with_jacobians(b);
+                (c, Some((ja, jb)))
+            } else {
+                (a.between(b), None)
+            }
+        })
+    }
+
+    /// A map of elements and tangents (broadcast) to elements, optionally
+    /// with the Jacobians with respect to the element and the tangent.
+    fn with_tangent<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        name: &str,
+        jacobians: bool,
+        f: impl Fn(&G, &G::Tangent) -> (G, Option<(G::Jacobian, G::Jacobian)>) + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (x, n) = Floats::<T<G>>::read_finite(x, &[Self::D], "tangent")?;
+        let batch = broadcast(self.batch, n, &Self::operation(name))?;
+        let (a, rows) = (self.elements(), Rows::new(x.slice(), Self::D, n));
+        let (d, p) = (Self::D, Self::P);
+        let width = if jacobians { d * d } else { 0 };
+        let [out, ja, jx] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [p, width, width], |i, [out, ja, jx]| {
+                    let (value, js) = f(&a.get(i), &tangent::<G>(rows.row(i)));
+                    if let Some((j_a, j_x)) = js {
+                        write_square(&j_a, ja);
+                        write_square(&j_x, jx);
+                    }
+                    value.validate_computed().map_err(|e| e.to_string())?;
+                    value.write_parameters(out);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
+        let g = Self::wrap_new(py, out, batch)?;
+        if jacobians {
+            let (ja, jx) = (
+                array(py, ja, batch, &[d, d])?,
+                array(py, jx, batch, &[d, d])?,
+            );
+            Ok((g, ja, jx).into_pyobject(py)?.into_any())
+        } else {
+            Ok(g)
+        }
+    }
+
+    /// `self exp(x)`, optionally with `(J_self, J_x)`.
+    pub(crate) fn rplus<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.with_tangent(py, x, "rplus", jacobians, |a, x| {
+            if jacobians {
+                let (c, ja, jx) = a.rplus_with_jacobians(x);
+                (c, Some((ja, jx)))
+            } else {
+                (a.rplus(x), None)
+            }
+        })
+    }
+
+    /// `exp(x) self`.
+    pub(crate) fn lplus<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.with_tangent(py, x, "lplus", false, |a, x| (a.lplus(x), None))
+    }
+
+    /// A map of two batches (broadcast) to tangents, optionally with the
+    /// Jacobians with respect to both.
+    fn to_tangent<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        name: &str,
+        jacobians: bool,
+        f: impl Fn(&G, &G) -> Result<(G::Tangent, Option<(G::Jacobian, G::Jacobian)>), String> + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let other = G::unwrap(other)?;
+        let batch = broadcast(self.batch, other.batch, &Self::operation(name))?;
+        let (a, b) = (self.elements(), other.elements());
+        let d = Self::D;
+        let width = if jacobians { d * d } else { 0 };
+        let [out, ja, jb] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [d, width, width], |i, [out, ja, jb]| {
+                    let (value, js) = f(&a.get(i), &b.get(i))?;
+                    if let Some((j_a, j_b)) = js {
+                        write_square(&j_a, ja);
+                        write_square(&j_b, jb);
+                    }
+                    out.copy_from_slice(value.as_slice());
+                    finite_or(out, "tangent")
+                })
+            })
+            .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
+        let x = array(py, out, batch, &[d])?;
+        if jacobians {
+            let (ja, jb) = (
+                array(py, ja, batch, &[d, d])?,
+                array(py, jb, batch, &[d, d])?,
+            );
+            Ok((x, ja, jb).into_pyobject(py)?.into_any())
+        } else {
+            Ok(x)
+        }
+    }
+
+    /// `self (-) other = log(other^-1 self)`, optionally with `(J_self, J_other)`.
+    pub(crate) fn rminus<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.to_tangent(py, other, "rminus", jacobians, |a, b| {
+            if jacobians {
+                let (d, ja, jb) = a.rminus_with_jacobians(b).map_err(|e| e.to_string())?;
+                Ok((d, Some((ja, jb))))
+            } else {
+                Ok((a.rminus(b), None))
+            }
+        })
+    }
+
+    /// `log(self other^-1)`.
+    pub(crate) fn lminus<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.to_tangent(py, other, "lminus", false, |a, b| Ok((a.lminus(b), None)))
+    }
+
+    /// `self exp(t log(self^-1 other))` for scalar or per-element `t`.
+    pub(crate) fn interpolate<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        t: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let other = G::unwrap(other)?;
+        let (t, n) = Floats::<T<G>>::read_finite(t, &[], "t")?;
+        let operation = Self::operation("interpolate");
+        let batch = broadcast(
+            broadcast(self.batch, other.batch, &operation)?,
+            n,
+            &operation,
+        )?;
+        let (a, b, ts) = (
+            self.elements(),
+            other.elements(),
+            Rows::new(t.slice(), 1, n),
+        );
+        let [out] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [Self::P], |i, [out]| {
+                    let point = a.get(i).interpolate(&b.get(i), ts.row(i)[0]);
+                    point.validate_computed().map_err(|e| e.to_string())?;
+                    point.write_parameters(out);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&operation, "element", batch, f))?;
+        Self::wrap_new(py, out, batch)
+    }
+
+    /// `|log(self^-1 other)|` in `metric`, `(N,)` or a float.
+    pub(crate) fn distance<'py>(
+        &self,
+        py: Python<'py>,
+        other: &Bound<'py, PyAny>,
+        metric: &Metric<T<G>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let other = G::unwrap(other)?;
+        let batch = broadcast(self.batch, other.batch, &Self::operation("distance"))?;
+        let (a, b) = (self.elements(), other.elements());
+        let [out] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [1], |i, [out]| {
+                    out[0] = a.get(i).distance_with(&b.get(i), metric);
+                    finite_or(out, "distance")
+                })
+            })
+            .map_err(|f| failed(&Self::operation("distance"), "element", batch, f))?;
+        match batch {
+            Some(_) => array(py, out, batch, &[]),
+            None => Ok(out[0].as_f64().into_pyobject(py)?.into_any()),
+        }
+    }
+
+    /// The action on points `(N, k)` or `(k,)` (broadcast), optionally with
+    /// `(J_g, J_p)`, `(N, k, d)` and `(N, k, k)`.
+    pub(crate) fn act<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        jacobians: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let k = <G::Point as PointIo<T<G>>>::DIM;
+        let (points, n) = Floats::<T<G>>::read_finite(points, &[k], "point")?;
+        let batch = broadcast(self.batch, n, &Self::operation("act"))?;
+        let (a, rows) = (self.elements(), Rows::new(points.slice(), k, n));
+        let d = Self::D;
+        let (wg, wp) = if jacobians { (k * d, k * k) } else { (0, 0) };
+        let [out, jg, jp] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [k, wg, wp], |i, [out, jg, jp]| {
+                    let (g, p) = (a.get(i), <G::Point as PointIo<T<G>>>::read(rows.row(i)));
+                    let q = if jacobians {
+                        let (q, j_g, j_p) = g.act_with_jacobians(&p);
+                        write_dense(&j_g, jg);
+                        write_dense(&j_p, jp);
+                        q
+                    } else {
+                        g.act(&p)
+                    };
+                    q.write(out);
+                    finite_or(out, "point")
+                })
+            })
+            .map_err(|f| failed(&Self::operation("act"), "element", batch, f))?;
+        let q = array(py, out, batch, &[k])?;
+        if jacobians {
+            let (jg, jp) = (
+                array(py, jg, batch, &[k, d])?,
+                array(py, jp, batch, &[k, k])?,
+            );
+            Ok((q, jg, jp).into_pyobject(py)?.into_any())
+        } else {
+            Ok(q)
+        }
+    }
+
+    // Maps of tangents (static).
+
+    /// A map of tangents to matrices (`hat`, the Jacobians of `exp`).
+    fn of_tangents<'py>(
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        name: &str,
+        width: usize,
+        f: impl Fn(&G::Tangent, &mut [T<G>]) -> Result<(), String> + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (x, n) = Floats::<T<G>>::read_finite(x, &[Self::D], "tangent")?;
+        let rows = Rows::new(x.slice(), Self::D, n);
+        let [out] = py
+            .detach(|| {
+                parallel::fill(n.unwrap_or(1), [width * width], |i, [out]| {
+                    f(&tangent::<G>(rows.row(i)), out)?;
+                    finite_or(out, "matrix")
+                })
+            })
+            .map_err(|f| failed(&Self::operation(name), "tangent", n, f))?;
+        array(py, out, n, &[width, width])
+    }
+
+    /// The algebra matrices `hat(x)`.
+    pub(crate) fn hat<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        Self::of_tangents(py, x, "hat", Self::N, |x, out| {
+            write_square(&G::hat(x), out);
+            Ok(())
+        })
+    }
+
+    /// `J_r(x)`, `J_l(x)` or their inverses (`which`: right, left, right
+    /// inverse, left inverse).
+    pub(crate) fn jacobian<'py>(
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        which: Jacobian,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        Self::of_tangents(py, x, which.name(), Self::D, |x, out| {
+            let j = match which {
+                Jacobian::Right => G::right_jacobian(x),
+                Jacobian::Left => G::left_jacobian(x),
+                Jacobian::RightInverse => {
+                    G::right_jacobian_inverse(x).map_err(|e| e.to_string())?
+                }
+                Jacobian::LeftInverse => G::left_jacobian_inverse(x).map_err(|e| e.to_string())?,
+            };
+            write_square(&j, out);
+            Ok(())
+        })
+    }
+
+    /// The tangent coordinates `vee(m)` of algebra matrices `(N, n, n)`.
+    pub(crate) fn vee<'py>(py: Python<'py>, m: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (floats, n) = Floats::<T<G>>::read_finite(m, &[Self::N, Self::N], "matrix")?;
+        let rows = Rows::new(floats.slice(), Self::N * Self::N, n);
+        let size = Self::N;
+        let [out] = py
+            .detach(|| {
+                parallel::fill(n.unwrap_or(1), [Self::D], |i, [out]| {
+                    let row = rows.row(i);
+                    let mut m = G::Matrix::zeros(size);
+                    for r in 0..size {
+                        for c in 0..size {
+                            m.set_entry(r, c, row[size * r + c]);
+                        }
+                    }
+                    out.copy_from_slice(G::vee(&m).as_slice());
+                    Ok::<(), String>(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("vee"), "matrix", n, f))?;
+        array(py, out, n, &[Self::D])
+    }
+}
+
+/// Which Jacobian of `exp` to compute.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Jacobian {
+    /// `J_r(x)`.
+    Right,
+    /// `J_l(x)`.
+    Left,
+    /// `J_r(x)^-1`.
+    RightInverse,
+    /// `J_l(x)^-1`.
+    LeftInverse,
+}
+
+impl Jacobian {
+    fn name(self) -> &'static str {
+        match self {
+            Jacobian::Right => "right_jacobian",
+            Jacobian::Left => "left_jacobian",
+            Jacobian::RightInverse => "right_jacobian_inverse",
+            Jacobian::LeftInverse => "left_jacobian_inverse",
+        }
+    }
+}
+
+/// The metric named by `metric`: `None` or `"frobenius"` (the paper's, the
+/// default), `"coordinate"`, or `dim` positive weights.
+pub(crate) fn metric<S: Float>(
+    metric: Option<&Bound<'_, PyAny>>,
+    dim: usize,
+) -> PyResult<Metric<S>> {
+    let Some(metric) = metric.filter(|m| !m.is_none()) else {
+        return Ok(Metric::frobenius());
+    };
+    if let Ok(name) = metric.extract::<String>() {
+        return match name.as_str() {
+            "frobenius" => Ok(Metric::frobenius()),
+            "coordinate" => Ok(Metric::coordinate()),
+            other => Err(PyValueError::new_err(format!(
+                "metric '{other}': use 'frobenius', 'coordinate' or {dim} weights"
+            ))),
+        };
+    }
+    let weights = Floats::<S>::read(metric, "metric weights")?;
+    if weights.shape() != [dim] {
+        return Err(PyValueError::new_err(format!(
+            "metric weights: {dim} needed (one per tangent coordinate), shape {:?} given",
+            weights.shape()
+        )));
+    }
+    Metric::diagonal(weights.slice().to_vec())
+        .map_err(|e| PyValueError::new_err(format!("metric weights: {e}")))
+}
+
+/// One input of [`Batch::build`]: its numbers, batch length and row width.
+pub(crate) struct Part<'py, S: Float> {
+    floats: Floats<'py, S>,
+    batch: Option<usize>,
+    width: usize,
+}
+
+impl<'py, S: Float> Part<'py, S> {
+    /// Reads `object` as items of shape `inner` (every number finite).
+    pub(crate) fn read(object: &Bound<'py, PyAny>, inner: &[usize], what: &str) -> PyResult<Self> {
+        let (floats, batch) = Floats::read_finite(object, inner, what)?;
+        Ok(Part {
+            floats,
+            batch,
+            width: inner.iter().product(),
+        })
+    }
+}
+
+impl<G: Wrap> Batch<G> {
+    /// Elements built from the rows of several inputs (broadcast against
+    /// each other) by `f`, which names what is wrong with a bad row.
+    pub(crate) fn build<'py>(
+        py: Python<'py>,
+        name: &str,
+        parts: &[Part<'py, T<G>>],
+        f: impl Fn(&[&[T<G>]]) -> Result<G, String> + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let operation = Self::operation(name);
+        let mut batch = parts.first().and_then(|p| p.batch);
+        for part in &parts[1..] {
+            batch = broadcast(batch, part.batch, &operation)?;
+        }
+        let rows: Vec<Rows<'_, T<G>>> = parts
+            .iter()
+            .map(|p| Rows::new(p.floats.slice(), p.width, p.batch))
+            .collect();
+        let [out] = py
+            .detach(|| {
+                parallel::fill(batch.unwrap_or(1), [Self::P], |i, [out]| {
+                    let items: Vec<&[T<G>]> = rows.iter().map(|r| r.row(i)).collect();
+                    let g = f(&items)?;
+                    g.validate().map_err(|e| e.to_string())?;
+                    g.write_parameters(out);
+                    Ok(())
+                })
+            })
+            .map_err(|f| failed(&operation, "element", batch, f))?;
+        Self::wrap_new(py, out, batch)
+    }
+
+    /// An array of items of shape `inner` computed from each element.
+    pub(crate) fn map_to_array<'py>(
+        &self,
+        py: Python<'py>,
+        inner: &[usize],
+        f: impl Fn(&G, &mut [T<G>]) + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let elements = self.elements();
+        let [out] = py
+            .detach(|| {
+                parallel::fill(self.len(), [inner.iter().product()], |i, [out]| {
+                    f(&elements.get(i), out);
+                    Ok::<(), String>(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
+        match (self.batch, inner) {
+            (None, []) => Ok(out[0].as_f64().into_pyobject(py)?.into_any()),
+            _ => array(py, out, self.batch, inner),
+        }
+    }
+
+    /// Elements of another group computed from each element (its parts).
+    pub(crate) fn map_to<'py, H: Wrap<Scalar = T<G>>>(
+        &self,
+        py: Python<'py>,
+        f: impl Fn(&G) -> H + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let elements = self.elements();
+        let [out] = py
+            .detach(|| {
+                parallel::fill(self.len(), [H::PARAMETERS], |i, [out]| {
+                    f(&elements.get(i)).write_parameters(out);
+                    Ok::<(), String>(())
+                })
+            })
+            .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
+        H::wrap(py, Batch::<H>::new(out, self.batch))
+    }
+}

@@ -1,0 +1,79 @@
+//! Batches filled element by element, on rayon's pool above a size threshold.
+
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Batches of at least this many elements run on rayon's pool (below it a
+/// thread hand-off costs more than it saves: an SE(3) exp takes about 50 ns).
+pub(crate) const DEFAULT_THRESHOLD: usize = 16_384;
+
+static THRESHOLD: AtomicUsize = AtomicUsize::new(DEFAULT_THRESHOLD);
+
+/// The current threshold.
+pub(crate) fn threshold() -> usize {
+    THRESHOLD.load(Ordering::Relaxed)
+}
+
+/// Sets the threshold (`usize::MAX`: never parallel).
+pub(crate) fn set_threshold(elements: usize) {
+    THRESHOLD.store(elements.max(1), Ordering::Relaxed);
+}
+
+/// `K` output buffers of `len` elements of `widths[k]` numbers each, filled
+/// by `fill(i, [slot_0, ..., slot_K-1])` for every element `i`. The first
+/// element whose `fill` fails (in index order) is returned with its error, so
+/// an error names the same element however the work was split.
+pub(crate) fn fill<T, E, F, const K: usize>(
+    len: usize,
+    widths: [usize; K],
+    fill: F,
+) -> Result<[Vec<T>; K], (usize, E)>
+where
+    T: Copy + Default + Send + Sync,
+    E: Send,
+    F: Fn(usize, [&mut [T]; K]) -> Result<(), E> + Sync,
+{
+    let mut buffers: [Vec<T>; K] = std::array::from_fn(|k| vec![T::default(); len * widths[k]]);
+    let chunk = if len >= threshold() {
+        len.div_ceil(8 * rayon::current_num_threads()).max(1024)
+    } else {
+        len.max(1)
+    };
+    let mut pieces = Vec::with_capacity(len.div_ceil(chunk));
+    {
+        let mut rests: [&mut [T]; K] = buffers.each_mut().map(|b| b.as_mut_slice());
+        let mut start = 0;
+        while start < len {
+            let end = (start + chunk).min(len);
+            let mut k = 0;
+            let heads: [&mut [T]; K] = rests.each_mut().map(|rest| {
+                let (head, tail) = std::mem::take(rest).split_at_mut((end - start) * widths[k]);
+                *rest = tail;
+                k += 1;
+                head
+            });
+            pieces.push((start, end, heads));
+            start = end;
+        }
+    }
+    let run = |(start, end, mut heads): (usize, usize, [&mut [T]; K])| -> Result<(), (usize, E)> {
+        for offset in 0..end - start {
+            let mut k = 0;
+            let slots: [&mut [T]; K] = heads.each_mut().map(|head| {
+                let w = widths[k];
+                k += 1;
+                &mut head[offset * w..(offset + 1) * w]
+            });
+            fill(start + offset, slots).map_err(|e| (start + offset, e))?;
+        }
+        Ok(())
+    };
+    let results: Vec<Result<(), (usize, E)>> = if pieces.len() > 1 {
+        pieces.into_par_iter().map(run).collect()
+    } else {
+        pieces.into_iter().map(run).collect()
+    };
+    // Pieces are in index order, and each stops at its own first failure.
+    results.into_iter().collect::<Result<Vec<()>, _>>()?;
+    Ok(buffers)
+}
