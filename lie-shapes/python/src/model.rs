@@ -8,8 +8,8 @@ use crate::groups::batch::{Batch, Wrap};
 use crate::meshes::{PyMesh, gt_batch, mesh_list, power};
 use lie_groups::SO3;
 use lie_shapes::{
-    Blend, DeformationTemplate, Encoding, FactoredModel, ModelOptions, PartLabels, Pose,
-    Reconstructor, ShapeModel, TrianglePose, estimate_pose, repose, repose_mesh, unpose,
+    Blend, DeformationTemplate, Encoding, FactoredModel, MeshEncoder, ModelOptions, PartLabels,
+    Pose, Reconstructor, ShapeModel, TrianglePose, estimate_pose, repose, repose_mesh, unpose,
 };
 use lie_stats::ComponentCount;
 use pyo3::exceptions::PyValueError;
@@ -68,6 +68,31 @@ pub(crate) struct PyShapeModel {
 }
 
 impl PyShapeModel {
+    /// The streamed fit and its coefficients.
+    fn fit_streamed(
+        py: Python<'_>,
+        template: &PyMesh,
+        meshes: &Bound<'_, PyAny>,
+        encoding: &str,
+        components: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(Self, Vec<Vec<f64>>)> {
+        let options = ModelOptions::new(self::encoding(encoding)?, self::components(components)?);
+        let meshes = mesh_list(meshes)?;
+        let template = Arc::clone(&template.mesh);
+        let (model, coefficients) = py
+            .detach(|| {
+                let encoder = MeshEncoder::new(&template, options.encoding)?;
+                ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |_| {})
+            })
+            .map_err(errors::model)?;
+        Ok((
+            PyShapeModel {
+                model: Arc::new(model),
+            },
+            coefficients,
+        ))
+    }
+
     fn run<R: Send>(
         &self,
         py: Python<'_>,
@@ -80,10 +105,12 @@ impl PyShapeModel {
 
 #[pymethods]
 impl PyShapeModel {
-    /// Fits a model, as `lie-bodies fit` does: meshes (a list of Mesh, each
-    /// of the template's topology), encoding "lie" (default),
-    /// "sumner-popovic", "regularized" or "lie-matrices", components None
-    /// (all with nonzero variance), a count, or a variance fraction.
+    /// Fits a model: the model of `lie-bodies fit` on the same meshes, byte
+    /// for byte (meshes: a list of Mesh of the template's topology; encoding
+    /// "lie" (default), "sumner-popovic", "regularized" or "lie-matrices";
+    /// components None (all with nonzero variance), a count, or a variance
+    /// fraction). The meshes are encoded a batch at a time (the streamed fit
+    /// of `lie-bodies reproduce`), never all held encoded.
     #[staticmethod]
     #[pyo3(signature = (template, meshes, encoding = "lie", components = None))]
     fn fit(
@@ -93,15 +120,25 @@ impl PyShapeModel {
         encoding: &str,
         components: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let options = ModelOptions::new(self::encoding(encoding)?, self::components(components)?);
-        let meshes = mesh_list(meshes)?;
-        let template = Arc::clone(&template.mesh);
-        let model = py
-            .detach(|| ShapeModel::fit_with(&template, &meshes, &options))
-            .map_err(errors::model)?;
-        Ok(PyShapeModel {
-            model: Arc::new(model),
-        })
+        Ok(Self::fit_streamed(py, &template, meshes, encoding, components)?.0)
+    }
+
+    /// fit() with the training meshes' coefficients, (M, k), from the same
+    /// pass.
+    #[staticmethod]
+    #[pyo3(signature = (template, meshes, encoding = "lie", components = None))]
+    fn fit_and_project<'py>(
+        py: Python<'py>,
+        template: PyRef<'py, PyMesh>,
+        meshes: &Bound<'py, PyAny>,
+        encoding: &str,
+        components: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Self, Bound<'py, PyAny>)> {
+        let (model, coefficients) =
+            Self::fit_streamed(py, &template, meshes, encoding, components)?;
+        let (m, k) = (coefficients.len(), model.model.component_count());
+        let flat = coefficients.into_iter().flatten().collect();
+        Ok((model, array(py, flat, Some(m), &[k])?))
     }
 
     /// Loads a model file (written by save() or by lie-bodies fit). OSError

@@ -98,9 +98,17 @@ def test_geodesics_between_meshes():
     d = deformations.geodesic_distance(a, b)
     ga, gb = deformations.encode(a), deformations.encode(b)
     assert abs(d - np.sqrt(np.sum(ga.distance(gb) ** 2))) < 1e-12
-    halfway = deformations.encode(path[1])
-    assert abs(deformations.geodesic_distance(a, path[1]) - d / 2) < 1e-6 * d
-    assert len(halfway) == 50
+    # The path's mesh at t is the geodesic of the deformations, a exp(t log(a^-1 b))
+    # per triangle, decoded and reconstructed (at a's centroid).
+    midpoint = deformations.reconstruct(deformations.decode(ga.interpolate(gb, 0.5)))
+    assert np.max(np.abs(centred(path[1]) - centred(midpoint))) < 1e-12
+    assert np.allclose(path[1].vertices.mean(axis=0), a.vertices.mean(axis=0), atol=1e-14)
+    # The reconstruction is a least-squares projection (a field of triangle
+    # deformations is rarely a mesh's), so the midpoint mesh is only near the
+    # middle: here within 0.1 % of d of it.
+    to_a, to_b = deformations.geodesic_distance(a, path[1]), deformations.geodesic_distance(path[1], b)
+    assert to_a + to_b >= d * (1 - 1e-12)
+    assert abs(to_a - d / 2) < 1e-3 * d and abs(to_b - d / 2) < 1e-3 * d
 
 
 @pytest.mark.parametrize("encoding", ["lie", "sumner-popovic", "regularized", "lie-matrices"])
@@ -128,6 +136,9 @@ def test_shape_models(tmp_path, encoding):
     assert pickle.loads(pickle.dumps(model)).to_bytes() == model.to_bytes()
     assert model.mean_mesh().vertex_count == 36
     assert model.eigenvalues.shape == (3,) and np.allclose(model.standard_deviations ** 2, model.eigenvalues)
+    again, coefficients = ls.ShapeModel.fit_and_project(template, meshes, encoding=encoding, components=3)
+    assert again.to_bytes() == model.to_bytes()
+    assert np.allclose(coefficients, a, rtol=1e-12, atol=1e-14)
 
 
 def test_unpose_repose_and_kabsch():
