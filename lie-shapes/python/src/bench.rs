@@ -1,7 +1,8 @@
 //! The plain Rust batch loops that the benchmark script compares the
 //! bindings with, timed here so that both run in one process and one run.
 
-use lie_groups::{LieGroup, SE3};
+use lie_groups::SE3;
+use lie_groups::prelude::*;
 use nalgebra::Vector6;
 use numpy::{PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;

@@ -6,9 +6,10 @@ use crate::arrays::{Float, Floats, array};
 use crate::groups::batch::{Batch, Wrap, metric};
 use crate::groups::class::Typed;
 use crate::groups::{PyGA, PyGS, PyGT, PySE2, PySE3, PySE23, PySO2, PySO3, PySim3};
-use lie_groups::{LieGroup, Power, Real, TangentVector};
+use lie_groups::prelude::*;
+use lie_groups::{Power, Real, TangentVector};
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanResult, MeanStart, Pga, PgaOptions, StatsError,
+    ComponentCount, MeanOptions, MeanResult, MeanStart, Pga, PgaOptions, ScalarKernels, StatsError,
     TangentStorage, karcher_mean, karcher_mean_of_power, pairwise_distances,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -135,7 +136,7 @@ fn weights<S: Float>(weights: Option<&Bound<'_, PyAny>>, count: usize) -> PyResu
 }
 
 /// The report of a converged mean, as a dict for `lie_shapes.MeanReport`.
-fn report<'py, G: LieGroup>(
+fn report<'py, G: LieGroupExt + Factored>(
     py: Python<'py>,
     mean: Bound<'py, PyAny>,
     result: &MeanResult<G>,
@@ -207,7 +208,7 @@ fn mean_of<'py, G: Wrap>(
         spread_margin: options_one.spread_margin,
     };
     let result = py
-        .detach(|| karcher_mean_of_power(&power, weights.as_deref(), &options))
+        .detach(|| karcher_mean_of_power(&power, weights.as_deref(), &options, &ScalarKernels))
         .map_err(|e| {
             stats_error_with(py, e, |g: Power<G>| {
                 Batch::<G>::from_elements(g.factors(), false)
@@ -422,6 +423,7 @@ fn fit_of<G: Wrap>(
         mean,
         mean_options,
         storage,
+        kernels: ScalarKernels,
     };
     let elements = samples.elements_vec();
     let pga = py

@@ -5,7 +5,8 @@
 use super::kinds::{Group, PointIo};
 use crate::arrays::{Float, Floats, Rows, array, broadcast};
 use crate::parallel;
-use lie_groups::{DenseMatrix, LieGroup, Metric, Real, SquareMatrix, TangentVector};
+use lie_groups::prelude::*;
+use lie_groups::{DenseMatrix, Metric, Real, SquareMatrix, TangentVector};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyInt;
@@ -31,7 +32,7 @@ impl<G: Group> Clone for Batch<G> {
 
 /// Converting batches to and from their Python class (implemented by the
 /// class macro for both scalar types).
-pub(crate) trait Wrap: Group {
+pub(crate) trait Wrap: Group + 'static {
     /// The batch as a Python object of its class.
     fn wrap(py: Python<'_>, batch: Batch<Self>) -> PyResult<Bound<'_, PyAny>>;
     /// The batch held by `object`, which must be of this class and scalar

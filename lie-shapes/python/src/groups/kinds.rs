@@ -10,7 +10,10 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 /// [`Group::PARAMETERS`] numbers each (documented per group in
 /// `docs/python.md`), so that a batch is one flat array.
 pub(crate) trait Group:
-    FixedLieGroup<Scalar: Float, Point: PointIo<Self::Scalar>> + Copy
+    FixedLieGroup<Scalar: Float, Point: PointIo<Self::Scalar>>
+    + lie_groups::LieGroupExt
+    + lie_groups::Factored
+    + Copy
 {
     /// The Python class name.
     const NAME: &'static str;
