@@ -134,10 +134,11 @@ fn vertex_posed_body_is_exact_inside_parts_and_leaves_a_residual_at_their_seams(
         )
         .unwrap();
     let pose = TrianglePose::new(&parts, &part_pose, Blend::Rigid).unwrap();
-    let Ok(posed) = template.encode(&posed_mesh) else {
-        // A seam triangle may fold flat; then this check has nothing to say.
-        return;
-    };
+    // The seams tear and shear their triangles, but none folds flat (a fold
+    // would be a typed error, and this check would have nothing to say).
+    let posed = template
+        .encode(&posed_mesh)
+        .expect("no seam triangle of the vertex-posed body folds flat");
     let unposed = unpose(&posed, &pose).unwrap();
     let shape = template.encode(&shape_mesh).unwrap();
     let (mut inside, mut seam) = (0.0f64, 0.0f64);

@@ -185,31 +185,19 @@ fn gzipped_targets_are_read_and_bombs_refused() {
 }
 
 /// The set that `scripts/fetch-assets.sh` assembles from the package index
-/// (`LIE_SHAPES_FETCHED_DATA`, else its default place in the workspace)
-/// builds the same bodies as the shared assets. The targets are the same
-/// three-decimal numbers in both (the fetched ones are int16 thousandths
-/// written back as text), so the bodies agree to rounding: 1e-5 dm is far
-/// above the ~1e-14 dm of summing a few hundred targets in another order and
-/// far below the 1e-3 dm of one target's last digit changing.
+/// builds the same bodies as the shared assets, bit for bit: the base mesh
+/// and rig files are the same bytes, and every target holds the same
+/// three-decimal numbers (the fetched ones are int16 thousandths written back
+/// with three decimals, so each parses to the same f64), applied in the same
+/// (sorted) order. All 19,158 vertices are compared, the helpers' too (they
+/// place the rig's joints). `.ci/run` assembles the set and runs this test
+/// under `LIE_SHAPES_REQUIRE_DATA`, where a missing set fails.
 #[test]
-fn fetched_assets_build_the_same_bodies_as_the_shared_ones() {
-    let Some(shared) = common::makehuman_dir() else {
+fn fetched_assets_build_the_same_bodies_as_the_shared_ones_bit_for_bit() {
+    let (Some(shared), Some(fetched)) = (common::makehuman_dir(), common::fetched_assets_dir())
+    else {
         return;
     };
-    let fetched = std::env::var_os("LIE_SHAPES_FETCHED_DATA")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| {
-            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("..")
-                .join(lie_shapes::app::data::FETCHED_ASSETS)
-        });
-    if !lie_shapes::app::data::is_asset_folder(&fetched) {
-        eprintln!(
-            "SKIPPED: no fetched assets in {} (run `bash scripts/fetch-assets.sh` to assemble them)",
-            fetched.display()
-        );
-        return;
-    }
     let (shared_assets, fetched_assets) = (
         Assets::load(&shared).unwrap(),
         Assets::load(&fetched).unwrap(),
@@ -222,24 +210,49 @@ fn fetched_assets_build_the_same_bodies_as_the_shared_ones() {
         fetched_assets.measure_names(),
         shared_assets.measure_names()
     );
+    assert_eq!(
+        fetched_assets.base().triangles(),
+        shared_assets.base().triangles()
+    );
+    let bits = |vertices: &[Vector3<f64>]| -> Vec<[u64; 3]> {
+        vertices
+            .iter()
+            .map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+            .collect()
+    };
+    assert!(bits(fetched_assets.base_vertices()) == bits(shared_assets.base_vertices()));
     let table = read_parameters(&shared.join("reference/population-500-params.csv")).unwrap();
-    let mut worst: f64 = 0.0;
     for (id, parameters) in table.iter().enumerate() {
         let (a, b) = (
-            shared_assets.body(parameters, id).unwrap(),
-            fetched_assets.body(parameters, id).unwrap(),
+            shared_assets.full_vertices(parameters, id).unwrap(),
+            fetched_assets.full_vertices(parameters, id).unwrap(),
         );
-        assert_eq!(a.triangles(), b.triangles(), "body {id}: topology");
-        for (p, q) in a.vertices().iter().zip(b.vertices()) {
-            worst = worst.max((p - q).amax());
+        assert_eq!(a.len(), b.len());
+        if let Some(k) = (0..a.len()).find(|&k| bits(&a[k..=k]) != bits(&b[k..=k])) {
+            panic!(
+                "body {id}, vertex {k}: shared {:?} but fetched {:?} (off by {:e} dm)",
+                a[k].as_slice(),
+                b[k].as_slice(),
+                (a[k] - b[k]).amax()
+            );
         }
-        assert!(
-            worst <= 1e-5,
-            "body {id}: the sources differ by {worst:e} dm"
-        );
     }
     eprintln!(
-        "fetched and shared assets: {} bodies agree to {worst:e} dm",
+        "fetched and shared assets: {} bodies agree bit for bit",
         table.len()
     );
+}
+
+#[test]
+fn the_data_switch_reads_the_usual_spellings_and_refuses_others() {
+    for yes in ["1", "true", "TRUE", "yes", "Yes", " on "] {
+        assert_eq!(common::parse_switch(yes), Ok(true), "{yes:?}");
+    }
+    for no in ["", "0", "false", "No", "off"] {
+        assert_eq!(common::parse_switch(no), Ok(false), "{no:?}");
+    }
+    for nonsense in ["2", "ture", "y e s", "required"] {
+        let message = common::parse_switch(nonsense).unwrap_err();
+        assert!(message.contains(&format!("{nonsense:?}")), "{message}");
+    }
 }

@@ -10,23 +10,92 @@ use nalgebra::Vector3;
 use std::path::PathBuf;
 
 /// The MakeHuman asset directory, or `None` (with a clear message) when it is
-/// missing. With `LIE_SHAPES_REQUIRE_DATA=1` (as `.ci/run` sets) a missing
-/// directory fails the test instead.
+/// missing. Under `LIE_SHAPES_REQUIRE_DATA` (see [`data_required`]; `.ci/run`
+/// sets it) a missing directory fails the test instead.
 pub fn makehuman_dir() -> Option<PathBuf> {
+    // Read (and so checked) even when the data is there.
+    let required = data_required();
     let workspace = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let explicit = std::env::var_os("LIE_SHAPES_DATA").map(PathBuf::from);
     let default = workspace.join("../shared/data/makehuman");
     let dir = explicit.unwrap_or(default);
     match base_mesh(&dir) {
         Some(_) => Some(dir),
-        None => {
-            let message = format!("no base.obj or 3dobjs/base.obj in {}", dir.display());
-            if std::env::var("LIE_SHAPES_REQUIRE_DATA").as_deref() == Ok("1") {
-                panic!("MakeHuman data required but missing: {message}");
-            }
-            eprintln!("SKIPPED: this test needs the MakeHuman data: {message}");
-            None
+        None => missing(
+            required,
+            &format!(
+                "the MakeHuman data: no base.obj or 3dobjs/base.obj in {}",
+                dir.display()
+            ),
+        ),
+    }
+}
+
+/// The asset set that `scripts/fetch-assets.sh` assembles from the package
+/// index (`LIE_SHAPES_FETCHED_DATA`, else its default place in the
+/// workspace), or `None` as [`makehuman_dir`] (and a failure under
+/// `LIE_SHAPES_REQUIRE_DATA`).
+#[cfg(feature = "app")]
+pub fn fetched_assets_dir() -> Option<PathBuf> {
+    let required = data_required();
+    let dir = std::env::var_os("LIE_SHAPES_FETCHED_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("..")
+                .join(lie_shapes::app::data::FETCHED_ASSETS)
+        });
+    if lie_shapes::app::data::is_asset_folder(&dir) {
+        Some(dir)
+    } else {
+        missing(
+            required,
+            &format!(
+                "the fetched assets: none in {} (run `bash scripts/fetch-assets.sh` to assemble them)",
+                dir.display()
+            ),
+        )
+    }
+}
+
+/// A test's missing data: a failure under `LIE_SHAPES_REQUIRE_DATA`, else
+/// `SKIPPED` on stderr and `None`.
+fn missing<T>(required: bool, what: &str) -> Option<T> {
+    if required {
+        panic!("LIE_SHAPES_REQUIRE_DATA is set, and this test needs {what}");
+    }
+    eprintln!("SKIPPED: this test needs {what}");
+    None
+}
+
+/// Whether `LIE_SHAPES_REQUIRE_DATA` asks for the data: unset or one of the
+/// spellings of "no" is `false`, a spelling of "yes" is `true`, anything else
+/// fails the test (a typo must not turn the requirement off).
+pub fn data_required() -> bool {
+    let value = match std::env::var("LIE_SHAPES_REQUIRE_DATA") {
+        Ok(value) => value,
+        Err(std::env::VarError::NotPresent) => return false,
+        Err(std::env::VarError::NotUnicode(value)) => {
+            panic!(
+                "LIE_SHAPES_REQUIRE_DATA={value:?} is not text; expected 1, true or yes (or 0, false, no)"
+            )
         }
+    };
+    parse_switch(&value).unwrap_or_else(|message| panic!("LIE_SHAPES_REQUIRE_DATA: {message}"))
+}
+
+/// A yes/no switch's value: `1`, `true`, `yes`, `on` (any case, surrounding
+/// blanks ignored) are yes; empty, `0`, `false`, `no`, `off` are no.
+///
+/// # Errors
+/// Any other text, named in the message.
+pub fn parse_switch(value: &str) -> Result<bool, String> {
+    match value.trim().to_ascii_lowercase().as_str() {
+        "1" | "true" | "yes" | "on" => Ok(true),
+        "" | "0" | "false" | "no" | "off" => Ok(false),
+        _ => Err(format!(
+            "{value:?} is neither yes (1, true, yes, on) nor no (0, false, no, off, empty)"
+        )),
     }
 }
 
