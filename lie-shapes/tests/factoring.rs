@@ -16,6 +16,10 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
+/// Two 3x3 products of rotations: 3 eps per entry each, so 9 eps in the
+/// Frobenius norm, which bounds the distance they move a rotation.
+const TWO_PRODUCTS: f64 = 18.0 * f64::EPSILON;
+
 /// Eight parts by position: four slabs of height, left and right.
 const PARTS: usize = 8;
 
@@ -90,14 +94,19 @@ fn rigidly_posed_body_unposes_to_its_shape_exactly() {
     let pose = TrianglePose::new(&parts, &hard_pose(), Blend::Rigid).unwrap();
     let shape = template.encode(&shape_mesh).unwrap();
     let posed = rigid_soup(&template, &shape_mesh, &pose);
-    // Encoding the turned edges gives (R_b R, A, S) up to the rounding of
-    // the turn and of Gram-Schmidt (a few eps per entry: the canonical frame
-    // of R_b e is R_Y R_b^T and the lengths a, b, c are turn-invariant), and
-    // unposing adds one 3x3 product's rounding; the distance of two elements
-    // that close is of the order of their entries' difference, about 1e-15,
-    // far below 1e-12.
+    // Encoding the turned edges gives (R_b R, A, S) up to the rounding of the
+    // turn (each turned edge within 3 sqrt(3) eps |e|) and of the encoding
+    // (both in `encoding_rounding_bound`); unposing adds one 3x3 product of
+    // rotations, 9 eps in the Frobenius norm, which bounds the distance.
     let unposed = unpose(&posed, &pose).unwrap();
-    assert!(largest_factor_distance(&unposed, &shape) < 1e-12);
+    for t in 0..body.triangle_count() {
+        let longest = shape_mesh.triangle_edges(t).map(|e| e.norm());
+        let turn = 3.0 * 3f64.sqrt() * f64::EPSILON * longest[0].max(longest[1]);
+        let bound =
+            common::encoding_rounding_bound(&body, &shape_mesh, t, turn) + 9.0 * f64::EPSILON;
+        let d = unposed.factors()[t].distance(&shape.factors()[t]);
+        assert!(d <= bound, "triangle {t}: {d:e} > {bound:e}");
+    }
     // The mutant: right composition (R R_b^T) does not unpose.
     let right: Power<GT> = Power::new(
         posed
@@ -141,16 +150,21 @@ fn vertex_posed_body_is_exact_inside_parts_and_leaves_a_residual_at_their_seams(
         .expect("no seam triangle of the vertex-posed body folds flat");
     let unposed = unpose(&posed, &pose).unwrap();
     let shape = template.encode(&shape_mesh).unwrap();
-    let (mut inside, mut seam) = (0.0f64, 0.0f64);
+    // Inside a part each vertex is turned by the same rotation, within
+    // 3 sqrt(3) eps of the largest coordinate, so each edge within twice
+    // that; unposing adds 9 eps (one 3x3 product of rotations).
+    let turn = 6.0 * 3f64.sqrt() * f64::EPSILON * common::largest_coordinate(shape_mesh.vertices());
+    let mut seam = 0.0f64;
     for t in 0..body.triangle_count() {
         let d = unposed.factors()[t].distance(&shape.factors()[t]);
         if parts.blend(t).len() == 1 {
-            inside = inside.max(d);
+            let bound =
+                common::encoding_rounding_bound(&body, &shape_mesh, t, turn) + 9.0 * f64::EPSILON;
+            assert!(d <= bound, "triangle {t} inside a part: {d:e} > {bound:e}");
         } else {
             seam = seam.max(d);
         }
     }
-    assert!(inside < 1e-12, "inside the parts: {inside}");
     assert!(seam > 0.1, "at the seams: {seam}");
 }
 
@@ -163,10 +177,17 @@ fn unpose_then_repose_is_the_identity_on_the_body_with_the_skinning_blend() {
     let parts = PartLabels::from_vertex_weights(&body, &position_weights(&body), PARTS).unwrap();
     let pose = TrianglePose::new(&parts, &hard_pose(), Blend::Skinning).unwrap();
     let g = template.encode(&common::warped(&body)).unwrap();
-    // R_t (R_t^T R) is R up to two 3x3 products' rounding (a few eps).
+    // R_t (R_t^T R) is R up to two 3x3 products of rotations, each within
+    // 9 eps in the Frobenius norm (3 eps per entry), which bounds the
+    // distance; A and S pass through untouched.
     let back = repose(&unpose(&g, &pose).unwrap(), &pose).unwrap();
-    assert!(largest_factor_distance(&back, &g) < 1e-12);
-    // And the mesh: the reconstruction of the exact matrices, to 1e-9 of the size.
+    assert!(largest_factor_distance(&back, &g) <= TWO_PRODUCTS);
+    // And the mesh: the reconstruction of matrices within 18 eps of the
+    // body's own, so within 18 eps of the longest edge of the rebuilding
+    // floor (twice it: the solve's rounding is of the floor's size).
+    let warped = common::warped(&body);
+    let bound = 2.0 * common::reconstruction_floor(&body, &warped)
+        + 18.0 * f64::EPSILON * common::longest_edge(&warped);
     let mesh = repose_mesh(
         &template,
         &Reconstructor::new(&body).unwrap(),
@@ -174,7 +195,8 @@ fn unpose_then_repose_is_the_identity_on_the_body_with_the_skinning_blend() {
         &pose,
     )
     .unwrap();
-    assert!(rms_edge_error(&mesh, &common::warped(&body)).unwrap() < 1e-9 * body.size());
+    let error = rms_edge_error(&mesh, &warped).unwrap();
+    assert!(error <= bound, "{error:e} > {bound:e}");
 }
 
 #[test]
@@ -233,24 +255,24 @@ proptest! {
 
     #[test]
     fn unpose_and_repose_are_inverse(g in power(element(), 6), pose in rotations(6)) {
-        // Two 3x3 products of rotations: a few eps per entry.
         let back = repose(&unpose(&g, &pose).unwrap(), &pose).unwrap();
-        prop_assert!(largest_factor_distance(&back, &g) < 1e-12);
+        prop_assert!(largest_factor_distance(&back, &g) <= TWO_PRODUCTS);
         let forth = unpose(&repose(&g, &pose).unwrap(), &pose).unwrap();
-        prop_assert!(largest_factor_distance(&forth, &g) < 1e-12);
+        prop_assert!(largest_factor_distance(&forth, &g) <= TWO_PRODUCTS);
     }
 
     #[test]
     fn a_common_left_rotation_keeps_distances(
         a in power(element(), 6), b in power(element(), 6), pose in rotations(6)
     ) {
-        // d(R^T a, R^T b) = |log(a^-1 R R^T b)|: the relative element is
-        // a^-1 b up to the rounding of two products (a few eps); its log is
-        // well conditioned (the angle by atan2), so the distances, of order
-        // 10, agree to 1e-12 relative.
+        // d(R^T a, R^T b) = |log(a^-1 R R^T b)|: per factor the relative
+        // rotation is a^-1 b's up to two more 3x3 products (18 eps, Frobenius),
+        // and the angle's atan2 is well conditioned: each factor's distance
+        // moves by at most that, and the power's root-sum-square of 6
+        // factors by at most sqrt(6) times it.
         let (ua, ub) = (unpose(&a, &pose).unwrap(), unpose(&b, &pose).unwrap());
         let d = a.distance(&b);
-        prop_assert!((ua.distance(&ub) - d).abs() <= 1e-12 * (1.0 + d));
+        prop_assert!((ua.distance(&ub) - d).abs() <= 6f64.sqrt() * TWO_PRODUCTS * (1.0 + d));
     }
 }
 
@@ -323,10 +345,11 @@ fn check_kabsch(p: Vec<Vector3<f64>>, r: SO3, shift: Vector3<f64>) -> Result<(),
         .unwrap();
     let parts = PartLabels::from_labels(&template, vec![0; template.triangle_count()], 1).unwrap();
     let estimate = estimate_pose(&template, &posed, &parts).unwrap();
-    // The SVD of H = C R^T is backward stable: the polar factor carries
-    // about eps times the condition 1/(s_2 + s_3) relative to s_1, at most
-    // 100 eps for scatter ratios above 1e-2: 1e-9 is a wide margin.
-    prop_assert!(estimate.rotations()[0].distance(&r) < 1e-9);
+    // The rotation of an exact rigid motion, up to the rounding that
+    // `kabsch_rounding_bound` derives (seen at most 140 eps, 1/40 of it).
+    let d = estimate.rotations()[0].distance(&r);
+    let bound = common::kabsch_rounding_bound(template.vertices(), posed.vertices());
+    prop_assert!(d <= bound, "{:e} > {:e}", d, bound);
     Ok(())
 }
 
@@ -341,7 +364,16 @@ fn kabsch_recovers_the_turned_body_in_every_part() {
         let posed = turned(&body, &r);
         let estimate = estimate_pose(&body, &posed, &parts).unwrap();
         for (part, rb) in estimate.rotations().iter().enumerate() {
-            assert!(rb.distance(&r) < 1e-9, "angle {angle}, part {part}");
+            let indices = parts.part_vertices(part);
+            let pick = |mesh: &Mesh| -> Vec<Vector3<f64>> {
+                indices
+                    .iter()
+                    .map(|&i| mesh.vertices()[i as usize])
+                    .collect()
+            };
+            let bound = common::kabsch_rounding_bound(&pick(&body), &pick(&posed));
+            let d = rb.distance(&r);
+            assert!(d <= bound, "angle {angle}, part {part}: {d:e} > {bound:e}");
         }
     }
 }
@@ -445,12 +477,22 @@ proptest! {
             tolerance: 1e-14,
             ..MeanOptions::default()
         }).unwrap().mean;
-        // Both are r0 exp(w_1 step) to first order; about one axis their
-        // difference is w(2w - 1)(w - 1) |step|^3 / 24 (expanding the
-        // half-angle formula above); off-axis the same order, bounded
-        // here by |step|^3 with room to spare.
+        // Both lie on the geodesic r0 exp(s step) (the quaternion sum of two
+        // rotations about one axis, and the weighted mean of two points of a
+        // geodesic), at s = 2 atan2((1-w) sin(t/2), w + (1-w) cos(t/2)) / t
+        // and s = 1 - w. Expanding their difference (sympy) in t = |step|:
+        // c t^3 (1 - (12w^2 - 12w + 1) t^2 / 80 + O(t^4)) with
+        // c = w(2w - 1)(w - 1)/24, where |12w^2 - 12w + 1| <= 2 and the
+        // further terms (at most 6.4e-4 t^4, 1.7e-5 t^6, ... relative for w
+        // in [0, 1]) stay below t^4/1000 for t <= |b| spread <= 0.52.
+        // The distance is sqrt(2) times the angle; its rounding (the
+        // blend's normalization, the mean's exp and log, the distance's
+        // log) stays below 32 eps.
         let t = step.norm();
-        prop_assert!(blended.distance(&karcher) <= t * t * t + 1e-13);
+        let third = (w * (2.0 * w - 1.0) * (w - 1.0)).abs() * t.powi(3) / 24.0;
+        let d = blended.distance(&karcher) / 2f64.sqrt();
+        let bound = third * (t * t / 40.0 + t.powi(4) / 1000.0) + 32.0 * f64::EPSILON;
+        prop_assert!((d - third).abs() <= bound, "{:e} against {:e} (bound {:e})", d, third, bound);
     }
 }
 

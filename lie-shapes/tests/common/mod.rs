@@ -206,3 +206,103 @@ pub fn warps(template: &Mesh, n: usize) -> Vec<Mesh> {
         })
         .collect()
 }
+
+/// The largest absolute coordinate of the points: the size their rounding
+/// is relative to.
+pub fn largest_coordinate(points: &[Vector3<f64>]) -> f64 {
+    points.iter().map(|p| p.amax()).fold(0.0, f64::max)
+}
+
+/// A first-order bound of the rotation distance between the Kabsch estimate
+/// of `template -> posed` (points of one part) and the rotation that moved
+/// them rigidly, from the rounding of the inputs and of the estimate itself.
+///
+/// With centred points `x_i`, `y_i` and `H = sum x_i y_i^T`, the polar
+/// factor of `H + dH` is off by `|dR|_F <= 2 |dH|_F / (s_2 + s_3)`, `s_k`
+/// the singular values of `H` (those of the scatter `sum x_i x_i^T`), and the
+/// distance `|log(R^T R')|` (weighted, `sqrt(2)` times the angle) is at most
+/// `|dR|_F`. `dH` has three parts:
+/// - each point's rounding, at most `2 eps` of the larger coordinates
+///   (`c`: the posing's and the centring's; the centroid's own rounding is
+///   common to all points and cancels in `H`, whose rows sum to zero),
+///   times the other mesh's centred lengths: `2 eps c sqrt(3) sum(|x_i| + |y_i|)`;
+/// - the sum of `n` outer products: `n eps sum |x_i| |y_i|`;
+/// - the SVD's backward error and the product `V U^T`: about `10 eps |H|_F`,
+///   `|H|_F <= sum |x_i| |y_i|`.
+pub fn kabsch_rounding_bound(template: &[Vector3<f64>], posed: &[Vector3<f64>]) -> f64 {
+    let eps = f64::EPSILON;
+    let centred = |points: &[Vector3<f64>]| {
+        let centre = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
+        points.iter().map(|p| p - centre).collect::<Vec<_>>()
+    };
+    let (x, y) = (centred(template), centred(posed));
+    let coordinates = largest_coordinate(template).max(largest_coordinate(posed));
+    let lengths: f64 = x.iter().chain(&y).map(|v| v.norm()).sum();
+    let products: f64 = x.iter().zip(&y).map(|(a, b)| a.norm() * b.norm()).sum();
+    let n = x.len() as f64;
+    let dh = 2.0 * eps * coordinates * 3f64.sqrt() * lengths + (n + 10.0) * eps * products;
+    let scatter = x
+        .iter()
+        .fold(nalgebra::Matrix3::zeros(), |m, p| m + p * p.transpose());
+    let mut s = scatter.symmetric_eigenvalues();
+    s.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
+    2.0 * dh / (s[1] + s[2])
+}
+
+/// The smallest singular value of triangle `t`'s edge matrix `[e_1 e_2]`
+/// (3x2) and its condition number: how far the triangle is from flat.
+pub fn edge_matrix_conditioning(mesh: &Mesh, t: usize) -> (f64, f64) {
+    let [e1, e2] = mesh.triangle_edges(t);
+    let s = nalgebra::Matrix3x2::from_columns(&[e1, e2]).singular_values();
+    let (large, small) = (s[0].max(s[1]), s[0].min(s[1]));
+    (small, large / small)
+}
+
+/// A first-order bound of the G_T distance between triangle `t`'s encoding
+/// against `template` of `target` and of `target` with its edges moved by
+/// at most `edge_error` each (Euclidean).
+///
+/// The deformation's linear part `Q = Y X^+` (edges `X`, `Y`) changes by
+/// `dY X^+`, which is `Q (Y^+ dY)`: a relative change of at most
+/// `|dY|_F / s_min(Y)`, `|dY|_F <= sqrt(2) edge_error`. Each log coordinate
+/// (the rotation's angle, the stretch and shear, the log scale) moves by at
+/// most about twice that, and the distance `sqrt(2 theta^2 + u^2 + v^2 +
+/// s^2)` by at most 4 times it. The encoding's own rounding (canonical
+/// frames by Gram-Schmidt, length ratios: about 20 operations) adds
+/// `20 eps` times each triangle's condition number.
+pub fn encoding_rounding_bound(template: &Mesh, target: &Mesh, t: usize, edge_error: f64) -> f64 {
+    let (_, template_condition) = edge_matrix_conditioning(template, t);
+    let (smallest, target_condition) = edge_matrix_conditioning(target, t);
+    4.0 * 2f64.sqrt() * edge_error / smallest
+        + 20.0 * f64::EPSILON * (template_condition + target_condition)
+}
+
+/// The rounding floor of rebuilding `target` from its deformations against
+/// `template`: the edge RMS error of reconstructing it from its own decoded
+/// Lie encoding. The solve's rounding is backward stable, so it is of this
+/// size for every right-hand side of this size on this template (it depends
+/// on `|L| |v|` and `|b|` only); a rebuild whose deformations carry an extra
+/// relative error `delta` is off by at most `delta` more per edge (the
+/// least-squares edges are the orthogonal projection of the deformations'
+/// edges).
+pub fn reconstruction_floor(template: &Mesh, target: &Mesh) -> f64 {
+    let lie = lie_shapes::DeformationTemplate::new(template).expect("a valid template");
+    let matrices = lie
+        .decode(&lie.encode(target).expect("the target encodes"))
+        .expect("the encoding decodes");
+    let rebuilt = lie_shapes::Reconstructor::new(template)
+        .expect("a valid template")
+        .reconstruct(&matrices)
+        .expect("the deformations rebuild");
+    lie_shapes::rms_edge_error(&rebuilt, target).expect("same topology")
+}
+
+/// The longest edge of the mesh.
+pub fn longest_edge(mesh: &Mesh) -> f64 {
+    (0..mesh.triangle_count())
+        .flat_map(|t| {
+            let [a, b] = mesh.triangle_edges(t);
+            [a.norm(), b.norm(), (b - a).norm()]
+        })
+        .fold(0.0, f64::max)
+}
