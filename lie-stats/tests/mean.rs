@@ -336,6 +336,29 @@ fn the_batch_routed_mesh_mean_equals_the_scalar_path() {
         let scalar = karcher_mean(&column, Some(&weights), &options).unwrap();
         let distance = mesh.mean.factors()[t].distance(&scalar.mean);
         assert!(distance <= tolerance, "triangle {t}: {distance:e}");
+        // The mean's own condition, not the other path's: the weighted logs
+        // at it balance. The last update (at most the tolerance) lands the
+        // iteration on the mean up to a contraction rho < 1 of itself, so
+        // the residual is below the tolerance, plus the logs' rounding (1e-13
+        // relative, the kernels' sweep) of tangents of norm up to `largest`.
+        let mean = mesh.mean.factors()[t];
+        let inverse = mean.inverse();
+        let logs: Vec<Vector6<f64>> = column.iter().map(|g| inverse.compose(g).log()).collect();
+        let total: f64 = weights.iter().sum();
+        let balance = logs
+            .iter()
+            .zip(&weights)
+            .map(|(x, w)| x * (w / total))
+            .sum::<Vector6<f64>>();
+        let largest = logs
+            .iter()
+            .map(|x| GT::exp(&Vector6::zeros()).distance(&GT::exp(x)))
+            .fold(0.0, f64::max);
+        let residual = GT::exp(&Vector6::zeros()).distance(&GT::exp(&balance));
+        assert!(
+            residual <= tolerance + 1e-13 * largest,
+            "triangle {t}: balance {residual:e}"
+        );
         iterations = iterations.max(scalar.iterations);
         warning_count += scalar.spread_warning_count;
         warnings.extend(

@@ -126,6 +126,29 @@ fn se3_pga_recovers_known_directions() {
     let eigenvalues = pga.eigenvalues();
     // Whatever the normalization (n or n - 1), the ratio and the sum hold.
     assert_relative_eq!(eigenvalues[0] / eigenvalues[1], a2 / b2, epsilon = 1e-8);
+    // And the values: the population variances (1/n) sum a_i^2 = 1.53/4 and
+    // (1/n) sum b_i^2 = 0.17/4 (v1 and v2 are unit in the metric). The
+    // variance (1/n) sum <x_i, v>^2 moves with the tangents by at most
+    // 2 sqrt(lambda) max |dx_i| (Cauchy-Schwarz); each tangent moves with the
+    // mean's error d by J^-1 = ad/(1 - exp(-ad)) (norm at most
+    // 1 + z/2 + z^2/12 + ... < 2.5 for |ad_x| <= 2 |x| <= 1.9) plus its own
+    // rounding (1e-13 relative, the kernels' sweep); the eigensolver adds a
+    // few eps of the total. An n - 1 normalization (x 8/7) or a metric
+    // weight of 1 on theta fails by far more.
+    assert!((a2 - 0.3825).abs() <= 4.0 * f64::EPSILON && (b2 - 0.0425).abs() <= f64::EPSILON);
+    let d = pga.mean().distance(&mu);
+    let largest = coefficients
+        .iter()
+        .map(|c| c.0.hypot(c.1))
+        .fold(0.0, f64::max);
+    let tangent_error = 2.5 * d + 1e-13 * largest;
+    for (value, expected) in eigenvalues[..2].iter().zip([0.3825f64, 0.0425]) {
+        let bound = 2.0 * expected.sqrt() * tangent_error + 16.0 * f64::EPSILON * 0.425;
+        assert!(
+            (value - expected).abs() <= bound,
+            "{value} against {expected} (bound {bound:e}, mean off by {d:e})"
+        );
+    }
     let total = total_variance(pga.mean(), &samples, &Metric::frobenius()).unwrap();
     assert_relative_eq!(
         eigenvalues[0] + eigenvalues[1],
