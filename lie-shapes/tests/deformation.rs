@@ -72,15 +72,52 @@ proptest! {
         prop_assert!(error < 1e-13_f64.max(100.0 * conditioning), "error {error:e} at thinness {thinness:e}");
     }
 
+    /// Rotations of every angle up to within 1e-9 of `pi` (both branches of
+    /// the log) and scales `S = e^s` from 1e-9 to 1e9.
+    ///
+    /// The decoded `Q` is exact to the kernels' accuracy (1e-13 relative, the
+    /// lie-groups sweep; `|Q x|` within 1e-13 |Q| |x|) and the products
+    /// `Q x_i` add 3 eps |Q| |x_i| each, so the target's edges are within
+    /// `edge = (1e-13 + 3 eps) |Q|_F |x|` of the exact image, whose encoding
+    /// is `g` (it is the unique inverse); `encoding_rounding_bound` carries
+    /// that through the encoding (`4 sqrt(2) edge / s_min(Y)`, plus its own
+    /// rounding at both triangles' conditioning).
     #[test]
-    fn encoding_is_the_unique_inverse_of_decoding(w in vector(1.75), u in -3.0f64..3.0, v in -2.0f64..2.0, s in -2.0f64..2.0,
-                                               x0 in vector(1.0), x1 in vector(1.0)) {
-        prop_assume!(x0.cross(&x1).norm() > 1e-2 && w.norm() < 3.1);
+    fn encoding_is_the_unique_inverse_of_decoding(
+        (theta, phi) in (0.0f64..std::f64::consts::PI, 0.0f64..6.3),
+        angle in prop_oneof![
+            0.0f64..3.0,
+            (1e-9f64..0.15).prop_map(|gap| std::f64::consts::PI - gap),
+        ],
+        u in -3.0f64..3.0, v in -2.0f64..2.0, s in -20.7f64..20.7,
+        x0 in vector(1.0), x1 in vector(1.0),
+    ) {
+        prop_assume!(x0.cross(&x1).norm() > 1e-2);
+        let w = Vector3::new(theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()) * angle;
         let template = CanonicalTriangle::new([x0, x1]).unwrap();
         let g = GT::exp(&Vector6::new(w.x, w.y, w.z, u, v, s));
         let q = deformation_matrix(&template, &g);
         let back = encode_triangle(&template, [q * x0, q * x1]).unwrap();
-        prop_assert!(back.distance(&g) < 1e-10, "distance {}", back.distance(&g));
+        let corners = |a: Vector3<f64>, b: Vector3<f64>| {
+            Mesh::new(vec![Vector3::zeros(), a, b], vec![[0, 1, 2]]).unwrap()
+        };
+        let edge = (1e-13 + 3.0 * f64::EPSILON) * q.norm() * x0.norm().max(x1.norm());
+        let bound = common::encoding_rounding_bound(
+            &corners(x0, x1), &corners(q * x0, q * x1), 0, edge,
+        );
+        let d = back.distance(&g);
+        prop_assert!(d <= bound, "distance {:e} > {:e}", d, bound);
+        // And its log is the tangent (the log's symmetric-part branch near
+        // pi): the log moves by at most its differential's norm, below
+        // (t/2)/sin(t/2) < pi/2 for angles t < pi, times the distance (in
+        // the metric: sqrt(2) on the angle), plus its own rounding.
+        let tangent = Vector6::new(w.x, w.y, w.z, u, v, s);
+        let difference = back.log() - tangent;
+        let weighted = (2.0 * difference.fixed_rows::<3>(0).norm_squared()
+            + difference.fixed_rows::<3>(3).norm_squared())
+        .sqrt();
+        let log_bound = std::f64::consts::FRAC_PI_2 * d + 1e-13 * 2f64.sqrt() * tangent.norm();
+        prop_assert!(weighted <= log_bound, "log off by {:e} > {:e}", weighted, log_bound);
     }
 }
 

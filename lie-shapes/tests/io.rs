@@ -278,10 +278,40 @@ fn ply_reads_past_other_properties_and_elements() {
     assert_eq!(mesh.triangles(), &[[0, 1, 2]]);
 }
 
+/// Coordinates of every kind a file can hold: moderate ones, any finite
+/// double (subnormals and both zeros among them), and the extremes.
+fn coordinate() -> impl Strategy<Value = f64> {
+    use proptest::num::f64 as float;
+    prop_oneof![
+        -1e6f64..1e6,
+        float::POSITIVE | float::NEGATIVE | float::NORMAL | float::SUBNORMAL | float::ZERO,
+        float::POSITIVE | float::NEGATIVE | float::SUBNORMAL,
+        prop::sample::select(vec![
+            -0.0,
+            0.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            f64::EPSILON,
+        ]),
+    ]
+}
+
+/// The coordinates' bits: `-0.0 == 0.0` for `f64`, not for a file's reader.
+fn bits(mesh: &Mesh) -> Vec<[u64; 3]> {
+    mesh.vertices()
+        .iter()
+        .map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+        .collect()
+}
+
 fn arbitrary_mesh() -> impl Strategy<Value = Mesh> {
     (3usize..30).prop_flat_map(|n| {
         (
-            proptest::collection::vec(proptest::array::uniform3(-1e6f64..1e6), n),
+            proptest::collection::vec(proptest::array::uniform3(coordinate()), n),
             proptest::collection::vec((0..n as u32, 0..n as u32, 0..n as u32), 1..40),
         )
             .prop_filter_map("distinct corners", |(vertices, triangles)| {
@@ -299,9 +329,13 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
     #[test]
     fn every_format_round_trips_exactly(mesh in arbitrary_mesh()) {
-        prop_assert_eq!(&obj(&io::obj_text(&mesh)).unwrap(), &mesh);
+        let read = obj(&io::obj_text(&mesh)).unwrap();
+        prop_assert_eq!(&read, &mesh);
+        prop_assert_eq!(bits(&read), bits(&mesh));
         for format in [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian] {
-            prop_assert_eq!(&ply(&ply_bytes(&mesh, format)).unwrap(), &mesh);
+            let read = ply(&ply_bytes(&mesh, format)).unwrap();
+            prop_assert_eq!(&read, &mesh);
+            prop_assert_eq!(bits(&read), bits(&mesh), "{:?}", format);
         }
     }
 

@@ -38,8 +38,8 @@ fn grid(
 }
 
 /// Two grids (the second moved away) and, optionally, a vertex no triangle
-/// uses.
-fn pieces(sizes: &[(usize, usize)], jitter: &[f64], loose_vertex: bool) -> Mesh {
+/// uses, all scaled by `scale`.
+fn pieces(sizes: &[(usize, usize)], jitter: &[f64], loose_vertex: bool, scale: f64) -> Mesh {
     let (mut vertices, mut triangles) = (Vec::new(), Vec::new());
     for (k, &(columns, rows)) in sizes.iter().enumerate() {
         let (v, t) = grid(columns, rows, jitter, vertices.len() as u32);
@@ -49,7 +49,13 @@ fn pieces(sizes: &[(usize, usize)], jitter: &[f64], loose_vertex: bool) -> Mesh 
     if loose_vertex {
         vertices.push(Vector3::new(-3.0, 1.0, 2.0));
     }
-    Mesh::new(vertices, triangles).unwrap()
+    Mesh::new(vertices.into_iter().map(|v| v * scale).collect(), triangles).unwrap()
+}
+
+/// Scales from 1e-100 to 1e100 (the tolerances are relative to the
+/// vertices' magnitude and `kappa` is scale-free, so they hold at every one).
+fn scale() -> impl Strategy<Value = f64> {
+    prop_oneof![Just(1.0), (-100i32..=100).prop_map(|k| 10f64.powi(k))]
 }
 
 /// The edges `(v0, v1), (v1, v2), (v2, v0)` of every triangle.
@@ -134,9 +140,10 @@ proptest! {
         loose_vertex in any::<bool>(),
         jitter in proptest::collection::vec(-0.4f64..0.4, 1..7),
         entries in proptest::collection::vec(-2.0f64..2.0, 9..=90),
+        scale in scale(),
     ) {
         let sizes: Vec<(usize, usize)> = std::iter::once(first).chain(second).collect();
-        let mesh = pieces(&sizes, &jitter, loose_vertex);
+        let mesh = pieces(&sizes, &jitter, loose_vertex, scale);
         let q: Vec<Matrix3<f64>> = (0..mesh.triangle_count())
             .map(|t| {
                 let start = (9 * t) % (entries.len() - 8);
@@ -162,9 +169,10 @@ proptest! {
         second in proptest::option::of((1usize..3, 1usize..3)),
         jitter in proptest::collection::vec(-0.4f64..0.4, 1..7),
         angles in (-3.1f64..3.1, -1.5f64..1.5, -3.1f64..3.1),
+        scale in scale(),
     ) {
         let sizes: Vec<(usize, usize)> = std::iter::once(first).chain(second).collect();
-        let mesh = pieces(&sizes, &jitter, false);
+        let mesh = pieces(&sizes, &jitter, false, scale);
         let rotation = Rotation3::from_euler_angles(angles.0, angles.1, angles.2);
         let solved = Reconstructor::new(&mesh)
             .unwrap()
@@ -195,7 +203,7 @@ proptest! {
         entry in 0usize..9,
         value in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
     ) {
-        let mesh = pieces(&[(3, 3)], &[0.0], false);
+        let mesh = pieces(&[(3, 3)], &[0.0], false, 1.0);
         let solver = Reconstructor::new(&mesh).unwrap();
         let mut q = vec![Matrix3::identity(); mesh.triangle_count()];
         q[bad][entry] = value;
@@ -235,7 +243,7 @@ fn a_single_triangle_takes_its_target_edges_about_its_centroid() {
 
 #[test]
 fn wrong_counts_are_size_mismatches() {
-    let mesh = pieces(&[(2, 1)], &[0.1], false);
+    let mesh = pieces(&[(2, 1)], &[0.1], false, 1.0);
     let solver = Reconstructor::new(&mesh).unwrap();
     assert!(matches!(
         solver.reconstruct(&[Matrix3::identity(); 3]),
@@ -349,7 +357,7 @@ proptest! {
         bad in proptest::option::of(0usize..11),
         short in proptest::option::of(0usize..11),
     ) {
-        let mesh = pieces(&[(3, 2), (1, 1)], &[0.1, -0.2, 0.3], true);
+        let mesh = pieces(&[(3, 2), (1, 1)], &[0.1, -0.2, 0.3], true, 1.0);
         let solver = Reconstructor::new(&mesh).unwrap();
         let sets: Vec<Vec<Matrix3<f64>>> = (0..count)
             .map(|m| {
@@ -389,7 +397,7 @@ proptest! {
 fn a_euclidean_models_meshes_are_the_solves_of_its_matrices() {
     use lie_shapes::{Encoding, ShapeModel};
     use lie_stats::ComponentCount;
-    let template = pieces(&[(4, 3)], &[0.2, -0.1, 0.3, 0.0], false);
+    let template = pieces(&[(4, 3)], &[0.2, -0.1, 0.3, 0.0], false, 1.0);
     let meshes: Vec<Mesh> = (0..9)
         .map(|k| {
             let a = k as f64 / 9.0;
