@@ -1,10 +1,13 @@
 //! The MakeHuman target reader (plain and gzipped) and the parameter-table
-//! reader on arbitrary bytes: Ok or a typed error naming the file and line.
+//! reader on arbitrary bytes: Ok or a typed error naming the file and line;
+//! and a parameter table read writes and reads back to itself.
 
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lie_shapes::app::makehuman::{Target, parse_parameters};
+use lie_shapes::app::makehuman::{
+    BodyParameters, Target, parse_parameters, read_parameters, write_parameters,
+};
 use std::io::Write;
 use std::path::Path;
 
@@ -27,7 +30,24 @@ fuzz_target!(|data: &[u8]| {
         );
     }
     let text = String::from_utf8_lossy(data);
-    let _ = parse_parameters(&text, Path::new("fuzz.csv"));
     let header = "gender,age,years,muscle,weight,height,proportions,cupsize,firmness,african,asian,caucasian,measure-waist-circ\n";
-    let _ = parse_parameters(&format!("{header}{text}"), Path::new("fuzz.csv"));
+    for table in [
+        parse_parameters(&text, Path::new("fuzz.csv")),
+        parse_parameters(&format!("{header}{text}"), Path::new("fuzz.csv")),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        round_trips(&table);
+    }
 });
+
+/// The writer prints each value's shortest round-tripping decimal: what it
+/// writes reads back as the table it was given.
+fn round_trips(table: &[BodyParameters]) {
+    let path = std::env::temp_dir().join(format!("fuzz-parameters-{}.csv", std::process::id()));
+    write_parameters(&path, table).expect("a table that was read writes");
+    let back = read_parameters(&path).expect("a written table reads back");
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(back, table, "the parameter table's round trip changed it");
+}

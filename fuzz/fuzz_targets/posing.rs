@@ -1,13 +1,16 @@
 //! The rig loader, the pose JSON and pose-table readers on arbitrary bytes,
 //! and posing a small valid rig with arbitrary vertices and angles: Ok or a
-//! typed error; a posed vertex is always finite.
+//! typed error; a posed vertex is always finite; and a pose table read
+//! writes and reads back to itself.
 
 #![no_main]
 
 mod numbers;
 
 use libfuzzer_sys::fuzz_target;
-use lie_shapes::app::makehuman::{Pose, Rig, RigFiles, parse_pose_table};
+use lie_shapes::app::makehuman::{
+    Pose, Rig, RigFiles, parse_pose_table, read_pose_table, write_pose_table,
+};
 use std::path::Path;
 
 const CHAIN_RIG: &str = r#"{"root": {"parent": "", "roll": 0.3, "head": {"strategy": "VERTEX", "vertex_index": 0}, "tail": {"strategy": "MEAN", "vertex_indices": [1, 2]}},
@@ -31,7 +34,15 @@ fuzz_target!(|data: &[u8]| {
     if let [rig, weights, obj] = parts[..] {
         let _ = Rig::parse(rig, weights, obj, &files);
     }
-    let _ = parse_pose_table(&text, Path::new("fuzz.csv"));
+    if let Ok(poses) = parse_pose_table(&text, Path::new("fuzz.csv")) {
+        // The writer prints each angle's shortest round-tripping decimal and
+        // every bone in every row (the reader gives every row every bone).
+        let path = std::env::temp_dir().join(format!("fuzz-poses-{}.csv", std::process::id()));
+        write_pose_table(&path, &poses).expect("a table that was read writes");
+        let back = read_pose_table(&path).expect("a written table reads back");
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(back, poses, "the pose table's round trip changed it");
+    }
     let pose = Pose::parse_json(&text, Path::new("fuzz-pose.json"));
     let Ok(chain) = Rig::parse(CHAIN_RIG, CHAIN_WEIGHTS, CHAIN_OBJ, &files) else {
         panic!("the chain rig is valid");

@@ -1,6 +1,7 @@
 //! The means, paths and PGA on small arbitrary sample sets and weights: they
 //! return within their iteration limits, with a typed error or a result that
-//! is valid and finite (never a NaN).
+//! is valid and finite (never a NaN); and a Karcher mean of data within the
+//! uniqueness radius balances its rotations' logs.
 
 #![no_main]
 
@@ -42,12 +43,40 @@ fuzz_target!(|data: &[u8]| {
             result.mean
         );
         assert!(result.worst_update.1.is_finite());
+        // The balance sum_i w_i log(mu^-1 g_i) = 0, in the SO(3) factor
+        // (coordinates 0..3, metric weight 2): the last update, at most the
+        // tolerance, lands on the mean up to the iteration's contraction,
+        // which for relative rotations within pi/2 (no spread warning) is at
+        // most 1 - (pi/4) cot(pi/4) = 0.22 (the map's Jacobian is the
+        // weighted mean of 1 - (t/2) cot(t/2)); the logs add their rounding,
+        // 1e-13 relative of angles up to pi/2.
+        if result.spread_warning_count == 0 && !samples.is_empty() {
+            let inverse = result.mean.inverse();
+            let largest = weights.map_or(1.0, |w| w.iter().fold(0.0, |a: f64, &b| a.max(b)));
+            let scaled: Vec<f64> = match weights {
+                Some(w) => w.iter().map(|w| w / largest).collect(),
+                None => vec![1.0; samples.len()],
+            };
+            let total: f64 = scaled.iter().sum();
+            let balance: nalgebra::Vector3<f64> = samples
+                .iter()
+                .zip(&scaled)
+                .map(|(g, w)| inverse.compose(g).log().fixed_rows::<3>(0) * (w / total))
+                .sum();
+            let residual = 2f64.sqrt() * balance.norm();
+            let bound =
+                0.22 * options.tolerance + 1e-13 * 2f64.sqrt() * std::f64::consts::FRAC_PI_2;
+            assert!(
+                residual <= bound,
+                "rotation balance {residual:e} > {bound:e}"
+            );
+        }
     }
     if let Ok(mean) = approximate_mean(&samples, weights) {
         assert!(mean.validate().is_ok(), "approximate mean {mean:?}");
     }
-    let ga: Vec<GA> = samples.iter().map(|g| g.first().second().clone()).collect();
-    let gs: Vec<GS> = samples.iter().map(|g| g.second().clone()).collect();
+    let ga: Vec<GA> = samples.iter().map(|g| *g.first().second()).collect();
+    let gs: Vec<GS> = samples.iter().map(|g| *g.second()).collect();
     if let Ok(mean) = ga_mean(&ga, weights) {
         assert!(mean.validate().is_ok(), "G_A mean {mean:?}");
     }
