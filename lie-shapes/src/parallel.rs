@@ -94,9 +94,11 @@ mod tests {
                 .num_threads(threads)
                 .build()
                 .unwrap();
-            let calls = std::sync::atomic::AtomicUsize::new(0);
+            let calls: Vec<std::sync::atomic::AtomicUsize> = (0..6000)
+                .map(|_| std::sync::atomic::AtomicUsize::new(0))
+                .collect();
             let f = |i: usize| {
-                calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                calls[i].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 if i == 3000 || i == 5000 {
                     Err(i)
                 } else {
@@ -104,7 +106,23 @@ mod tests {
                 }
             };
             assert_eq!(pool.install(|| try_map(6000, f)), Err(3000));
-            assert!(calls.load(std::sync::atomic::Ordering::Relaxed) <= 6000);
+            // Each item once at most, and every one up to the error once; on
+            // the pool every one (the map does not stop early), on one
+            // thread none after it.
+            let counts: Vec<usize> = calls
+                .iter()
+                .map(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+                .collect();
+            assert!(counts[..=3000].iter().all(|&c| c == 1), "{threads} threads");
+            let after = if threads > 1 && cfg!(feature = "parallel") {
+                1
+            } else {
+                0
+            };
+            assert!(
+                counts[3001..].iter().all(|&c| c == after),
+                "{threads} threads"
+            );
             let doubled = pool
                 .install(|| try_map(6000, |i| Ok::<_, ()>(2 * i)))
                 .unwrap();

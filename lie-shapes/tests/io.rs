@@ -143,10 +143,14 @@ fn ply(bytes: &[u8]) -> Result<Mesh, MeshError> {
 fn ply_ascii_bad_input_names_the_line() {
     let good_body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
     assert!(ply(format!("{}{good_body}", ply_header("ascii", 3, 1)).as_bytes()).is_ok());
+    // The header is 9 lines: the body's vertices are lines 10-12, the face
+    // line 13; each error names the line it is on (a missing field: the last
+    // line, where the input ends).
     let cases = [
         (
             format!("{}0 0 0\n1 0 0\n0 1\n", ply_header("ascii", 3, 1)),
-            "3 0 1 2",
+            "the file ends inside the data",
+            12,
         ),
         (
             format!(
@@ -154,6 +158,7 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "'x' is not a number",
+            11,
         ),
         (
             format!(
@@ -161,10 +166,12 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "face index 7 is out of range (3 vertices)",
+            13,
         ),
         (
             format!("{}0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ply_header("ascii", 3, 1)),
             "a face needs at least three vertices, found 2",
+            13,
         ),
         (
             format!(
@@ -172,6 +179,7 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "'1.5' is not an integer",
+            13,
         ),
         (
             format!(
@@ -179,17 +187,14 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "vertex 2 is not finite",
+            12,
         ),
     ];
-    for (text, wanted) in &cases {
+    assert_eq!(ply_header("ascii", 3, 1).lines().count(), 9);
+    for (text, wanted, line) in &cases {
         let (location, message) = parse_error_at(ply(text.as_bytes()));
-        assert!(
-            matches!(location, Location::Line(n) if n >= 10),
-            "{location:?} for {text:?}"
-        );
-        if !wanted.starts_with('3') {
-            assert_eq!(&message, wanted);
-        }
+        assert_eq!(location, Location::Line(*line), "{text:?}: {message}");
+        assert_eq!(&message, wanted);
     }
 }
 

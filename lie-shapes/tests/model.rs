@@ -96,7 +96,13 @@ fn saved_models_load_back_identically() {
             back.synthesize(&[0.1, -0.2]).unwrap(),
             model.synthesize(&[0.1, -0.2]).unwrap()
         );
-        assert!(!dir.join("model.lsm.tmp").exists());
+        // The save writes a temporary file beside the model and renames it:
+        // nothing but the model is left in the folder.
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|entry| entry.unwrap().file_name())
+            .collect();
+        assert_eq!(left, ["model.lsm"], "{encoding:?}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -206,7 +206,7 @@ pub fn parse_ply(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
                 if position.iter().any(|c| !c.is_finite()) {
                     return Err(MeshError::parse(
                         path,
-                        reader.location(),
+                        reader.last_location(),
                         format!("vertex {} is not finite", vertices.len()),
                     ));
                 }
@@ -393,7 +393,13 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
 /// Reads the body's values one at a time.
 trait ValueReader {
     fn scalar(&mut self, kind: Scalar) -> Result<f64, MeshError>;
+    /// Where the next value is.
     fn location(&self) -> Location;
+    /// Where the last value read is (in ASCII its line: the element that
+    /// ended there is on it, not on the next one's).
+    fn last_location(&self) -> Location {
+        self.location()
+    }
     /// Whether `n` more values of `kind` can remain.
     fn has_room(&self, n: usize, kind: Scalar) -> bool;
 }
@@ -503,6 +509,10 @@ impl ValueReader for AsciiReader<'_> {
             ));
         }
         Ok(value)
+    }
+
+    fn last_location(&self) -> Location {
+        Location::Line(self.last_line)
     }
 
     fn location(&self) -> Location {
