@@ -3,7 +3,6 @@
 
 mod common;
 
-use approx::assert_relative_eq;
 use lie_shapes::{DeformationError, Mesh, RegularizedGradients, sumner_popovic_gradients};
 use nalgebra::{Rotation3, Vector3};
 
@@ -71,8 +70,34 @@ fn a_rigid_motion_of_a_closed_mesh_gives_the_rotation() {
     let solver = RegularizedGradients::new(&template).unwrap();
     let q = solver.gradients(&target).unwrap();
     assert!(edge_error(&q, &template, &target) < 1e-13);
-    for m in &q {
-        assert_relative_eq!(*m, r.matrix() * 2.0, epsilon = 1e-6);
+    // Q_t = 2R meets every edge and is perfectly smooth, but the ridge rho
+    // (SMOOTHNESS_RIDGE) pulls the free vectors c_t (exactly 2 R n_t) toward
+    // 0. Row r's system is (A + rho I) c = A c0 with A = D - W, D the
+    // triangles' neighbour counts (3) and W_ij = n_i . n_j, +-1/3 across
+    // each of the octahedron's edges (its faces are the cube graph's
+    // vertices, 3 neighbours each): W's eigenvalues lie within [-1, 1], so
+    // A's within [2, 4]. So
+    // c - c0 = -rho (A + rho I)^-1 c0, at most rho |c0_r| / 2 for each row,
+    // and each entry Q_t[r][s] moves by (c - c0)_t[r] n_t[s]; the solve's
+    // rounding adds a few eps times the condition 2 of |Q| = 2 (100 eps).
+    let rho = lie_shapes::SMOOTHNESS_RIDGE;
+    let normals: Vec<Vector3<f64>> = (0..template.triangle_count())
+        .map(|t| {
+            let [a, b] = template.triangle_edges(t);
+            a.cross(&b).normalize()
+        })
+        .collect();
+    for row in 0..3 {
+        let c0 = normals
+            .iter()
+            .map(|n| (r * n * 2.0)[row].powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let bound = rho * c0 / 2.0 + 100.0 * f64::EPSILON;
+        for m in &q {
+            let off = (m.row(row) - (r.matrix() * 2.0).row(row)).amax();
+            assert!(off <= bound, "row {row}: {off:e} > {bound:e}");
+        }
     }
     let other = Mesh::new(template.vertices()[..3].to_vec(), vec![[0, 1, 2]]).unwrap();
     assert!(matches!(
