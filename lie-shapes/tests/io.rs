@@ -143,10 +143,14 @@ fn ply(bytes: &[u8]) -> Result<Mesh, MeshError> {
 fn ply_ascii_bad_input_names_the_line() {
     let good_body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
     assert!(ply(format!("{}{good_body}", ply_header("ascii", 3, 1)).as_bytes()).is_ok());
+    // The header is 9 lines: the body's vertices are lines 10-12, the face
+    // line 13; each error names the line it is on (a missing field: the last
+    // line, where the input ends).
     let cases = [
         (
             format!("{}0 0 0\n1 0 0\n0 1\n", ply_header("ascii", 3, 1)),
-            "3 0 1 2",
+            "the file ends inside the data",
+            12,
         ),
         (
             format!(
@@ -154,6 +158,7 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "'x' is not a number",
+            11,
         ),
         (
             format!(
@@ -161,10 +166,12 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "face index 7 is out of range (3 vertices)",
+            13,
         ),
         (
             format!("{}0 0 0\n1 0 0\n0 1 0\n2 0 1\n", ply_header("ascii", 3, 1)),
             "a face needs at least three vertices, found 2",
+            13,
         ),
         (
             format!(
@@ -172,6 +179,7 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "'1.5' is not an integer",
+            13,
         ),
         (
             format!(
@@ -179,17 +187,14 @@ fn ply_ascii_bad_input_names_the_line() {
                 ply_header("ascii", 3, 1)
             ),
             "vertex 2 is not finite",
+            12,
         ),
     ];
-    for (text, wanted) in &cases {
+    assert_eq!(ply_header("ascii", 3, 1).lines().count(), 9);
+    for (text, wanted, line) in &cases {
         let (location, message) = parse_error_at(ply(text.as_bytes()));
-        assert!(
-            matches!(location, Location::Line(n) if n >= 10),
-            "{location:?} for {text:?}"
-        );
-        if !wanted.starts_with('3') {
-            assert_eq!(&message, wanted);
-        }
+        assert_eq!(location, Location::Line(*line), "{text:?}: {message}");
+        assert_eq!(&message, wanted);
     }
 }
 
@@ -278,10 +283,40 @@ fn ply_reads_past_other_properties_and_elements() {
     assert_eq!(mesh.triangles(), &[[0, 1, 2]]);
 }
 
+/// Coordinates of every kind a file can hold: moderate ones, any finite
+/// double (subnormals and both zeros among them), and the extremes.
+fn coordinate() -> impl Strategy<Value = f64> {
+    use proptest::num::f64 as float;
+    prop_oneof![
+        -1e6f64..1e6,
+        float::POSITIVE | float::NEGATIVE | float::NORMAL | float::SUBNORMAL | float::ZERO,
+        float::POSITIVE | float::NEGATIVE | float::SUBNORMAL,
+        prop::sample::select(vec![
+            -0.0,
+            0.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            f64::EPSILON,
+        ]),
+    ]
+}
+
+/// The coordinates' bits: `-0.0 == 0.0` for `f64`, not for a file's reader.
+fn bits(mesh: &Mesh) -> Vec<[u64; 3]> {
+    mesh.vertices()
+        .iter()
+        .map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+        .collect()
+}
+
 fn arbitrary_mesh() -> impl Strategy<Value = Mesh> {
     (3usize..30).prop_flat_map(|n| {
         (
-            proptest::collection::vec(proptest::array::uniform3(-1e6f64..1e6), n),
+            proptest::collection::vec(proptest::array::uniform3(coordinate()), n),
             proptest::collection::vec((0..n as u32, 0..n as u32, 0..n as u32), 1..40),
         )
             .prop_filter_map("distinct corners", |(vertices, triangles)| {
@@ -299,9 +334,13 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
     #[test]
     fn every_format_round_trips_exactly(mesh in arbitrary_mesh()) {
-        prop_assert_eq!(&obj(&io::obj_text(&mesh)).unwrap(), &mesh);
+        let read = obj(&io::obj_text(&mesh)).unwrap();
+        prop_assert_eq!(&read, &mesh);
+        prop_assert_eq!(bits(&read), bits(&mesh));
         for format in [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian] {
-            prop_assert_eq!(&ply(&ply_bytes(&mesh, format)).unwrap(), &mesh);
+            let read = ply(&ply_bytes(&mesh, format)).unwrap();
+            prop_assert_eq!(&read, &mesh);
+            prop_assert_eq!(bits(&read), bits(&mesh), "{:?}", format);
         }
     }
 
