@@ -1,6 +1,6 @@
 //! The Euclidean baseline: Sumner-Popovic deformation gradients.
 
-use crate::canonical::area_normal;
+use crate::canonical::{area_normal, frame_failure};
 use crate::parallel::try_map;
 use crate::{DeformationError, Mesh};
 use nalgebra::{Matrix3, Vector3};
@@ -75,12 +75,13 @@ impl SumnerPopovicGradients {
     /// template triangle.
     pub fn new(template: &Mesh) -> Result<Self, DeformationError> {
         let inverses = try_map(template.triangle_count(), |t| {
-            frame(template.triangle_edges(t))
-                .and_then(|x| x.try_inverse())
-                .ok_or(DeformationError::DegenerateTemplate {
+            let edges = template.triangle_edges(t);
+            frame(edges).and_then(|x| x.try_inverse()).ok_or_else(|| {
+                DeformationError::DegenerateTemplate {
                     triangle: t,
-                    reason: "zero area",
-                })
+                    reason: frame_failure(&edges[0], &edges[1]),
+                }
+            })
         })?;
         Ok(SumnerPopovicGradients {
             template: template.clone(),

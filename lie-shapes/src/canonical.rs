@@ -34,6 +34,21 @@ pub(crate) fn area_normal(e1: &Vector3<f64>, e2: &Vector3<f64>) -> Option<(Vecto
     valid.then_some((cross, length))
 }
 
+/// Why a Euclidean frame of a triangle (its edges, their cross product, their
+/// products in a Gram matrix) could not be made: non-finite edges, edges so
+/// long that their products leave the floating-point range (about 1e154 and
+/// up), or (otherwise) zero area.
+pub(crate) fn frame_failure(e1: &Vector3<f64>, e2: &Vector3<f64>) -> &'static str {
+    let scale = e1.norm() * e2.norm();
+    if !(e1.iter().chain(e2.iter()).all(|x| x.is_finite())) {
+        "non-finite coordinate"
+    } else if !(scale * scale).is_finite() {
+        "edges so long that their products leave the floating-point range"
+    } else {
+        "zero area"
+    }
+}
+
 /// A triangle in canonical position: the rotation `R_X` that puts its first
 /// edge on the positive x axis and its second edge in the upper half of the
 /// xy plane, and the canonical edge coordinates `R_X (x1 - x0) = (a, 0, 0)`,

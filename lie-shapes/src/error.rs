@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use thiserror::Error;
 
 /// Where in a file a problem is.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Location {
     /// A 1-based line of a text file.
     Line(usize),
@@ -12,6 +12,25 @@ pub enum Location {
     Byte(usize),
     /// The file as a whole.
     File,
+}
+
+impl Location {
+    /// `", line 3"`, `", byte 7"`, or nothing for the file as a whole: what
+    /// follows a file's name in a message.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::Location;
+    /// assert_eq!(format!("a.obj{}: bad", Location::Line(3).after_name()), "a.obj, line 3: bad");
+    /// assert_eq!(format!("a.obj{}: bad", Location::File.after_name()), "a.obj: bad");
+    /// ```
+    pub fn after_name(self) -> String {
+        match self {
+            Location::File => String::new(),
+            other => format!(", {other}"),
+        }
+    }
 }
 
 impl std::fmt::Display for Location {
@@ -38,7 +57,7 @@ pub enum MeshError {
         source: std::io::Error,
     },
     /// The file's content is malformed.
-    #[error("{}, {location}: {message}", path.display())]
+    #[error("{}{}: {message}", path.display(), location.after_name())]
     Parse {
         /// The file.
         path: PathBuf,

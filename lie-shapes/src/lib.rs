@@ -79,8 +79,8 @@ pub use factoring::{
 pub use mesh::Mesh;
 pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error, rms_edge_error_on};
 pub use model::{
-    EncodedMeshes, Encoding, GeodesicPath, MeshEncoder, ModelError, ModelOptions, ModelStatistics,
-    ShapeModel, geodesic_distance, interpolate_meshes,
+    EncodedMeshes, Encoding, GeodesicPath, MeshEncoder, ModelError, ModelFileError, ModelOptions,
+    ModelStatistics, ShapeModel, geodesic_distance, interpolate_meshes,
 };
 pub use reconstruction::Reconstructor;
 pub use regularized::{RegularizedError, RegularizedGradients, SMOOTHNESS_RIDGE};

@@ -76,7 +76,7 @@ impl RegularizedGradients {
             let [e1, e2] = template.triangle_edges(t);
             let degenerate = DeformationError::DegenerateTemplate {
                 triangle: t,
-                reason: "zero area",
+                reason: crate::canonical::frame_failure(&e1, &e2),
             };
             let Some((cross, _)) = area_normal(&e1, &e2) else {
                 return Err(degenerate.into());

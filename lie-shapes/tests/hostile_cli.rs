@@ -1,22 +1,68 @@
-//! The `lie-bodies` program under hostile command lines: every run must end
-//! with the right exit code (2 for a command line that does not parse, 1 for
-//! a run that failed), no panic or abort, a message that names what was wrong,
-//! and, when it failed, every file of its folder exactly as before (no
-//! half-written, overwritten or left-over output).
+//! The `lie-bodies` program under hostile use. One table of refusals, run in
+//! a scene folder of crafted inputs: each command line must end with its exit
+//! code (2 for a command line that does not parse, 1 for a run that failed),
+//! no panic or abort, a message that holds the given parts and no
+//! placeholder (a `mesh N:` index, `line 0`, NaN, a staging name, a
+//! byte-order mark, a 30-digit number), one line, and every file of the
+//! scene exactly as before. Then the scenarios a table cannot hold: signals,
+//! killed runs, two runs at once, memory limits, and hostile input that must
+//! be accepted.
 #![cfg(feature = "app")]
 
 mod common;
+mod model_file;
 
-use common::octahedron;
+use common::{grid, octahedron, warps};
 use lie_shapes::io;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
 
-/// A scene: a folder with registered meshes, a fitted model and the outputs
-/// of an earlier good run.
+/// A scene: a folder of crafted inputs and the outputs of earlier good runs.
 struct Scene {
     dir: PathBuf,
+}
+
+/// Writes an OBJ of given vertices and triangles as text (for meshes the
+/// library would refuse to build).
+fn write_raw(path: &Path, vertices: &[nalgebra::Vector3<f64>], triangles: &[[u32; 3]]) {
+    let mut text = String::new();
+    for v in vertices {
+        text.push_str(&format!("v {:?} {:?} {:?}\n", v.x, v.y, v.z));
+    }
+    for t in triangles {
+        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+/// A folder of `n` registered octahedra (`m00.obj`...), mesh `k` scaled by
+/// `scale(k)`.
+fn mesh_folder(dir: &Path, n: usize, scale: impl Fn(usize) -> f64) {
+    std::fs::create_dir_all(dir).unwrap();
+    for k in 0..n {
+        let stretch = 1.0 + 0.1 * k as f64 + 0.03 * ((k * k) % 5) as f64;
+        let mesh = octahedron(stretch);
+        let s = scale(k);
+        let vertices: Vec<_> = mesh
+            .vertices()
+            .iter()
+            .map(|v| {
+                let wobble = nalgebra::Vector3::new(1.0, 1.0 + 0.05 * (k as f64).sin(), 1.0);
+                v.component_mul(&wobble) * s
+            })
+            .collect();
+        write_raw(
+            &dir.join(format!("m{k:02}.obj")),
+            &vertices,
+            mesh.triangles(),
+        );
+    }
+}
+
+#[cfg(unix)]
+fn link(target: &str, at: &Path) {
+    std::os::unix::fs::symlink(target, at).unwrap();
 }
 
 impl Scene {
@@ -24,43 +70,112 @@ impl Scene {
         let dir = std::env::temp_dir().join(format!("lie-hostile-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        let at = |name: &str| dir.join(name);
         for k in 0..4 {
             let mesh = octahedron(1.0 + 0.2 * k as f64);
-            io::write_mesh(&dir.join(format!("meshes/m{k}.obj")), &mesh).unwrap();
+            io::write_mesh(&at(&format!("meshes/m{k}.obj")), &mesh).unwrap();
         }
         let base = octahedron(1.0);
-        let mut v = base.vertices().to_vec();
         // A degenerate mesh: vertex 2 on vertex 0 (triangle 0 has a zero edge).
+        let mut v = base.vertices().to_vec();
         v[2] = v[0];
-        write_raw(&dir.join("degenerate.obj"), &v, base.triangles());
-        // One vertex more, same triangles: "same triangles, other vertex count".
+        write_raw(&at("degenerate.obj"), &v, base.triangles());
+        // One vertex more, same triangles.
         let mut v = base.vertices().to_vec();
         v.push(nalgebra::Vector3::new(5.0, 5.0, 5.0));
-        write_raw(&dir.join("seven.obj"), &v, base.triangles());
-        std::fs::write(dir.join("garbage.obj"), "v 1 2\nf 1 2 3\n").unwrap();
-        std::fs::create_dir_all(dir.join("old")).unwrap();
-        std::fs::write(dir.join("old/report.md"), "an earlier good run").unwrap();
-        std::fs::write(dir.join("old/step00000_t+0.000.obj"), "old mesh").unwrap();
-        std::fs::create_dir_all(dir.join("empty")).unwrap();
+        write_raw(&at("seven.obj"), &v, base.triangles());
+        // The same vertices, one triangle's corners in another order.
+        let mut t = base.triangles().to_vec();
+        t[0] = [t[0][1], t[0][2], t[0][0]];
+        write_raw(&at("othertopo.obj"), base.vertices(), &t);
+        std::fs::write(at("garbage.obj"), "v 1 2\nf 1 2 3\n").unwrap();
+        std::fs::write(at("bomgarbage.obj"), "\u{feff}v 1 2\nf 1 2 3\n").unwrap();
+        std::fs::write(at("afile"), "a plain file").unwrap();
+        std::fs::write(at("old.obj"), "an earlier mesh").unwrap();
+        std::fs::create_dir_all(at("old")).unwrap();
+        std::fs::write(at("old/report.md"), "an earlier good run").unwrap();
+        std::fs::write(at("old/step00000_t+0.000.obj"), "old mesh").unwrap();
+        std::fs::create_dir_all(at("empty")).unwrap();
         // A crafted asset folder: base.obj only (enough to be found).
-        std::fs::create_dir_all(dir.join("assets")).unwrap();
-        io::write_mesh(&dir.join("assets/base.obj"), &base).unwrap();
-        let scene = Scene { dir };
+        std::fs::create_dir_all(at("assets")).unwrap();
+        io::write_mesh(&at("assets/base.obj"), &base).unwrap();
+        // Population folders for `experiment`.
+        mesh_folder(&at("scans"), 8, |_| 1.0);
+        std::fs::create_dir_all(at("scans/template")).unwrap();
+        std::fs::copy(at("scans/m00.obj"), at("scans/template/base.obj")).unwrap();
+        std::fs::write(at("scans/unit.txt"), "decimetre\n").unwrap();
+        mesh_folder(&at("huge"), 8, |k| if k == 7 { 1e200 } else { 1.0 });
+        mesh_folder(&at("same"), 8, |_| 1.0);
+        for k in 0..8 {
+            std::fs::copy(at("scans/m00.obj"), at(&format!("same/m{k:02}.obj"))).unwrap();
+        }
+        mesh_folder(&at("degmesh"), 8, |_| 1.0);
+        std::fs::copy(at("degenerate.obj"), at("degmesh/m04.obj")).unwrap();
+        mesh_folder(&at("degtemplate"), 8, |_| 1.0);
+        std::fs::create_dir_all(at("degtemplate/template")).unwrap();
+        std::fs::copy(at("degenerate.obj"), at("degtemplate/template/t.obj")).unwrap();
+        mesh_folder(&at("badunit"), 8, |_| 1.0);
+        std::fs::write(at("badunit/unit.txt"), [0xff, 0xfe, b'm']).unwrap();
+        mesh_folder(&at("unitdir"), 8, |_| 1.0);
+        std::fs::create_dir_all(at("unitdir/unit.txt")).unwrap();
+        mesh_folder(&at("furlong"), 8, |_| 1.0);
+        std::fs::write(at("furlong/unit.txt"), "\u{feff}furlong\n").unwrap();
+        mesh_folder(&at("templatefile"), 8, |_| 1.0);
+        std::fs::write(at("templatefile/template"), "not a folder").unwrap();
+        std::fs::write(at("norow.csv"), "\u{feff}file,h\nm00.obj,1\n").unwrap();
+        #[cfg(unix)]
+        {
+            link("nowhere.obj", &at("dangling.obj"));
+            mesh_folder(&at("danglingmesh"), 8, |_| 1.0);
+            link("nowhere.obj", &at("danglingmesh/m99.obj"));
+            mesh_folder(&at("danglingtemplate"), 8, |_| 1.0);
+            link("nowhere", &at("danglingtemplate/template"));
+            // A mesh read through a link into a folder with other files.
+            mesh_folder(&at("linked"), 8, |_| 1.0);
+            std::fs::create_dir_all(at("keep")).unwrap();
+            std::fs::rename(at("linked/m07.obj"), at("keep/m07.obj")).unwrap();
+            std::fs::write(at("keep/precious.txt"), "kept").unwrap();
+            link("../keep/m07.obj", &at("linked/m07.obj"));
+            link("empty", &at("emptylink"));
+        }
+        let scene = Scene { dir: dir.clone() };
         let fitted = scene.run(&["fit", "meshes", "--components", "2", "-o", "model.lsm"]);
         assert_eq!(fitted.code, 0, "{}", fitted.stderr);
+        // A model whose diagonal metric has 5 weights, which do not divide
+        // its 48 tangent coordinates: a valid checksum, refused by the reader.
+        let bytes = std::fs::read(at("model.lsm")).unwrap();
+        let layout = model_file::Layout::of(&bytes);
+        let diagonal = model_file::diagonal_metric(&[1.0; 5]);
+        let crafted = model_file::spliced(&bytes, layout.metric, 1, &diagonal);
+        std::fs::write(at("diag5.lsm"), crafted).unwrap();
         scene
-    }
-
-    fn path(&self, name: &str) -> String {
-        self.dir.join(name).to_str().unwrap().to_string()
     }
 
     /// Runs the program in the scene's folder.
     fn run(&self, args: &[&str]) -> Outcome {
-        let output = Command::new(env!("CARGO_BIN_EXE_lie-bodies"))
-            .args(args)
+        self.run_with(args, &[])
+    }
+
+    /// Runs the program in the scene's folder after `setup` shell words
+    /// (`ulimit -v N`, say) in a shell.
+    fn run_with(&self, args: &[&str], limits: &[&str]) -> Outcome {
+        let binary = env!("CARGO_BIN_EXE_lie-bodies");
+        let mut command = if limits.is_empty() {
+            let mut c = Command::new(binary);
+            c.args(args);
+            c
+        } else {
+            let mut c = Command::new("sh");
+            c.arg("-c")
+                .arg(format!("{}; exec \"$0\" \"$@\"", limits.join("; ")))
+                .arg(binary)
+                .args(args);
+            c
+        };
+        let output = command
             .current_dir(&self.dir)
             .env_remove("LIE_SHAPES_DATA")
+            .env_remove("RUST_BACKTRACE")
             .output()
             .unwrap();
         let outcome = Outcome {
@@ -77,35 +192,72 @@ impl Scene {
         outcome
     }
 
-    /// Runs a command line that must fail with `code`, a message containing
-    /// every one of `says`, and the scene's files all unchanged.
-    fn refused(&self, args: &[&str], code: i32, says: &[&str]) -> String {
-        let before = files(&self.dir);
-        let outcome = self.run(args);
-        assert_eq!(outcome.code, code, "{args:?}: {}", outcome.stderr);
-        for part in says {
-            assert!(
-                outcome.stderr.contains(part),
-                "{args:?}: expected '{part}' in: {}",
-                outcome.stderr
-            );
+    /// Runs a refusal: `Err` saying what went wrong when the exit code, the
+    /// message or the scene's files are not as the case says.
+    fn check(&self, case: &Refusal, data: Option<&str>) -> Result<(), String> {
+        let mut runs = vec![case.args.to_vec()];
+        if case.forced {
+            runs.push([case.args, &["--force"]].concat());
         }
-        for placeholder in ["18446744073709551615", "NaN", ".lie-", ".tmp"] {
-            assert!(
-                !outcome.stderr.contains(placeholder),
-                "{args:?}: '{placeholder}' in: {}",
-                outcome.stderr
-            );
+        for args in runs {
+            let args: Vec<String> = args
+                .iter()
+                .map(|a| a.replace("{data}", data.unwrap_or("")))
+                .collect();
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let before = files(&self.dir);
+            let outcome = self.run(&args);
+            let err = &outcome.stderr;
+            let fail = |what: String| Err(format!("{args:?}: {what}\n  stderr: {err}"));
+            if outcome.code != case.code {
+                return fail(format!("exit {} (expected {})", outcome.code, case.code));
+            }
+            if let Some(part) = case.says.iter().find(|p| !err.contains(*p)) {
+                return fail(format!("no '{part}' in the message"));
+            }
+            if let Some(bad) = placeholder(err) {
+                return fail(format!("the message holds {bad}"));
+            }
+            if case.code == 1 && err.lines().count() != 1 {
+                return fail("the message is not one line".into());
+            }
+            if files(&self.dir) != before {
+                return fail("the scene's files changed".into());
+            }
         }
-        if code == 1 {
-            assert_eq!(outcome.stderr.lines().count(), 1, "{}", outcome.stderr);
-        }
-        assert!(
-            files(&self.dir) == before,
-            "{args:?} changed the scene's files"
-        );
-        outcome.stderr
+        Ok(())
     }
+}
+
+/// What a message must never hold: an index where a file name belongs, a
+/// placeholder line, NaN, a staging or temporary name, a byte-order mark, a
+/// number of 30 digits or more.
+fn placeholder(message: &str) -> Option<String> {
+    let words = [
+        "18446744073709551615",
+        "NaN",
+        ".lie-",
+        ".tmp",
+        "line 0",
+        "\u{feff}",
+    ];
+    if let Some(word) = words.iter().find(|w| message.contains(*w)) {
+        return Some(format!("'{}'", word.escape_debug()));
+    }
+    let bytes = message.as_bytes();
+    for (i, window) in bytes.windows(6).enumerate() {
+        if window.starts_with(b"mesh ") && window[5].is_ascii_digit() {
+            return Some(format!("an index '{}'", &message[i..i + 6]));
+        }
+    }
+    let mut run = 0;
+    for &b in bytes {
+        run = if b.is_ascii_digit() { run + 1 } else { 0 };
+        if run >= 30 {
+            return Some("a 30-digit number".into());
+        }
+    }
+    None
 }
 
 impl Drop for Scene {
@@ -120,25 +272,19 @@ struct Outcome {
     stderr: String,
 }
 
-fn write_raw(path: &Path, vertices: &[nalgebra::Vector3<f64>], triangles: &[[u32; 3]]) {
-    let mut text = String::new();
-    for v in vertices {
-        text.push_str(&format!("v {} {} {}\n", v.x, v.y, v.z));
-    }
-    for t in triangles {
-        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
-    }
-    std::fs::write(path, text).unwrap();
-}
-
-/// Every file under `dir` (hidden ones too) with its bytes.
+/// Every entry under `dir` (hidden ones too, links as links) with its bytes
+/// (a link: its target; a folder: nothing).
 fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut all = BTreeMap::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(folder) = stack.pop() {
         for entry in std::fs::read_dir(&folder).unwrap() {
             let path = entry.unwrap().path();
-            if path.is_dir() {
+            let meta = std::fs::symlink_metadata(&path).unwrap();
+            if meta.is_symlink() {
+                let target = std::fs::read_link(&path).unwrap();
+                all.insert(path, target.to_string_lossy().as_bytes().to_vec());
+            } else if meta.is_dir() {
                 all.insert(path.clone(), Vec::new());
                 stack.push(path);
             } else {
@@ -149,140 +295,999 @@ fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     all
 }
 
-#[test]
-fn command_lines_that_do_not_parse_exit_2_and_say_what_was_expected() {
-    let s = Scene::new("usage");
-    let cases: &[(&[&str], &[&str])] = &[
-        (
-            &["fit", "meshes", "--components", "0", "-o", "x.lsm"],
-            &["expected a whole number >= 1, found '0'"],
-        ),
-        (
-            &["fit", "meshes", "--components", "-3", "-o", "x.lsm"],
-            &["--components"],
-        ),
-        (
-            &["fit", "meshes", "--components", "1.5", "-o", "x.lsm"],
-            &["found '1.5'"],
-        ),
-        (
-            &[
-                "fit",
-                "meshes",
-                "--components",
-                "2",
-                "-o",
-                "x.lsm",
-                "--encoding",
-                "pca",
-            ],
-            &["'pca'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--steps",
-                "1",
-            ],
-            &["from 2 to 10000, found '1'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--steps",
-                "1000000",
-            ],
-            &["from 2 to 10000"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--steps",
-                "-2",
-            ],
-            &["found '-2'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--extrapolate",
-                "-5",
-            ],
-            &["expected a finite number >= 0, found '-5'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--extrapolate=-5",
-            ],
-            &["found '-5'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--extrapolate",
-                "nan",
-            ],
-            &["found 'nan'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--extrapolate",
-                "inf",
-            ],
-            &["found 'inf'"],
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "--extrapolate",
-                "",
-            ],
-            &["--extrapolate"],
-        ),
-        (
-            &["reproduce", "--test-fraction", "0"],
-            &["strictly between 0 and 1, found '0'"],
-        ),
-        (&["reproduce", "--test-fraction", "1"], &["found '1'"]),
-        (&["reproduce", "--test-fraction", "-0.5"], &["found '-0.5'"]),
-        (&["reproduce", "--test-fraction", "nan"], &["found 'nan'"]),
-        (
-            &["reproduce", "--bodies", "0"],
-            &["expected a whole number >= 1"],
-        ),
-        (
-            &["reproduce", "--bodies", "18446744073709551616"],
-            &["--bodies"],
-        ),
-        (&["population", "--n", "0", "-o", "pop"], &["found '0'"]),
-        (&["population", "--n", "-1", "-o", "pop"], &["--n"]),
-        (&["population", "--n", "3"], &["--output"]),
-        (&["project", "--model", "model.lsm"], &["<MESHES>"]),
-        (&["synthesize", "--model", "model.lsm"], &["--output"]),
-        (&["unknown-command"], &["unrecognized subcommand"]),
-        (&[], &["Usage"]),
-    ];
-    for (args, says) in cases {
-        s.refused(args, 2, says);
+/// A command line that must fail: its exit code, the parts its message must
+/// hold, and whether it must fail the same way with `--force` too.
+struct Refusal {
+    args: &'static [&'static str],
+    code: i32,
+    says: &'static [&'static str],
+    forced: bool,
+}
+
+const fn usage(args: &'static [&'static str], says: &'static [&'static str]) -> Refusal {
+    Refusal {
+        args,
+        code: 2,
+        says,
+        forced: false,
     }
+}
+
+const fn failed(args: &'static [&'static str], says: &'static [&'static str]) -> Refusal {
+    Refusal {
+        args,
+        code: 1,
+        says,
+        forced: false,
+    }
+}
+
+/// Fails the same way with `--force`.
+const fn always(args: &'static [&'static str], says: &'static [&'static str]) -> Refusal {
+    Refusal {
+        args,
+        code: 1,
+        says,
+        forced: true,
+    }
+}
+
+const M0: &str = "meshes/m0.obj";
+const M1: &str = "meshes/m1.obj";
+
+/// Every refusal without the real assets (the kind of each is in its comment).
+const REFUSALS: &[Refusal] = &[
+    // Options: checked by their parsers before any file is read (exit 2).
+    usage(
+        &["fit", "meshes", "--components", "0", "-o", "x.lsm"],
+        &["expected a whole number >= 1, found '0'"],
+    ),
+    usage(
+        &["fit", "meshes", "--components", "-3", "-o", "x.lsm"],
+        &["found '-3'"],
+    ),
+    usage(
+        &["fit", "meshes", "--components", "-inf", "-o", "x.lsm"],
+        &["found '-inf'"],
+    ),
+    usage(
+        &["fit", "meshes", "--components", "1.5", "-o", "x.lsm"],
+        &["found '1.5'"],
+    ),
+    usage(
+        &[
+            "fit",
+            "meshes",
+            "--components",
+            "2",
+            "-o",
+            "x.lsm",
+            "--encoding",
+            "pca",
+        ],
+        &["'pca'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--steps", "1"],
+        &["from 2 to 10000, found '1'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--steps", "1000000"],
+        &["from 2 to 10000"],
+    ),
+    usage(&["interpolate", M0, M1, "--steps", "-2"], &["found '-2'"]),
+    usage(
+        &["interpolate", M0, M1, "--extrapolate", "-5"],
+        &["expected a finite number >= 0, found '-5'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--extrapolate=-5"],
+        &["found '-5'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--extrapolate", "-inf"],
+        &["found '-inf'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--extrapolate", "nan"],
+        &["found 'nan'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--extrapolate", "inf"],
+        &["found 'inf'"],
+    ),
+    usage(
+        &["interpolate", M0, M1, "--extrapolate", ""],
+        &["--extrapolate"],
+    ),
+    usage(
+        &["reproduce", "--test-fraction", "0"],
+        &["strictly between 0 and 1, found '0'"],
+    ),
+    usage(&["reproduce", "--test-fraction", "1"], &["found '1'"]),
+    usage(&["reproduce", "--test-fraction", "-0.5"], &["found '-0.5'"]),
+    usage(&["reproduce", "--test-fraction", "nan"], &["found 'nan'"]),
+    usage(
+        &["reproduce", "--test-fraction", "1e300"],
+        &["found '1e300'"],
+    ),
+    usage(
+        &["reproduce", "--posed", "--pose-spread", "-inf"],
+        &["expected a number from 0 to 1, found '-inf'"],
+    ),
+    usage(
+        &["reproduce", "--bodies", "0"],
+        &["expected a whole number >= 1"],
+    ),
+    usage(
+        &["reproduce", "--bodies", "18446744073709551616"],
+        &["--bodies"],
+    ),
+    usage(
+        &["reproduce", "--seed", "-1"],
+        &["expected a whole number from 0 to"],
+    ),
+    usage(&["population", "--n", "0", "-o", "pop"], &["found '0'"]),
+    usage(&["population", "--n", "-1", "-o", "pop"], &["found '-1'"]),
+    usage(&["population", "--n", "3"], &["--output"]),
+    usage(&["project", "--model", "model.lsm"], &["<MESHES>"]),
+    usage(&["synthesize", "--model", "model.lsm"], &["--output"]),
+    usage(&["unknown-command"], &["unrecognized subcommand"]),
+    usage(&[], &["Usage"]),
+    usage(
+        &["experiment", "meshes", "--components", "0"],
+        &["expected a whole number >= 1, found '0'"],
+    ),
+    usage(
+        &["experiment", "meshes", "--components", "1,,2"],
+        &["found ''"],
+    ),
+    usage(
+        &["experiment", "meshes", "--components", "-1"],
+        &["found '-1'"],
+    ),
+    usage(
+        &["experiment", "meshes", "--methods", "lie,,regularized"],
+        &["unknown encoding ``"],
+    ),
+    usage(
+        &["experiment", "meshes", "--unit", "furlong"],
+        &["unknown unit `furlong`"],
+    ),
+    usage(
+        &["experiment", "meshes", "--test-fraction", "-0.5"],
+        &["found '-0.5'"],
+    ),
+    usage(
+        &["experiment", "meshes", "--table-bodies", "-1"],
+        &["found '-1'"],
+    ),
+    usage(
+        &["experiment", "scans", "--components", "1,2,2"],
+        &["--components names `2` twice"],
+    ),
+    usage(
+        &["experiment", "scans", "--methods", "lie,regularized,lie"],
+        &["--methods names `lie` twice"],
+    ),
+    usage(
+        &["experiment", "meshes", "--out", ""],
+        &["a value is required"],
+    ),
+    usage(&["interpolate", M0, M1, "-o", ""], &["a value is required"]),
+    usage(
+        &["synthesize", "--model", "model.lsm", "-o", ""],
+        &["a value is required"],
+    ),
+    usage(
+        &["fit", "meshes", "--components", "1", "-o", ""],
+        &["a value is required"],
+    ),
+    // Coefficients: one list, each item a finite number, at most the model's count.
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "1,,2",
+            "-o",
+            "n.obj",
+        ],
+        &["item 1 is empty"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            ",1",
+            "-o",
+            "n.obj",
+        ],
+        &["item 0 is empty"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "1,",
+            "-o",
+            "n.obj",
+        ],
+        &["item 1 is empty"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "x",
+            "-o",
+            "n.obj",
+        ],
+        &["'x' is not a number"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "1;2",
+            "-o",
+            "n.obj",
+        ],
+        &["'1;2' is not a number"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "nan,0",
+            "-o",
+            "n.obj",
+        ],
+        &["is not finite"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "1e309",
+            "-o",
+            "n.obj",
+        ],
+        &["is not finite"],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "1,2,3",
+            "-o",
+            "n.obj",
+        ],
+        &["3 given, the model model.lsm has 2 components"],
+    ),
+    // Outputs that are, hold or lie inside an input: refused even with --force.
+    always(
+        &["fit", "meshes", "--components", "2", "-o", "meshes/m1.obj"],
+        &["the output meshes/m1.obj would overwrite the input"],
+    ),
+    always(
+        &[
+            "fit",
+            "meshes",
+            "--components",
+            "2",
+            "-o",
+            "meshes/../meshes/m0.obj",
+        ],
+        &["would overwrite the input"],
+    ),
+    always(
+        &["fit", "meshes", "--components", "2", "-o", "meshes/new.lsm"],
+        &["lies inside the input folder meshes"],
+    ),
+    always(
+        &["interpolate", M0, M1, "-o", "meshes"],
+        &["the output meshes would replace the folder holding the input meshes/m0.obj"],
+    ),
+    always(
+        &["interpolate", M0, M1, "-o", "meshes/m0.obj"],
+        &["would overwrite the input"],
+    ),
+    always(
+        &["interpolate", M0, M1, "-o", "."],
+        &["would replace the folder holding the input"],
+    ),
+    always(
+        &[
+            "reproduce",
+            "--data",
+            "assets",
+            "--bodies",
+            "20",
+            "--out",
+            "assets",
+        ],
+        &["the output assets would overwrite the input assets"],
+    ),
+    always(
+        &[
+            "reproduce",
+            "--data",
+            "assets",
+            "--bodies",
+            "20",
+            "--out",
+            "assets/sub",
+        ],
+        &["the output assets/sub lies inside the input folder assets"],
+    ),
+    always(
+        &["population", "--data", "assets", "--n", "2", "-o", "."],
+        &["would replace the folder holding the input assets"],
+    ),
+    always(
+        &[
+            "population",
+            "--data",
+            "assets",
+            "--n",
+            "2",
+            "-o",
+            "assets/targets",
+        ],
+        &["lies inside the input folder assets"],
+    ),
+    always(
+        &["experiment", "meshes", "--out", "meshes"],
+        &["the output meshes would overwrite the input meshes"],
+    ),
+    always(
+        &["experiment", "scans", "--out", "scans/template"],
+        &["the output scans/template would overwrite the input scans/template"],
+    ),
+    always(
+        &["experiment", "scans", "--out", "scans/unit.txt"],
+        &["the output scans/unit.txt would overwrite the input scans/unit.txt"],
+    ),
+    always(
+        &[
+            "experiment",
+            "meshes",
+            "--template",
+            "old/report.md",
+            "--out",
+            "old",
+        ],
+        &["would replace the folder holding the input old/report.md"],
+    ),
+    // Output paths that name no place of their own, or whose place is a file.
+    always(
+        &["experiment", "meshes", "--out", "."],
+        &["would replace the folder holding the input meshes"],
+    ),
+    always(
+        &["interpolate", M0, M1, "-o", "afile/sub"],
+        &["afile/sub: afile is a file, not a folder"],
+    ),
+    always(
+        &["synthesize", "--model", "model.lsm", "-o", "afile/x.obj"],
+        &["afile/x.obj: afile is a file, not a folder"],
+    ),
+    always(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "-o",
+            "no/such/dir/new.obj",
+        ],
+        &["no/such/dir/new.obj: the folder no/such/dir does not exist"],
+    ),
+    always(
+        &[
+            "fit",
+            "meshes",
+            "--components",
+            "2",
+            "-o",
+            "no/such/dir/m.lsm",
+        ],
+        &["no/such/dir/m.lsm"],
+    ),
+    always(
+        &["fit", "meshes", "--components", "2", "-o", "old"],
+        &["old: is a folder"],
+    ),
+    always(
+        &["interpolate", M0, M1, "-o", "model.lsm"],
+        &["model.lsm: exists and is not a folder"],
+    ),
+    // Existing outputs without --force.
+    failed(
+        &["interpolate", M0, M1, "-o", "old"],
+        &["old: the output folder is not empty; pass --force"],
+    ),
+    failed(
+        &["fit", "meshes", "--components", "2", "-o", "model.lsm"],
+        &["model.lsm: exists; pass --force"],
+    ),
+    // Failures after the staging exists: the old output stays as it was.
+    failed(
+        &["interpolate", M0, "degenerate.obj", "-o", "old", "--force"],
+        &["degenerate.obj: target triangle 0 is degenerate"],
+    ),
+    failed(
+        &[
+            "interpolate",
+            M0,
+            M1,
+            "--extrapolate",
+            "1e308",
+            "-o",
+            "old",
+            "--force",
+        ],
+        &[
+            "--extrapolate 1e308",
+            "leaves the floating-point range",
+            "expected a smaller --extrapolate",
+        ],
+    ),
+    failed(
+        &[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "--coefficients",
+            "1e300",
+            "-o",
+            "old.obj",
+            "--force",
+        ],
+        &["--coefficients '1e300'", "leaves the floating-point range"],
+    ),
+    // A model file whose fields disagree behind a valid checksum.
+    failed(
+        &["project", "--model", "diag5.lsm", M1],
+        &["diag5.lsm: 5 metric weights do not divide the tangent dimension 48"],
+    ),
+    always(
+        &["synthesize", "--model", "diag5.lsm", "-o", "new.obj"],
+        &["diag5.lsm: 5 metric weights do not divide"],
+    ),
+    failed(
+        &["project", "--model", M0, M1],
+        &["meshes/m0.obj: not a lie-shapes model file"],
+    ),
+    failed(&["project", "--model", "missing.lsm", M1], &["missing.lsm"]),
+    // Messages name the file (and line or triangle), never an index.
+    failed(
+        &["distance", "degenerate.obj", M0],
+        &["template degenerate.obj: template triangle 0 is degenerate"],
+    ),
+    failed(
+        &[
+            "fit",
+            "meshes",
+            "--components",
+            "2",
+            "-o",
+            "x.lsm",
+            "--template",
+            "degenerate.obj",
+        ],
+        &["template degenerate.obj: template triangle 0 is degenerate"],
+    ),
+    failed(
+        &[
+            "fit",
+            "meshes",
+            "--components",
+            "2",
+            "-o",
+            "x.lsm",
+            "--template",
+            "seven.obj",
+        ],
+        &[
+            "meshes/m0.obj: topology differs from the template seven.obj: it has 6 vertices, the template 7",
+        ],
+    ),
+    failed(
+        &["project", "--model", "model.lsm", "seven.obj"],
+        &[
+            "seven.obj: topology differs from the template model.lsm: it has 7 vertices, the template 6",
+        ],
+    ),
+    failed(
+        &["distance", M0, "seven.obj"],
+        &["seven.obj: topology differs", "7 vertices"],
+    ),
+    failed(
+        &["distance", M0, "degenerate.obj"],
+        &["degenerate.obj: target triangle 0 is degenerate"],
+    ),
+    failed(
+        &["interpolate", M0, "seven.obj", "-o", "p"],
+        &["seven.obj: topology differs"],
+    ),
+    failed(&["distance", "garbage.obj", M0], &["garbage.obj, line 1"]),
+    failed(
+        &["distance", "bomgarbage.obj", M0],
+        &["bomgarbage.obj, line 1: a vertex needs three coordinates"],
+    ),
+    failed(&["distance", "missing.obj", M0], &["missing.obj"]),
+    failed(
+        &["distance", M0, "model.lsm"],
+        &["model.lsm", ".obj or .ply"],
+    ),
+    failed(
+        &["project", "--model", "model.lsm", M1, "garbage.obj"],
+        &["garbage.obj, line 1"],
+    ),
+    failed(
+        &["fit", "empty", "--components", "2", "-o", "x.lsm"],
+        &["empty: no .obj or .ply files"],
+    ),
+    failed(
+        &["fit", "missing", "--components", "2", "-o", "x.lsm"],
+        &["missing"],
+    ),
+    failed(
+        &["fit", "meshes", "--components", "9", "-o", "x.lsm"],
+        &["--components 9 on 4 meshes", "9 components requested"],
+    ),
+    failed(
+        &["synthesize", "--model", "model.lsm", "-o", "new.stl"],
+        &["new.stl: unknown mesh format (expected a name ending in .obj or .ply)"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "degmesh",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["m04.obj: target triangle 0 is degenerate"],
+    ),
+    failed(
+        &["fit", "degmesh", "--components", "2", "-o", "x.lsm"],
+        &["degmesh/m04.obj: target triangle 0 is degenerate"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "degtemplate",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["template degtemplate/template/t.obj: template triangle 0 is degenerate"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "scans",
+            "--template",
+            "othertopo.obj",
+            "--out",
+            "new",
+        ],
+        &["topology differs from the template othertopo.obj"],
+    ),
+    failed(
+        &["experiment", "same", "--out", "new", "--components", "1,2"],
+        &[
+            "the training meshes span 0 shape directions",
+            "do not differ in shape",
+        ],
+    ),
+    failed(
+        &["fit", "same", "--components", "1", "-o", "x.lsm"],
+        &["--components 1 on 8 meshes", "do not differ in shape"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "scans",
+            "--targets",
+            "norow.csv",
+            "--out",
+            "new",
+        ],
+        &["norow.csv: no row for `m01.obj`"],
+    ),
+    failed(&["experiment", "missing", "--out", "new"], &["missing"]),
+    failed(
+        &[
+            "experiment",
+            "meshes",
+            "--targets",
+            "garbage.obj",
+            "--out",
+            "new",
+        ],
+        &["garbage.obj"],
+    ),
+    // Read errors of optional inputs are errors, not the defaults.
+    failed(
+        &[
+            "experiment",
+            "badunit",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["badunit/unit.txt: not UTF-8 text"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "unitdir",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["unitdir/unit.txt"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "furlong",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["furlong/unit.txt: `furlong` is not a unit"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "templatefile",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["templatefile/template: is not a folder"],
+    ),
+    // Overflow: an error naming the mesh, never inf or NaN in a report.
+    failed(
+        &[
+            "experiment",
+            "huge",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+            "--methods",
+            "lie",
+        ],
+        &[
+            "Table 1 (k = ",
+            ", PGA (Lie)): the edge error of m07.obj's reconstruction leaves the floating-point range",
+        ],
+    ),
+    failed(
+        &[
+            "experiment",
+            "huge",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+            "--methods",
+            "lie-matrices",
+        ],
+        &["m07.obj: its PCA (Lie matrices) deformation matrices leave the floating-point range"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "huge",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+            "--methods",
+            "sumner-popovic",
+        ],
+        &["m07.obj: its PCA (Sumner-Popovic) deformation matrices leave"],
+    ),
+    failed(
+        &[
+            "fit",
+            "huge",
+            "--components",
+            "2",
+            "--encoding",
+            "regularized",
+            "-o",
+            "x.lsm",
+        ],
+        &["huge/m07.obj: its PCA (regularized) deformation matrices leave"],
+    ),
+    // Degenerate experiment sizes, before the assets are read.
+    always(
+        &[
+            "reproduce",
+            "--bodies",
+            "8",
+            "--test-fraction",
+            "0.1",
+            "--out",
+            "old",
+        ],
+        &["give 7 for fitting and 1 held out"],
+    ),
+    failed(
+        &[
+            "reproduce",
+            "--bodies",
+            "986",
+            "--test-fraction",
+            "0.001",
+            "--out",
+            "old",
+        ],
+        &["give 985 for fitting and 1 held out"],
+    ),
+    failed(
+        &["reproduce", "--bodies", "9", "--out", "old"],
+        &[
+            "give 4 for fitting: a model of them has at most 3 components, fewer than Table 1's smallest count 5",
+        ],
+    ),
+    failed(
+        &["reproduce", "--bodies", "1", "--out", "old"],
+        &["the geodesic path runs between 2 held-out meshes"],
+    ),
+    failed(
+        &[
+            "reproduce",
+            "--bodies",
+            "20",
+            "--test-fraction",
+            "0.9",
+            "--out",
+            "old",
+        ],
+        &["give 2 for fitting and 18 held out"],
+    ),
+    failed(
+        &["experiment", "meshes", "--out", "old", "--force"],
+        &[
+            "meshes: invalid option: 4 meshes with test fraction 0.5 give 2 for fitting and 2 held out",
+        ],
+    ),
+    failed(
+        &["reproduce", "--data", "nowhere", "--bodies", "20"],
+        &["no MakeHuman assets", "nowhere"],
+    ),
+    failed(
+        &[
+            "reproduce",
+            "--data",
+            "assets",
+            "--bodies",
+            "20",
+            "--out",
+            "old",
+        ],
+        &["old: the output folder is not empty"],
+    ),
+    // Crafted assets that are found but incomplete: refused, the old run kept.
+    failed(
+        &[
+            "reproduce",
+            "--data",
+            "assets",
+            "--bodies",
+            "20",
+            "--out",
+            "old",
+            "--force",
+        ],
+        &["assets/base.obj: group 'body' has no faces"],
+    ),
+    failed(
+        &[
+            "population",
+            "--data",
+            "assets",
+            "--n",
+            "2",
+            "-o",
+            "old",
+            "--force",
+        ],
+        &["assets/base.obj: group 'body' has no faces"],
+    ),
+    // Sizes that cannot fit, refused before any work with the size needed.
+    failed(
+        &[
+            "reproduce",
+            "--data",
+            "assets",
+            "--bodies",
+            "1000000000000",
+            "--out",
+            "new",
+        ],
+        &["--bodies 1000000000000", "would need", "of disk space"],
+    ),
+    failed(
+        &[
+            "reproduce",
+            "--data",
+            "assets",
+            "--bodies",
+            "3000000",
+            "--out",
+            "new",
+        ],
+        &[
+            "--bodies 3000000: the bodies, their encodings and the models would need",
+            "of memory",
+        ],
+    ),
+];
+
+/// Refusals that need symbolic links.
+#[cfg(unix)]
+const UNIX_REFUSALS: &[Refusal] = &[
+    always(
+        &["experiment", "linked", "--out", "keep"],
+        &["the output keep would replace the folder holding the input linked/m07.obj"],
+    ),
+    always(
+        &["fit", "linked", "--components", "2", "-o", "keep/m07.obj"],
+        &["would overwrite the input linked/m07.obj"],
+    ),
+    always(
+        &["interpolate", M0, M1, "-o", "emptylink"],
+        &["emptylink: is a symbolic link"],
+    ),
+    failed(
+        &["synthesize", "--model", "model.lsm", "-o", "dangling.obj"],
+        &["dangling.obj: exists (a symbolic link); pass --force"],
+    ),
+    failed(
+        &[
+            "experiment",
+            "danglingtemplate",
+            "--out",
+            "new",
+            "--components",
+            "1,2",
+        ],
+        &["danglingtemplate/template: a symbolic link to nothing"],
+    ),
+    failed(
+        &["fit", "danglingmesh", "--components", "2", "-o", "x.lsm"],
+        &["danglingmesh/m99.obj: a symbolic link to nothing"],
+    ),
+];
+#[cfg(not(unix))]
+const UNIX_REFUSALS: &[Refusal] = &[];
+
+#[test]
+fn every_refusal_of_the_table() {
+    let s = Scene::new("table");
+    let cases: Vec<&Refusal> = REFUSALS.iter().chain(UNIX_REFUSALS).collect();
+    let failures: Vec<String> = cases
+        .iter()
+        .filter_map(|case| s.check(case, None).err())
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+}
+
+/// Refusals that need the real assets (`{data}` is their folder).
+const DATA_REFUSALS: &[Refusal] = &[
+    failed(
+        &[
+            "population",
+            "--data",
+            "{data}",
+            "--n",
+            "1000000000000",
+            "-o",
+            "pop",
+        ],
+        &["1000000000000 bodies", "would need", "of memory"],
+    ),
+    failed(
+        &[
+            "population",
+            "--data",
+            "{data}",
+            "--n",
+            "10000000",
+            "-o",
+            "pop",
+        ],
+        &["10000000 bodies of about", "of disk space"],
+    ),
+    always(
+        &[
+            "population",
+            "--data",
+            "{data}",
+            "--n",
+            "2",
+            "-o",
+            "{data}/rigs/new",
+        ],
+        &["lies inside the input folder"],
+    ),
+    failed(
+        &[
+            "population",
+            "--data",
+            "{data}",
+            "--parameters",
+            "bad.csv",
+            "-o",
+            "pop",
+        ],
+        &["bad.csv: body 0: weight = 1e300 is outside [0, 1]"],
+    ),
+];
+
+#[test]
+fn refusals_with_the_real_assets() {
+    let Some(data) = common::makehuman_dir() else {
+        return;
+    };
+    let s = Scene::new("data");
+    let data = data.to_str().unwrap();
+    let ok = s.run(&["population", "--data", data, "--n", "1", "-o", "one"]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    // A table with a BOM and a weight of 1e300 (refused naming the table).
+    let table = std::fs::read_to_string(s.dir.join("one/parameters.csv")).unwrap();
+    let mut lines: Vec<String> = table.lines().map(String::from).collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let column = header.iter().position(|&h| h == "weight").unwrap();
+    let mut row: Vec<String> = lines[1].split(',').map(String::from).collect();
+    row[column] = "1e300".into();
+    lines[1] = row.join(",");
+    std::fs::write(
+        s.dir.join("bad.csv"),
+        format!("\u{feff}{}\n", lines.join("\n")),
+    )
+    .unwrap();
+    let failures: Vec<String> = DATA_REFUSALS
+        .iter()
+        .filter_map(|case| s.check(case, Some(data)).err())
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
@@ -300,9 +1305,118 @@ fn help_and_version_exit_0_and_document_force() {
     );
 }
 
+/// The names of the entries of `dir` that are staging entries.
+fn staging(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".lie-"))
+        .collect()
+}
+
 #[test]
-fn coefficients_take_negative_numbers_and_refuse_empty_items() {
-    let s = Scene::new("coefficients");
+fn existing_outputs_need_force_and_are_replaced_whole() {
+    let s = Scene::new("force");
+    // An empty folder takes output without --force.
+    let ok = s.run(&["interpolate", M0, M1, "--steps", "3", "-o", "empty"]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    assert_eq!(std::fs::read_dir(s.dir.join("empty")).unwrap().count(), 3);
+    // --force replaces the old folder whole: no stale output is mixed in.
+    let ok = s.run(&[
+        "interpolate",
+        M0,
+        M1,
+        "--steps",
+        "2",
+        "-o",
+        "old",
+        "--force",
+    ]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    let mut names: Vec<String> = std::fs::read_dir(s.dir.join("old"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["step00000_t+0.000.obj", "step00001_t+1.000.obj"]);
+    // t = 0 is the first mesh, to the reconstruction's rounding.
+    let first = io::read_mesh(&s.dir.join("old/step00000_t+0.000.obj")).unwrap();
+    let m0 = io::read_mesh(&s.dir.join(M0)).unwrap();
+    let off = first
+        .vertices()
+        .iter()
+        .zip(m0.vertices())
+        .map(|(a, b)| (a - b).amax())
+        .fold(0.0, f64::max);
+    assert!(off < 1e-12, "{off:e}");
+    let ok = s.run(&[
+        "fit",
+        "meshes",
+        "--components",
+        "1",
+        "-o",
+        "model.lsm",
+        "--force",
+    ]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    // A dangling link given as the output is replaced by a file with --force.
+    #[cfg(unix)]
+    {
+        let ok = s.run(&[
+            "synthesize",
+            "--model",
+            "model.lsm",
+            "-o",
+            "dangling.obj",
+            "--force",
+        ]);
+        assert_eq!(ok.code, 0, "{}", ok.stderr);
+        let meta = std::fs::symlink_metadata(s.dir.join("dangling.obj")).unwrap();
+        assert!(meta.is_file());
+    }
+    // Missing parent folders are made for a folder output.
+    let ok = s.run(&["interpolate", M0, M1, "--steps", "2", "-o", "new/a/b"]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    for folder in [&s.dir, &s.dir.join("new/a")] {
+        assert!(staging(folder).is_empty(), "{:?}", staging(folder));
+    }
+    // A failed run removes the parent folders it made.
+    let refused = s.run(&["interpolate", M0, "degenerate.obj", "-o", "newer/a/b"]);
+    assert_eq!(refused.code, 1, "{}", refused.stderr);
+    assert!(!s.dir.join("newer").exists());
+}
+
+#[test]
+fn long_file_names_work() {
+    let s = Scene::new("long");
+    // 250 bytes: legal on every common file system (the limit is 255).
+    let file = format!("{}.obj", "x".repeat(246));
+    let ok = s.run(&["synthesize", "--model", "model.lsm", "-o", &file]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    assert!(io::read_mesh(&s.dir.join(&file)).is_ok());
+    let folder = "y".repeat(250);
+    let ok = s.run(&["interpolate", M0, M1, "--steps", "3", "-o", &folder]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    assert_eq!(std::fs::read_dir(s.dir.join(&folder)).unwrap().count(), 3);
+    let model = format!("{}.lsm", "z".repeat(246));
+    let ok = s.run(&["fit", "meshes", "--components", "1", "-o", &model]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    // One byte over the limit: refused, naming the file.
+    let too_long = format!("{}.obj", "w".repeat(252));
+    let before = files(&s.dir);
+    let refused = s.run(&["synthesize", "--model", "model.lsm", "-o", &too_long]);
+    assert_eq!(refused.code, 1, "{}", refused.stderr);
+    assert!(
+        refused.stderr.contains(&too_long[..40]),
+        "{}",
+        refused.stderr
+    );
+    assert_eq!(files(&s.dir), before);
+}
+
+#[test]
+fn hostile_input_that_is_valid_is_accepted() {
+    let s = Scene::new("accepted");
     for (i, list) in ["-1", "-1,-0.5", " 0.5 , -0.25", ""].iter().enumerate() {
         let out = format!("s{i}.obj");
         let ok = s.run(&[
@@ -315,676 +1429,240 @@ fn coefficients_take_negative_numbers_and_refuse_empty_items() {
             &out,
         ]);
         assert_eq!(ok.code, 0, "{list}: {}", ok.stderr);
-        assert_eq!(
-            io::read_mesh(&s.dir.join(&out)).unwrap().triangle_count(),
-            8
-        );
     }
-    let synth = |c: &str| {
-        [
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            c,
-            "-o",
-            "new.obj",
-        ]
-        .map(String::from)
-    };
-    let args = |c: &str| synth(c);
-    for (list, says) in [
-        ("1,,2", "item 2 is empty"),
-        (",1", "item 1 is empty"),
-        ("1,", "item 2 is empty"),
-        (",", "item 1 is empty"),
-        ("x", "'x' is not a number"),
-        ("1;2", "'1;2' is not a number"),
-        ("nan,0", "is not finite"),
-        ("1e309", "is not finite"),
-        ("1,2,3", "3 given, the model model.lsm has 2 components"),
-    ] {
-        let a = args(list);
-        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
-        s.refused(&refs, 1, &[says]);
+    // A byte-order mark where text formats allow one, and a PLY whose face
+    // element comes before its vertex element: the same mesh.
+    let base = octahedron(1.0);
+    let mut text = String::from(
+        "ply\nformat ascii 1.0\nelement face 8\nproperty list uchar int vertex_indices\nelement vertex 6\nproperty double x\nproperty double y\nproperty double z\nend_header\n",
+    );
+    for t in base.triangles() {
+        text.push_str(&format!("3 {} {} {}\n", t[0], t[1], t[2]));
     }
-}
-
-#[test]
-fn outputs_over_inputs_are_refused_even_with_force() {
-    let s = Scene::new("inputs");
-    let cases: &[(&[&str], &str)] = &[
-        (
-            &["fit", "meshes", "--components", "2", "-o", "meshes/m1.obj"],
-            "the output meshes/m1.obj would overwrite the input",
-        ),
-        (
-            &[
-                "fit",
-                "meshes",
-                "--components",
-                "2",
-                "-o",
-                "meshes/../meshes/m0.obj",
-            ],
-            "would overwrite the input",
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "-o",
-                "meshes",
-            ],
-            "the output meshes would overwrite the input meshes/m0.obj",
-        ),
-        (
-            &[
-                "interpolate",
-                "meshes/m0.obj",
-                "meshes/m1.obj",
-                "-o",
-                "meshes/m0.obj",
-            ],
-            "would overwrite the input",
-        ),
-        (
-            &["interpolate", "meshes/m0.obj", "meshes/m1.obj", "-o", "."],
-            "would overwrite the input",
-        ),
-        (
-            &[
-                "reproduce",
-                "--data",
-                "assets",
-                "--bodies",
-                "20",
-                "--out",
-                "assets",
-            ],
-            "the output assets would overwrite the input assets",
-        ),
-        (
-            &["population", "--data", "assets", "--n", "2", "-o", "."],
-            "would overwrite the input assets",
-        ),
-    ];
-    for (args, says) in cases {
-        s.refused(args, 1, &[says]);
-        let forced: Vec<&str> = args.iter().copied().chain(["--force"]).collect();
-        s.refused(&forced, 1, &[says]);
+    for v in base.vertices() {
+        text.push_str(&format!("{} {} {}\n", v.x, v.y, v.z));
     }
-    // The model file itself, through a symbolic link.
-    #[cfg(unix)]
-    {
-        std::os::unix::fs::symlink(s.dir.join("model.lsm"), s.dir.join("link.ply")).unwrap();
-        s.refused(
-            &[
-                "synthesize",
-                "--model",
-                "model.lsm",
-                "-o",
-                "link.ply",
-                "--force",
-            ],
-            1,
-            &["would overwrite the input model.lsm"],
-        );
+    std::fs::write(s.dir.join("facefirst.ply"), &text).unwrap();
+    std::fs::write(s.dir.join("bom.ply"), format!("\u{feff}{text}")).unwrap();
+    let obj = std::fs::read_to_string(s.dir.join(M0)).unwrap();
+    std::fs::write(s.dir.join("bom.obj"), format!("\u{feff}{obj}")).unwrap();
+    for file in ["facefirst.ply", "bom.ply", "bom.obj"] {
+        let mesh = io::read_mesh(&s.dir.join(file)).unwrap();
+        let expected = if file == "bom.obj" {
+            io::read_mesh(&s.dir.join(M0)).unwrap()
+        } else {
+            base.clone()
+        };
+        assert_eq!(mesh, expected, "{file}");
+        let ok = s.run(&["distance", file, M0]);
+        assert_eq!(ok.code, 0, "{file}: {}", ok.stderr);
     }
-}
-
-#[test]
-fn existing_outputs_need_force_and_are_replaced_whole() {
-    let s = Scene::new("force");
-    s.refused(
-        &["interpolate", "meshes/m0.obj", "meshes/m1.obj", "-o", "old"],
-        1,
-        &["old: the output folder is not empty; pass --force"],
-    );
-    s.refused(
-        &["fit", "meshes", "--components", "2", "-o", "model.lsm"],
-        1,
-        &["model.lsm: exists; pass --force"],
-    );
-    s.refused(
-        &["fit", "meshes", "--components", "2", "-o", "old"],
-        1,
-        &["old: is a folder"],
-    );
-    s.refused(
-        &[
-            "interpolate",
-            "meshes/m0.obj",
-            "meshes/m1.obj",
-            "-o",
-            "model.lsm",
-            "--force",
-        ],
-        1,
-        &["model.lsm: exists and is not a folder"],
-    );
-    // An empty folder takes output without --force.
+    std::fs::write(s.dir.join("scans/unit.txt"), "\u{feff}centimetre\r\n").unwrap();
+    std::fs::write(s.dir.join("scans/t.csv"), {
+        let mut t = String::from("\u{feff}file,big\n");
+        for k in 0..8 {
+            t.push_str(&format!(
+                "m{k:02}.obj,{:e}\n",
+                1e301 * (1.0 + 0.1 * (k * k) as f64)
+            ));
+        }
+        t
+    })
+    .unwrap();
+    // Targets near 1e301 and a count above what the model can have: a
+    // finite report that says what it left out.
     let ok = s.run(&[
-        "interpolate",
-        "meshes/m0.obj",
-        "meshes/m1.obj",
-        "--steps",
-        "3",
-        "-o",
-        "empty",
-    ]);
-    assert_eq!(ok.code, 0, "{}", ok.stderr);
-    assert_eq!(std::fs::read_dir(s.dir.join("empty")).unwrap().count(), 3);
-    // --force replaces the old folder whole: no stale output is mixed in.
-    let ok = s.run(&[
-        "interpolate",
-        "meshes/m0.obj",
-        "meshes/m1.obj",
-        "--steps",
-        "2",
-        "-o",
-        "old",
-        "--force",
-    ]);
-    assert_eq!(ok.code, 0, "{}", ok.stderr);
-    let names: Vec<String> = std::fs::read_dir(s.dir.join("old"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    assert_eq!(names.len(), 2, "{names:?}");
-    assert!(!names.contains(&"report.md".to_string()));
-    assert!(io::read_mesh(&s.dir.join("old/step00000_t+0.000.obj")).is_ok());
-    let ok = s.run(&[
-        "fit",
-        "meshes",
+        "experiment",
+        "scans",
+        "--targets",
+        "scans/t.csv",
         "--components",
-        "1",
-        "-o",
-        "model.lsm",
-        "--force",
+        "1,2,100",
+        "--methods",
+        "lie",
+        "--out",
+        "report",
     ]);
     assert_eq!(ok.code, 0, "{}", ok.stderr);
-    // No staging folder or temporary file is left beside the outputs.
+    let report = std::fs::read_to_string(s.dir.join("report/report.md")).unwrap();
+    assert!(report.contains("unit: centimetre"), "{report}");
+    assert!(report.contains("Left out: one of the requested counts (100), more than the 3 directions that 4 training meshes give."), "{report}");
     assert!(
-        files(&s.dir)
-            .keys()
-            .all(|p| !p.to_string_lossy().contains(".lie-")),
-        "{:?}",
-        files(&s.dir).keys().collect::<Vec<_>>()
+        report.contains("along the first 3 PGA directions"),
+        "{report}"
     );
-}
-
-#[test]
-fn a_failing_run_with_force_leaves_the_old_output_as_it_was() {
-    let s = Scene::new("failing");
-    // The degenerate target fails after the staging folder exists.
-    s.refused(
-        &[
-            "interpolate",
-            "meshes/m0.obj",
-            "degenerate.obj",
-            "-o",
-            "old",
-            "--force",
-        ],
-        1,
-        &["degenerate.obj", "degenerate"],
-    );
-    s.refused(
-        &[
-            "interpolate",
-            "meshes/m0.obj",
-            "meshes/m1.obj",
-            "--extrapolate",
-            "1e308",
-            "-o",
-            "old",
-            "--force",
-        ],
-        1,
-        &[
-            "--extrapolate 1e308",
-            "leaves the floating-point range",
-            "expected a smaller --extrapolate",
-        ],
-    );
-    s.refused(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1e300",
-            "-o",
-            "meshes/m0.obj",
-            "--force",
-        ],
-        1,
-        &["--coefficients '1e300'", "leaves the floating-point range"],
-    );
-}
-
-#[test]
-fn messages_name_the_file_never_a_placeholder_or_a_contradiction() {
-    let s = Scene::new("messages");
-    let e = s.refused(
-        &["distance", "degenerate.obj", "meshes/m0.obj"],
-        1,
-        &["template degenerate.obj: template triangle 0 is degenerate"],
-    );
-    assert!(!e.contains("mesh "), "{e}");
-    s.refused(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "x.lsm",
-            "--template",
-            "degenerate.obj",
-        ],
-        1,
-        &["template degenerate.obj: template triangle 0 is degenerate"],
-    );
-    s.refused(
-        &["fit", "meshes", "--components", "2", "-o", "x.lsm", "--template", "seven.obj"],
-        1,
-        &["meshes/m0.obj: topology differs from the template seven.obj: it has 6 vertices, the template 7"],
-    );
-    let e = s.refused(&["project", "--model", "model.lsm", "seven.obj"], 1, &["seven.obj: topology differs from the template model.lsm: it has 7 vertices, the template 6"]);
-    assert!(!e.contains("expected 8, found 8"), "{e}");
-    s.refused(
-        &["distance", "meshes/m0.obj", "seven.obj"],
-        1,
-        &["seven.obj: topology differs", "7 vertices"],
-    );
-    s.refused(
-        &["distance", "meshes/m0.obj", "degenerate.obj"],
-        1,
-        &["degenerate.obj: target triangle 0 is degenerate"],
-    );
-    s.refused(
-        &["interpolate", "meshes/m0.obj", "seven.obj", "-o", "p"],
-        1,
-        &["seven.obj: topology differs"],
-    );
-    s.refused(
-        &["distance", "garbage.obj", "meshes/m0.obj"],
-        1,
-        &["garbage.obj, line 1"],
-    );
-    s.refused(
-        &["distance", "missing.obj", "meshes/m0.obj"],
-        1,
-        &["missing.obj"],
-    );
-    s.refused(
-        &["distance", "meshes/m0.obj", "model.lsm"],
-        1,
-        &["model.lsm", ".obj or .ply"],
-    );
-    s.refused(
-        &["project", "--model", "meshes/m0.obj", "meshes/m1.obj"],
-        1,
-        &["meshes/m0.obj", "LIESHAPE"],
-    );
-    s.refused(
-        &["project", "--model", "missing.lsm", "meshes/m1.obj"],
-        1,
-        &["missing.lsm"],
-    );
-    s.refused(
-        &[
-            "project",
-            "--model",
-            "model.lsm",
-            "meshes/m1.obj",
-            "garbage.obj",
-        ],
-        1,
-        &["garbage.obj, line 1"],
-    );
-    s.refused(
-        &["fit", "empty", "--components", "2", "-o", "x.lsm"],
-        1,
-        &["empty: no .obj or .ply files"],
-    );
-    s.refused(
-        &["fit", "missing", "--components", "2", "-o", "x.lsm"],
-        1,
-        &["missing"],
-    );
-    s.refused(
-        &["fit", "meshes", "--components", "9", "-o", "x.lsm"],
-        1,
-        &["--components 9 on 4 meshes", "9 components requested"],
-    );
-    s.refused(
-        &["synthesize", "--model", "model.lsm", "-o", "new.stl"],
-        1,
-        &["new.stl: unknown mesh format (expected a name ending in .obj or .ply)"],
-    );
-    // Write errors name the output asked for, never a temporary file.
-    s.refused(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "-o",
-            "no/such/dir/new.obj",
-        ],
-        1,
-        &["no/such/dir/new.obj"],
-    );
-    s.refused(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "no/such/dir/m.lsm",
-        ],
-        1,
-        &["no/such/dir/m.lsm"],
-    );
-}
-
-#[test]
-fn one_mesh_is_too_few_to_fit() {
-    let s = Scene::new("one");
-    std::fs::create_dir_all(s.dir.join("single")).unwrap();
-    std::fs::copy(s.dir.join("meshes/m0.obj"), s.dir.join("single/a.obj")).unwrap();
-    s.refused(
-        &["fit", "single", "--components", "1", "-o", "x.lsm"],
-        1,
-        &["single: 1 mesh, a model needs at least 2"],
-    );
-}
-
-#[test]
-fn reproduce_sizes_too_small_are_refused_before_any_work() {
-    let s = Scene::new("sizes");
-    // No assets are needed to refuse these (the crafted folder is not read).
-    for (args, says) in [
-        (
-            &[
-                "reproduce",
-                "--bodies",
-                "8",
-                "--test-fraction",
-                "0.1",
-                "--out",
-                "old",
-                "--force",
-            ][..],
-            "give 7 for fitting and 1 held out",
-        ),
-        (
-            &[
-                "reproduce",
-                "--bodies",
-                "986",
-                "--test-fraction",
-                "0.001",
-                "--out",
-                "old",
-            ][..],
-            "give 985 for fitting and 1 held out",
-        ),
-        (
-            &["reproduce", "--bodies", "9", "--out", "old"][..],
-            "give 4 for fitting: a model of them has at most 3 components, fewer than Table 1's smallest count 5",
-        ),
-        (
-            &["reproduce", "--bodies", "1", "--out", "old"][..],
-            "the geodesic path runs between 2 held-out meshes",
-        ),
-        (
-            &[
-                "reproduce",
-                "--bodies",
-                "20",
-                "--test-fraction",
-                "0.9",
-                "--out",
-                "old",
-            ][..],
-            "give 2 for fitting and 18 held out",
-        ),
-    ] {
-        s.refused(args, 1, &[says]);
+    let big = report
+        .lines()
+        .find(|l| l.starts_with("| big |"))
+        .expect("the Figure 6 row");
+    assert!(big.contains("e301"), "{big}");
+    for word in report.split(|c: char| !c.is_ascii_alphanumeric()) {
+        assert!(word != "inf" && word != "NaN", "{word} in the report");
     }
-    // Assets that are not there, and a non-empty output without --force.
-    s.refused(
-        &["reproduce", "--data", "nowhere", "--bodies", "20"],
-        1,
-        &["no MakeHuman assets", "nowhere"],
-    );
-    s.refused(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "20",
-            "--out",
-            "old",
-        ],
-        1,
-        &["old: the output folder is not empty"],
-    );
-    // Crafted assets that are found but incomplete: refused, the old run kept.
-    s.refused(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "20",
-            "--out",
-            "old",
-            "--force",
-        ],
-        1,
-        &["assets"],
-    );
-    s.refused(
-        &[
-            "population",
-            "--data",
-            "assets",
-            "--n",
-            "2",
-            "-o",
-            "old",
-            "--force",
-        ],
-        1,
-        &["assets"],
-    );
 }
 
+/// A grid of `side x side` vertices and its warps written as `a.obj` and
+/// `b.obj` in `dir` (an interpolation between them takes a while).
+fn big_pair(dir: &Path, side: usize) {
+    let template = grid(side);
+    let ends = warps(&template, 2);
+    io::write_mesh(&dir.join("a.obj"), &ends[0]).unwrap();
+    io::write_mesh(&dir.join("b.obj"), &ends[1]).unwrap();
+}
+
+/// Starts `lie-bodies args` in `dir` and waits until a staging folder
+/// appears there.
+#[cfg(unix)]
+fn start_until_staging(dir: &Path, args: &[&str]) -> std::process::Child {
+    let child = Command::new(env!("CARGO_BIN_EXE_lie-bodies"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while staging(dir).is_empty() {
+        assert!(start.elapsed().as_secs() < 60, "no staging folder appeared");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    child
+}
+
+#[cfg(unix)]
 #[test]
-fn long_file_names_work() {
-    let s = Scene::new("long");
-    // 250 bytes: legal on every common file system (the limit is 255).
-    let file = format!("{}.obj", "x".repeat(246));
-    let ok = s.run(&["synthesize", "--model", "model.lsm", "-o", &file]);
-    assert_eq!(ok.code, 0, "{}", ok.stderr);
-    assert!(io::read_mesh(&s.dir.join(&file)).is_ok());
-    let folder = "y".repeat(250);
-    let ok = s.run(&[
+fn signals_remove_the_staging_and_a_killed_runs_leftovers_are_removed_next_time() {
+    use std::os::unix::process::ExitStatusExt;
+    let s = Scene::new("signals");
+    big_pair(&s.dir, 60);
+    let long = [
         "interpolate",
-        "meshes/m0.obj",
-        "meshes/m1.obj",
+        "a.obj",
+        "b.obj",
         "--steps",
-        "3",
+        "10000",
         "-o",
-        &folder,
-    ]);
+        "path",
+    ];
+    for (signal, name) in [(2, "INT"), (15, "TERM"), (1, "HUP")] {
+        let mut child = start_until_staging(&s.dir, &long);
+        let sent = Command::new("kill")
+            .args([&format!("-{name}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.signal(), Some(signal), "SIG{name}: {status:?}");
+        assert!(
+            staging(&s.dir).is_empty(),
+            "SIG{name} left {:?}",
+            staging(&s.dir)
+        );
+        assert!(!s.dir.join("path").exists());
+    }
+    // kill -9 leaves the staging folder; the next run removes it, and its
+    // output folder is not taken for a non-empty one.
+    let mut child = start_until_staging(&s.dir, &long);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(staging(&s.dir).len(), 1);
+    let ok = s.run(&["interpolate", M0, M1, "--steps", "2", "-o", "path"]);
     assert_eq!(ok.code, 0, "{}", ok.stderr);
-    assert_eq!(std::fs::read_dir(s.dir.join(&folder)).unwrap().count(), 3);
-    let model = format!("{}.lsm", "z".repeat(246));
-    let ok = s.run(&["fit", "meshes", "--components", "1", "-o", &model]);
-    assert_eq!(ok.code, 0, "{}", ok.stderr);
-    // One byte over the limit: refused, naming the file.
-    let too_long = format!("{}.obj", "w".repeat(252));
-    s.refused(
-        &["synthesize", "--model", "model.lsm", "-o", &too_long],
-        1,
-        &[&too_long[..40]],
+    assert!(staging(&s.dir).is_empty(), "{:?}", staging(&s.dir));
+    // A live run's staging is another run's to keep: a run beside it leaves
+    // it, and the live run still commits.
+    let mut live = start_until_staging(
+        &s.dir,
+        &[
+            "interpolate",
+            "a.obj",
+            "b.obj",
+            "--steps",
+            "40",
+            "-o",
+            "slow",
+        ],
     );
+    let ok = s.run(&["interpolate", M0, M1, "--steps", "2", "-o", "beside"]);
+    assert_eq!(ok.code, 0, "{}", ok.stderr);
+    assert!(
+        !staging(&s.dir).is_empty(),
+        "the live run's staging was removed"
+    );
+    assert!(live.wait().unwrap().success());
+    assert_eq!(std::fs::read_dir(s.dir.join("slow")).unwrap().count(), 40);
+    assert!(staging(&s.dir).is_empty());
 }
 
 #[test]
-fn population_limits_follow_from_memory_and_disk() {
-    let Some(data) = common::makehuman_dir() else {
-        return;
-    };
-    let s = Scene::new("population");
-    let data = data.to_str().unwrap();
-    s.refused(
-        &[
-            "population",
-            "--data",
-            data,
-            "--n",
-            "1000000000000",
-            "-o",
-            "pop",
-        ],
-        1,
-        &[
-            "1000000000000 bodies: the parameter table would need",
-            "of memory",
-        ],
-    );
-    s.refused(
-        &["population", "--data", data, "--n", "10000000", "-o", "pop"],
-        1,
-        &["10000000 bodies of about", "of disk space"],
-    );
-    let ok = s.run(&["population", "--data", data, "--n", "2", "-o", "pop"]);
-    assert_eq!(ok.code, 0, "{}", ok.stderr);
-    for file in [
-        "body0000.obj",
-        "body0001.obj",
-        "parameters.csv",
-        "targets.csv",
-        "unit.txt",
-        "template/base.obj",
-    ] {
-        assert!(s.dir.join("pop").join(file).is_file(), "{file}");
+fn two_runs_at_once_never_both_write_one_output() {
+    let s = Scene::new("twice");
+    big_pair(&s.dir, 40);
+    let template = io::read_mesh(&s.dir.join("a.obj")).unwrap();
+    std::fs::create_dir_all(s.dir.join("many")).unwrap();
+    for (k, mesh) in warps(&template, 12).iter().enumerate() {
+        io::write_mesh(&s.dir.join(format!("many/w{k:02}.obj")), mesh).unwrap();
     }
-    // The bodies written a few at a time are the bodies of the table.
-    let table = s.dir.join("pop/parameters.csv");
-    let again = s.run(&[
-        "population",
-        "--data",
-        data,
-        "--parameters",
-        table.to_str().unwrap(),
-        "-o",
-        "again",
-    ]);
-    assert_eq!(again.code, 0, "{}", again.stderr);
-    for file in ["body0001.obj", "targets.csv"] {
+    for round in 0..3 {
+        let output = format!("m{round}.lsm");
+        let spawn = |components: &str| {
+            Command::new(env!("CARGO_BIN_EXE_lie-bodies"))
+                .args(["fit", "many", "--components", components, "-o", &output])
+                .current_dir(&s.dir)
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        };
+        let (a, b) = (spawn("2"), spawn("3"));
+        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+        let succeeded = [&a, &b].iter().filter(|o| o.status.success()).count();
         assert_eq!(
-            std::fs::read(s.dir.join("pop").join(file)).unwrap(),
-            std::fs::read(s.dir.join("again").join(file)).unwrap(),
-            "{file}"
+            succeeded,
+            1,
+            "round {round}: {} and {}",
+            String::from_utf8_lossy(&a.stderr),
+            String::from_utf8_lossy(&b.stderr)
+        );
+        let refused = if a.status.success() { &b } else { &a };
+        let message = String::from_utf8_lossy(&refused.stderr);
+        assert!(
+            message.contains("appeared while this run worked")
+                || message.contains("exists; pass --force"),
+            "{message}"
         );
     }
-    s.refused(
-        &[
-            "population",
-            "--data",
-            data,
-            "--parameters",
-            "pop/parameters.csv",
-            "-o",
-            "pop",
-            "--force",
-        ],
-        1,
-        &["the output pop would overwrite the input pop/parameters.csv"],
-    );
-    s.refused(
-        &["population", "--data", data, "--n", "2", "-o", "pop"],
-        1,
-        &["pop: the output folder is not empty"],
-    );
-    let _ = s.path("pop");
+    assert!(staging(&s.dir).is_empty());
 }
 
+#[cfg(target_os = "linux")]
 #[test]
-fn experiment_options_and_sizes_are_checked_before_any_work() {
-    let s = Scene::new("experiment");
-    let usage: &[(&[&str], &str)] = &[
-        (
-            &["experiment", "meshes", "--components", "0"],
-            "expected a whole number >= 1, found '0'",
-        ),
-        (
-            &["experiment", "meshes", "--components", "1,,2"],
-            "found ''",
-        ),
-        (
-            &["experiment", "meshes", "--components", "-1"],
-            "found '-1'",
-        ),
-        (
-            &["experiment", "meshes", "--methods", "lie,,regularized"],
-            "unknown encoding ``",
-        ),
-        (
-            &["experiment", "meshes", "--unit", "furlong"],
-            "unknown unit `furlong`",
-        ),
-        (
-            &["experiment", "meshes", "--test-fraction", "-0.5"],
-            "found '-0.5'",
-        ),
-        (
-            &["experiment", "meshes", "--table-bodies", "-1"],
-            "found '-1'",
-        ),
-    ];
-    for (args, says) in usage {
-        s.refused(args, 2, &[says]);
-    }
-    s.refused(
-        &["experiment", "meshes", "--out", "meshes", "--force"],
-        1,
-        &["the output meshes would overwrite the input meshes"],
+fn an_address_space_limit_is_refused_before_any_work() {
+    let s = Scene::new("limits");
+    let before = files(&s.dir);
+    // 200 MB of address space: less than the worker threads' arenas leave.
+    let limited = s.run_with(
+        &["experiment", "scans", "--components", "1,2", "--out", "new"],
+        &["ulimit -v 200000"],
     );
-    s.refused(
-        &["experiment", "meshes", "--out", "old", "--force"],
-        1,
-        &["meshes: invalid option: 4 meshes with test fraction 0.5 give 2 for fitting and 2 held out"],
+    assert_eq!(limited.code, 1, "{}", limited.stderr);
+    assert!(
+        limited.stderr.contains("would need")
+            && limited
+                .stderr
+                .contains("under the address-space limit (ulimit -v)"),
+        "{}",
+        limited.stderr
     );
-    for empty in [
-        &["experiment", "meshes", "--out", ""][..],
-        &["interpolate", "meshes/m0.obj", "meshes/m1.obj", "-o", ""][..],
-        &["synthesize", "--model", "model.lsm", "-o", ""][..],
-        &["fit", "meshes", "--components", "1", "-o", ""][..],
-    ] {
-        s.refused(empty, 2, &["a value is required"]);
-    }
-    s.refused(&["experiment", "missing", "--out", "new"], 1, &["missing"]);
-    s.refused(
-        &[
-            "experiment",
-            "meshes",
-            "--targets",
-            "garbage.obj",
-            "--out",
-            "new",
-        ],
-        1,
-        &["garbage.obj"],
+    let limited = s.run_with(
+        &["fit", "scans", "--components", "2", "-o", "x.lsm"],
+        &["ulimit -v 200000"],
     );
+    assert_eq!(limited.code, 1, "{}", limited.stderr);
+    assert!(
+        limited.stderr.contains("under the address-space limit"),
+        "{}",
+        limited.stderr
+    );
+    assert_eq!(files(&s.dir), before);
 }

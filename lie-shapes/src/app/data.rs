@@ -41,6 +41,15 @@ pub fn makehuman_assets(explicit: Option<&Path>) -> Result<PathBuf, String> {
             )
             .collect(),
     };
+    // A candidate whose base mesh is there but cannot be looked at (a
+    // dangling link, say) is an error, not a reason to try the next one.
+    for dir in &candidates {
+        for path in [dir.join("base.obj"), dir.join("3dobjs/base.obj")] {
+            if let (Ok(_), Err(e)) = (std::fs::symlink_metadata(&path), std::fs::metadata(&path)) {
+                return Err(format!("{}: {e}", path.display()));
+            }
+        }
+    }
     candidates
         .iter()
         .find(|dir| is_asset_folder(dir))

@@ -24,6 +24,7 @@ mod posed_report;
 mod regression;
 mod render;
 pub mod reproduce;
+mod sizes;
 
 pub use canvas::{Canvas, Colour};
 pub use measure::{Landmarks, MEASUREMENT_NAMES, Measurements};

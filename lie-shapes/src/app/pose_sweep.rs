@@ -22,6 +22,10 @@ pub fn pose_spread_sweep(
     spreads: &[f64],
 ) -> Result<(Vec<(f64, ExperimentSummary)>, PathBuf), ReproduceError> {
     let out = options.experiment.out.clone();
+    // Every run's disk, and one run's memory, before the first starts.
+    let mut first = options.clone();
+    first.pose_spread = Some(spreads.first().copied().unwrap_or(0.5));
+    super::reproduce::check_sizes(&first, spreads)?;
     let mut runs = Vec::with_capacity(spreads.len());
     for &spread in spreads {
         let mut run = options.clone();

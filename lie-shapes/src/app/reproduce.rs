@@ -74,13 +74,13 @@ pub type ReproduceSummary = ExperimentSummary;
 pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, ReproduceError> {
     experiment::check_options(&options.experiment, options.bodies)?;
     let out = &options.experiment.out;
+    check_sizes(options, &[1.0])?;
     std::fs::create_dir_all(out).map_err(|source| crate::MeshError::Io {
         path: out.clone(),
         source,
     })?;
     let mut clock = Stopwatch::new();
     let assets = Assets::load(&options.data)?;
-    check_memory(&assets, options)?;
     let parameters = sample_parameters(options.bodies, options.seed, &assets.measure_names());
     write_parameters(&out.join("population.csv"), &parameters)?;
     let (bodies, posed, rig_poses) = match options.pose_spread {
@@ -125,6 +125,8 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         meshes: bodies,
         targets: Some(targets),
         unit: LengthUnit::Decimetre,
+        template_name: format!("the base mesh of {}", options.data.display()),
+        files: Vec::new(),
         source: format!(
             "a MakeHuman population from `{}` ({}), seed {} (parameters: `population.csv`){posed}",
             options.data.display(),
@@ -142,22 +144,50 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     Ok(summary)
 }
 
-/// Refuses a population that cannot fit in memory: every body is held, and
-/// one method's encoded training bodies (at least nine numbers a triangle).
-fn check_memory(assets: &Assets, options: &ReproduceOptions) -> Result<(), ReproduceError> {
-    let base = assets.base();
-    let body = base.vertex_count() * std::mem::size_of::<nalgebra::Vector3<f64>>()
-        + std::mem::size_of::<BodyParameters>();
-    let encoded = base.triangle_count() * 9 * std::mem::size_of::<f64>();
-    let need = super::limits::times(options.bodies, body + encoded);
-    super::limits::fits_in_memory(
+/// Refuses a run (of the pose spreads `spreads`: one, or a sweep's) that
+/// cannot fit in memory or on the output's disk, from the asset folder's
+/// files alone (before anything is loaded): see [`super::sizes`].
+///
+/// # Errors
+/// [`ExperimentError::Option`] saying what would need how much, and how
+/// much there is.
+pub(crate) fn check_sizes(
+    options: &ReproduceOptions,
+    spreads: &[f64],
+) -> Result<(), ReproduceError> {
+    let refuse = |m: String| ReproduceError::Experiment(ExperimentError::Option(m));
+    let experiment = &options.experiment;
+    let (train, _) = experiment::split(options.bodies, experiment.test_fraction);
+    let components = experiment
+        .components
+        .iter()
+        .copied()
+        .max()
+        .unwrap_or(1)
+        .max(experiment.regression_components)
+        .min(train.saturating_sub(1));
+    let posed = options.pose_spread.is_some();
+    let measures =
+        std::fs::read_dir(options.data.join("targets/measure")).map_or(0, Iterator::count);
+    let disk = super::sizes::reproduce_disk(options.bodies, measures, posed, spreads.len());
+    super::limits::fits_on_disk(
         &format!(
-            "--bodies {}: the bodies and their encodings",
+            "--bodies {}: the report, meshes, images and tables",
             options.bodies
         ),
-        need,
+        Some(disk),
+        &experiment.out,
     )
-    .map_err(|m| ReproduceError::Experiment(ExperimentError::Option(m)))
+    .map_err(refuse)?;
+    let memory = super::sizes::reproduce_memory(&options.data, options.bodies, components, posed);
+    super::limits::fits_in_memory(
+        &format!(
+            "--bodies {}: the bodies, their encodings and the models",
+            options.bodies
+        ),
+        Some(memory),
+    )
+    .map_err(refuse)
 }
 
 /// Figure 6's targets of MakeHuman bodies: the landmark measurements (mm) and

@@ -3,6 +3,7 @@
 
 mod obj;
 mod ply;
+pub(crate) mod temporary;
 
 pub use obj::{ObjOptions, obj_text, parse_obj, read_obj, read_obj_with, write_obj};
 pub use ply::{PlyFormat, parse_ply, ply_bytes, read_ply, write_ply};
@@ -59,9 +60,30 @@ pub fn read_mesh(path: &Path) -> Result<Mesh, MeshError> {
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), MeshError> {
+    write_atomically(path, &mesh_bytes(path, mesh)?)
+}
+
+/// The bytes [`write_mesh`] writes for `path`: OBJ text, or binary
+/// little-endian PLY, by the extension.
+///
+/// # Errors
+/// [`MeshError::Parse`] for another extension.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{io, Mesh};
+/// use nalgebra::Vector3;
+/// let mesh = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// let bytes = io::mesh_bytes("a.ply".as_ref(), &mesh)?;
+/// assert_eq!(io::parse_ply(&bytes, "a.ply".as_ref())?, mesh);
+/// assert!(io::mesh_bytes("a.stl".as_ref(), &mesh).is_err());
+/// # Ok::<(), lie_shapes::MeshError>(())
+/// ```
+pub fn mesh_bytes(path: &Path, mesh: &Mesh) -> Result<Vec<u8>, MeshError> {
     match extension(path).as_deref() {
-        Some("obj") => write_obj(path, mesh),
-        Some("ply") => write_ply(path, mesh, PlyFormat::BinaryLittleEndian),
+        Some("obj") => Ok(obj_text(mesh).into_bytes()),
+        Some("ply") => Ok(ply_bytes(mesh, PlyFormat::BinaryLittleEndian)),
         _ => Err(MeshError::parse(
             path,
             crate::error::Location::File,
@@ -99,16 +121,33 @@ pub struct RegisteredMeshes {
 /// checks that all share the first one's topology.
 ///
 /// # Errors
-/// [`MeshError::Io`] when the directory or a file cannot be read,
+/// [`MeshError::Io`] when the directory or a file cannot be read (a
+/// `.obj`/`.ply` entry that is a dangling link, say),
 /// [`MeshError::EmptyDirectory`] when it holds no mesh file, a parse error
 /// naming the file, or [`MeshError::TopologyMismatch`] naming the file that
 /// differs and how.
 pub fn read_registered(directory: &Path) -> Result<RegisteredMeshes, MeshError> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(directory)
-        .map_err(|e| MeshError::io(directory, e))?
-        .filter_map(|entry| entry.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && matches!(extension(p).as_deref(), Some("obj" | "ply")))
-        .collect();
+    let mut paths = Vec::new();
+    for entry in std::fs::read_dir(directory).map_err(|e| MeshError::io(directory, e))? {
+        let path = entry.map_err(|e| MeshError::io(directory, e))?.path();
+        if !matches!(extension(&path).as_deref(), Some("obj" | "ply")) {
+            continue;
+        }
+        // A mesh file that cannot be looked at (a dangling link, say) is an
+        // error, not a mesh fewer; a folder named `x.obj` is no mesh file.
+        let meta = std::fs::metadata(&path).map_err(|e| {
+            let dangling = e.kind() == std::io::ErrorKind::NotFound;
+            let e = if dangling {
+                std::io::Error::new(e.kind(), "a symbolic link to nothing")
+            } else {
+                e
+            };
+            MeshError::io(&path, e)
+        })?;
+        if !meta.is_dir() {
+            paths.push(path);
+        }
+    }
     paths.sort();
     let Some(first) = paths.first() else {
         return Err(MeshError::EmptyDirectory {
@@ -141,30 +180,93 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
     std::fs::read(path).map_err(|e| MeshError::io(path, e))
 }
 
+/// The longest text [`push_number`] writes for a finite `f64`
+/// (`-2.2250738585072014e-308`).
+pub const MAX_NUMBER_TEXT: usize = 24;
+
+/// Appends `x` in the shorter of its plain and exponent forms, both of which
+/// read back to the same bits (the plain form alone spells out every digit of
+/// `1e-300`).
+pub(crate) fn push_number(out: &mut String, x: f64) {
+    use std::fmt::Write as _;
+    let start = out.len();
+    let _ = write!(out, "{x}");
+    if out.len() - start > 17 {
+        let exponent = format!("{x:e}");
+        if exponent.len() < out.len() - start {
+            out.truncate(start);
+            out.push_str(&exponent);
+        }
+    }
+}
+
+/// `x` as [`push_number`] writes it: for messages, where `1e300` must not
+/// print 301 digits.
+///
+/// # Example
+///
+/// ```
+/// assert_eq!(lie_shapes::io::number_text(1e300), "1e300");
+/// assert_eq!(lie_shapes::io::number_text(0.25), "0.25");
+/// ```
+pub fn number_text(x: f64) -> String {
+    let mut text = String::new();
+    push_number(&mut text, x);
+    text
+}
+
+/// An upper bound of the bytes of [`obj_text`] of a mesh with `vertices`
+/// vertices and `triangles` triangles: `v` lines of three numbers of at most
+/// [`MAX_NUMBER_TEXT`] bytes, `f` lines of three indices of the digits of
+/// `vertices`.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{io, Mesh};
+/// use nalgebra::Vector3;
+/// let tiny = Vector3::repeat(-2.2250738585072014e-308);
+/// let mesh = Mesh::new(vec![tiny, Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// assert!(io::obj_text(&mesh).len() as u128 <= io::obj_size_bound(3, 1));
+/// # Ok::<(), lie_shapes::MeshError>(())
+/// ```
+pub fn obj_size_bound(vertices: usize, triangles: usize) -> u128 {
+    let digits = vertices.max(1).to_string().len();
+    let vertex_line = 2 + 3 * MAX_NUMBER_TEXT + 2 + 1;
+    let face_line = 2 + 3 * digits + 2 + 1;
+    (vertices as u128) * (vertex_line as u128) + (triangles as u128) * (face_line as u128)
+}
+
+/// `text` without a leading UTF-8 byte-order mark (which some editors write
+/// at the start of text files, and which is no part of the content).
+///
+/// # Example
+///
+/// ```
+/// assert_eq!(lie_shapes::io::strip_byte_order_mark("\u{feff}v 1 2 3"), "v 1 2 3");
+/// assert_eq!(lie_shapes::io::strip_byte_order_mark("v 1 2 3"), "v 1 2 3");
+/// ```
+pub fn strip_byte_order_mark(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
 /// Writes `bytes` to a temporary file beside `path`, then renames it over
 /// `path`, so that no half-written file is ever left under the final name.
 ///
 /// The temporary name is short (`.lie-PID-N.tmp`, whatever the target's
-/// length), so that any legal file name can be written; every error names
-/// `path`, the file the caller asked for, not the temporary one.
+/// length), so that any legal file name can be written, and the file is
+/// locked while it is written, so that the `lie-bodies` program can tell a
+/// dead writer's leftover from a live one's; every error names `path`, the
+/// file the caller asked for, not the temporary one.
 pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), MeshError> {
-    let temporary = temporary_beside(path, "tmp");
-    let written =
-        std::fs::write(&temporary, bytes).and_then(|()| std::fs::rename(&temporary, path));
+    use std::io::Write as _;
+    let (temporary, mut file) =
+        temporary::create_locked_file(path).map_err(|e| MeshError::io(path, e))?;
+    let written = file
+        .write_all(bytes)
+        .and_then(|()| std::fs::rename(&temporary, path));
     written.map_err(|e| {
         let _ = std::fs::remove_file(&temporary);
         MeshError::io(path, e)
     })
-}
-
-/// A fresh, short name in `path`'s folder: `.lie-PID-N.SUFFIX`, `N` counting
-/// the names this process has asked for (so concurrent writers never share one).
-pub(crate) fn temporary_beside(path: &Path, suffix: &str) -> PathBuf {
-    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let name = format!(".lie-{}-{n}.{suffix}", std::process::id());
-    match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent.join(name),
-        _ => PathBuf::from(name),
-    }
 }

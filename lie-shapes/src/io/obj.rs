@@ -89,6 +89,7 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<Mesh
             "the file is not UTF-8 text",
         )
     })?;
+    let text = super::strip_byte_order_mark(text);
     let mut vertices: Vec<Vector3<f64>> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut in_group = options.group.is_none();
@@ -231,7 +232,8 @@ fn compact(vertices: &mut Vec<Vector3<f64>>, triangles: &mut [[u32; 3]]) {
     *vertices = kept;
 }
 
-/// The mesh as OBJ text (coordinates printed to round-trip exactly).
+/// The mesh as OBJ text (coordinates printed to round-trip exactly, in the
+/// shorter of the plain and the exponent form: at most 24 bytes each).
 ///
 /// # Example
 ///
@@ -246,7 +248,12 @@ pub fn obj_text(mesh: &Mesh) -> String {
     use std::fmt::Write;
     let mut out = String::with_capacity(mesh.vertex_count() * 40 + mesh.triangle_count() * 24);
     for v in mesh.vertices() {
-        let _ = writeln!(out, "v {} {} {}", v[0], v[1], v[2]);
+        out.push('v');
+        for x in [v[0], v[1], v[2]] {
+            out.push(' ');
+            super::push_number(&mut out, x);
+        }
+        out.push('\n');
     }
     for [a, b, c] in mesh.triangles() {
         let _ = writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1);

@@ -139,6 +139,11 @@ pub fn parse_ply(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
     let mut vertices: Vec<Vector3<f64>> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut saw_faces = false;
+    // Faces are triangulated once every vertex is read: a file may give its
+    // face element before its vertex element. Their indices, flat, and per
+    // face where its list starts, its length and its place in the file.
+    let mut face_indices: Vec<f64> = Vec::new();
+    let mut faces: Vec<(usize, usize, Location)> = Vec::new();
     for element in &elements {
         let position_of = |wanted: &str| {
             element
@@ -191,13 +196,16 @@ pub fn parse_ply(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
                                 format!("a list of {n} items runs past the end of the file"),
                             ));
                         }
-                        let mut indices = Vec::with_capacity(n);
+                        let keep = is_face && Some(k) == face_list;
+                        let start = face_indices.len();
                         for _ in 0..n {
                             let value = reader.scalar(*item)?;
-                            indices.push(value);
+                            if keep {
+                                face_indices.push(value);
+                            }
                         }
-                        if is_face && Some(k) == face_list {
-                            triangles.extend(fan(&indices, vertices.len(), path, location)?);
+                        if keep {
+                            faces.push((start, n, location));
                         }
                     }
                 }
@@ -213,6 +221,10 @@ pub fn parse_ply(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
                 vertices.push(Vector3::from(position));
             }
         }
+    }
+    for (start, n, location) in faces {
+        let indices = &face_indices[start..start + n];
+        triangles.extend(fan(indices, vertices.len(), path, location)?);
     }
     if !saw_faces || triangles.is_empty() {
         return Err(MeshError::parse(
@@ -285,7 +297,8 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
         offset += end + 1;
         let tokens: Vec<&str> = line.split_whitespace().collect();
         if line_number == 1 {
-            if line != "ply" {
+            // A byte-order mark before the magic is no part of it.
+            if super::strip_byte_order_mark(line) != "ply" {
                 return Err(MeshError::parse(
                     path,
                     at,
@@ -547,7 +560,17 @@ pub fn ply_bytes(mesh: &Mesh, format: PlyFormat) -> Vec<u8> {
     let big = format == PlyFormat::BinaryBigEndian;
     for v in mesh.vertices() {
         match format {
-            PlyFormat::Ascii => out.extend(format!("{} {} {}\n", v[0], v[1], v[2]).bytes()),
+            PlyFormat::Ascii => {
+                let mut line = String::new();
+                for (k, x) in [v[0], v[1], v[2]].into_iter().enumerate() {
+                    if k > 0 {
+                        line.push(' ');
+                    }
+                    super::push_number(&mut line, x);
+                }
+                line.push('\n');
+                out.extend(line.bytes());
+            }
             _ => v.iter().for_each(|c| {
                 out.extend(if big {
                     c.to_be_bytes()

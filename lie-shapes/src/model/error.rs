@@ -3,6 +3,7 @@
 use crate::{DeformationError, MeshError, ReconstructionError};
 use lie_groups::{GT, Power, Rn};
 use lie_stats::StatsError;
+use std::path::PathBuf;
 use thiserror::Error;
 
 /// What went wrong fitting or using a shape model.
@@ -52,9 +53,143 @@ pub enum ModelError {
         /// What was given.
         found: &'static str,
     },
-    /// A saved model is unreadable.
+    /// A metric's diagonal weights do not divide the tangent dimension (they
+    /// repeat to fill it, so their count must divide it).
+    #[error(
+        "{weights} metric weights do not divide the tangent dimension {dimension} (expected a divisor of it, such as the 6 coordinates of a G_T factor or the 9 of a matrix)"
+    )]
+    MetricWeights {
+        /// The weights given.
+        weights: usize,
+        /// The tangent dimension.
+        dimension: usize,
+    },
+    /// A saved model cannot be read: which file, and what is wrong in it.
+    #[error("{}{problem}", path.as_ref().map_or_else(String::new, |p| format!("{}: ", p.display())))]
+    File {
+        /// The file (`None` for bytes given directly).
+        path: Option<PathBuf>,
+        /// What is wrong.
+        #[source]
+        problem: ModelFileError,
+    },
+}
+
+/// What is wrong with the bytes of a saved model (see [`crate::ShapeModel::from_bytes`]):
+/// each field is checked against the bytes present and against the others.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ModelFileError {
+    /// The bytes do not start with the format's magic.
+    #[error("not a lie-shapes model file (no LIESHAPE header)")]
+    NotAModel,
+    /// A version this program does not read.
+    #[error("model file version {found}; this program reads versions 1 and 2")]
+    Version {
+        /// The file's version.
+        found: u32,
+    },
+    /// The checksum does not match the bytes.
+    #[error("model file corrupted (checksum mismatch) or truncated")]
+    Checksum,
+    /// A field runs past the end.
+    #[error("model file truncated: {needed} bytes needed at byte {at}, {present} present")]
+    Truncated {
+        /// The bytes the field needs.
+        needed: usize,
+        /// Where it starts.
+        at: usize,
+        /// The bytes present (without the checksum).
+        present: usize,
+    },
+    /// A count too large for this machine (or its products).
+    #[error("the {what} {value} is too large for this machine")]
+    TooLarge {
+        /// Which count.
+        what: &'static str,
+        /// Its value.
+        value: u64,
+    },
+    /// An encoding byte other than 0 to 3.
+    #[error("unknown encoding {0} (expected 0 to 3)")]
+    UnknownEncoding(u8),
+    /// A metric byte other than 0 to 2.
+    #[error("unknown metric {0} (expected 0 to 2)")]
+    UnknownMetric(u8),
+    /// A NaN or infinite number.
+    #[error("the {what} holds a non-finite number (at byte {at})")]
+    NonFinite {
+        /// Which field.
+        what: &'static str,
+        /// Where.
+        at: usize,
+    },
+    /// Bad metric weights (none, negative, zero).
+    #[error("metric weights: {0}")]
+    MetricWeights(#[source] lie_groups::LieError),
+    /// The template's vertices and triangles do not make a mesh.
+    #[error("the template: {0}")]
+    Template(#[source] MeshError),
+    /// The template cannot carry deformations or be reconstructed from.
+    #[error("the template: {0}")]
+    DegenerateTemplate(String),
+    /// The tangent dimension does not match the triangles and the encoding.
+    #[error(
+        "tangent dimension {found} does not match {triangles} triangles (expected {expected} for this encoding)"
+    )]
+    TangentDimension {
+        /// The file's dimension.
+        found: usize,
+        /// The dimension the triangles give.
+        expected: usize,
+        /// The template's triangles.
+        triangles: usize,
+    },
+    /// The metric's weights do not fit the tangent dimension.
+    #[error("{weights} metric weights do not divide the tangent dimension {dimension}")]
+    WeightCount {
+        /// The weights.
+        weights: usize,
+        /// The dimension.
+        dimension: usize,
+    },
+    /// More components than the tangent space has dimensions.
+    #[error("{components} components in a tangent space of dimension {dimension}")]
+    TooManyComponents {
+        /// The file's component count.
+        components: usize,
+        /// The tangent dimension.
+        dimension: usize,
+    },
+    /// A variance that is negative, increasing along the components, or more
+    /// than the total.
     #[error("{0}")]
-    File(String),
+    Variances(String),
+    /// A triangle's mean deformation is not an element of G_T.
+    #[error("the mean of triangle {triangle}: {source}")]
+    Mean {
+        /// The triangle.
+        triangle: usize,
+        /// What is wrong.
+        #[source]
+        source: lie_groups::LieError,
+    },
+    /// Bytes after the last field.
+    #[error("{0} unexpected bytes at the end")]
+    Trailing(usize),
+    /// The statistics refused the parts.
+    #[error("the statistics: {0}")]
+    Statistics(String),
+}
+
+impl ModelError {
+    /// A [`ModelError::File`] without a file (bytes given directly).
+    pub(crate) fn in_bytes(problem: ModelFileError) -> Self {
+        ModelError::File {
+            path: None,
+            problem,
+        }
+    }
 }
 
 impl ModelError {
@@ -66,7 +201,7 @@ impl ModelError {
     /// use lie_shapes::ModelError;
     /// let e = ModelError::LieStatistics(lie_stats::StatsError::Empty);
     /// assert!(e.is_statistics());
-    /// assert!(!ModelError::File("x".into()).is_statistics());
+    /// assert!(!ModelError::MetricWeights { weights: 5, dimension: 48 }.is_statistics());
     /// ```
     pub fn is_statistics(&self) -> bool {
         matches!(

@@ -16,9 +16,11 @@
 //!
 //! Every size is checked against the bytes present before anything is
 //! allocated, and the checksum before anything is parsed, so a truncated or
-//! corrupted file is a typed error.
+//! corrupted file is a typed error. Behind the checksum every field is
+//! checked against the others ([`ModelFileError`] lists how), so that no
+//! later call can panic or go wrong on a model the reader accepted.
 
-use super::{Encoding, MeshEncoder, ModelError, ModelStatistics};
+use super::{Encoding, MeshEncoder, ModelError, ModelFileError, ModelStatistics};
 use crate::{Mesh, ShapeModel};
 use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, Rn, SO3};
 use lie_stats::Pga;
@@ -55,46 +57,168 @@ struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8], ModelError> {
+    fn take(&mut self, n: usize) -> Result<&[u8], ModelFileError> {
         let end = self
             .at
             .checked_add(n)
             .filter(|&e| e <= self.bytes.len())
-            .ok_or_else(|| {
-                ModelError::File(format!(
-                    "model file truncated: {n} bytes needed at byte {}, {} present",
-                    self.at,
-                    self.bytes.len()
-                ))
+            .ok_or(ModelFileError::Truncated {
+                needed: n,
+                at: self.at,
+                present: self.bytes.len(),
             })?;
         let slice = &self.bytes[self.at..end];
         self.at = end;
         Ok(slice)
     }
-    fn u64(&mut self) -> Result<usize, ModelError> {
-        let v = u64::from_le_bytes(self.take(8)?.try_into().unwrap_or([0; 8]));
-        usize::try_from(v)
-            .map_err(|_| ModelError::File(format!("size {v} does not fit this machine")))
+    fn byte(&mut self) -> Result<u8, ModelFileError> {
+        Ok(self.take(1)?[0])
     }
-    /// `count` f64 values, after checking that they are present.
-    fn f64s(&mut self, count: usize) -> Result<Vec<f64>, ModelError> {
-        let bytes = self.take(
-            count
-                .checked_mul(8)
-                .ok_or_else(|| ModelError::File("size overflow".into()))?,
-        )?;
+    fn u64(&mut self, what: &'static str) -> Result<usize, ModelFileError> {
+        let v = u64::from_le_bytes(self.take(8)?.try_into().unwrap_or([0; 8]));
+        usize::try_from(v).map_err(|_| ModelFileError::TooLarge { what, value: v })
+    }
+    /// `count` f64 values of the field `what`, after checking that they are
+    /// present; a non-finite one is an error naming the field.
+    fn f64s(&mut self, count: usize, what: &'static str) -> Result<Vec<f64>, ModelFileError> {
+        let start = self.at;
+        let bytes = self.take(count.checked_mul(8).ok_or(ModelFileError::TooLarge {
+            what,
+            value: count as u64,
+        })?)?;
         let values: Vec<f64> = bytes
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
             .collect();
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::File(format!(
-                "a non-finite number near byte {}",
-                self.at
-            )));
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(ModelFileError::NonFinite {
+                what,
+                at: start + 8 * i,
+            });
         }
         Ok(values)
     }
+}
+
+/// `a * b` of two counts of the file, refused when it overflows.
+fn product(a: usize, b: usize, what: &'static str) -> Result<usize, ModelFileError> {
+    a.checked_mul(b).ok_or(ModelFileError::TooLarge {
+        what,
+        value: a as u64,
+    })
+}
+
+/// The relative slack by which the eigenvalues' sum may exceed the total
+/// variance. In exact arithmetic they are a part of one trace and never
+/// exceed it; the fits' rounding moves them by about `sqrt(d) eps` of the
+/// largest (`d` the tangent dimension): with f32 tangent storage (eps =
+/// 6e-8) and `d` = 240,804 (a MakeHuman body), about 3e-5. 1e-3 is 30 times
+/// that, and still catches an eigenvalue or total that is wrong.
+const VARIANCE_SLACK: f64 = 1e-3;
+
+/// Checks the variances against each other: finite (the reader refused the
+/// others), non-negative, non-increasing along the components, and their sum
+/// no more than the total (see [`VARIANCE_SLACK`]).
+fn check_variances(eigenvalues: &[f64], total: f64) -> Result<(), ModelFileError> {
+    let bad = |m: String| Err(ModelFileError::Variances(m));
+    if total < 0.0 {
+        return bad(format!("the total variance {total:e} is negative"));
+    }
+    for (i, &value) in eigenvalues.iter().enumerate() {
+        if value < 0.0 {
+            return bad(format!("eigenvalue {i} is {value:e}, negative"));
+        }
+        if i > 0 && value > eigenvalues[i - 1] {
+            return bad(format!(
+                "eigenvalue {i} ({value:e}) is larger than eigenvalue {} ({:e}): they must not increase",
+                i - 1,
+                eigenvalues[i - 1]
+            ));
+        }
+    }
+    let sum: f64 = eigenvalues.iter().sum();
+    if sum > total * (1.0 + VARIANCE_SLACK) {
+        return bad(format!(
+            "the eigenvalues sum to {sum:e}, more than the total variance {total:e}"
+        ));
+    }
+    Ok(())
+}
+
+/// The encoding of a file's encoding byte, and back.
+fn encoding_of(byte: u8) -> Result<Encoding, ModelFileError> {
+    match byte {
+        0 => Ok(Encoding::Lie),
+        1 => Ok(Encoding::SumnerPopovic),
+        2 => Ok(Encoding::LieMatrices),
+        3 => Ok(Encoding::Regularized),
+        other => Err(ModelFileError::UnknownEncoding(other)),
+    }
+}
+
+fn encoding_byte(encoding: Encoding) -> u8 {
+    match encoding {
+        Encoding::Lie => 0,
+        Encoding::SumnerPopovic => 1,
+        Encoding::LieMatrices => 2,
+        Encoding::Regularized => 3,
+    }
+}
+
+/// The metric fields of a version-2 file.
+fn read_metric(r: &mut Reader<'_>) -> Result<Metric<f64>, ModelFileError> {
+    match r.byte()? {
+        0 => Ok(Metric::frobenius()),
+        1 => Ok(Metric::coordinate()),
+        2 => {
+            let count = r.u64("metric weight count")?;
+            Metric::diagonal(r.f64s(count, "metric weights")?)
+                .map_err(ModelFileError::MetricWeights)
+        }
+        other => Err(ModelFileError::UnknownMetric(other)),
+    }
+}
+
+/// The template's fields, as a mesh.
+fn read_template(r: &mut Reader<'_>) -> Result<Mesh, ModelFileError> {
+    let (n, m) = (r.u64("vertex count")?, r.u64("triangle count")?);
+    // The byte counts first, so that an error names the count, not a product.
+    product(n, 24, "vertex count")?;
+    let coordinates = r.f64s(3 * n, "template vertices")?;
+    let index_bytes = r.take(product(m, 12, "triangle count")?)?;
+    let indices: Vec<u32> = index_bytes
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes(c.try_into().unwrap_or([0; 4])))
+        .collect();
+    Mesh::new(
+        coordinates
+            .chunks_exact(3)
+            .map(|c| Vector3::new(c[0], c[1], c[2]))
+            .collect(),
+        indices
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect(),
+    )
+    .map_err(ModelFileError::Template)
+}
+
+/// The Lie mean's fields: per triangle a rotation, `U`, `V` and `S`, each
+/// checked as an element of its group.
+fn read_lie_mean(r: &mut Reader<'_>, triangles: usize) -> Result<Power<GT>, ModelFileError> {
+    let mean = r.f64s(product(triangles, 12, "triangle count")?, "mean")?;
+    let factors = mean
+        .chunks_exact(12)
+        .enumerate()
+        .map(|(triangle, c)| {
+            let part = |source| ModelFileError::Mean { triangle, source };
+            let rotation = SO3::from_matrix(Matrix3::from_row_slice(&c[..9])).map_err(part)?;
+            let affine = GA::new(c[9], c[10]).map_err(part)?;
+            let scale = GS::new(c[11]).map_err(part)?;
+            Ok(GT::from_parts(rotation, affine, scale))
+        })
+        .collect::<Result<Vec<_>, ModelFileError>>()?;
+    Ok(Power::new(factors))
 }
 
 impl ShapeModel {
@@ -102,12 +226,7 @@ impl ShapeModel {
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut w = Writer(MAGIC.to_vec());
         w.0.extend(VERSION.to_le_bytes());
-        w.0.push(match self.encoding() {
-            Encoding::Lie => 0,
-            Encoding::SumnerPopovic => 1,
-            Encoding::LieMatrices => 2,
-            Encoding::Regularized => 3,
-        });
+        w.0.push(encoding_byte(self.encoding()));
         let metric = self.metric();
         match (metric.kind_name(), metric.diagonal_weights()) {
             (_, Some(weights)) => {
@@ -158,135 +277,58 @@ impl ShapeModel {
         w.0
     }
 
+    /// The size in bytes of the saved model of a template of `vertices`
+    /// vertices and `triangles` triangles with `components` components, in
+    /// `encoding` and `metric` (what [`ShapeModel::to_bytes`] gives), for
+    /// checking the disk before a fit.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
+    /// # let meshes = vec![template.clone(), template.with_vertices(template.vertices().iter().map(|v| 2.0 * v).collect())?];
+    /// use lie_shapes::{Encoding, ShapeModel};
+    /// let model = ShapeModel::fit(&template, &meshes, Encoding::Lie, lie_stats::ComponentCount::All)?;
+    /// let size = ShapeModel::saved_size(Encoding::Lie, model.metric(), 3, 1, model.component_count());
+    /// assert_eq!(size, model.to_bytes().len() as u128);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn saved_size(
+        encoding: Encoding,
+        metric: &Metric<f64>,
+        vertices: usize,
+        triangles: usize,
+        components: usize,
+    ) -> u128 {
+        let (n, m, k) = (vertices as u128, triangles as u128, components as u128);
+        let d = encoding.tangent_dimension(1) as u128 * m;
+        let metric_bytes = metric
+            .diagonal_weights()
+            .map_or(1, |w| 9 + 8 * w.len() as u128);
+        let mean = if encoding == Encoding::Lie {
+            96 * m
+        } else {
+            8 * d
+        };
+        (MAGIC.len() as u128 + 4 + 1 + metric_bytes + 16 + 24 * n + 12 * m + 16 + 8)
+            .saturating_add(8 * k)
+            .saturating_add(mean)
+            .saturating_add((8 * k).saturating_mul(d))
+            .saturating_add(8)
+    }
+
     /// Reads a model from bytes of the saved-model format.
     ///
     /// # Errors
-    /// [`ModelError::File`] saying what is wrong (not a model, another version,
-    /// truncated, corrupted, inconsistent), or the error of rebuilding the
-    /// template's solver.
+    /// [`ModelError::File`] (without a path) with the [`ModelFileError`]
+    /// saying what is wrong: not a model, another version, truncated,
+    /// corrupted, or a field inconsistent with the others (the template's
+    /// mesh, the tangent dimension against the triangles and the encoding,
+    /// the metric's weights against that dimension, the components against
+    /// it, the variances against each other, the mean's elements, the
+    /// template's ability to carry deformations and be reconstructed from).
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelError> {
-        let bad = |m: String| ModelError::File(m);
-        if bytes.len() < MAGIC.len() + 4 + 8 || &bytes[..8] != MAGIC {
-            return Err(bad(
-                "not a lie-shapes model file (no LIESHAPE header)".into()
-            ));
-        }
-        let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or([0; 4]));
-        if version != VERSION && version != VERSION_WITHOUT_METRIC {
-            return Err(bad(format!(
-                "model file version {version}; this program reads version {VERSION}"
-            )));
-        }
-        let (body, tail) = bytes.split_at(bytes.len() - 8);
-        if fnv1a(body) != u64::from_le_bytes(tail.try_into().unwrap_or([0; 8])) {
-            return Err(bad(
-                "model file corrupted (checksum mismatch) or truncated".into()
-            ));
-        }
-        let mut r = Reader {
-            bytes: body,
-            at: 12,
-        };
-        let encoding = match r.take(1)?[0] {
-            0 => Encoding::Lie,
-            1 => Encoding::SumnerPopovic,
-            2 => Encoding::LieMatrices,
-            3 => Encoding::Regularized,
-            other => return Err(bad(format!("unknown encoding {other}"))),
-        };
-        let metric = if version == VERSION_WITHOUT_METRIC {
-            Metric::frobenius()
-        } else {
-            match r.take(1)?[0] {
-                0 => Metric::frobenius(),
-                1 => Metric::coordinate(),
-                2 => {
-                    let count = r.u64()?;
-                    Metric::diagonal(r.f64s(count)?)
-                        .map_err(|e| bad(format!("metric weights: {e}")))?
-                }
-                other => return Err(bad(format!("unknown metric {other}"))),
-            }
-        };
-        let (n, m) = (r.u64()?, r.u64()?);
-        let coordinates = r.f64s(
-            n.checked_mul(3)
-                .ok_or_else(|| bad("size overflow".into()))?,
-        )?;
-        let index_bytes = r.take(
-            m.checked_mul(12)
-                .ok_or_else(|| bad("size overflow".into()))?,
-        )?;
-        let indices: Vec<u32> = index_bytes
-            .chunks_exact(4)
-            .map(|c| u32::from_le_bytes(c.try_into().unwrap_or([0; 4])))
-            .collect();
-        let template = Mesh::new(
-            coordinates
-                .chunks_exact(3)
-                .map(|c| Vector3::new(c[0], c[1], c[2]))
-                .collect(),
-            indices
-                .chunks_exact(3)
-                .map(|c| [c[0], c[1], c[2]])
-                .collect(),
-        )?;
-        let (d, k) = (r.u64()?, r.u64()?);
-        let expected_d = if encoding == Encoding::Lie {
-            6 * m
-        } else {
-            9 * m
-        };
-        if d != expected_d {
-            return Err(bad(format!(
-                "tangent dimension {d} does not match {m} triangles"
-            )));
-        }
-        let total = r.f64s(1)?[0];
-        let eigenvalues = r.f64s(k)?;
-        let statistics = if encoding == Encoding::Lie {
-            let mean = r.f64s(12 * m)?;
-            let factors = mean
-                .chunks_exact(12)
-                .map(|c| {
-                    let rotation = SO3::from_matrix(Matrix3::from_row_slice(&c[..9]))
-                        .map_err(|e| bad(format!("mean rotation: {e}")))?;
-                    let affine =
-                        GA::new(c[9], c[10]).map_err(|e| bad(format!("mean affine part: {e}")))?;
-                    let scale = GS::new(c[11]).map_err(|e| bad(format!("mean scale: {e}")))?;
-                    Ok(GT::from_parts(rotation, affine, scale))
-                })
-                .collect::<Result<Vec<_>, ModelError>>()?;
-            let components = (0..k)
-                .map(|_| r.f64s(d).map(DVector::from_vec))
-                .collect::<Result<Vec<_>, _>>()?;
-            ModelStatistics::Lie(Pga::from_parts(
-                Power::new(factors),
-                metric,
-                components,
-                eigenvalues,
-                total,
-            )?)
-        } else {
-            let mean = Rn::new(DVector::from_vec(r.f64s(d)?));
-            let components = (0..k)
-                .map(|_| r.f64s(d).map(DVector::from_vec))
-                .collect::<Result<Vec<_>, _>>()?;
-            ModelStatistics::Euclidean(Pga::from_parts(
-                mean,
-                metric,
-                components,
-                eigenvalues,
-                total,
-            )?)
-        };
-        if r.at != body.len() {
-            return Err(bad(format!(
-                "{} unexpected bytes at the end",
-                body.len() - r.at
-            )));
-        }
-        ShapeModel::from_parts(MeshEncoder::new(&template, encoding)?, statistics)
+        parse(bytes).map_err(ModelError::in_bytes)
     }
 
     /// Saves the model (through a temporary file, then a rename: no
@@ -301,12 +343,101 @@ impl ShapeModel {
     /// Loads a saved model.
     ///
     /// # Errors
-    /// As [`ShapeModel::from_bytes`], and the I/O error.
+    /// As [`ShapeModel::from_bytes`], with the file's path in the error, and
+    /// the I/O error.
     pub fn load(path: &Path) -> Result<Self, ModelError> {
         let bytes = crate::io::read_bytes(path)?;
         Self::from_bytes(&bytes).map_err(|e| match e {
-            ModelError::File(m) => ModelError::File(format!("{}: {m}", path.display())),
+            ModelError::File { problem, .. } => ModelError::File {
+                path: Some(path.to_path_buf()),
+                problem,
+            },
             other => other,
         })
     }
+}
+
+/// [`ShapeModel::from_bytes`]: every field read, checked against the bytes
+/// present and against the others.
+fn parse(bytes: &[u8]) -> Result<ShapeModel, ModelFileError> {
+    if bytes.len() < MAGIC.len() + 4 + 8 || &bytes[..8] != MAGIC {
+        return Err(ModelFileError::NotAModel);
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or([0; 4]));
+    if version != VERSION && version != VERSION_WITHOUT_METRIC {
+        return Err(ModelFileError::Version { found: version });
+    }
+    let (body, tail) = bytes.split_at(bytes.len() - 8);
+    if fnv1a(body) != u64::from_le_bytes(tail.try_into().unwrap_or([0; 8])) {
+        return Err(ModelFileError::Checksum);
+    }
+    let mut r = Reader {
+        bytes: body,
+        at: 12,
+    };
+    let encoding = encoding_of(r.byte()?)?;
+    let metric = if version == VERSION_WITHOUT_METRIC {
+        Metric::frobenius()
+    } else {
+        read_metric(&mut r)?
+    };
+    let template = read_template(&mut r)?;
+    let m = template.triangle_count();
+    let (d, k) = (r.u64("tangent dimension")?, r.u64("component count")?);
+    let expected = encoding.tangent_dimension(m);
+    if d != expected {
+        return Err(ModelFileError::TangentDimension {
+            found: d,
+            expected,
+            triangles: m,
+        });
+    }
+    if let Some(weights) = metric.diagonal_weights() {
+        if d % weights.len() != 0 {
+            return Err(ModelFileError::WeightCount {
+                weights: weights.len(),
+                dimension: d,
+            });
+        }
+    }
+    if k > d {
+        return Err(ModelFileError::TooManyComponents {
+            components: k,
+            dimension: d,
+        });
+    }
+    let total = r.f64s(1, "total variance")?[0];
+    let eigenvalues = r.f64s(k, "eigenvalues")?;
+    check_variances(&eigenvalues, total)?;
+    let statistics_error = |e: String| ModelFileError::Statistics(e);
+    let statistics = if encoding == Encoding::Lie {
+        let mean = read_lie_mean(&mut r, m)?;
+        let components = (0..k)
+            .map(|_| r.f64s(d, "components").map(DVector::from_vec))
+            .collect::<Result<Vec<_>, _>>()?;
+        ModelStatistics::Lie(
+            Pga::from_parts(mean, metric, components, eigenvalues, total)
+                .map_err(|e| statistics_error(e.to_string()))?,
+        )
+    } else {
+        let mean = Rn::new(DVector::from_vec(r.f64s(d, "mean")?));
+        let components = (0..k)
+            .map(|_| r.f64s(d, "components").map(DVector::from_vec))
+            .collect::<Result<Vec<_>, _>>()?;
+        ModelStatistics::Euclidean(
+            Pga::from_parts(mean, metric, components, eigenvalues, total)
+                .map_err(|e| statistics_error(e.to_string()))?,
+        )
+    };
+    if r.at != body.len() {
+        return Err(ModelFileError::Trailing(body.len() - r.at));
+    }
+    let degenerate = |e: ModelError| {
+        ModelFileError::DegenerateTemplate(match e {
+            ModelError::Template(source) => source.to_string(),
+            other => other.to_string(),
+        })
+    };
+    let encoder = MeshEncoder::new(&template, encoding).map_err(degenerate)?;
+    ShapeModel::from_parts(encoder, statistics).map_err(degenerate)
 }

@@ -12,7 +12,7 @@ pub(crate) use streamed::{Meshes, SampleSource};
 
 pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};
-pub use error::ModelError;
+pub use error::{ModelError, ModelFileError};
 pub use paths::{GeodesicPath, geodesic_distance, interpolate_meshes};
 
 use crate::parallel::{try_map_each, try_map_indices};
@@ -95,6 +95,23 @@ impl Encoding {
     /// ```
     pub fn from_key(key: &str) -> Option<Encoding> {
         Encoding::ALL.into_iter().find(|e| e.key() == key)
+    }
+
+    /// The tangent dimension of a mesh of `triangles` triangles in this
+    /// encoding: 6 a triangle in G_T, 9 (a matrix) in the Euclidean ones.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::Encoding;
+    /// assert_eq!(Encoding::Lie.tangent_dimension(10), 60);
+    /// assert_eq!(Encoding::Regularized.tangent_dimension(10), 90);
+    /// ```
+    pub fn tangent_dimension(self, triangles: usize) -> usize {
+        match self {
+            Encoding::Lie => 6 * triangles,
+            _ => 9 * triangles,
+        }
     }
 }
 
@@ -514,7 +531,22 @@ fn check_encoder(encoder: &MeshEncoder, options: &ModelOptions) -> Result<(), Mo
             found: encoder.encoding().name(),
         });
     }
-    Ok(())
+    let dimension = encoder
+        .encoding()
+        .tangent_dimension(encoder.template().triangle_count());
+    check_metric(&options.metric, dimension)
+}
+
+/// Refuses a diagonal metric whose weight count does not divide the tangent
+/// dimension (the statistics would panic on it).
+pub(crate) fn check_metric(metric: &Metric<f64>, dimension: usize) -> Result<(), ModelError> {
+    match metric.diagonal_weights() {
+        Some(w) if w.is_empty() || dimension % w.len() != 0 => Err(ModelError::MetricWeights {
+            weights: w.len(),
+            dimension,
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// The Karcher mean of a Lie model's samples, each triangle converging on

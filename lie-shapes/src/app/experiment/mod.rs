@@ -47,6 +47,11 @@ pub struct Population {
     pub unit: LengthUnit,
     /// Where the meshes come from, one line for the report.
     pub source: String,
+    /// The template's file (or what it is), for messages.
+    pub template_name: String,
+    /// Every file the population was read from (meshes, template, unit and
+    /// targets files), so that no output is written over one of them.
+    pub files: Vec<PathBuf>,
 }
 
 /// The file in a population folder that names its length unit (`metre`,
@@ -55,18 +60,95 @@ pub const UNIT_FILE: &str = "unit.txt";
 /// The subfolder of a population folder that holds its template mesh.
 pub const TEMPLATE_FOLDER: &str = "template";
 
+/// `Some(metadata)` of an optional input, `None` only when it is not there:
+/// any other failure to look at it is an error naming it.
+fn optional(path: &std::path::Path) -> Result<Option<std::fs::Metadata>, ExperimentError> {
+    match std::fs::metadata(path) {
+        Ok(meta) => Ok(Some(meta)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            // A dangling link is there, and broken.
+            match std::fs::symlink_metadata(path) {
+                Ok(_) => Err(ExperimentError::Read {
+                    path: path.to_path_buf(),
+                    source: std::io::Error::new(e.kind(), "a symbolic link to nothing"),
+                }),
+                Err(_) => Ok(None),
+            }
+        }
+        Err(source) => Err(ExperimentError::Read {
+            path: path.to_path_buf(),
+            source,
+        }),
+    }
+}
+
+/// The template named by a population folder's `template/` subfolder (the
+/// one mesh in it), if the folder has one.
+fn template_in_folder(dir: &std::path::Path) -> Result<Option<PathBuf>, ExperimentError> {
+    let folder = dir.join(TEMPLATE_FOLDER);
+    match optional(&folder)? {
+        None => Ok(None),
+        Some(meta) if !meta.is_dir() => Err(ExperimentError::Input(format!(
+            "{}: is not a folder (expected the folder holding the template mesh, or nothing)",
+            folder.display()
+        ))),
+        Some(_) => {
+            let inner = crate::io::read_registered(&folder)?;
+            if inner.paths.len() != 1 {
+                return Err(ExperimentError::Input(format!(
+                    "{}: {} meshes, the template folder needs exactly one",
+                    folder.display(),
+                    inner.paths.len()
+                )));
+            }
+            Ok(inner.paths.into_iter().next())
+        }
+    }
+}
+
+/// The unit named by a population folder's `unit.txt`, if it has one.
+fn unit_in_folder(dir: &std::path::Path) -> Result<Option<LengthUnit>, ExperimentError> {
+    let path = dir.join(UNIT_FILE);
+    if optional(&path)?.is_none() {
+        return Ok(None);
+    }
+    let read = |source| ExperimentError::Read {
+        path: path.clone(),
+        source,
+    };
+    let bytes = std::fs::read(&path).map_err(read)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        read(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        ))
+    })?;
+    let name = crate::io::strip_byte_order_mark(&text).trim();
+    LengthUnit::from_name(name).map(Some).ok_or_else(|| {
+        ExperimentError::Input(format!(
+            "{}: `{}` is not a unit (expected one of metre, decimetre, centimetre, millimetre)",
+            path.display(),
+            name.escape_debug()
+        ))
+    })
+}
+
 impl Population {
     /// The registered `.obj`/`.ply` meshes of a folder (sorted by file name).
     /// The template is `template` if given, else the one mesh in the folder's
     /// `template/` subfolder, else the first mesh; the targets come from
     /// `targets` (see [`read_targets`]); the unit is `unit` if given, else the
-    /// one named in the folder's `unit.txt`, else metres.
+    /// one named in the folder's `unit.txt`, else metres. Only an optional
+    /// input that is not there means the default: one that cannot be read
+    /// is an error naming it.
     ///
     /// # Errors
     /// The [`MeshError`] of a mesh that does not read or differs in topology
-    /// (naming its file), [`ExperimentError::Targets`] for a bad targets
-    /// table, [`ExperimentError::Option`] for an unknown unit name or a
-    /// `template/` folder without exactly one mesh.
+    /// (naming its file; the template too), [`ExperimentError::Template`] for
+    /// a template that cannot carry deformations, [`ExperimentError::Targets`]
+    /// for a bad targets table, [`ExperimentError::Read`] for a `unit.txt`
+    /// or `template` that cannot be read, [`ExperimentError::Input`] for an
+    /// unknown unit name or a `template/` folder without exactly one mesh.
     ///
     /// # Example
     ///
@@ -83,6 +165,8 @@ impl Population {
     /// let population = Population::from_directory(&dir, None, None, None)?;
     /// assert_eq!(population.names, ["a.obj", "b.ply"]);
     /// assert_eq!(population.unit, LengthUnit::Centimetre);
+    /// std::fs::write(dir.join("unit.txt"), [0xff, 0xfe])?; // not text: an error, not metres
+    /// assert!(Population::from_directory(&dir, None, None, None).is_err());
     /// std::fs::remove_dir_all(&dir)?;
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -101,54 +185,65 @@ impl Population {
                     .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
             })
             .collect();
-        let template_folder = dir.join(TEMPLATE_FOLDER);
+        let mut files = set.paths.clone();
         let template_path = match template {
             Some(path) => Some(path.to_path_buf()),
-            None if template_folder.is_dir() => {
-                let inner = crate::io::read_registered(&template_folder)?;
-                if inner.paths.len() != 1 {
-                    return Err(ExperimentError::Option(format!(
-                        "{}: {} meshes, the template folder needs exactly one",
-                        template_folder.display(),
-                        inner.paths.len()
-                    )));
+            None => template_in_folder(dir)?,
+        };
+        let template_mesh = match &template_path {
+            Some(path) => {
+                let mesh = crate::io::read_mesh(path)?;
+                for (other, path_of) in set.meshes.iter().zip(&set.paths) {
+                    if let Some(reason) = mesh.topology_difference(other) {
+                        return Err(MeshError::TopologyMismatch {
+                            path: path_of.clone(),
+                            template: path.clone(),
+                            reason,
+                        }
+                        .into());
+                    }
                 }
-                Some(inner.paths[0].clone())
+                files.push(path.clone());
+                mesh
+            }
+            None => set.meshes[0].clone(),
+        };
+        let template_name = template_path
+            .as_ref()
+            .map_or_else(|| set.paths[0].clone(), Clone::clone);
+        crate::DeformationTemplate::new(&template_mesh).map_err(|source| {
+            ExperimentError::Template {
+                template: template_name.display().to_string(),
+                source,
+            }
+        })?;
+        let unit = match unit {
+            Some(unit) => unit,
+            None => {
+                files.push(dir.join(UNIT_FILE));
+                unit_in_folder(dir)?.unwrap_or(LengthUnit::Metre)
+            }
+        };
+        let targets = match targets {
+            Some(path) => {
+                files.push(path.to_path_buf());
+                Some(read_targets(path, &names)?)
             }
             None => None,
         };
-        let template_mesh = match &template_path {
-            Some(path) => crate::io::read_mesh(path)?,
-            None => set.meshes[0].clone(),
-        };
-        let unit = match unit {
-            Some(unit) => unit,
-            None => match std::fs::read_to_string(dir.join(UNIT_FILE)) {
-                Ok(text) => LengthUnit::from_name(&text).ok_or_else(|| {
-                    ExperimentError::Option(format!(
-                        "{}: `{}` is not a unit (metre, decimetre, centimetre, millimetre)",
-                        dir.join(UNIT_FILE).display(),
-                        text.trim()
-                    ))
-                })?,
-                Err(_) => LengthUnit::Metre,
-            },
-        };
-        let targets = targets.map(|path| read_targets(path, &names)).transpose()?;
         Ok(Population {
             source: format!(
-                "the meshes of `{}` (template: {})",
+                "the meshes of `{}` (template: `{}`)",
                 dir.display(),
-                template_path.map_or_else(
-                    || format!("`{}`", names[0]),
-                    |p| format!("`{}`", p.display())
-                )
+                template_path.map_or_else(|| names[0].clone(), |p| p.display().to_string())
             ),
             template: template_mesh,
             meshes: set.meshes,
             names,
             targets,
             unit,
+            template_name: template_name.display().to_string(),
+            files,
         })
     }
 }
@@ -205,16 +300,42 @@ pub enum ExperimentError {
     /// An option is out of range.
     #[error("invalid option: {0}")]
     Option(String),
+    /// An input file or folder holds what the run cannot use (a unit that is
+    /// none, a template folder without exactly one mesh).
+    #[error("{0}")]
+    Input(String),
     /// The targets table is malformed.
-    #[error("{}: line {line}: {message}", path.display())]
+    #[error("{}{}: {message}", path.display(), location.after_name())]
     Targets {
         /// The table.
         path: PathBuf,
-        /// The line (1-based; 0 for the table as a whole).
-        line: usize,
+        /// Where in the table (a 1-based line, or the table as a whole).
+        location: crate::error::Location,
         /// What is wrong.
         message: String,
     },
+    /// The template cannot carry deformations (a degenerate triangle).
+    #[error("template {template}: {source}")]
+    Template {
+        /// The template's file (or name).
+        template: String,
+        /// Why.
+        #[source]
+        source: crate::DeformationError,
+    },
+    /// A mesh cannot be encoded (a degenerate triangle, say).
+    #[error("{mesh}: {source}")]
+    Deformation {
+        /// The mesh's file name.
+        mesh: String,
+        /// Why.
+        #[source]
+        source: crate::DeformationError,
+    },
+    /// A number of the run leaves the floating-point range; the message
+    /// names the mesh or the column and the quantity.
+    #[error("{0}")]
+    NonFinite(String),
     /// A file cannot be read.
     #[error("{}: {source}", path.display())]
     Read {
@@ -343,11 +464,14 @@ pub fn check_options(options: &ExperimentOptions, meshes: usize) -> Result<(), E
     if !(options.test_fraction > 0.0 && options.test_fraction < 1.0) {
         return bad(format!(
             "test fraction {} is not in (0, 1)",
-            options.test_fraction
+            crate::io::number_text(options.test_fraction)
         ));
     }
     if !(options.sigmas.is_finite() && options.sigmas > 0.0) {
-        return bad(format!("sigmas {} must be finite and > 0", options.sigmas));
+        return bad(format!(
+            "sigmas {} must be finite and > 0",
+            crate::io::number_text(options.sigmas)
+        ));
     }
     if options.methods.is_empty() {
         return bad("no methods to compare".into());
@@ -405,8 +529,59 @@ pub fn run(
     run_timed(population, options, Stopwatch::new())
 }
 
-/// [`run`], continuing a stopwatch that already timed the population.
+/// [`run`], continuing a stopwatch that already timed the population; model
+/// errors that give a mesh's index are given its file name instead.
 pub(crate) fn run_timed(
+    population: &Population,
+    options: &ExperimentOptions,
+    clock: Stopwatch,
+) -> Result<ExperimentSummary, ExperimentError> {
+    run_steps(population, options, clock).map_err(|e| match e {
+        ExperimentError::Model(e) => name_meshes(e, population),
+        other => other,
+    })
+}
+
+/// A model error with the mesh it names by index named by its file, the
+/// template by its file, and too few shape directions explained.
+fn name_meshes(e: ModelError, population: &Population) -> ExperimentError {
+    use lie_stats::StatsError;
+    let too_few = |requested: usize, available: usize| {
+        ExperimentError::Input(format!(
+            "the training meshes span {available} shape directions, fewer than the {requested} the run asks for (Table 1's largest count and Figure 6's coefficients, at most one fewer than the training meshes){}",
+            if available == 0 {
+                ": they do not differ in shape (copies of one mesh, moved or turned?)"
+            } else {
+                ": some are copies of others, moved or turned (expected meshes that differ in shape)"
+            }
+        ))
+    };
+    match e {
+        ModelError::Deformation { mesh, source } => ExperimentError::Deformation {
+            mesh: population
+                .names
+                .get(mesh)
+                .cloned()
+                .unwrap_or_else(|| format!("mesh {mesh}")),
+            source,
+        },
+        ModelError::Template(source) => ExperimentError::Template {
+            template: population.template_name.clone(),
+            source,
+        },
+        ModelError::LieStatistics(StatsError::TooManyComponents {
+            requested,
+            available,
+        })
+        | ModelError::EuclideanStatistics(StatsError::TooManyComponents {
+            requested,
+            available,
+        }) => too_few(requested, available),
+        other => ExperimentError::Model(other),
+    }
+}
+
+fn run_steps(
     population: &Population,
     options: &ExperimentOptions,
     mut clock: Stopwatch,
@@ -469,10 +644,19 @@ pub(crate) fn run_timed(
         // shows each batch to the variance, and returns the training
         // coefficients with the model.
         let progress = bar(1, &format!("encoding and fitting {name}"));
-        let (model, mut coefficients) =
-            ShapeModel::fit_and_project_meshes(encoder, train, &model_options, |batch| {
-                accumulate(&mut variance, batch)
-            })?;
+        // A mesh whose encoding overflows is named (the fit would only
+        // say which sample failed, or nothing).
+        let (mut seen, mut overflow) = (0, None);
+        let fitted = ShapeModel::fit_and_project_meshes(encoder, train, &model_options, |batch| {
+            if overflow.is_none() {
+                overflow = accumulate(&mut variance, batch, seen, population, encoding).err();
+            }
+            seen += batch.len();
+        });
+        if let Some(e) = overflow {
+            return Err(e);
+        }
+        let (model, mut coefficients) = fitted?;
         progress.finish_and_clear();
         clock.lap(&format!("fit {name}"));
         let progress = bar(n_test, &format!("projecting on {name}"));
@@ -480,7 +664,13 @@ pub(crate) fn run_timed(
             let encoded = model
                 .encoder()
                 .encode_from(chunk, n_train + b * ENCODE_BATCH)?;
-            accumulate(&mut variance, &encoded);
+            accumulate(
+                &mut variance,
+                &encoded,
+                n_train + b * ENCODE_BATCH,
+                population,
+                encoding,
+            )?;
             coefficients.extend(model.project_encoded(&encoded)?);
             progress.inc(chunk.len() as u64);
         }
@@ -515,16 +705,25 @@ pub(crate) fn run_timed(
             lists[0].len() + lists[1].len(),
             &format!("Table 1 of {name}"),
         );
-        let train_errors = model.synthesize_meshes_with(&prefixes(&lists[0]), |j, mesh| {
-            let error = rms_edge_error_on(&edges, &mesh, &meshes[lists[0][j].1])?;
+        // A cell's error, refused when it leaves the floating-point range.
+        let cell_error = |(c, i): (usize, usize), mesh: &Mesh| {
+            let error = rms_edge_error_on(&edges, mesh, &meshes[i])?;
+            if !error.is_finite() {
+                return Err(ExperimentError::NonFinite(format!(
+                    "Table 1 (k = {}, {name}): the edge error of {}'s reconstruction leaves the floating-point range",
+                    ks[c], population.names[i]
+                )));
+            }
             progress.inc(1);
-            Ok::<_, ExperimentError>((error, (0, 0)))
+            Ok(error)
+        };
+        let train_errors = model.synthesize_meshes_with(&prefixes(&lists[0]), |j, mesh| {
+            Ok::<_, ExperimentError>((cell_error(lists[0][j], &mesh)?, (0, 0)))
         })?;
         let test_errors = model.synthesize_many_with(&prefixes(&lists[1]), |j, q, mesh| {
             let original = &meshes[lists[1][j].1];
             let flips = super::orientation_flips(original, &mesh, Some(q))?;
-            let error = rms_edge_error_on(&edges, &mesh, original)?;
-            progress.inc(1);
+            let error = cell_error(lists[1][j], &mesh)?;
             Ok::<_, ExperimentError>((error, (flips.flipped, flips.triangles)))
         })?;
         // Back in the order (k, split, mesh).
@@ -571,7 +770,10 @@ pub(crate) fn run_timed(
             accumulate(
                 &mut variance,
                 &encoder.encode_from(chunk, b * ENCODE_BATCH)?,
-            );
+                b * ENCODE_BATCH,
+                population,
+                encoding,
+            )?;
             progress.inc(chunk.len() as u64);
         }
         progress.finish_and_clear();
@@ -625,7 +827,16 @@ pub(crate) fn run_timed(
         Some(model) => model.reconstructor().clone(),
         None => Reconstructor::new(&population.template).map_err(ModelError::from)?,
     };
-    let path = crate::GeodesicPath::new(deformation.deformation(), &test[0], &test[1])?;
+    let path = crate::GeodesicPath::new(deformation.deformation(), &test[0], &test[1]).map_err(
+        |e| match e {
+            // The path's two meshes are held-out meshes 0 and 1.
+            ModelError::Deformation { mesh, source } => ModelError::Deformation {
+                mesh: n_train + mesh,
+                source,
+            },
+            other => other,
+        },
+    )?;
     let mut strip = Vec::with_capacity(ts.len());
     for t in ts {
         let mesh = path.mesh_at(t, &reconstructor)?;
@@ -664,7 +875,7 @@ pub(crate) fn run_timed(
             regression: regression.as_deref(),
             regression_ks: &regression_ks,
             geodesic_ends: (&population.names[n_train], &population.names[n_train + 1]),
-            has_figure4: lie.is_some(),
+            figure4_directions: lie.map_or(0, |m| m.component_count().min(5)),
             timings: &clock.stages,
             peak,
             eigen_share: results.iter().map(|r| r.eigen_share).collect(),
@@ -687,13 +898,63 @@ pub(crate) fn run_timed(
     })
 }
 
-/// Adds encoded meshes to a variance, if one is kept for their encoding.
-fn accumulate(variance: &mut Option<VarianceAccumulator>, samples: &EncodedMeshes) {
-    if let (Some(v), EncodedMeshes::Euclidean(samples)) = (variance, samples) {
-        for x in samples {
+/// Checks encoded meshes (meshes `first..` of the population) for values out
+/// of the floating-point range, and adds them to a variance, if one is kept
+/// for their encoding.
+///
+/// # Errors
+/// [`ExperimentError::NonFinite`] naming the mesh whose encoding (or whose
+/// addition to the variance) overflows.
+fn accumulate(
+    variance: &mut Option<VarianceAccumulator>,
+    samples: &EncodedMeshes,
+    first: usize,
+    population: &Population,
+    encoding: Encoding,
+) -> Result<(), ExperimentError> {
+    let name = |i: usize| population.names.get(first + i).map_or("?", String::as_str);
+    if let Some(i) = first_overflow(samples) {
+        return Err(ExperimentError::NonFinite(overflow_message(
+            name(i),
+            encoding,
+        )));
+    }
+    let EncodedMeshes::Euclidean(samples) = samples else {
+        return Ok(());
+    };
+    for (i, x) in samples.iter().enumerate() {
+        let name = name(i);
+        if let Some(v) = variance {
             v.add(x.vector());
+            if !v.total_variance().is_some_and(f64::is_finite) {
+                return Err(ExperimentError::NonFinite(format!(
+                    "the total variance of the {} matrices overflows at {name} (the meshes differ by more than the floating-point range allows)",
+                    encoding.name()
+                )));
+            }
         }
     }
+    Ok(())
+}
+
+/// The first of a batch of Euclidean encodings with a non-finite entry, or
+/// whose squares overflow (the variance, the fit and the projections would
+/// all be inf or NaN); `None` for Lie encodings (logarithms, in range).
+pub(crate) fn first_overflow(samples: &EncodedMeshes) -> Option<usize> {
+    match samples {
+        EncodedMeshes::Euclidean(samples) => samples
+            .iter()
+            .position(|x| !x.vector().norm_squared().is_finite()),
+        _ => None,
+    }
+}
+
+/// What [`first_overflow`] found, for the mesh `name`.
+pub(crate) fn overflow_message(name: &str, encoding: Encoding) -> String {
+    format!(
+        "{name}: its {} deformation matrices leave the floating-point range (their squares overflow; is the mesh vastly larger or smaller than the template?)",
+        encoding.name()
+    )
 }
 
 /// `errors[method][k - 1][target]`: the RMS error on the held-out meshes of a
@@ -723,20 +984,43 @@ fn regression_errors(
                                 .collect();
                             let y: Vec<f64> = (0..n_train).map(|i| targets.values[i][t]).collect();
                             let b = super::fit_linear(&x, &y).ok_or_else(|| failed(k, t))?;
-                            let mut squares = 0.0;
-                            for i in n_train..n {
-                                let predicted =
+                            let errors = (n_train..n)
+                                .map(|i| {
                                     super::predict_linear(&b, &result.coefficients[i][..k])
-                                        .ok_or_else(|| failed(k, t))?;
-                                squares += (predicted - targets.values[i][t]).powi(2);
-                            }
-                            Ok((squares / (n - n_train) as f64).sqrt())
+                                        .map(|predicted| predicted - targets.values[i][t])
+                                        .ok_or_else(|| failed(k, t))
+                                })
+                                .collect::<Result<Vec<f64>, _>>()?;
+                            root_mean_square(&errors).ok_or_else(|| {
+                                ExperimentError::NonFinite(format!(
+                                    "Figure 6: the prediction error of `{}` from {k} coefficients of {} leaves the floating-point range",
+                                    targets.names[t],
+                                    result.encoding.name()
+                                ))
+                            })
                         })
                         .collect::<Result<Vec<f64>, ExperimentError>>()
                 })
                 .collect()
         })
         .collect()
+}
+
+/// `sqrt(mean(x^2))`, `None` for no `x` or when an `x` is out of range. The
+/// sum of squares is taken as is (so the usual case keeps its bits) and,
+/// only when it overflows, again scaled by the largest `|x|`.
+fn root_mean_square(xs: &[f64]) -> Option<f64> {
+    let n = xs.len() as f64;
+    let plain = (xs.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+    if plain.is_finite() || xs.is_empty() {
+        return (!xs.is_empty()).then_some(plain);
+    }
+    if xs.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let largest = xs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let squares: f64 = xs.iter().map(|x| (x / largest).powi(2)).sum();
+    Some(largest * (squares / n).sqrt())
 }
 
 /// Figure 4: the mean and `+-sigmas` standard deviations along the first
@@ -861,7 +1145,21 @@ fn plot_regression(
 
 #[cfg(test)]
 mod tests {
-    use super::Stopwatch;
+    use super::{Stopwatch, root_mean_square};
+
+    #[test]
+    fn the_root_mean_square_overflows_only_with_its_numbers() {
+        assert_eq!(root_mean_square(&[3.0, 4.0]), Some(12.5f64.sqrt()));
+        // 3e300^2 overflows; the scaled sum does not: sqrt(12.5) 1e300 to an ulp or two.
+        let huge = root_mean_square(&[3e300, 4e300]).unwrap();
+        assert!(
+            (huge / (12.5f64.sqrt() * 1e300) - 1.0).abs() < 4.0 * f64::EPSILON,
+            "{huge:e}"
+        );
+        assert_eq!(root_mean_square(&[1.0, f64::INFINITY]), None);
+        assert_eq!(root_mean_square(&[f64::NAN]), None);
+        assert_eq!(root_mean_square(&[]), None);
+    }
 
     #[test]
     fn a_stage_lapped_in_parts_is_one_row_with_their_sum() {

@@ -27,16 +27,98 @@ pub(super) struct ReportData<'a> {
     pub(super) regression: Option<&'a [Vec<Vec<f64>>]>,
     pub(super) regression_ks: &'a [usize],
     pub(super) geodesic_ends: (&'a str, &'a str),
-    pub(super) has_figure4: bool,
+    /// Figure 4's directions (at most five; none without PGA (Lie)).
+    pub(super) figure4_directions: usize,
     pub(super) timings: &'a [(String, f64)],
     pub(super) peak: Option<f64>,
     pub(super) eigen_share: Vec<f64>,
+}
+
+/// `x` with `decimals` decimals, or in exponent form beyond 1e15 (where the
+/// fixed form would print every digit of a huge number).
+///
+/// # Example
+///
+/// ```ignore
+/// assert_eq!(fixed(1.23456, 3), "1.235");
+/// assert_eq!(fixed(2.5e300, 3), "2.500e300");
+/// ```
+pub(crate) fn fixed(x: f64, decimals: usize) -> String {
+    if x.abs() < 1e15 {
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.decimals$e}")
+    }
+}
+
+impl ReportData<'_> {
+    /// The first number of the report that is not finite, named: a report
+    /// never holds one (the steps before name the mesh or column; this is
+    /// the last guard).
+    fn first_non_finite(&self) -> Option<String> {
+        let v = self.variance;
+        let mut numbers: Vec<(String, f64)> = vec![
+            ("the Lie-encoded matrices' total variance".into(), v.lie),
+            (
+                "the regularized matrices' total variance".into(),
+                v.regularized,
+            ),
+            (
+                "the Sumner-Popovic matrices' total variance".into(),
+                v.sumner_popovic,
+            ),
+            (
+                "the variance ratio (regularized / Lie)".into(),
+                v.regularized / v.lie,
+            ),
+            (
+                "the variance ratio (Sumner-Popovic / Lie)".into(),
+                v.sumner_popovic / v.lie,
+            ),
+        ];
+        for (k, row) in self.table {
+            for (method, (train, held)) in self.methods.iter().zip(row) {
+                numbers.push((
+                    format!("Table 1, k = {k}, {} (training)", method.name()),
+                    *train,
+                ));
+                numbers.push((
+                    format!("Table 1, k = {k}, {} (held out)", method.name()),
+                    *held,
+                ));
+            }
+        }
+        for (method, share) in self.methods.iter().zip(&self.eigen_share) {
+            numbers.push((format!("{}'s variance share", method.name()), *share));
+        }
+        if let (Some(errors), Some(targets)) = (self.regression, &self.population.targets) {
+            for (method, per_k) in self.methods.iter().zip(errors) {
+                for (k, row) in self.regression_ks.iter().zip(per_k) {
+                    for (name, e) in targets.names.iter().zip(row) {
+                        numbers.push((
+                            format!("Figure 6, `{name}`, k = {k}, {}", method.name()),
+                            *e,
+                        ));
+                    }
+                }
+            }
+        }
+        numbers
+            .into_iter()
+            .find(|(_, x)| !x.is_finite())
+            .map(|(what, x)| format!("{what} is {x}"))
+    }
 }
 
 pub(super) fn write(
     options: &ExperimentOptions,
     d: &ReportData<'_>,
 ) -> Result<PathBuf, ExperimentError> {
+    if let Some(what) = d.first_non_finite() {
+        return Err(ExperimentError::NonFinite(format!(
+            "the report would hold a number out of the floating-point range: {what}"
+        )));
+    }
     let mut r = String::new();
     let n = d.population.meshes.len();
     let _ = writeln!(r, "# Lie Bodies on a population of registered meshes\n");
@@ -58,10 +140,15 @@ pub(super) fn write(
     regression_section(&mut r, d);
     let _ = writeln!(
         r,
-        "## 4. Figure 4: the mean and +-{} standard deviations along the first five PGA directions\n",
-        options.sigmas
+        "## 4. Figure 4: the mean and +-{} standard deviations along the first {} PGA directions\n",
+        options.sigmas,
+        match d.figure4_directions {
+            0 | 5 => "five".to_string(),
+            1 => "one".to_string(),
+            n => n.to_string(),
+        }
     );
-    if d.has_figure4 {
+    if d.figure4_directions > 0 {
         let _ = writeln!(
             r,
             "![Figure 4](figure4_directions.png)\n\nMeshes: `meshes/mean.obj`, `meshes/direction*_*.obj`.\n"
@@ -106,20 +193,22 @@ fn variance_section(r: &mut String, d: &ReportData<'_>, n: usize) {
     );
     let _ = writeln!(
         r,
-        "| regularized (Balan), the paper's Euclidean baseline | {:.6} |",
-        v.regularized
+        "| regularized (Balan), the paper's Euclidean baseline | {} |",
+        fixed(v.regularized, 6)
     );
     let _ = writeln!(
         r,
-        "| Sumner-Popovic gradients (Euclidean) | {:.6} |",
-        v.sumner_popovic
+        "| Sumner-Popovic gradients (Euclidean) | {} |",
+        fixed(v.sumner_popovic, 6)
     );
-    let _ = writeln!(r, "| Lie-encoded `R R_X^T A S R_X` | {:.6} |", v.lie);
+    let _ = writeln!(r, "| Lie-encoded `R R_X^T A S R_X` | {} |", fixed(v.lie, 6));
     let ratio = v.regularized / v.lie;
     let sp_ratio = v.sumner_popovic / v.lie;
     let _ = writeln!(
         r,
-        "\nRatio Euclidean / Lie: **{ratio:.3}** for the regularized baseline (the paper, on CAESAR scans: 1.68), {sp_ratio:.3} for Sumner-Popovic."
+        "\nRatio Euclidean / Lie: **{}** for the regularized baseline (the paper, on CAESAR scans: 1.68), {} for Sumner-Popovic.",
+        fixed(ratio, 3),
+        fixed(sp_ratio, 3)
     );
     for (name, value) in [("regularized", ratio), ("Sumner-Popovic", sp_ratio)] {
         if value < 1.0 {
@@ -149,6 +238,22 @@ fn table_section(r: &mut String, d: &ReportData<'_>) {
         "Measured on {} training and {} held-out meshes (`--table-bodies`); the same solver, components and units for all methods.\n",
         d.splits.0, d.splits.1
     );
+    let dropped: Vec<String> = d
+        .requested_components
+        .iter()
+        .filter(|&&k| k > d.max_components)
+        .map(ToString::to_string)
+        .collect();
+    if !dropped.is_empty() {
+        let _ = writeln!(
+            r,
+            "Left out: {} of the requested counts ({}), more than the {} directions that {} training meshes give.\n",
+            if dropped.len() == 1 { "one" } else { "some" },
+            dropped.join(", "),
+            d.max_components,
+            d.n_train
+        );
+    }
     let _ = write!(r, "| components |");
     for e in d.methods {
         let _ = write!(r, " {} train | {} held out |", e.name(), e.name());
@@ -161,7 +266,7 @@ fn table_section(r: &mut String, d: &ReportData<'_>) {
     for (k, row) in d.table {
         let _ = write!(r, "| {k} |");
         for (a, b) in row {
-            let _ = write!(r, " {a:.3} | {b:.3} |");
+            let _ = write!(r, " {} | {} |", fixed(*a, 3), fixed(*b, 3));
         }
         let _ = writeln!(r);
     }
@@ -251,10 +356,23 @@ fn regression_section(r: &mut String, d: &ReportData<'_>) {
         for (m, e) in d.methods.iter().enumerate() {
             let _ = write!(r, "| {name} | {} |", e.name());
             for k in &shown {
-                let _ = write!(r, " {:.3} |", errors[m][k - 1][t]);
+                let _ = write!(r, " {} |", fixed(errors[m][k - 1][t], 3));
             }
             let _ = writeln!(r);
         }
     }
     let _ = writeln!(r, "\n![Figure 6](figure6.png)\n");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed;
+
+    #[test]
+    fn huge_numbers_are_shown_with_an_exponent() {
+        assert_eq!(fixed(1.23456, 3), "1.235");
+        assert_eq!(fixed(-999_999_999_999_999.0, 1), "-999999999999999.0");
+        assert_eq!(fixed(2.5e300, 3), "2.500e300");
+        assert_eq!(fixed(1e15, 2), "1.00e15");
+    }
 }

@@ -2,6 +2,7 @@
 //! table with one row per mesh file and named numeric columns.
 
 use super::ExperimentError;
+use crate::error::Location;
 use std::path::{Path, PathBuf};
 
 /// Named quantities per mesh: `values[mesh][column]`.
@@ -39,29 +40,30 @@ pub fn parse_targets(
     path: &Path,
     files: &[String],
 ) -> Result<Targets, ExperimentError> {
-    let bad = |line: usize, message: String| ExperimentError::Targets {
+    let bad = |location: Location, message: String| ExperimentError::Targets {
         path: path.to_path_buf(),
-        line,
+        location,
         message,
     };
+    let text = crate::io::strip_byte_order_mark(text);
     let mut lines = text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
+    let (header_index, header) = lines
         .next()
-        .ok_or_else(|| bad(1, "the table is empty".into()))?;
+        .ok_or_else(|| bad(Location::File, "the table is empty".into()))?;
     let columns: Vec<&str> = header.split(',').map(str::trim).collect();
     if columns.first() != Some(&"file") || columns.len() < 2 {
         return Err(bad(
-            1,
+            Location::Line(header_index + 1),
             format!("the header must be `file,NAME,...`, found `{header}`"),
         ));
     }
     let names: Vec<String> = columns[1..].iter().map(|s| s.to_string()).collect();
     let mut rows: Vec<Option<Vec<f64>>> = vec![None; files.len()];
     for (index, line) in lines {
-        let number = index + 1;
+        let number = Location::Line(index + 1);
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         if cells.len() != columns.len() {
             return Err(bad(
@@ -92,7 +94,7 @@ pub fn parse_targets(
     let values = rows
         .into_iter()
         .zip(files)
-        .map(|(row, file)| row.ok_or_else(|| bad(0, format!("no row for `{file}`"))))
+        .map(|(row, file)| row.ok_or_else(|| bad(Location::File, format!("no row for `{file}`"))))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Targets { names, values })
 }

@@ -86,6 +86,7 @@ impl Target {
     /// assert_eq!(t.indices, vec![3]);
     /// ```
     pub fn parse(text: &str, path: &Path) -> Result<Target, MakeHumanError> {
+        let text = crate::io::strip_byte_order_mark(text);
         let mut target = Target {
             indices: Vec::new(),
             offsets: Vec::new(),
@@ -228,15 +229,31 @@ fn name_of(path: &Path) -> String {
         .to_string()
 }
 
-fn target_files(dir: &Path, recursive: bool) -> Vec<PathBuf> {
-    let mut files = Vec::new();
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return files;
+/// The target files of a folder of the assets (and its subfolders when
+/// `recursive`), sorted. A folder that is not there has none when it is
+/// `optional`; any other failure to read it is an error naming it.
+fn target_files(
+    dir: &Path,
+    recursive: bool,
+    optional: bool,
+) -> Result<Vec<PathBuf>, MakeHumanError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| MakeHumanError::Io { path, source }
     };
-    for entry in entries.flatten() {
-        let path = entry.path();
-        if path.is_dir() && recursive {
-            files.extend(target_files(&path, true));
+    let entries = match std::fs::read_dir(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound && optional => {
+            return Ok(Vec::new());
+        }
+        other => other.map_err(io(dir))?,
+    };
+    let mut files = Vec::new();
+    for entry in entries {
+        let path = entry.map_err(io(dir))?.path();
+        if std::fs::metadata(&path).map_err(io(&path))?.is_dir() {
+            if recursive {
+                files.extend(target_files(&path, true, false)?);
+            }
         } else if path
             .to_str()
             .is_some_and(|p| p.ends_with(".target.gz") || p.ends_with(".target"))
@@ -245,7 +262,7 @@ fn target_files(dir: &Path, recursive: bool) -> Vec<PathBuf> {
         }
     }
     files.sort();
-    files
+    Ok(files)
 }
 
 impl Assets {
@@ -253,10 +270,12 @@ impl Assets {
     /// mesh (quads triangulated: 26,756 triangles), the macro targets
     /// (`targets/macrodetails/**` and the cup-size and firmness targets of
     /// `targets/breast/`) and, where present, the measurement modifiers of
-    /// `targets/measure/`.
+    /// `targets/measure/`. `targets/macrodetails/` must be there; the other
+    /// two are optional, but only "not there" means none: a folder that
+    /// cannot be read is an error.
     ///
     /// # Errors
-    /// [`MakeHumanError`] naming the file that failed, or
+    /// [`MakeHumanError`] naming the file or folder that failed, or
     /// [`MakeHumanError::UnknownToken`] for a macro target no parameter weighs.
     pub fn load(dir: &Path) -> Result<Assets, MakeHumanError> {
         let base_path = crate::app::data::base_mesh_path(dir).ok_or_else(|| {
@@ -274,18 +293,16 @@ impl Assets {
             .vertices()
             .to_vec();
         if full_base.len() < BODY_VERTICES || full_base[..BODY_VERTICES] != base.vertices()[..] {
-            return Err(MakeHumanError::Parse {
-                path: base_path,
-                line: 0,
-                message: format!(
-                    "the group 'body' is not the first {BODY_VERTICES} vertices of the mesh"
-                ),
-            });
+            return Err(MakeHumanError::Mesh(MeshError::parse(
+                &base_path,
+                crate::Location::File,
+                format!("the group 'body' is not the first {BODY_VERTICES} vertices of the mesh"),
+            )));
         }
         let targets = dir.join("targets");
-        let mut files = target_files(&targets.join("macrodetails"), true);
+        let mut files = target_files(&targets.join("macrodetails"), true, false)?;
         files.extend(
-            target_files(&targets.join("breast"), false)
+            target_files(&targets.join("breast"), false, true)?
                 .into_iter()
                 .filter(|f| {
                     let name = name_of(f);
@@ -304,7 +321,7 @@ impl Assets {
             macro_targets.push((tokens, Target::read(file)?));
         }
         let mut measures = Vec::new();
-        let measure_files = target_files(&targets.join("measure"), false);
+        let measure_files = target_files(&targets.join("measure"), false, true)?;
         for incr in measure_files
             .iter()
             .filter(|f| name_of(f).ends_with("-incr"))

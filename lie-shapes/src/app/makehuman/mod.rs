@@ -37,5 +37,8 @@ pub use skinning::{RestFrames, posed_population};
 /// The vertices of the base mesh that form the body (group `body`).
 pub const BODY_VERTICES: usize = 13_380;
 
+/// The triangles of the body (its 13,378 quads, each split in two).
+pub const BODY_TRIANGLES: usize = 26_756;
+
 /// The vertices of the whole hm08 base mesh, helper geometry included.
 pub const BASE_VERTICES: usize = 19_158;

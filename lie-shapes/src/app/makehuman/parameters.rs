@@ -2,6 +2,7 @@
 //! their token weights, sampling, and the CSV table format.
 
 use super::MakeHumanError;
+use crate::io::number_text;
 use std::path::Path;
 
 /// The parameters of one body, as in the reference table's columns.
@@ -186,21 +187,29 @@ impl BodyParameters {
         ];
         for (name, value) in sliders {
             if !(0.0..=1.0).contains(&value) {
-                return bad(format!("{name} = {value} is outside [0, 1]"));
+                return bad(format!("{name} = {} is outside [0, 1]", number_text(value)));
             }
         }
         if !(self.years.is_finite() && self.years >= 0.0) {
-            return bad(format!("years = {} must be finite and >= 0", self.years));
+            return bad(format!(
+                "years = {} must be finite and >= 0",
+                number_text(self.years)
+            ));
         }
         let races = [self.african, self.asian, self.caucasian];
         if races.iter().any(|r| !(r.is_finite() && *r >= 0.0)) || races.iter().sum::<f64>() <= 0.0 {
+            let shown: Vec<String> = races.iter().map(|&r| number_text(r)).collect();
             return bad(format!(
-                "race weights {races:?} must be >= 0 with a positive sum"
+                "race weights [{}] must be >= 0 with a positive sum",
+                shown.join(", ")
             ));
         }
         for (name, value) in &self.measures {
             if !(-1.0..=1.0).contains(value) {
-                return bad(format!("{name} = {value} is outside [-1, 1]"));
+                return bad(format!(
+                    "{name} = {} is outside [-1, 1]",
+                    number_text(*value)
+                ));
             }
         }
         Ok(())
@@ -324,6 +333,7 @@ pub fn read_parameters(path: &Path) -> Result<Vec<BodyParameters>, MakeHumanErro
 /// # Ok::<(), lie_shapes::app::makehuman::MakeHumanError>(())
 /// ```
 pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, MakeHumanError> {
+    let text = crate::io::strip_byte_order_mark(text);
     let error = |line: usize, message: String| MakeHumanError::Parse {
         path: path.to_path_buf(),
         line,

@@ -100,8 +100,8 @@ impl Pose {
             path: path.to_path_buf(),
             message,
         };
-        let json: Value =
-            serde_json::from_str(text).map_err(|e| format(format!("not valid JSON: {e}")))?;
+        let json: Value = serde_json::from_str(crate::io::strip_byte_order_mark(text))
+            .map_err(|e| format(format!("not valid JSON: {e}")))?;
         let Value::Object(fields) = json else {
             return Err(format("a pose is a JSON object".into()));
         };

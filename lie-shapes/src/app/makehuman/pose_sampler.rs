@@ -141,7 +141,10 @@ pub fn sample_poses(n: usize, seed: u64, spread: f64) -> Result<Vec<Pose>, RigEr
     if !(0.0..=1.0).contains(&spread) {
         return Err(RigError::Format {
             path: "--pose-spread".into(),
-            message: format!("the spread {spread} is not in [0, 1]"),
+            message: format!(
+                "the spread {} is not in [0, 1]",
+                crate::io::number_text(spread)
+            ),
         });
     }
     let bones = sampled_bones();
@@ -248,6 +251,7 @@ pub fn read_pose_table(path: &Path) -> Result<Vec<Pose>, RigError> {
 /// # Ok::<(), lie_shapes::app::makehuman::RigError>(())
 /// ```
 pub fn parse_pose_table(text: &str, path: &Path) -> Result<Vec<Pose>, RigError> {
+    let text = crate::io::strip_byte_order_mark(text);
     let error = |line: usize, message: String| RigError::Format {
         path: path.to_path_buf(),
         message: format!("line {line}: {message}"),

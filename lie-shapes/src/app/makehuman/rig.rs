@@ -203,7 +203,7 @@ fn read(path: &Path) -> Result<String, RigError> {
 }
 
 fn parse_json(text: &str, path: &Path) -> Result<Value, RigError> {
-    serde_json::from_str(text).map_err(|e| RigError::Format {
+    serde_json::from_str(crate::io::strip_byte_order_mark(text)).map_err(|e| RigError::Format {
         path: path.to_path_buf(),
         message: format!("not valid JSON: {e}"),
     })
