@@ -4,8 +4,14 @@
 mod common;
 
 use common::octahedron;
-use lie_shapes::io;
+use lie_shapes::{DeformationTemplate, Encoding, ShapeModel, geodesic_distance, io};
+use lie_stats::ComponentCount;
 use std::path::Path;
+
+/// `|a - b|` within `relative` of the larger magnitude (and of 1e-300).
+fn close(a: f64, b: f64, relative: f64) -> bool {
+    (a - b).abs() <= relative * a.abs().max(b.abs()).max(1e-300)
+}
 use std::process::Command;
 
 fn lie_bodies(args: &[&str]) -> (bool, String, String) {
@@ -54,14 +60,48 @@ fn fit_project_synthesize_distance_interpolate() {
     let (ok, out, err) = lie_bodies(&["fit", &p(&meshes), "--components", "2", "-o", &p(&model)]);
     assert!(ok, "{err}");
     assert!(out.contains("2 components"), "{out}");
+    // The program's model is the library's fit of the same meshes (the
+    // program streams its fit: the same sums in another order, so equal to
+    // rounding, 1e-9 relative).
+    let read: Vec<_> = (0..6)
+        .map(|k| io::read_mesh(&meshes.join(format!("m{k}.obj"))).unwrap())
+        .collect();
+    let saved = ShapeModel::load(&model).unwrap();
+    let library =
+        ShapeModel::fit(&read[0], &read, Encoding::Lie, ComponentCount::Count(2)).unwrap();
+    assert_eq!(saved.template(), library.template());
+    assert_eq!(saved.component_count(), 2);
+    for (a, b) in saved.eigenvalues().iter().zip(library.eigenvalues()) {
+        assert!(
+            close(*a, b, 1e-9),
+            "eigenvalue {a:e} against the library's {b:e}"
+        );
+    }
+    assert!(close(
+        saved.total_variance(),
+        library.total_variance(),
+        1e-9
+    ));
     let (ok, out, err) =
         lie_bodies(&["project", "--model", &p(&model), &p(&meshes.join("m3.obj"))]);
     assert!(ok, "{err}");
-    assert_eq!(
-        out.trim().rsplit(": ").next().unwrap().split(',').count(),
-        2,
-        "{out}"
-    );
+    // The printed coefficients (6 decimals) are the library's projection.
+    let printed: Vec<f64> = out
+        .trim()
+        .rsplit(": ")
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let projected = saved.project(&read[3]).unwrap();
+    assert_eq!(printed.len(), 2, "{out}");
+    for (a, b) in printed.iter().zip(&projected) {
+        assert!((a - b).abs() <= 5e-7, "printed {a}, the library {b}");
+    }
+    // The octahedra differ only in size (k = 3 is 1.6 times m0): a model of
+    // them has a non-zero first coefficient for m3.
+    assert!(projected[0].abs() > 1e-3, "{projected:?}");
     let synthesized = dir.join("new.ply");
     let (ok, _, err) = lie_bodies(&[
         "synthesize",
@@ -73,14 +113,29 @@ fn fit_project_synthesize_distance_interpolate() {
         &p(&synthesized),
     ]);
     assert!(ok, "{err}");
-    assert_eq!(io::read_mesh(&synthesized).unwrap().triangle_count(), 8);
+    // The written mesh is the library's synthesis (binary PLY: bit for bit).
+    assert_eq!(
+        io::read_mesh(&synthesized).unwrap(),
+        saved.synthesize(&[0.1, -0.05]).unwrap()
+    );
     let (ok, out, _) = lie_bodies(&[
         "distance",
         &p(&meshes.join("m0.obj")),
         &p(&meshes.join("m5.obj")),
     ]);
     assert!(ok);
-    assert!(out.trim().parse::<f64>().unwrap() > 0.1);
+    // The printed distance is the library's, exactly (printed to round-trip),
+    // and for octahedra scaled by 1 and 2 it is the scale's log times the
+    // Frobenius norm's factor: not zero.
+    let printed: f64 = out.trim().parse().unwrap();
+    let template = DeformationTemplate::new(&read[0]).unwrap();
+    let library = geodesic_distance(&template, &read[0], &read[5]).unwrap();
+    assert_eq!(
+        printed.to_bits(),
+        library.to_bits(),
+        "{printed} against {library}"
+    );
+    assert!(printed > 0.1, "{printed}");
     let path = dir.join("path");
     let (ok, out, err) = lie_bodies(&[
         "interpolate",
@@ -95,6 +150,26 @@ fn fit_project_synthesize_distance_interpolate() {
     ]);
     assert!(ok, "{err}");
     assert!(out.starts_with("4 meshes"), "{out}");
+    // The ends of the path (t = -0.5 and 1.5) are the library's.
+    let ts = [-0.5, 1.5];
+    let solver = lie_shapes::Reconstructor::new(&read[0]).unwrap();
+    let ends = lie_shapes::interpolate_meshes(&template, &solver, &read[0], &read[5], &ts).unwrap();
+    let mut written: Vec<_> = std::fs::read_dir(&path)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    written.sort();
+    assert_eq!(written.len(), 4);
+    for (file, expected) in [&written[0], &written[3]].into_iter().zip(&ends) {
+        let mesh = io::read_mesh(file).unwrap();
+        let off = mesh
+            .vertices()
+            .iter()
+            .zip(expected.vertices())
+            .map(|(a, b)| (a - b).amax())
+            .fold(0.0, f64::max);
+        assert!(off < 1e-12, "{}: {off:e}", file.display());
+    }
     let (ok, _, err) = lie_bodies(&[
         "synthesize",
         "--model",
