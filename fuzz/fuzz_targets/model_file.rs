@@ -1,5 +1,9 @@
 //! The model-file loader on arbitrary bytes, and on truncations and bit
-//! flips of a valid model: a typed error or a model, never a panic.
+//! flips of a valid model: a typed error or a model, never a panic. The
+//! inputs and the valid model's mutations are also tried re-signed (their
+//! checksum recomputed), so that the parser behind the checksum is reached:
+//! and a model it accepts must project, synthesize and save without a
+//! panic, reading back to the same bytes.
 
 #![no_main]
 
@@ -50,8 +54,40 @@ fn valid_model() -> &'static [u8] {
     })
 }
 
+/// FNV-1a 64, the format's checksum.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// `file` with its last 8 bytes replaced by the checksum of the others.
+fn resigned(file: &[u8]) -> Vec<u8> {
+    let mut body = file[..file.len().saturating_sub(8)].to_vec();
+    let checksum = fnv1a(&body);
+    body.extend(checksum.to_le_bytes());
+    body
+}
+
+/// Loads `bytes`; a model that loads is used and saved again.
+fn exercise(bytes: &[u8]) {
+    if let Ok(model) = ShapeModel::from_bytes(bytes) {
+        let k = model.component_count();
+        let _ = model.synthesize(&vec![0.5; k]);
+        if let Ok(mean) = model.mean_mesh() {
+            let _ = model.project(&mean);
+        }
+        let saved = model.to_bytes();
+        assert_eq!(
+            ShapeModel::from_bytes(&saved).map(|m| m.to_bytes()).ok(),
+            Some(saved)
+        );
+    }
+}
+
 fuzz_target!(|data: &[u8]| {
-    let _ = ShapeModel::from_bytes(data);
+    exercise(data);
+    exercise(&resigned(data));
     let valid = valid_model();
     if data.len() >= 4 {
         let position =
@@ -60,5 +96,17 @@ fuzz_target!(|data: &[u8]| {
         let mut flipped = valid.to_vec();
         flipped[position] ^= data.get(4).copied().unwrap_or(1) | 1;
         let _ = ShapeModel::from_bytes(&flipped);
+        // Behind the checksum: the rest of the input written over the valid
+        // model at `position`, re-signed.
+        let mut patched = valid.to_vec();
+        for (slot, &b) in patched[position..].iter_mut().zip(&data[4..]) {
+            *slot = b;
+        }
+        exercise(&resigned(&patched));
+        // A truncation or extension, re-signed (the size checks).
+        let mut resized = valid[..position].to_vec();
+        resized.extend(&data[4..]);
+        resized.extend([0; 8]);
+        exercise(&resigned(&resized));
     }
 });

@@ -259,11 +259,7 @@ fn every_field_is_checked_behind_a_valid_checksum() {
         ),
         (
             "vertex 2 on vertex 0 (a degenerate template)",
-            patched(
-                &lie,
-                l.vertices + 48,
-                &lie[l.vertices..l.vertices + 24].to_vec(),
-            ),
+            patched(&lie, l.vertices + 48, &lie[l.vertices..l.vertices + 24]),
             |p| matches!(p, ModelFileError::DegenerateTemplate(_)),
         ),
         (

@@ -180,7 +180,7 @@ pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, MeshError> {
     std::fs::read(path).map_err(|e| MeshError::io(path, e))
 }
 
-/// The longest text [`push_number`] writes for a finite `f64`
+/// The longest text `push_number` writes for a finite `f64`
 /// (`-2.2250738585072014e-308`).
 pub const MAX_NUMBER_TEXT: usize = 24;
 
@@ -200,7 +200,7 @@ pub(crate) fn push_number(out: &mut String, x: f64) {
     }
 }
 
-/// `x` as [`push_number`] writes it: for messages, where `1e300` must not
+/// `x` as `push_number` writes it: for messages, where `1e300` must not
 /// print 301 digits.
 ///
 /// # Example

@@ -145,22 +145,18 @@ fn parse_vertex<'a>(
     at: &Location,
 ) -> Result<Vector3<f64>, MeshError> {
     let mut coordinate = || -> Result<f64, MeshError> {
-        let token = tokens.next().ok_or_else(|| {
-            MeshError::parse(path, at.clone(), "a vertex needs three coordinates")
-        })?;
+        let token = tokens
+            .next()
+            .ok_or_else(|| MeshError::parse(path, *at, "a vertex needs three coordinates"))?;
         let value: f64 = token.parse().map_err(|_| {
-            MeshError::parse(
-                path,
-                at.clone(),
-                format!("coordinate '{token}' is not a number"),
-            )
+            MeshError::parse(path, *at, format!("coordinate '{token}' is not a number"))
         })?;
         if value.is_finite() {
             Ok(value)
         } else {
             Err(MeshError::parse(
                 path,
-                at.clone(),
+                *at,
                 format!("coordinate '{token}' is not finite"),
             ))
         }
@@ -178,11 +174,7 @@ fn parse_face<'a>(
         .map(|token| {
             let index_text = token.split('/').next().unwrap_or("");
             let index: i64 = index_text.parse().map_err(|_| {
-                MeshError::parse(
-                    path,
-                    at.clone(),
-                    format!("face index '{token}' is not an integer"),
-                )
+                MeshError::parse(path, *at, format!("face index '{token}' is not an integer"))
             })?;
             // OBJ indices are 1-based; negative ones count back from the last vertex.
             let resolved = if index > 0 {
@@ -193,7 +185,7 @@ fn parse_face<'a>(
             if index == 0 || resolved < 0 || resolved >= vertex_count as i64 {
                 return Err(MeshError::parse(
                     path,
-                    at.clone(),
+                    *at,
                     format!("face index {index} is out of range ({vertex_count} vertices so far)"),
                 ));
             }
@@ -203,7 +195,7 @@ fn parse_face<'a>(
     if corners.len() < 3 {
         return Err(MeshError::parse(
             path,
-            at.clone(),
+            *at,
             format!(
                 "a face needs at least three vertices, found {}",
                 corners.len()

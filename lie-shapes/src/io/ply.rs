@@ -262,7 +262,7 @@ fn fan(
             } else {
                 Err(MeshError::parse(
                     path,
-                    at.clone(),
+                    at,
                     format!("face index {i} is out of range ({vertex_count} vertices)"),
                 ))
             }
@@ -292,7 +292,7 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
         line_number += 1;
         let at = Location::Line(line_number);
         let line = std::str::from_utf8(&rest[..end])
-            .map_err(|_| MeshError::parse(path, at.clone(), "the header is not text"))?
+            .map_err(|_| MeshError::parse(path, at, "the header is not text"))?
             .trim_end_matches('\r');
         offset += end + 1;
         let tokens: Vec<&str> = line.split_whitespace().collect();
@@ -333,11 +333,7 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
             }
             ["element", name, count] => {
                 let count: usize = count.parse().map_err(|_| {
-                    MeshError::parse(
-                        path,
-                        at.clone(),
-                        format!("element count '{count}' is not a count"),
-                    )
+                    MeshError::parse(path, at, format!("element count '{count}' is not a count"))
                 })?;
                 // Every element takes at least one byte: more than the file holds is a lie.
                 if count > bytes.len() {
@@ -360,9 +356,9 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
                 let (Some(count), Some(item)) = (Scalar::parse(count), Scalar::parse(item)) else {
                     return Err(MeshError::parse(path, at, "unknown property type"));
                 };
-                let element = elements.last_mut().ok_or_else(|| {
-                    MeshError::parse(path, at.clone(), "a property before any element")
-                })?;
+                let element = elements
+                    .last_mut()
+                    .ok_or_else(|| MeshError::parse(path, at, "a property before any element"))?;
                 element.properties.push(Property::List {
                     name: name.to_string(),
                     count,
@@ -371,11 +367,11 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
             }
             ["property", kind, name] => {
                 let kind = Scalar::parse(kind).ok_or_else(|| {
-                    MeshError::parse(path, at.clone(), format!("unknown property type '{kind}'"))
+                    MeshError::parse(path, at, format!("unknown property type '{kind}'"))
                 })?;
-                let element = elements.last_mut().ok_or_else(|| {
-                    MeshError::parse(path, at.clone(), "a property before any element")
-                })?;
+                let element = elements
+                    .last_mut()
+                    .ok_or_else(|| MeshError::parse(path, at, "a property before any element"))?;
                 element.properties.push(Property::Scalar {
                     name: name.to_string(),
                     kind,

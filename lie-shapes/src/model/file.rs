@@ -392,13 +392,13 @@ fn parse(bytes: &[u8]) -> Result<ShapeModel, ModelFileError> {
             triangles: m,
         });
     }
-    if let Some(weights) = metric.diagonal_weights() {
-        if d % weights.len() != 0 {
-            return Err(ModelFileError::WeightCount {
-                weights: weights.len(),
-                dimension: d,
-            });
-        }
+    if let Some(weights) = metric.diagonal_weights()
+        && !d.is_multiple_of(weights.len())
+    {
+        return Err(ModelFileError::WeightCount {
+            weights: weights.len(),
+            dimension: d,
+        });
     }
     if k > d {
         return Err(ModelFileError::TooManyComponents {

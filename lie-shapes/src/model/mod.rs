@@ -541,10 +541,12 @@ fn check_encoder(encoder: &MeshEncoder, options: &ModelOptions) -> Result<(), Mo
 /// dimension (the statistics would panic on it).
 pub(crate) fn check_metric(metric: &Metric<f64>, dimension: usize) -> Result<(), ModelError> {
     match metric.diagonal_weights() {
-        Some(w) if w.is_empty() || dimension % w.len() != 0 => Err(ModelError::MetricWeights {
-            weights: w.len(),
-            dimension,
-        }),
+        Some(w) if w.is_empty() || !dimension.is_multiple_of(w.len()) => {
+            Err(ModelError::MetricWeights {
+                weights: w.len(),
+                dimension,
+            })
+        }
         _ => Ok(()),
     }
 }

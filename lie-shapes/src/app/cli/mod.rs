@@ -1,5 +1,5 @@
 //! The `lie-bodies` program: its options, checked before any work, and its
-//! subcommands ([`commands`]). Outputs are all or nothing (see
+//! subcommands (`commands`). Outputs are all or nothing (see
 //! [`super::output`]): an existing output is replaced only with `--force`,
 //! and only when the run succeeded.
 

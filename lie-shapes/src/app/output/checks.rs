@@ -20,12 +20,12 @@ fn check_place(output: &Path) -> Result<(), String> {
             "{shown}: names no file or folder of its own (expected a name such as `out`)"
         ));
     }
-    if let Ok(working) = std::env::current_dir() {
-        if resolve(&working).starts_with(resolve(output)) {
-            return Err(format!(
-                "{shown}: is (or holds) the working folder, which cannot be replaced: write the output elsewhere"
-            ));
-        }
+    if let Ok(working) = std::env::current_dir()
+        && resolve(&working).starts_with(resolve(output))
+    {
+        return Err(format!(
+            "{shown}: is (or holds) the working folder, which cannot be replaced: write the output elsewhere"
+        ));
     }
     for ancestor in output.ancestors().skip(1) {
         let ancestor = if ancestor.as_os_str().is_empty() {
@@ -48,7 +48,7 @@ fn check_place(output: &Path) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks an output folder before any work: [`check_place`]'s refusals; an
+/// Checks an output folder before any work: `check_place`'s refusals; an
 /// existing target must be a folder (not a file or a link), and an empty one
 /// unless `force`. Stale staging entries beside and inside the target are
 /// removed first (see [`remove_stale_staging`]), so that a folder that looks
@@ -91,7 +91,7 @@ pub fn check_output_folder(target: &Path, force: bool) -> Result<(), String> {
     }
 }
 
-/// Checks an output file before any work: [`check_place`]'s refusals, a
+/// Checks an output file before any work: `check_place`'s refusals, a
 /// folder to hold it that exists; an existing entry (a file, or a link,
 /// dangling or not) is refused unless `force`, a folder always. Stale
 /// staging entries beside it are removed first.
