@@ -1640,10 +1640,14 @@ fn two_runs_at_once_never_both_write_one_output() {
 fn an_address_space_limit_is_refused_before_any_work() {
     let s = Scene::new("limits");
     let before = files(&s.dir);
-    // 200 MB of address space: less than the worker threads' arenas leave.
+    // 120 MB of address space: less than the two or more worker threads'
+    // allocator arenas (64 MiB each) alone, so refused whatever the process
+    // maps already when it looks. (At 200 MB the outcome depended on whether
+    // the threads had made their arenas yet: refused, or, rarely under load,
+    // an abort allocating 64 MiB; see docs/robustness.md.)
     let limited = s.run_with(
         &["experiment", "scans", "--components", "1,2", "--out", "new"],
-        &["ulimit -v 200000"],
+        &["ulimit -v 120000"],
     );
     assert_eq!(limited.code, 1, "{}", limited.stderr);
     assert!(
@@ -1656,7 +1660,7 @@ fn an_address_space_limit_is_refused_before_any_work() {
     );
     let limited = s.run_with(
         &["fit", "scans", "--components", "2", "-o", "x.lsm"],
-        &["ulimit -v 200000"],
+        &["ulimit -v 120000"],
     );
     assert_eq!(limited.code, 1, "{}", limited.stderr);
     assert!(

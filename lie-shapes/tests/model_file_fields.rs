@@ -134,15 +134,16 @@ fn f64_at(bytes: &[u8], at: usize) -> f64 {
     f64::from_le_bytes(bytes[at..at + 8].try_into().unwrap())
 }
 
-/// The reader's problem with `bytes` (which must be refused).
-fn problem(bytes: &[u8], case: &str) -> ModelFileError {
+/// The reader's problem with `bytes` (which must be refused), or what it did
+/// instead.
+fn problem(bytes: &[u8]) -> Result<ModelFileError, String> {
     match ShapeModel::from_bytes(bytes) {
         Err(ModelError::File {
             path: None,
             problem,
-        }) => problem,
-        Err(other) => panic!("{case}: another error: {other}"),
-        Ok(_) => panic!("{case}: accepted"),
+        }) => Ok(problem),
+        Err(other) => Err(format!("another error: {other}")),
+        Ok(_) => Err("accepted".into()),
     }
 }
 
@@ -386,7 +387,13 @@ fn every_field_is_checked_behind_a_valid_checksum() {
     ];
     let mut failures = Vec::new();
     for (case, bytes, check) in &cases {
-        let found = problem(bytes, case);
+        let found = match problem(bytes) {
+            Ok(found) => found,
+            Err(what) => {
+                failures.push(format!("{case}: {what}"));
+                continue;
+            }
+        };
         if !check(&found) {
             failures.push(format!("{case}: {found:?} ({found})"));
         }
