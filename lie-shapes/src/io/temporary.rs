@@ -12,6 +12,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The suffixes of temporary entries: a file being written (`tmp`), a folder
 /// being written (`out`), an old folder being replaced (`old`).
+// Used by the program's cleaner (`app::output`).
+#[cfg_attr(not(feature = "app"), allow(dead_code))]
 pub(crate) const SUFFIXES: [&str; 3] = ["tmp", "out", "old"];
 
 /// How many names a writer tries before giving up: a name is skipped when it
@@ -36,6 +38,8 @@ pub(crate) fn parent_folder(path: &Path) -> PathBuf {
 }
 
 /// Whether `name` is a temporary entry's: `.lie-DIGITS-DIGITS.SUFFIX`.
+// Used by the program's cleaner (`app::output`).
+#[cfg_attr(not(feature = "app"), allow(dead_code))]
 pub(crate) fn is_temporary_name(name: &OsStr) -> bool {
     let Some(rest) = name.to_str().and_then(|n| n.strip_prefix(".lie-")) else {
         return false;
