@@ -41,6 +41,7 @@ fn missing_assets_are_one_line_and_a_failure() {
     assert!(!ok);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("scripts/fetch-assets.sh"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
