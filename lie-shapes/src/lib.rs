@@ -81,8 +81,8 @@ pub use mesh::Mesh;
 pub use mesh_kernels::{MeshColumns, MeshKernels, MeshLogs, TriangleColumn};
 pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error, rms_edge_error_on};
 pub use model::{
-    EncodedMeshes, Encoding, GeodesicPath, MeshEncoder, ModelError, ModelOptions, ModelStatistics,
-    ShapeModel, geodesic_distance, interpolate_meshes,
+    EncodedMeshes, Encoding, GeodesicPath, MeshEncoder, ModelError, ModelFileError, ModelOptions,
+    ModelStatistics, ShapeModel, geodesic_distance, interpolate_meshes,
 };
 pub use reconstruction::Reconstructor;
 pub use regularized::{RegularizedError, RegularizedGradients, SMOOTHNESS_RIDGE};

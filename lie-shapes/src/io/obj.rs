@@ -89,6 +89,7 @@ pub fn parse_obj(bytes: &[u8], path: &Path, options: &ObjOptions) -> Result<Mesh
             "the file is not UTF-8 text",
         )
     })?;
+    let text = super::strip_byte_order_mark(text);
     let mut vertices: Vec<Vector3<f64>> = Vec::new();
     let mut triangles: Vec<[u32; 3]> = Vec::new();
     let mut in_group = options.group.is_none();
@@ -144,22 +145,18 @@ fn parse_vertex<'a>(
     at: &Location,
 ) -> Result<Vector3<f64>, MeshError> {
     let mut coordinate = || -> Result<f64, MeshError> {
-        let token = tokens.next().ok_or_else(|| {
-            MeshError::parse(path, at.clone(), "a vertex needs three coordinates")
-        })?;
+        let token = tokens
+            .next()
+            .ok_or_else(|| MeshError::parse(path, *at, "a vertex needs three coordinates"))?;
         let value: f64 = token.parse().map_err(|_| {
-            MeshError::parse(
-                path,
-                at.clone(),
-                format!("coordinate '{token}' is not a number"),
-            )
+            MeshError::parse(path, *at, format!("coordinate '{token}' is not a number"))
         })?;
         if value.is_finite() {
             Ok(value)
         } else {
             Err(MeshError::parse(
                 path,
-                at.clone(),
+                *at,
                 format!("coordinate '{token}' is not finite"),
             ))
         }
@@ -177,11 +174,7 @@ fn parse_face<'a>(
         .map(|token| {
             let index_text = token.split('/').next().unwrap_or("");
             let index: i64 = index_text.parse().map_err(|_| {
-                MeshError::parse(
-                    path,
-                    at.clone(),
-                    format!("face index '{token}' is not an integer"),
-                )
+                MeshError::parse(path, *at, format!("face index '{token}' is not an integer"))
             })?;
             // OBJ indices are 1-based; negative ones count back from the last vertex.
             let resolved = if index > 0 {
@@ -192,7 +185,7 @@ fn parse_face<'a>(
             if index == 0 || resolved < 0 || resolved >= vertex_count as i64 {
                 return Err(MeshError::parse(
                     path,
-                    at.clone(),
+                    *at,
                     format!("face index {index} is out of range ({vertex_count} vertices so far)"),
                 ));
             }
@@ -202,7 +195,7 @@ fn parse_face<'a>(
     if corners.len() < 3 {
         return Err(MeshError::parse(
             path,
-            at.clone(),
+            *at,
             format!(
                 "a face needs at least three vertices, found {}",
                 corners.len()
@@ -231,7 +224,8 @@ fn compact(vertices: &mut Vec<Vector3<f64>>, triangles: &mut [[u32; 3]]) {
     *vertices = kept;
 }
 
-/// The mesh as OBJ text (coordinates printed to round-trip exactly).
+/// The mesh as OBJ text (coordinates printed to round-trip exactly, in the
+/// shorter of the plain and the exponent form: at most 24 bytes each).
 ///
 /// # Example
 ///
@@ -246,7 +240,12 @@ pub fn obj_text(mesh: &Mesh) -> String {
     use std::fmt::Write;
     let mut out = String::with_capacity(mesh.vertex_count() * 40 + mesh.triangle_count() * 24);
     for v in mesh.vertices() {
-        let _ = writeln!(out, "v {} {} {}", v[0], v[1], v[2]);
+        out.push('v');
+        for x in [v[0], v[1], v[2]] {
+            out.push(' ');
+            super::push_number(&mut out, x);
+        }
+        out.push('\n');
     }
     for [a, b, c] in mesh.triangles() {
         let _ = writeln!(out, "f {} {} {}", a + 1, b + 1, c + 1);
