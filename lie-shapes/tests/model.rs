@@ -96,13 +96,13 @@ fn saved_models_load_back_identically() {
             back.synthesize(&[0.1, -0.2]).unwrap(),
             model.synthesize(&[0.1, -0.2]).unwrap()
         );
-        // The save writes a temporary file beside the model and renames it:
-        // nothing but the model is left in the folder.
-        let left: Vec<_> = std::fs::read_dir(&dir)
+        // The save's temporary file (`.lie-PID-N.tmp` beside it) is gone:
+        // the folder holds the model alone.
+        let names: Vec<_> = std::fs::read_dir(&dir)
             .unwrap()
-            .map(|entry| entry.unwrap().file_name())
+            .map(|e| e.unwrap().file_name())
             .collect();
-        assert_eq!(left, ["model.lsm"], "{encoding:?}");
+        assert_eq!(names, ["model.lsm"]);
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -121,7 +121,7 @@ fn truncated_and_corrupted_model_files_are_typed_errors() {
         assert!(
             matches!(
                 ShapeModel::from_bytes(&bytes[..cut]),
-                Err(ModelError::File(_))
+                Err(ModelError::File { .. })
             ),
             "cut at {cut}"
         );

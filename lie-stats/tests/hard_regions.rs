@@ -4,7 +4,8 @@
 //! `sum_i w_i log(mu^-1 g_i) = 0`, not against another path of the same
 //! algorithm.
 
-use lie_groups::{LieGroup, SO3};
+use lie_groups::SO3;
+use lie_groups::prelude::*;
 use lie_stats::{MeanOptions, Pga, PgaOptions, karcher_mean};
 use nalgebra::Vector3;
 use proptest::prelude::*;
