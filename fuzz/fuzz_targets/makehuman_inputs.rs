@@ -6,7 +6,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use lie_shapes::app::makehuman::{
-    BodyParameters, Target, parse_parameters, read_parameters, write_parameters,
+    BodyParameters, MakeHumanError, Target, parse_parameters, read_parameters, write_parameters,
 };
 use std::io::Write;
 use std::path::Path;
@@ -43,10 +43,16 @@ fuzz_target!(|data: &[u8]| {
 });
 
 /// The writer prints each value's shortest round-tripping decimal: what it
-/// writes reads back as the table it was given.
+/// writes reads back as the table it was given. The reader takes any finite
+/// numbers (the ranges are checked where bodies are built, naming the body);
+/// the writer refuses a row out of range with that same typed error.
 fn round_trips(table: &[BodyParameters]) {
     let path = std::env::temp_dir().join(format!("fuzz-parameters-{}.csv", std::process::id()));
-    write_parameters(&path, table).expect("a table that was read writes");
+    match write_parameters(&path, table) {
+        Ok(()) => {}
+        Err(MakeHumanError::BadParameter { .. }) => return,
+        Err(e) => panic!("a table that was read does not write: {e}"),
+    }
     let back = read_parameters(&path).expect("a written table reads back");
     let _ = std::fs::remove_file(&path);
     assert_eq!(back, table, "the parameter table's round trip changed it");
