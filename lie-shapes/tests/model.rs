@@ -2,37 +2,14 @@
 
 mod common;
 
-use common::octahedron;
-use lie_shapes::{Encoding, Mesh, ModelError, ShapeModel, rms_edge_error};
+use common::{octahedron, octahedron_family};
+use lie_shapes::{Encoding, ModelError, ShapeModel, rms_edge_error};
 use lie_stats::ComponentCount;
 use nalgebra::Vector3;
 
-fn family(n: usize) -> Vec<Mesh> {
-    let t = octahedron(1.0);
-    (0..n)
-        .map(|k| {
-            let a = k as f64 / n as f64;
-            let r = nalgebra::Rotation3::from_euler_angles(0.3 * a, -0.2 * a, 0.5 * a);
-            t.with_vertices(
-                t.vertices()
-                    .iter()
-                    .map(|v| {
-                        r * Vector3::new(
-                            v.x * (1.0 + a),
-                            v.y,
-                            v.z * (1.0 - 0.4 * a * a) + 0.1 * a * v.x,
-                        )
-                    })
-                    .collect(),
-            )
-            .unwrap()
-        })
-        .collect()
-}
-
 #[test]
 fn every_encoding_fits_and_reconstructs_with_all_components() {
-    let meshes = family(12);
+    let meshes = octahedron_family(12);
     for encoding in [
         Encoding::Lie,
         Encoding::SumnerPopovic,
@@ -68,7 +45,7 @@ fn every_encoding_fits_and_reconstructs_with_all_components() {
 
 #[test]
 fn saved_models_load_back_identically() {
-    let meshes = family(8);
+    let meshes = octahedron_family(8);
     let dir = std::env::temp_dir().join(format!("lie-shapes-model-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for encoding in [
@@ -111,7 +88,7 @@ fn saved_models_load_back_identically() {
 fn truncated_and_corrupted_model_files_are_typed_errors() {
     let model = ShapeModel::fit(
         &octahedron(1.0),
-        &family(6),
+        &octahedron_family(6),
         Encoding::Lie,
         ComponentCount::Count(2),
     )
@@ -153,7 +130,7 @@ fn truncated_and_corrupted_model_files_are_typed_errors() {
 
 #[test]
 fn bad_input_is_a_typed_error() {
-    let meshes = family(4);
+    let meshes = octahedron_family(4);
     assert!(
         ShapeModel::fit(
             &octahedron(1.0),

@@ -6,41 +6,18 @@
 mod common;
 mod model_file;
 
-use common::octahedron;
+use common::{octahedron, octahedron_family};
 use lie_groups::Metric;
-use lie_shapes::{Encoding, Mesh, ModelError, ModelFileError, ModelOptions, ShapeModel};
+use lie_shapes::{Encoding, ModelError, ModelFileError, ModelOptions, ShapeModel};
 use lie_stats::ComponentCount;
 use model_file::{Layout, diagonal_metric, patched, signed, spliced, unsigned};
-use nalgebra::Vector3;
-
-fn family(n: usize) -> Vec<Mesh> {
-    let t = octahedron(1.0);
-    (0..n)
-        .map(|k| {
-            let a = k as f64 / n as f64;
-            let r = nalgebra::Rotation3::from_euler_angles(0.3 * a, -0.2 * a, 0.5 * a);
-            let moved = t
-                .vertices()
-                .iter()
-                .map(|v| {
-                    r * Vector3::new(
-                        v.x * (1.0 + a),
-                        v.y,
-                        v.z * (1.0 - 0.4 * a * a) + 0.1 * a * v.x,
-                    )
-                })
-                .collect();
-            t.with_vertices(moved).unwrap()
-        })
-        .collect()
-}
 
 fn fit(encoding: Encoding, metric: Metric<f64>) -> ShapeModel {
     let options = ModelOptions {
         metric,
         ..ModelOptions::new(encoding, ComponentCount::Count(2))
     };
-    ShapeModel::fit_with(&octahedron(1.0), &family(6), &options).unwrap()
+    ShapeModel::fit_with(&octahedron(1.0), &octahedron_family(6), &options).unwrap()
 }
 
 /// The metrics each encoding is saved with: all three kinds, the diagonal
@@ -72,7 +49,7 @@ fn assert_same(a: &ShapeModel, b: &ShapeModel, what: &str) {
         b.synthesize(&[0.3, -0.2]).unwrap(),
         "{what}"
     );
-    let mesh = &family(6)[3];
+    let mesh = &octahedron_family(6)[3];
     assert_eq!(a.project(mesh).unwrap(), b.project(mesh).unwrap(), "{what}");
 }
 
@@ -430,7 +407,7 @@ fn a_model_the_reader_accepts_never_panics_later() {
         &diagonal_metric(&[1.0, 2.0, 1.0, 2.0, 1.0, 2.0]),
     );
     let model = ShapeModel::from_bytes(&six).unwrap();
-    assert!(model.project(&family(6)[2]).is_ok());
+    assert!(model.project(&octahedron_family(6)[2]).is_ok());
     assert!(model.synthesize(&[0.1, 0.1]).is_ok());
     let loaded = ShapeModel::load("no/such/model.lsm".as_ref()).unwrap_err();
     assert!(loaded.to_string().contains("no/such/model.lsm"), "{loaded}");

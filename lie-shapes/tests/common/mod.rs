@@ -166,6 +166,30 @@ pub fn octahedron(stretch: f64) -> Mesh {
     Mesh::new(vertices, triangles).expect("a valid octahedron")
 }
 
+/// `n` meshes of one smooth family: the regular octahedron stretched along
+/// x, sheared and bent in z and turned, by `a = k / n` for `k` in `0..n`.
+pub fn octahedron_family(n: usize) -> Vec<Mesh> {
+    let t = octahedron(1.0);
+    (0..n)
+        .map(|k| {
+            let a = k as f64 / n as f64;
+            let r = nalgebra::Rotation3::from_euler_angles(0.3 * a, -0.2 * a, 0.5 * a);
+            let moved = t
+                .vertices()
+                .iter()
+                .map(|v| {
+                    r * Vector3::new(
+                        v.x * (1.0 + a),
+                        v.y,
+                        v.z * (1.0 - 0.4 * a * a) + 0.1 * a * v.x,
+                    )
+                })
+                .collect();
+            t.with_vertices(moved).unwrap()
+        })
+        .collect()
+}
+
 /// A bumpy `side x side` grid: `2 (side - 1)^2` triangles (4,050 for 46,
 /// so that the Lie mean runs in two blocks of triangles, 2,048 and 2,002).
 pub fn grid(side: usize) -> Mesh {
