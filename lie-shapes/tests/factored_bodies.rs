@@ -151,16 +151,28 @@ fn a_triangle_moved_by_one_bone_alone_unposes_to_its_rest_deformation() {
             &TrianglePose::new(&s.parts, &known, Blend::Rigid).unwrap(),
         )
         .unwrap();
-        let mut worst: f64 = 0.0;
+        // The rigid triangles' label is their bone; the shape part must be
+        // the rest deformation. Such a triangle's vertices move by one
+        // skinning transform `v' = R v + t`, and unposing turns back by the
+        // same `R`, so only rounding is left: each posed coordinate is within
+        // `(3 sqrt(3) + 2) eps X` (a 3-term product with `R`, the sum with
+        // `t`; `X` the largest coordinate), each posed edge within twice
+        // that, which `encoding_rounding_bound` carries into the deformation
+        // of both encodings; unposing adds one 3x3 product, 9 eps.
+        let rest_mesh = s.assets.body(p, i).unwrap();
+        let posed_mesh = s.rig.pose_body(&s.assets, p, pose, i).unwrap();
+        let largest = common::largest_coordinate(rest_mesh.vertices())
+            .max(common::largest_coordinate(posed_mesh.vertices()));
+        let edge_error = 2.0 * (3.0 * 3f64.sqrt() + 2.0) * f64::EPSILON * largest;
         for &t in &single {
-            // The rigid triangles' label is their bone; the shape part must be
-            // the rest deformation. Posed positions carry rounding of ~1e-15
-            // relative on ~10 dm coordinates, so ~1e-14 dm on edges of ~0.1 dm:
-            // ~1e-13 in the deformation; 1e-10 leaves a margin of 1000.
             assert_eq!(Some(s.parts.label(t)), bones[t]);
-            worst = worst.max(unposed.factors()[t].distance(&rest.factors()[t]));
+            let bound =
+                common::encoding_rounding_bound(s.assets.base(), &posed_mesh, t, edge_error)
+                    + common::encoding_rounding_bound(s.assets.base(), &rest_mesh, t, 0.0)
+                    + 9.0 * f64::EPSILON;
+            let d = unposed.factors()[t].distance(&rest.factors()[t]);
+            assert!(d <= bound, "body {i}, triangle {t}: {d:e} > {bound:e}");
         }
-        assert!(worst < 1e-10, "body {i}: {worst:e}");
         // And the pose is not the identity there (the test is not empty).
         let turned = single
             .iter()
@@ -190,17 +202,23 @@ fn the_kabsch_pose_of_rigidly_moved_parts_is_the_known_pose() {
         let known = known_pose(&s.rig, &s.assets.full_vertices(p, i).unwrap(), pose);
         // The body's own rest shape as the template: the parts' vertices are
         // moved rigidly, so Kabsch is exact up to rounding, amplified by the
-        // thinnest part's spread (a few vertices 0.05 dm apart against
-        // coordinates of 10 dm: 1e-15 * 10 / 0.05 ~ 1e-13); 1e-9, as the
-        // issue asks.
+        // part's spread, which `kabsch_rounding_bound` derives per part.
         let estimated = estimate_pose(&rest, &posed, &rigid_parts).unwrap();
         let mut checked = 0;
         for b in 0..other {
-            if rigid_parts.part_vertices(b).is_empty() {
+            let indices = rigid_parts.part_vertices(b);
+            if indices.is_empty() {
                 continue;
             }
+            let pick = |mesh: &Mesh| -> Vec<nalgebra::Vector3<f64>> {
+                indices
+                    .iter()
+                    .map(|&v| mesh.vertices()[v as usize])
+                    .collect()
+            };
+            let bound = common::kabsch_rounding_bound(&pick(&rest), &pick(&posed));
             let error = estimated.rotations()[b].distance(&known.rotations()[b]);
-            assert!(error < 1e-9, "body {i}, bone {b}: {error:e}");
+            assert!(error <= bound, "body {i}, bone {b}: {error:e} > {bound:e}");
             checked += 1;
         }
         assert!(checked > 20, "{checked} bones checked");
@@ -220,20 +238,36 @@ fn a_shape_transferred_into_its_own_pose_is_the_body_and_the_factored_models_reb
         .iter()
         .map(|k| TrianglePose::new(&s.parts, k, Blend::Skinning).unwrap())
         .collect();
-    // A's shape part in A's own pose: the deformation itself, whose
-    // least-squares mesh is A up to a translation (the reconstruction of a
-    // mesh's own edges is exact to rounding, ~1e-13 dm here).
+    // A's shape part in A's own pose: the deformation itself up to the two
+    // 3x3 products of unposing and reposing (each within 9 eps in the
+    // Frobenius norm), whose least-squares mesh is A up to a translation.
+    // The solve is backward stable, so its rounding is that of rebuilding A
+    // from its own encoding (the floors, in edges and in centred vertices),
+    // twice for a margin; the 18 eps relative change of the deformations
+    // moves each edge by 18 eps of its length and each vertex by at most
+    // that along a path of edges from the centre.
     let shape = unpose(&template.encode(&posed[0]).unwrap(), &poses[0]).unwrap();
     let same = repose_mesh(&template, &reconstructor, &shape, &poses[0]).unwrap();
-    assert!(rms_edge_error(&same, &posed[0]).unwrap() < 1e-9);
-    assert!(centred_error(&same, &posed[0]) < 1e-9);
+    let (edge_floor, vertex_floor) = rebuilding_floors(&template, &reconstructor, &posed[0]);
+    let longest = common::longest_edge(&posed[0]);
+    let two_products = 18.0 * f64::EPSILON;
+    let edge_bound = 2.0 * edge_floor + two_products * longest;
+    let vertex_bound = 2.0 * vertex_floor + two_products * longest * path_hops(&posed[0]);
+    let edges = rms_edge_error(&same, &posed[0]).unwrap();
+    let vertices = centred_error(&same, &posed[0]);
+    assert!(edges <= edge_bound, "{edges:e} > {edge_bound:e}");
+    assert!(vertices <= vertex_bound, "{vertices:e} > {vertex_bound:e}");
     // In another body's pose it is no longer A (the test can fail).
     let moved = repose_mesh(&template, &reconstructor, &shape, &poses[1]).unwrap();
     assert!(centred_error(&moved, &posed[0]) > 0.1);
     // At full rank the training bodies' shape parts are in the span of the
     // directions (PGA: their logs at the mean; PCA: their centred vectors),
     // so each is rebuilt in its own pose exactly, up to rounding of the
-    // eigenvectors: 1e-9 dm of edge RMS against edges of ~0.1 dm.
+    // directions: computed from the n x n Gram matrix, they are orthonormal
+    // to eps lambda_1 / lambda_k, which is the relative error of a training
+    // body's tangent rebuilt from its coefficients (of norm up to sqrt of
+    // n lambda_1 in the metric), hence of each triangle's deformation and
+    // so of each edge.
     for encoding in [Encoding::Lie, Encoding::LieMatrices] {
         let model = FactoredModel::fit(
             s.assets.base(),
@@ -243,12 +277,61 @@ fn a_shape_transferred_into_its_own_pose_is_the_body_and_the_factored_models_reb
         )
         .unwrap();
         assert_eq!(model.shape_model().component_count(), 5);
+        let eigenvalues = model.shape_model().eigenvalues();
+        let spread = eigenvalues[0] / eigenvalues[4];
         for (i, body) in posed.iter().enumerate() {
             let rebuilt = model.reconstruct(body, &poses[i], 5).unwrap();
             let error = rms_edge_error(&rebuilt, body).unwrap();
-            assert!(error < 1e-9, "{encoding:?}, body {i}: {error:e}");
+            let (floor, _) = rebuilding_floors(&template, &reconstructor, body);
+            let bound = 2.0 * floor + 64.0 * f64::EPSILON * spread * common::longest_edge(body);
+            assert!(
+                error <= bound,
+                "{encoding:?}, body {i}: {error:e} > {bound:e}"
+            );
         }
     }
+}
+
+/// The edge RMS and centred vertex errors of rebuilding `body` from its own
+/// encoding: the rounding floor of the least-squares solve on this template
+/// (see `common::reconstruction_floor`).
+fn rebuilding_floors(
+    template: &DeformationTemplate,
+    reconstructor: &Reconstructor,
+    body: &Mesh,
+) -> (f64, f64) {
+    let matrices = template.decode(&template.encode(body).unwrap()).unwrap();
+    let rebuilt = reconstructor.reconstruct(&matrices).unwrap();
+    (
+        rms_edge_error(&rebuilt, body).unwrap(),
+        centred_error(&rebuilt, body),
+    )
+}
+
+/// Twice the number of edges on the longest shortest path from vertex 0
+/// (breadth first): at least the hops from the centre to any vertex.
+fn path_hops(mesh: &Mesh) -> f64 {
+    let mut neighbours = vec![Vec::new(); mesh.vertices().len()];
+    for tri in mesh.triangles() {
+        for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+            neighbours[tri[a] as usize].push(tri[b] as usize);
+            neighbours[tri[b] as usize].push(tri[a] as usize);
+        }
+    }
+    let mut depth = vec![usize::MAX; neighbours.len()];
+    let mut queue = std::collections::VecDeque::from([0]);
+    depth[0] = 0;
+    let mut deepest = 0;
+    while let Some(v) = queue.pop_front() {
+        deepest = deepest.max(depth[v]);
+        for &w in &neighbours[v] {
+            if depth[w] == usize::MAX {
+                depth[w] = depth[v] + 1;
+                queue.push_back(w);
+            }
+        }
+    }
+    2.0 * deepest as f64
 }
 
 #[test]

@@ -17,17 +17,40 @@ fn every_encoding_fits_and_reconstructs_with_all_components() {
     ] {
         let model =
             ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
-        for m in &meshes {
-            let rebuilt = model.reconstruct(m, model.component_count()).unwrap();
-            let e = rms_edge_error(&rebuilt, m).unwrap();
-            // This one-parameter family's tail variances fall below the numerical
-            // rank (1e-12 of the largest), so "all" directions leave ~1e-6.
-            assert!(
-                e < 1e-5,
-                "{encoding:?}: {e:e} with {} components",
-                model.component_count()
-            );
-        }
+        // This one-parameter family's tail variances fall below PGA's
+        // numerical rank (`1e-12 max(n, d)` of the largest), so "all"
+        // directions drop them: each dropped one is below that threshold,
+        // and their sum (the total less the kept, up to the sum's rounding
+        // of n eps of the total) is the mean squared tangent residual over
+        // the family. A tangent residual r changes a triangle's deformation
+        // by at most |r| e^|xi| to first order (|xi| <= 0.7 here: a factor
+        // of 2), which the least-squares solve passes on to each edge (an
+        // orthogonal projection), so the RMS over the family of the edge
+        // errors is at most 2 sqrt(dropped) times the longest edge.
+        let n = meshes.len() as f64;
+        let eigenvalues = model.eigenvalues();
+        let kept: f64 = eigenvalues.iter().sum();
+        let total = model.total_variance();
+        let rounding = n * f64::EPSILON * total;
+        let dropped = (total - kept).max(0.0) + rounding;
+        let dimension = encoding.tangent_dimension(model.template().triangle_count());
+        let rank = meshes.len().min(dimension);
+        let threshold = 1e-12 * meshes.len().max(dimension) as f64 * eigenvalues[0];
+        let most = (rank - eigenvalues.len()) as f64 * threshold + rounding;
+        assert!(
+            dropped <= most,
+            "{encoding:?}: dropped {dropped:e} > {most:e}"
+        );
+        let squares: f64 = meshes
+            .iter()
+            .map(|m| {
+                let rebuilt = model.reconstruct(m, model.component_count()).unwrap();
+                rms_edge_error(&rebuilt, m).unwrap().powi(2)
+            })
+            .sum();
+        let rms = (squares / n).sqrt();
+        let bound = 2.0 * dropped.sqrt() * common::longest_edge(&meshes[meshes.len() - 1]);
+        assert!(rms <= bound, "{encoding:?}: {rms:e} > {bound:e}");
         let errors: Vec<f64> = (0..=model.component_count())
             .map(|k| {
                 meshes
@@ -40,6 +63,38 @@ fn every_encoding_fits_and_reconstructs_with_all_components() {
             errors[0] > errors[errors.len() - 1],
             "{encoding:?}: {errors:?}"
         );
+    }
+}
+
+#[test]
+fn a_family_of_full_numerical_rank_is_rebuilt_to_rounding_by_all_components() {
+    // Four meshes of the family: three directions, all above the numerical
+    // rank, so each mesh's tangent is in their span and is rebuilt exactly
+    // but for rounding. The directions come from the Gram matrix's
+    // eigenvectors scaled by 1 / sqrt(lambda_k), so projecting onto them and
+    // back is the projector onto the span up to about eps sqrt(lambda_1 /
+    // lambda_k) relative (16 eps for the few products involved); to first
+    // order each triangle's deformation, so each edge, carries that (times 2
+    // for exp's derivative here, see above) on top of the solve's own floor
+    // (twice it, as the solve's rounding is of the floor's size).
+    let meshes = octahedron_family(4);
+    for encoding in [
+        Encoding::Lie,
+        Encoding::SumnerPopovic,
+        Encoding::LieMatrices,
+    ] {
+        let model =
+            ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
+        assert_eq!(model.component_count(), 3, "{encoding:?}");
+        let eigenvalues = model.eigenvalues();
+        let spread = (eigenvalues[0] / eigenvalues[2]).sqrt();
+        for m in &meshes {
+            let rebuilt = model.reconstruct(m, 3).unwrap();
+            let error = rms_edge_error(&rebuilt, m).unwrap();
+            let floor = common::reconstruction_floor(&octahedron(1.0), m);
+            let bound = 2.0 * floor + 2.0 * 16.0 * f64::EPSILON * spread * common::longest_edge(m);
+            assert!(error <= bound, "{encoding:?}: {error:e} > {bound:e}");
+        }
     }
 }
 
