@@ -41,6 +41,16 @@ fn posed_bodies_match_the_reference_poser() {
     assert_eq!(expected["bones"].as_u64(), Some(163));
     let t_pose = Pose::read(&dir.join("rigs/t-pose.json")).unwrap();
     let bend = pose_of(&expected["bend_pose"]);
+    // Both posers compute each vertex as a blend of the skinning transforms
+    // of chains of at most `depth` bones, in different orders: each chain's
+    // product is within 3 eps per bone of the exact one (3-term dot
+    // products), and the blend and the action add 6 eps more, relative to
+    // the largest coordinate `X` (rotations have unit norm, translations are
+    // below X). So the two agree per coordinate within 2 (3 depth + 6) eps X.
+    let depth = (0..rig.len())
+        .map(|b| std::iter::successors(Some(b), |&b| rig.parent(b)).count())
+        .max()
+        .unwrap() as f64;
     let mut worst: f64 = 0.0;
     for case in expected["cases"].as_array().unwrap() {
         let row = case["row"].as_i64().unwrap();
@@ -59,15 +69,22 @@ fn posed_bodies_match_the_reference_poser() {
         };
         let posed = rig.pose_vertices(&vertices, &pose).unwrap();
         assert_eq!(posed.len(), 13_380);
+        let largest = common::largest_coordinate(&posed);
+        let per_vertex = 2.0 * (3.0 * depth + 6.0) * f64::EPSILON * largest;
         let sum: Vector3<f64> = posed.iter().sum();
         let (low, high) = posed
             .iter()
             .fold((posed[0], posed[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
-        // The sum of 13,380 vertices carries their rounding: relative 1e-12.
+        // The sums (both recursive: numpy's along axis 0 and this one)
+        // differ by the N vertices' differences and by each sum's rounding,
+        // at most (N - 1) eps sum |p_i| per coordinate.
+        let n = posed.len() as f64;
+        let magnitudes: f64 = posed.iter().map(|p| p.amax()).sum();
+        let sum_bound = n * per_vertex + 2.0 * (n - 1.0) * f64::EPSILON * magnitudes;
         let sum_error = (sum - vector(&case["vertex_sum"])).amax();
         assert!(
-            sum_error < 1e-6 * 13_380.0_f64.sqrt(),
-            "row {row} {}: sum {sum_error:e}",
+            sum_error <= sum_bound,
+            "row {row} {}: sum {sum_error:e} > {sum_bound:e}",
             case["pose"]
         );
         let mut checks = vec![
@@ -95,13 +112,13 @@ fn posed_bodies_match_the_reference_poser() {
             let error = (got - want).amax();
             worst = worst.max(error);
             assert!(
-                error < 1e-6,
-                "row {row} {}: {what}: {got} vs {want}",
+                error <= per_vertex,
+                "row {row} {}: {what}: {got} vs {want} ({error:e} > {per_vertex:e})",
                 case["pose"]
             );
         }
     }
-    eprintln!("largest difference from the reference poser: {worst:e} dm");
+    eprintln!("largest difference from the reference poser: {worst:e} dm (depth {depth})");
 }
 
 #[test]
