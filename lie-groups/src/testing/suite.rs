@@ -48,11 +48,20 @@ impl Tolerance {
     ///
     /// ```
     /// let t = lie_groups::testing::Tolerance::for_scalar::<f64>();
-    /// assert_eq!(t.relative, 1e-9);
+    /// assert_eq!(t.relative, 256.0 * f64::EPSILON);
     /// ```
     pub fn for_scalar<T: Real>() -> Self {
         let eps = T::EPSILON.as_f64();
-        let relative = if eps < 1e-10 { 1e-9 } else { 1e-4 };
+        // An exact law's two sides are a few (at most about 8) of the
+        // group's operations apart, each a closed form accurate to a few
+        // (about 4) eps times the condition numbers the comparison scales
+        // by: 32 eps. On top of that, exp of a tangent of size |x| carries the
+        // rounding of x itself, |x| eps / 2 relative, which the condition
+        // numbers do not see; the hard samples reach |x| = 300 in f64 (scales
+        // of e^+-150 composed; measured worst 105 eps, in
+        // `interpolate(a, b, 1) = b`) and 88 in f32 (its range). 256 eps covers
+        // 32 + 150, in both precisions (3.1e-5 in f32, 5.7e-14 in f64).
+        let relative = 256.0 * eps;
         // Central differences: h = eps^(1/3) balances truncation (h^2) and
         // rounding (eps / h) at eps^(2/3); 100 times that leaves room for the
         // constants (third derivatives, the rounding of a few operations).
