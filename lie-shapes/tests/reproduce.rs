@@ -300,6 +300,19 @@ fn factored_section_holds(
         let row = row_numbers(section, &k.to_string());
         assert_eq!(row.len(), 8, "k = {k}: {row:?}");
         assert!(row.iter().all(|x| x.is_finite() && *x > 0.0), "{row:?}");
+        // The first two columns are the main Table 1's held-out PGA and PCA
+        // (Lie matrices) cells, which the summary holds: the same numbers
+        // to the report's three decimals.
+        let (_, main) = summary
+            .table
+            .iter()
+            .find(|(row_k, _)| *row_k == k)
+            .expect("k in the main table");
+        for (column, encoding) in [(0, Encoding::Lie), (1, Encoding::LieMatrices)] {
+            let at = summary.methods.iter().position(|&m| m == encoding).unwrap();
+            let printed: f64 = format!("{:.3}", main[at].1).parse().unwrap();
+            assert_eq!(row[column], printed, "k = {k}, {encoding:?}");
+        }
         // Composing the pose away leaves the components to shape: the
         // factored PGA with the known pose beats PGA on the posed bodies, and
         // the unposed bodies' model (the bound) beats it.
