@@ -1,7 +1,8 @@
 //! The means, paths and PGA on small arbitrary sample sets and weights: they
 //! return within their iteration limits, with a typed error or a result that
 //! is valid and finite (never a NaN); and a Karcher mean of data within the
-//! uniqueness radius balances its rotations' logs.
+//! uniqueness radius balances its rotations' logs; a PGA with every
+//! component kept rebuilds each sample but for the variance it dropped.
 
 #![no_main]
 
@@ -133,5 +134,48 @@ fuzz_target!(|data: &[u8]| {
         if let Ok(g) = fit.synthesize(&[x.first().copied().unwrap_or(1.0)]) {
             assert!(g.validate().is_ok());
         }
+        rebuilds_within_the_dropped_variance(&fit, &samples);
     }
 });
+
+/// With every component of the numerical rank kept, each sample's log at the
+/// mean is rebuilt but for the variance PGA dropped below its rank
+/// threshold: the residuals `r_i` of the n logs satisfy
+/// `sum_i |r_i|^2 <= n (total - kept)`, so each `|r_i| <= sqrt(n dropped)`
+/// in the metric, with the subtraction's rounding (4 n eps of the total) and
+/// the projection's (directions orthonormal to eps sqrt(lambda_1 /
+/// lambda_k) relative, 1e-9 of the log leaves a margin for the fuzzer's
+/// extreme scales). Samples whose rotation is within 0.14 of pi from the
+/// mean are skipped: their rebuilt log may take the other branch.
+fn rebuilds_within_the_dropped_variance(fit: &Pga<GT>, samples: &[GT]) {
+    let eigenvalues = fit.eigenvalues();
+    let (Some(&first), Some(&last)) = (eigenvalues.first(), eigenvalues.last()) else {
+        return;
+    };
+    let n = samples.len() as f64;
+    let total = fit.total_variance();
+    let kept: f64 = eigenvalues.iter().sum();
+    let dropped = (total - kept).max(0.0) + 4.0 * n * f64::EPSILON * total;
+    let spread = (first / last).sqrt();
+    let rotation = |x: &Vector6<f64>| x.fixed_rows::<3>(0).norm();
+    for p in samples {
+        let log = fit.mean().between(p).log();
+        let (Ok(coefficients), true) = (fit.project(p), rotation(&log) < 3.0) else {
+            continue;
+        };
+        let Ok(back) = fit.synthesize(&coefficients) else {
+            continue;
+        };
+        let rebuilt = fit.mean().between(&back).log();
+        if rotation(&rebuilt) >= 3.0 {
+            continue;
+        }
+        let size = fit.metric().norm(fit.mean(), &log);
+        let residual = fit.metric().norm(fit.mean(), &(rebuilt - log));
+        let bound = (n * dropped).sqrt() + 1e-9 * (1.0 + size) * spread;
+        assert!(
+            residual <= bound,
+            "full-rank rebuild {residual:e} > {bound:e} (log {size:e})"
+        );
+    }
+}
