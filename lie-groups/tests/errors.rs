@@ -106,9 +106,14 @@ fn try_exp_rejects_non_finite_and_overflowing_tangents() {
         GS::try_exp(&Vector1::new(-800.0)),
         Err(LieError::NotPositive { .. })
     ));
-    // Large but representable: fine, and finite.
+    // Large but representable: fine, and the closed form V = e^v,
+    // U = u (e^v - 1) / v, each within a few rounding errors of e^700's
+    // (its argument exact, libm's exp within 1 ulp, then a division).
     let a = GA::try_exp(&Vector2::new(1.0f64, 700.0)).unwrap();
-    assert!(a.u().is_finite() && a.v().is_finite());
+    let v = 700f64.exp();
+    assert!((a.v() - v).abs() <= 2.0 * f64::EPSILON * v, "{}", a.v());
+    let u = (v - 1.0) / 700.0;
+    assert!((a.u() - u).abs() <= 4.0 * f64::EPSILON * u, "{}", a.u());
 }
 
 #[test]
