@@ -7,7 +7,8 @@
 
 use libfuzzer_sys::fuzz_target;
 use lie_shapes::app::cli::{CliError, run};
-use lie_shapes::{Mesh, io};
+use lie_shapes::io;
+use lie_shapes::testing::octahedron;
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -155,28 +156,6 @@ fn scene() -> &'static Path {
         .unwrap();
         dir
     })
-}
-
-fn octahedron(stretch: f64) -> Mesh {
-    let vertices = vec![
-        Vector3::x() * stretch,
-        -Vector3::x(),
-        Vector3::y(),
-        -Vector3::y() * (1.0 + 0.3 * (stretch - 1.0)),
-        Vector3::z(),
-        -Vector3::z(),
-    ];
-    let triangles = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
-    Mesh::new(vertices, triangles).unwrap()
 }
 
 fn obj(vertices: &[Vector3<f64>], triangles: &[[u32; 3]]) -> String {

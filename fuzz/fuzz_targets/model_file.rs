@@ -54,17 +54,10 @@ fn valid_model() -> &'static [u8] {
     })
 }
 
-/// FNV-1a 64, the format's checksum.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 /// `file` with its last 8 bytes replaced by the checksum of the others.
 fn resigned(file: &[u8]) -> Vec<u8> {
     let mut body = file[..file.len().saturating_sub(8)].to_vec();
-    let checksum = fnv1a(&body);
+    let checksum = lie_shapes::model_file_checksum(&body);
     body.extend(checksum.to_le_bytes());
     body
 }

@@ -68,6 +68,8 @@ mod parallel;
 mod reconstruction;
 mod regularized;
 mod sparse;
+#[cfg(feature = "testing")]
+pub mod testing;
 
 pub use baseline::{SumnerPopovicGradients, sumner_popovic_gradients};
 pub use canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, Degeneracy, SMALLEST_EDGE};
@@ -82,7 +84,7 @@ pub use mesh_kernels::{MeshColumns, MeshKernels, MeshLogs, TriangleColumn};
 pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error, rms_edge_error_on};
 pub use model::{
     EncodedMeshes, Encoding, GeodesicPath, MeshEncoder, ModelError, ModelFileError, ModelOptions,
-    ModelStatistics, ShapeModel, geodesic_distance, interpolate_meshes,
+    ModelStatistics, ShapeModel, geodesic_distance, interpolate_meshes, model_file_checksum,
 };
 pub use reconstruction::Reconstructor;
 pub use regularized::{RegularizedError, RegularizedGradients, SMOOTHNESS_RIDGE};

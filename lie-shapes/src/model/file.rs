@@ -32,7 +32,22 @@ const VERSION: u32 = 2;
 /// The first version, whose models are all Frobenius.
 const VERSION_WITHOUT_METRIC: u32 = 1;
 
-fn fnv1a(bytes: &[u8]) -> u64 {
+/// The model file format's checksum, FNV-1a 64 of `bytes`: a file's last 8
+/// bytes are this checksum (little endian) of all the bytes before them. Tools
+/// that edit a file on purpose (tests corrupting one field behind a valid
+/// checksum, say) re-sign it with this.
+///
+/// # Panics
+/// Never.
+///
+/// # Example
+///
+/// ```
+/// // The FNV-1a 64 reference values of the empty string and of "a".
+/// assert_eq!(lie_shapes::model_file_checksum(b""), 0xcbf2_9ce4_8422_2325);
+/// assert_eq!(lie_shapes::model_file_checksum(b"a"), 0xaf63_dc4c_8601_ec8c);
+/// ```
+pub fn model_file_checksum(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
     })
@@ -272,7 +287,7 @@ impl ShapeModel {
                 }
             }
         }
-        let checksum = fnv1a(&w.0);
+        let checksum = model_file_checksum(&w.0);
         w.0.extend(checksum.to_le_bytes());
         w.0
     }
@@ -368,7 +383,7 @@ fn parse(bytes: &[u8]) -> Result<ShapeModel, ModelFileError> {
         return Err(ModelFileError::Version { found: version });
     }
     let (body, tail) = bytes.split_at(bytes.len() - 8);
-    if fnv1a(body) != u64::from_le_bytes(tail.try_into().unwrap_or([0; 8])) {
+    if model_file_checksum(body) != u64::from_le_bytes(tail.try_into().unwrap_or([0; 8])) {
         return Err(ModelFileError::Checksum);
     }
     let mut r = Reader {

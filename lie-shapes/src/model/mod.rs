@@ -13,6 +13,7 @@ pub(crate) use streamed::{Meshes, SampleSource};
 pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};
 pub use error::{ModelError, ModelFileError};
+pub use file::model_file_checksum;
 pub use paths::{GeodesicPath, geodesic_distance, interpolate_meshes};
 
 use crate::MeshKernels;

@@ -9,6 +9,10 @@ use lie_shapes::io::{ObjOptions, read_obj_with};
 use nalgebra::Vector3;
 use std::path::PathBuf;
 
+// Not every test file uses every builder.
+#[allow(unused_imports)]
+pub use lie_shapes::testing::{grid, octahedron, octahedron_family};
+
 /// The MakeHuman asset directory, or `None` (with a clear message) when it is
 /// missing. Under `LIE_SHAPES_REQUIRE_DATA` (see [`data_required`]; `.ci/run`
 /// sets it) a missing directory fails the test instead.
@@ -140,75 +144,6 @@ pub fn warped(mesh: &Mesh) -> Mesh {
         })
         .collect();
     mesh.with_vertices(vertices).expect("finite warp")
-}
-
-/// An octahedron (a small closed mesh) with its +x vertex at `stretch` and
-/// its -y vertex at `1 + 0.3 (stretch - 1)` (`octahedron(1.0)` is regular).
-pub fn octahedron(stretch: f64) -> Mesh {
-    let vertices = vec![
-        Vector3::x() * stretch,
-        -Vector3::x(),
-        Vector3::y(),
-        -Vector3::y() * (1.0 + 0.3 * (stretch - 1.0)),
-        Vector3::z(),
-        -Vector3::z(),
-    ];
-    let triangles = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
-    Mesh::new(vertices, triangles).expect("a valid octahedron")
-}
-
-/// `n` meshes of one smooth family: the regular octahedron stretched along
-/// x, sheared and bent in z and turned, by `a = k / n` for `k` in `0..n`.
-pub fn octahedron_family(n: usize) -> Vec<Mesh> {
-    let t = octahedron(1.0);
-    (0..n)
-        .map(|k| {
-            let a = k as f64 / n as f64;
-            let r = nalgebra::Rotation3::from_euler_angles(0.3 * a, -0.2 * a, 0.5 * a);
-            let moved = t
-                .vertices()
-                .iter()
-                .map(|v| {
-                    r * Vector3::new(
-                        v.x * (1.0 + a),
-                        v.y,
-                        v.z * (1.0 - 0.4 * a * a) + 0.1 * a * v.x,
-                    )
-                })
-                .collect();
-            t.with_vertices(moved).unwrap()
-        })
-        .collect()
-}
-
-/// A bumpy `side x side` grid: `2 (side - 1)^2` triangles (4,050 for 46,
-/// so that the Lie mean runs in two blocks of triangles, 2,048 and 2,002).
-pub fn grid(side: usize) -> Mesh {
-    let vertices = (0..side * side)
-        .map(|k| {
-            let (x, y) = ((k % side) as f64 * 0.1, (k / side) as f64 * 0.1);
-            Vector3::new(x, y, 0.1 * (3.0 * x).sin() * (2.0 * y).cos())
-        })
-        .collect();
-    let mut triangles = Vec::new();
-    for r in 0..side - 1 {
-        for c in 0..side - 1 {
-            let v = (r * side + c) as u32;
-            let s = side as u32;
-            triangles.push([v, v + 1, v + s]);
-            triangles.push([v + 1, v + s + 1, v + s]);
-        }
-    }
-    Mesh::new(vertices, triangles).expect("a valid grid")
 }
 
 /// `n` smooth warps of `template` (bend, stretch, twist) with small noise.

@@ -1,19 +1,12 @@
 //! The saved-model format seen from outside, for tests that corrupt model
 //! files behind a valid checksum: the fields' offsets of a valid file, and
-//! re-signing changed bytes (FNV-1a 64, as `lie_shapes::model` writes it).
+//! re-signing changed bytes (with `lie_shapes::model_file_checksum`).
 
 #![allow(dead_code)]
 
-/// FNV-1a 64 of `bytes`, the format's checksum.
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 /// `body` (a model file without its checksum) with its checksum appended.
 pub fn signed(mut body: Vec<u8>) -> Vec<u8> {
-    let checksum = fnv1a(&body);
+    let checksum = lie_shapes::model_file_checksum(&body);
     body.extend(checksum.to_le_bytes());
     body
 }
