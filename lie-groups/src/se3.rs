@@ -1,10 +1,11 @@
-//! SE(3), the rigid motions of space: SO(3) acting on R^3.
+//! SE(3), the rigid motions of space: SO(3) acting on R^3, as a [`Rigid`]
+//! motion; SO(3)'s closed forms for every motion over it (SE_K(3)).
 
-use crate::error::{check_finite, check_tangent_finite};
+use crate::rigid::{MotionNames, RotationGroup};
 use crate::so3::theta_minus_sin_over_cube;
 use crate::so3::{inverse_jacobian_gamma, one_minus_cos_over_square, series};
-use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real, SO3};
-use nalgebra::{Isometry3, Matrix3, Matrix3x6, Matrix4, Matrix6, Translation3, Vector3, Vector6};
+use crate::{LieError, Real, Rigid, SO3};
+use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 
 /// A rigid motion of space `p -> R p + t`, with matrix `[[R, t], [0, 1]]`.
 ///
@@ -13,6 +14,8 @@ use nalgebra::{Isometry3, Matrix3, Matrix3x6, Matrix4, Matrix6, Translation3, Ve
 /// `t = J_l(theta) rho` (the SO(3) left Jacobian); `log` inverts it with
 /// `|theta| <= pi`. The Jacobians are the closed forms of Barfoot
 /// (`[[J(theta), Q], [0, J(theta)]]`, `docs/math.md`), right perturbations.
+/// One instance of [`Rigid`], which holds the constructors and the group's
+/// operations.
 ///
 /// # Example
 ///
@@ -27,138 +30,27 @@ use nalgebra::{Isometry3, Matrix3, Matrix3x6, Matrix4, Matrix6, Translation3, Ve
 /// assert_relative_eq!(g.log(), x, epsilon = 1e-15);
 /// assert_relative_eq!(g.act(&Vector3::zeros()), *g.translation(), epsilon = 0.0);
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct SE3<T: Real = f64> {
-    rotation: SO3<T>,
-    translation: Vector3<T>,
-}
+pub type SE3<T = f64> = Rigid<SO3<T>, 3, 1, 6, 4>;
 
-/// # Construction and parts
+/// # Conversions
 impl<T: Real> SE3<T> {
-    /// The motion with this rotation and translation, checked.
-    ///
-    /// # Errors
-    /// The rotation's [`LieGroup::validate`] error; [`LieError::NonFinite`]
-    /// for a non-finite translation.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{FixedLieGroup, SE3, SO3};
-    /// let g = SE3::new(SO3::identity(), nalgebra::Vector3::new(1.0, 2.0, 3.0))?;
-    /// assert_eq!(g.translation().z, 3.0);
-    /// assert!(SE3::new(SO3::identity(), nalgebra::Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
-    /// # Ok::<(), lie_groups::LieError>(())
-    /// ```
-    pub fn new(rotation: SO3<T>, translation: Vector3<T>) -> Result<Self, LieError> {
-        let g = SE3 {
-            rotation,
-            translation,
-        };
-        g.validate()?;
-        Ok(g)
-    }
-
-    /// The motion with this rotation and translation, unchecked.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{FixedLieGroup, SE3, SO3};
-    /// let g = SE3::new_unchecked(SO3::identity(), nalgebra::Vector3::new(1.0, 0.0, 0.0));
-    /// assert_eq!(g.translation().x, 1.0);
-    /// ```
-    pub fn new_unchecked(rotation: SO3<T>, translation: Vector3<T>) -> Self {
-        SE3 {
-            rotation,
-            translation,
-        }
-    }
-
-    /// The rotation `R`.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{FixedLieGroup, SE3, SO3};
-    /// assert_eq!(*SE3::<f64>::identity().rotation(), SO3::identity());
-    /// ```
-    pub fn rotation(&self) -> &SO3<T> {
-        &self.rotation
-    }
-
-    /// The translation `t`.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{FixedLieGroup, SE3};
-    /// assert_eq!(*SE3::<f64>::identity().translation(), nalgebra::Vector3::zeros());
-    /// ```
-    pub fn translation(&self) -> &Vector3<T> {
-        &self.translation
-    }
-
-    /// The motion as nalgebra's `Isometry3`.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use approx::assert_relative_eq;
-    /// use lie_groups::{LieGroup, SE3};
-    /// let g = SE3::exp(&nalgebra::Vector6::new(1.0, -2.0, 0.5, 0.3, -0.2, 0.7));
-    /// let p = nalgebra::Point3::new(0.5, 0.25, -1.0);
-    /// assert_relative_eq!((g.to_isometry3() * p).coords, g.act(&p.coords), epsilon = 1e-15);
-    /// ```
+    /// The motion as nalgebra's `Isometry3` ([`Rigid::to_isometry`]).
     pub fn to_isometry3(&self) -> Isometry3<T> {
-        Isometry3::from_parts(
-            Translation3::from(self.translation),
-            self.rotation.to_unit_quaternion(),
-        )
+        self.to_isometry()
     }
 
-    /// The motion of nalgebra's `Isometry3`, checked.
+    /// The motion of nalgebra's `Isometry3`, checked ([`Rigid::from_isometry`]).
     ///
     /// # Errors
-    /// As [`SO3::from_unit_quaternion`] and [`SE3::new`].
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use approx::assert_relative_eq;
-    /// use lie_groups::{LieGroup, SE3};
-    /// use nalgebra::Vector3;
-    /// let iso = nalgebra::Isometry3::new(Vector3::new(1.0, 2.0, 3.0), Vector3::new(0.1, 0.2, 0.3));
-    /// let g = SE3::from_isometry3(&iso)?;
-    /// assert_relative_eq!(g.matrix(), iso.to_homogeneous(), epsilon = 1e-15);
-    /// # Ok::<(), lie_groups::LieError>(())
-    /// ```
+    /// As [`SO3::from_unit_quaternion`] and [`Rigid::new`].
     pub fn from_isometry3(isometry: &Isometry3<T>) -> Result<Self, LieError> {
-        Self::new(
-            SO3::from_unit_quaternion(&isometry.rotation)?,
-            isometry.translation.vector,
-        )
+        Self::from_isometry(isometry)
     }
-}
-
-/// `rho` and `theta` of a 6-vector `(rho, theta)`.
-#[inline]
-pub(crate) fn split<T: Real>(x: &Vector6<T>) -> (Vector3<T>, Vector3<T>) {
-    (
-        Vector3::new(x[0], x[1], x[2]),
-        Vector3::new(x[3], x[4], x[5]),
-    )
 }
 
 /// `J_l(w) v = v + alpha w x v + beta w x (w x v)`.
 #[inline]
-pub(crate) fn apply_left_jacobian<T: Real>(
-    w: &Vector3<T>,
-    alpha: T,
-    beta: T,
-    v: &Vector3<T>,
-) -> Vector3<T> {
+fn apply_left_jacobian<T: Real>(w: &Vector3<T>, alpha: T, beta: T, v: &Vector3<T>) -> Vector3<T> {
     let wv = w.cross(v);
     v + wv * alpha + w.cross(&wv) * beta
 }
@@ -167,7 +59,7 @@ pub(crate) fn apply_left_jacobian<T: Real>(
 /// `gamma = 1/t^2 - cot(t/2)/(2t)` from the log's own `sin t` and `cos t`,
 /// by its series below `T::JACOBIAN_SERIES_ANGLE`.
 #[inline]
-pub(crate) fn apply_left_jacobian_inverse<T: Real>(
+fn apply_left_jacobian_inverse<T: Real>(
     w: &Vector3<T>,
     sine: T,
     cosine: T,
@@ -199,7 +91,7 @@ pub(crate) fn apply_left_jacobian_inverse<T: Real>(
 /// `c4 = (3 c2 - (1 - cos t)/t^2)/(2 t^2)`; `c3`, `c4` by their series below
 /// `T::JACOBIAN_SERIES_ANGLE` (their closed forms cancel). The right
 /// Jacobian's block is `Q(-rho, -theta)`.
-pub(crate) fn q_block<T: Real>(rho: &Vector3<T>, w: &Vector3<T>) -> Matrix3<T> {
+fn q_block<T: Real>(rho: &Vector3<T>, w: &Vector3<T>) -> Matrix3<T> {
     let theta = w.norm();
     q_block_with(
         rho,
@@ -211,12 +103,7 @@ pub(crate) fn q_block<T: Real>(rho: &Vector3<T>, w: &Vector3<T>) -> Matrix3<T> {
 
 /// [`q_block`] from the already computed `alpha = (1 - cos t)/t^2` and
 /// `c2 = beta = (t - sin t)/t^3`.
-pub(crate) fn q_block_with<T: Real>(
-    rho: &Vector3<T>,
-    w: &Vector3<T>,
-    alpha: T,
-    c2: T,
-) -> Matrix3<T> {
+fn q_block_with<T: Real>(rho: &Vector3<T>, w: &Vector3<T>, alpha: T, c2: T) -> Matrix3<T> {
     let t2 = w.norm_squared();
     let (c3, c4) = if t2 < T::JACOBIAN_SERIES_ANGLE * T::JACOBIAN_SERIES_ANGLE {
         // c3 = sum_k>=2 (-1)^k t^(2k-4)/(2k)!, c4 = sum_k>=2 (-1)^k (k-1) t^(2k-4)/(2k+1)!.
@@ -262,221 +149,102 @@ pub(crate) fn q_block_with<T: Real>(
         + Matrix3::identity() * identity_coefficient
 }
 
-/// The SO(3)-family Jacobian `[[J, Q], [0, J]]` (`sign = -1`: right, with
-/// `Q(-rho, -theta)`; `sign = 1`: left).
-fn jacobian<T: Real>(x: &Vector6<T>, sign: T) -> Matrix6<T> {
-    let (rho, w) = split(x);
-    let j = SO3::jacobian(&w, sign);
-    let q = q_block(&(rho * sign), &(w * sign));
-    block_upper_triangular(&j, &q)
-}
+/// SO(3)'s translation map is its left Jacobian, `V(w) = J_l(w)`, so the
+/// right Jacobian's column blocks equal its own, `J_l(-w) = J_r(w)`.
+impl<T: Real> RotationGroup<3> for SO3<T> {
+    /// `alpha = (1 - cos t)/t^2`, `beta = (t - sin t)/t^3`.
+    type ExpCoefficients = (T, T);
+    /// `sin t`, `cos t`.
+    type LogCoefficients = (T, T);
+    type Coupling = Matrix3<T>;
+    type Unit = UnitQuaternion<T>;
+    const NAMED_MOTIONS: &'static [MotionNames] = &[
+        MotionNames::new(
+            "SE3",
+            &["rotation", "translation"],
+            &["SE(3) translation coordinate"],
+        ),
+        MotionNames::new(
+            "SE23",
+            &["rotation", "position", "velocity"],
+            &["SE_2(3) position coordinate", "SE_2(3) velocity coordinate"],
+        ),
+    ];
 
-/// `[[J^-1, -J^-1 Q J^-1], [0, J^-1]]`, the inverse of `[[J, Q], [0, J]]`.
-fn jacobian_inverse<T: Real>(
-    x: &Vector6<T>,
-    sign: T,
-    which: &'static str,
-) -> Result<Matrix6<T>, LieError> {
-    check_tangent_finite(x)?;
-    let (rho, w) = split(x);
-    let j_inverse = SO3::jacobian_inverse(&w, -sign, which)?;
-    let q = q_block(&(rho * sign), &(w * sign));
-    Ok(block_upper_triangular(
-        &j_inverse,
-        &(-(j_inverse * q * j_inverse)),
-    ))
-}
-
-/// `[[d, u], [0, d]]`.
-pub(crate) fn block_upper_triangular<T: Real>(d: &Matrix3<T>, u: &Matrix3<T>) -> Matrix6<T> {
-    let mut m = Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(d);
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(d);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(u);
-    m
-}
-
-impl<T: Real> LieGroup for SE3<T> {
-    type Scalar = T;
-    type Tangent = Vector6<T>;
-    type Matrix = Matrix4<T>;
-    type Jacobian = Matrix6<T>;
-    type Point = Vector3<T>;
-    type ActElementJacobian = Matrix3x6<T>;
-    type ActPointJacobian = Matrix3<T>;
-
-    #[inline]
-    fn dim(&self) -> usize {
-        6
+    fn from_unit(unit: &UnitQuaternion<T>) -> Result<Self, LieError> {
+        SO3::from_unit_quaternion(unit)
     }
 
     #[inline]
-    fn compose(&self, other: &Self) -> Self {
-        SE3 {
-            rotation: self.rotation.compose(&other.rotation),
-            translation: self.rotation.act(&other.translation) + self.translation,
-        }
+    fn exp_with_coefficients(w: &Vector3<T>) -> (Self, (T, T)) {
+        let (rotation, alpha, beta) = SO3::exp_with_coefficients(w);
+        (rotation, (alpha, beta))
     }
 
     #[inline]
-    fn inverse(&self) -> Self {
-        let rotation = self.rotation.inverse();
-        SE3 {
-            translation: -rotation.act(&self.translation),
-            rotation,
-        }
+    fn translation_map(w: &Vector3<T>, &(alpha, beta): &(T, T), v: &Vector3<T>) -> Vector3<T> {
+        apply_left_jacobian(w, alpha, beta, v)
     }
 
     #[inline]
-    fn exp(x: &Vector6<T>) -> Self {
-        let (rho, w) = split(x);
-        let (rotation, alpha, beta) = SO3::exp_with_coefficients(&w);
-        SE3 {
-            rotation,
-            translation: apply_left_jacobian(&w, alpha, beta, &rho),
-        }
-    }
-
-    /// `theta = log R` and `rho = J_l(theta)^-1 t`.
-    #[inline]
-    fn log(&self) -> Vector6<T> {
-        let (w, sine, cosine) = self.rotation.log_with_sine_cosine();
-        let rho = apply_left_jacobian_inverse(&w, sine, cosine, &self.translation);
-        Vector6::new(rho[0], rho[1], rho[2], w[0], w[1], w[2])
+    fn log_with_coefficients(&self) -> (Vector3<T>, (T, T)) {
+        let (w, sine, cosine) = self.log_with_sine_cosine();
+        (w, (sine, cosine))
     }
 
     #[inline]
-    fn hat(x: &Vector6<T>) -> Matrix4<T> {
-        let (rho, w) = split(x);
-        homogeneous(&w.cross_matrix(), &rho, T::zero())
+    fn translation_map_inverse(
+        w: &Vector3<T>,
+        &(sine, cosine): &(T, T),
+        v: &Vector3<T>,
+    ) -> Vector3<T> {
+        apply_left_jacobian_inverse(w, sine, cosine, v)
     }
 
-    #[inline]
-    fn vee(m: &Matrix4<T>) -> Vector6<T> {
-        let half = T::constant(0.5);
-        Vector6::new(
-            m[(0, 3)],
-            m[(1, 3)],
-            m[(2, 3)],
-            (m[(2, 1)] - m[(1, 2)]) * half,
-            (m[(0, 2)] - m[(2, 0)]) * half,
-            (m[(1, 0)] - m[(0, 1)]) * half,
-        )
+    fn right_jacobian_blocks(w: &Vector3<T>) -> (Matrix3<T>, Matrix3<T>) {
+        let j = SO3::jacobian(w, -T::one());
+        (j, j)
     }
 
-    #[inline]
-    fn matrix(&self) -> Matrix4<T> {
-        homogeneous(self.rotation.as_matrix(), &self.translation, T::one())
-    }
-
-    #[inline]
-    fn act(&self, point: &Vector3<T>) -> Vector3<T> {
-        self.rotation.act(point) + self.translation
-    }
-
-    /// `(R p + t, [R, -R [p]x], R)`: `g exp(rho, theta) p = g p + R (rho +
-    /// theta x p)` to first order.
-    #[inline]
-    fn act_with_jacobians(&self, point: &Vector3<T>) -> (Vector3<T>, Matrix3x6<T>, Matrix3<T>) {
-        let r = *self.rotation.as_matrix();
-        let mut j_element = Matrix3x6::zeros();
-        j_element.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-        j_element
-            .fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&(-(r * point.cross_matrix())));
-        (self.act(point), j_element, r)
-    }
-
-    fn right_jacobian(x: &Vector6<T>) -> Matrix6<T> {
-        jacobian(x, -T::one())
-    }
-
-    /// `[[R, [t]x R], [0, R]]`.
-    #[inline]
-    fn adjoint(&self) -> Matrix6<T> {
-        let r = self.rotation.as_matrix();
-        block_upper_triangular(r, &(self.translation.cross_matrix() * r))
-    }
-
-    fn validate(&self) -> Result<(), LieError> {
-        self.rotation.validate()?;
-        for &c in self.translation.iter() {
-            check_finite("SE(3) translation coordinate", c)?;
-        }
-        Ok(())
-    }
-}
-
-impl<T: Real> ClosedForms for SE3<T> {
-    /// `exp(x)` and `J_r(x)` from one evaluation of the SO(3) coefficients.
-    fn exp_with_jacobian(x: &Vector6<T>) -> (Self, Matrix6<T>) {
-        let (rho, w) = split(x);
-        let (rotation, alpha, beta) = SO3::exp_with_coefficients(&w);
-        let g = SE3 {
-            rotation,
-            translation: apply_left_jacobian(&w, alpha, beta, &rho),
-        };
+    /// `J_r = I - alpha [w]x + beta [w]x^2` from exp's own coefficients.
+    fn right_jacobian_blocks_with(
+        w: &Vector3<T>,
+        &(alpha, beta): &(T, T),
+    ) -> (Matrix3<T>, Matrix3<T>) {
         let skew = w.cross_matrix();
         let j = Matrix3::identity() - skew * alpha + skew * skew * beta;
-        let q = q_block_with(&-rho, &-w, alpha, beta);
-        (g, block_upper_triangular(&j, &q))
+        (j, j)
     }
 
-    fn right_jacobian_inverse(x: &Vector6<T>) -> Result<Matrix6<T>, LieError> {
-        jacobian_inverse(x, -T::one(), "right")
+    /// `Q(-rho, -w)`.
+    fn right_coupling(rho: &Vector3<T>, w: &Vector3<T>) -> Matrix3<T> {
+        q_block(&-rho, &-w)
     }
-}
 
-impl<T: Real> FrobeniusMetric for SE3<T> {
+    fn right_coupling_with(
+        rho: &Vector3<T>,
+        w: &Vector3<T>,
+        &(alpha, beta): &(T, T),
+    ) -> Matrix3<T> {
+        q_block_with(&-rho, &-w, alpha, beta)
+    }
+
+    fn right_jacobian_inverse_blocks(w: &Vector3<T>) -> Result<(Matrix3<T>, Matrix3<T>), LieError> {
+        let j = SO3::jacobian_inverse(w, T::one(), "right")?;
+        Ok((j, j))
+    }
+
+    fn coupling_inverse(
+        v_inverse: &Matrix3<T>,
+        q: &Matrix3<T>,
+        j_inverse: &Matrix3<T>,
+    ) -> Matrix3<T> {
+        -(v_inverse * q * j_inverse)
+    }
+
+    /// `[c]x R`.
     #[inline]
-    fn frobenius_weight(&self, coordinate: usize) -> T {
-        if coordinate < 3 {
-            T::one()
-        } else {
-            T::constant(2.0)
-        }
+    fn adjoint_coupling(&self, c: &Vector3<T>) -> Matrix3<T> {
+        c.cross_matrix() * self.as_matrix()
     }
-}
-
-impl<T: Real> Factored for SE3<T> {
-    fn log_margin(&self) -> Option<(usize, T)> {
-        self.rotation.log_margin()
-    }
-}
-
-impl<T: Real> FixedLieGroup for SE3<T> {
-    const DIM: usize = 6;
-    const MATRIX_SIZE: usize = 4;
-
-    #[inline]
-    fn identity() -> Self {
-        SE3 {
-            rotation: SO3::identity(),
-            translation: Vector3::zeros(),
-        }
-    }
-}
-
-/// `[[a, t], [0, corner]]`.
-#[inline]
-pub(crate) fn homogeneous<T: Real>(a: &Matrix3<T>, t: &Vector3<T>, corner: T) -> Matrix4<T> {
-    let zero = T::zero();
-    Matrix4::new(
-        a[(0, 0)],
-        a[(0, 1)],
-        a[(0, 2)],
-        t[0],
-        a[(1, 0)],
-        a[(1, 1)],
-        a[(1, 2)],
-        t[1],
-        a[(2, 0)],
-        a[(2, 1)],
-        a[(2, 2)],
-        t[2],
-        zero,
-        zero,
-        zero,
-        corner,
-    )
 }

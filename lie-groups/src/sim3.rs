@@ -2,8 +2,12 @@
 //! scale.
 
 use crate::error::{check_finite, check_positive};
+use crate::rigid::{compose_parts, homogeneous, inverse_parts};
 use crate::so3::scaled_norm;
-use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real, SO3};
+use crate::{
+    ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, LinearAction, Real,
+    SO3,
+};
 use nalgebra::{Complex, Matrix3, Matrix4, SMatrix, SVector, Similarity3, Translation3, Vector3};
 
 /// The tangent coordinates of Sim(3): `(rho, theta, sigma)`.
@@ -170,6 +174,56 @@ impl<T: Real> Sim3<T> {
     }
 }
 
+/// Sim(3)'s linear part `s R`, through which it shares the rigid motions'
+/// product, inverse and action ([`LinearAction`]).
+#[derive(Clone, Copy)]
+struct ScaledRotation<T: Real> {
+    rotation: SO3<T>,
+    scale: T,
+}
+
+impl<T: Real> LinearAction<T, 3> for ScaledRotation<T> {
+    #[inline]
+    fn then(&self, other: &Self) -> Self {
+        ScaledRotation {
+            rotation: self.rotation.compose(&other.rotation),
+            scale: self.scale * other.scale,
+        }
+    }
+
+    #[inline]
+    fn inverted(&self) -> Self {
+        ScaledRotation {
+            rotation: self.rotation.inverse(),
+            scale: T::one() / self.scale,
+        }
+    }
+
+    #[inline]
+    fn apply(&self, v: &Vector3<T>) -> Vector3<T> {
+        self.rotation.act(v) * self.scale
+    }
+}
+
+impl<T: Real> Sim3<T> {
+    #[inline]
+    fn linear(&self) -> ScaledRotation<T> {
+        ScaledRotation {
+            rotation: self.rotation,
+            scale: self.scale,
+        }
+    }
+
+    #[inline]
+    fn of_linear(linear: ScaledRotation<T>, translation: Vector3<T>) -> Self {
+        Sim3 {
+            rotation: linear.rotation,
+            translation,
+            scale: linear.scale,
+        }
+    }
+}
+
 /// `phi(z) = (e^z - 1)/z = integral_0^1 e^(u z) du` for `z = sigma + i theta`:
 /// `e^z - 1 = expm1(sigma) - 2 e^sigma sin^2(theta/2) + i e^sigma sin(theta)`
 /// (no cancellation beyond the rounding of the result), with its Taylor
@@ -261,22 +315,19 @@ impl<T: Real> LieGroup for Sim3<T> {
 
     #[inline]
     fn compose(&self, other: &Self) -> Self {
-        Sim3 {
-            rotation: self.rotation.compose(&other.rotation),
-            translation: self.rotation.act(&other.translation) * self.scale + self.translation,
-            scale: self.scale * other.scale,
-        }
+        let (linear, [translation]) = compose_parts(
+            &self.linear(),
+            &[self.translation],
+            &other.linear(),
+            &[other.translation],
+        );
+        Sim3::of_linear(linear, translation)
     }
 
     #[inline]
     fn inverse(&self) -> Self {
-        let rotation = self.rotation.inverse();
-        let scale = T::one() / self.scale;
-        Sim3 {
-            translation: -rotation.act(&self.translation) * scale,
-            rotation,
-            scale,
-        }
+        let (linear, [translation]) = inverse_parts(&self.linear(), &[self.translation]);
+        Sim3::of_linear(linear, translation)
     }
 
     /// `R = exp(theta)`, `s = e^sigma`, `t = W rho` with `W` scaling the axis
@@ -308,9 +359,9 @@ impl<T: Real> LieGroup for Sim3<T> {
 
     fn hat(x: &Vector7<T>) -> Matrix4<T> {
         let (rho, w, sigma) = split(x);
-        crate::se3::homogeneous(
+        homogeneous(
             &(w.cross_matrix() + Matrix3::identity() * sigma),
-            &rho,
+            &[rho],
             T::zero(),
         )
     }
@@ -329,16 +380,16 @@ impl<T: Real> LieGroup for Sim3<T> {
     }
 
     fn matrix(&self) -> Matrix4<T> {
-        crate::se3::homogeneous(
+        homogeneous(
             &(self.rotation.as_matrix() * self.scale),
-            &self.translation,
+            &[self.translation],
             T::one(),
         )
     }
 
     #[inline]
     fn act(&self, point: &Vector3<T>) -> Vector3<T> {
-        self.rotation.act(point) * self.scale + self.translation
+        self.linear().apply(point) + self.translation
     }
 
     /// `(s R p + t, s R [I, -[p]x, p], s R)`: `exp(rho, theta, sigma) p =
@@ -401,18 +452,10 @@ impl<T: Real> Factored for Sim3<T> {
     }
 }
 
+/// The identity is `exp(0)`, exactly (`I`, `0`, `e^0 = 1`).
 impl<T: Real> FixedLieGroup for Sim3<T> {
     const DIM: usize = 7;
     const MATRIX_SIZE: usize = 4;
-
-    #[inline]
-    fn identity() -> Self {
-        Sim3 {
-            rotation: SO3::identity(),
-            translation: Vector3::zeros(),
-            scale: T::one(),
-        }
-    }
 }
 
 #[cfg(test)]

@@ -228,15 +228,6 @@ impl<T: Real> SO2<T> {
             self.sin * p[0] + self.cos * p[1],
         )
     }
-
-    /// Rotates a vector by the inverse rotation.
-    #[inline]
-    pub(crate) fn rotate_back(&self, p: &Vector2<T>) -> Vector2<T> {
-        Vector2::new(
-            self.cos * p[0] + self.sin * p[1],
-            -self.sin * p[0] + self.cos * p[1],
-        )
-    }
 }
 
 impl<T: Real> LieGroup for SO2<T> {

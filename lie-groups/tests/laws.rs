@@ -1,7 +1,7 @@
 //! The group-law suite on every group of the crate, in f64 and f32.
 
 use lie_groups::testing::LawSuite;
-use lie_groups::{GA, GS, GT, Power, Product, Rn, SE2, SE3, SE23, SO2, SO3, Sim3};
+use lie_groups::{GA, GS, GT, Power, Product, Rigid, Rn, SE2, SE3, SE23, SO2, SO3, Sim3};
 
 macro_rules! law_tests {
     ($($name:ident: $group:ty,)*) => {$(
@@ -39,6 +39,8 @@ law_tests! {
     power_se3_f64: Power<SE3<f64>>,
     se23_f64: SE23<f64>,
     se23_f32: SE23<f32>,
+    se33_f64: Rigid<SO3<f64>, 3, 3, 12, 6>,
+    se33_f32: Rigid<SO3<f32>, 3, 3, 12, 6>,
     sim3_f64: Sim3<f64>,
     sim3_f32: Sim3<f32>,
 }

@@ -2,10 +2,10 @@
 
 use super::strategies;
 use crate::{
-    Factored, FixedLieGroup, GA, GS, LieGroup, LieGroupExt, Power, Product, Real, Rn, SE2, SE3,
-    SE23, SO2, SO3, Sim3, TangentVector,
+    Factored, FixedLieGroup, GA, GS, LieGroup, LieGroupExt, Power, Product, Real, Rigid, Rn, SE2,
+    SO2, SO3, Sim3, TangentVector,
 };
-use nalgebra::{SVector, Vector1, Vector2, Vector3, Vector6};
+use nalgebra::{SVector, Vector1, Vector2, Vector3};
 use proptest::prelude::*;
 
 /// How to sample a group for [`LawSuite::for_group`](super::LawSuite::for_group).
@@ -354,30 +354,6 @@ impl<T: Real> Sampled for SE2<T> {
     }
 }
 
-impl<T: Real> Sampled for SE3<T> {
-    fn uniform() -> BoxedStrategy<Self> {
-        (strategies::so3(), strategies::point3())
-            .prop_map(|(r, t)| SE3::new_unchecked(r, t))
-            .boxed()
-    }
-    fn points() -> BoxedStrategy<Vector3<T>> {
-        strategies::point3()
-    }
-    fn sample_dim() -> usize {
-        6
-    }
-    /// The hard rotations of SO(3), each with several translations.
-    fn hard_tangents() -> Vec<Vector6<T>> {
-        rigid_hard_tangents(&SO3::<T>::hard_tangents(), 1)
-            .into_iter()
-            .map(|c| Vector6::from_column_slice(&c))
-            .collect()
-    }
-    fn in_injectivity_domain(x: &Vector6<T>) -> bool {
-        SO3::in_injectivity_domain(&Vector3::new(x[3], x[4], x[5]))
-    }
-}
-
 /// `(rho_1, theta, rho_2, ...)` coordinates: each hard rotation of SO(3) with
 /// each hard translation in the first slot (before the rotation, as manif
 /// orders them) and another in each of the `translations - 1` slots after.
@@ -402,30 +378,33 @@ pub(crate) fn rigid_hard_tangents<T: Real>(
     all
 }
 
-impl<T: Real> Sampled for SE23<T> {
+/// Every motion over SO(3) (SE(3), SE_2(3), SE_K(3)): a rotation and `K`
+/// points as columns.
+impl<T: Real, const K: usize, const D: usize, const M: usize> Sampled
+    for Rigid<SO3<T>, 3, K, D, M>
+{
     fn uniform() -> BoxedStrategy<Self> {
         (
             strategies::so3(),
-            strategies::point3(),
-            strategies::point3(),
+            proptest::array::uniform::<_, K>(strategies::point3()),
         )
-            .prop_map(|(r, p, v)| SE23::new_unchecked(r, p, v))
+            .prop_map(|(r, columns)| Rigid::from_parts_unchecked(r, columns))
             .boxed()
     }
     fn points() -> BoxedStrategy<Vector3<T>> {
         strategies::point3()
     }
     fn sample_dim() -> usize {
-        9
+        D
     }
-    /// The hard rotations of SO(3), each with several positions and velocities.
-    fn hard_tangents() -> Vec<SVector<T, 9>> {
-        rigid_hard_tangents(&SO3::<T>::hard_tangents(), 2)
+    /// The hard rotations of SO(3), each with several columns.
+    fn hard_tangents() -> Vec<SVector<T, D>> {
+        rigid_hard_tangents(&SO3::<T>::hard_tangents(), K)
             .into_iter()
             .map(|c| SVector::from_column_slice(&c))
             .collect()
     }
-    fn in_injectivity_domain(x: &SVector<T, 9>) -> bool {
+    fn in_injectivity_domain(x: &SVector<T, D>) -> bool {
         SO3::in_injectivity_domain(&Vector3::new(x[3], x[4], x[5]))
     }
 }
