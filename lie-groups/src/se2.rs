@@ -65,29 +65,30 @@ impl<T: Real> RotationGroup<2> for SO2<T> {
         &["SE(2) translation coordinate"],
     )];
 
+    #[inline(always)]
     fn from_unit(unit: &UnitComplex<T>) -> Result<Self, LieError> {
         SO2::from_unit_complex(unit)
     }
 
-    #[inline]
+    #[inline(always)]
     fn exp_with_coefficients(w: &Vector1<T>) -> (Self, (T, T)) {
         (SO2::exp(w), v_coefficients(w[0]))
     }
 
-    #[inline]
+    #[inline(always)]
     fn translation_map(_w: &Vector1<T>, &(a, b): &(T, T), v: &Vector2<T>) -> Vector2<T> {
         Vector2::new(a * v[0] - b * v[1], b * v[0] + a * v[1])
     }
 
     /// `a^2 + b^2 >= 4/pi^2` on `[-pi, pi]`: `V` is invertible there.
-    #[inline]
+    #[inline(always)]
     fn log_with_coefficients(&self) -> (Vector1<T>, (T, T, T)) {
         let theta = self.angle();
         let (a, b) = v_coefficients(theta);
         (Vector1::new(theta), (a, b, T::one() / (a * a + b * b)))
     }
 
-    #[inline]
+    #[inline(always)]
     fn translation_map_inverse(
         _w: &Vector1<T>,
         &(a, b, scale): &(T, T, T),
@@ -96,15 +97,18 @@ impl<T: Real> RotationGroup<2> for SO2<T> {
         Vector2::new((a * t[0] + b * t[1]) * scale, (a * t[1] - b * t[0]) * scale)
     }
 
+    #[inline(always)]
     fn right_jacobian_blocks(w: &Vector1<T>) -> (Matrix2<T>, Matrix1<T>) {
         Self::right_jacobian_blocks_with(w, &v_coefficients(w[0]))
     }
 
     /// `V(-theta) = [[a, b], [-b, a]]`; SO(2)'s own Jacobian is 1.
+    #[inline(always)]
     fn right_jacobian_blocks_with(_w: &Vector1<T>, &(a, b): &(T, T)) -> (Matrix2<T>, Matrix1<T>) {
         (Matrix2::new(a, b, -b, a), Matrix1::identity())
     }
 
+    #[inline(always)]
     fn right_coupling(rho: &Vector2<T>, w: &Vector1<T>) -> Matrix2x1<T> {
         let theta = w[0];
         let c1 = one_minus_cos_over_square(theta.abs());
@@ -112,12 +116,14 @@ impl<T: Real> RotationGroup<2> for SO2<T> {
         Matrix2x1::new(s1 * rho[0] - c1 * rho[1], c1 * rho[0] + s1 * rho[1])
     }
 
+    #[inline(always)]
     fn right_coupling_with(rho: &Vector2<T>, w: &Vector1<T>, _: &(T, T)) -> Matrix2x1<T> {
         Self::right_coupling(rho, w)
     }
 
     /// `[[a, b], [-b, a]]^-1 = [[a, -b], [b, a]]/(a^2 + b^2)`, refused where
     /// `|V^-1| = 1/sqrt(det)` exceeds `1/sqrt(eps)`, as SO(3) does.
+    #[inline(always)]
     fn right_jacobian_inverse_blocks(w: &Vector1<T>) -> Result<(Matrix2<T>, Matrix1<T>), LieError> {
         let (a, b) = v_coefficients(w[0]);
         let determinant = a * a + b * b;
@@ -128,12 +134,13 @@ impl<T: Real> RotationGroup<2> for SO2<T> {
         Ok((Matrix2::new(a, -b, b, a) / determinant, Matrix1::identity()))
     }
 
+    #[inline(always)]
     fn coupling_inverse(v_inverse: &Matrix2<T>, c: &Matrix2x1<T>, _: &Matrix1<T>) -> Matrix2x1<T> {
         -(v_inverse * c)
     }
 
     /// `perp(c) = (c_y, -c_x) = -[1]x c`.
-    #[inline]
+    #[inline(always)]
     fn adjoint_coupling(&self, c: &Vector2<T>) -> Matrix2x1<T> {
         Matrix2x1::new(c[1], -c[0])
     }

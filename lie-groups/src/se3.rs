@@ -171,28 +171,29 @@ impl<T: Real> RotationGroup<3> for SO3<T> {
         ),
     ];
 
+    #[inline(always)]
     fn from_unit(unit: &UnitQuaternion<T>) -> Result<Self, LieError> {
         SO3::from_unit_quaternion(unit)
     }
 
-    #[inline]
+    #[inline(always)]
     fn exp_with_coefficients(w: &Vector3<T>) -> (Self, (T, T)) {
         let (rotation, alpha, beta) = SO3::exp_with_coefficients(w);
         (rotation, (alpha, beta))
     }
 
-    #[inline]
+    #[inline(always)]
     fn translation_map(w: &Vector3<T>, &(alpha, beta): &(T, T), v: &Vector3<T>) -> Vector3<T> {
         apply_left_jacobian(w, alpha, beta, v)
     }
 
-    #[inline]
+    #[inline(always)]
     fn log_with_coefficients(&self) -> (Vector3<T>, (T, T)) {
         let (w, sine, cosine) = self.log_with_sine_cosine();
         (w, (sine, cosine))
     }
 
-    #[inline]
+    #[inline(always)]
     fn translation_map_inverse(
         w: &Vector3<T>,
         &(sine, cosine): &(T, T),
@@ -201,12 +202,14 @@ impl<T: Real> RotationGroup<3> for SO3<T> {
         apply_left_jacobian_inverse(w, sine, cosine, v)
     }
 
+    #[inline(always)]
     fn right_jacobian_blocks(w: &Vector3<T>) -> (Matrix3<T>, Matrix3<T>) {
         let j = SO3::jacobian(w, -T::one());
         (j, j)
     }
 
     /// `J_r = I - alpha [w]x + beta [w]x^2` from exp's own coefficients.
+    #[inline(always)]
     fn right_jacobian_blocks_with(
         w: &Vector3<T>,
         &(alpha, beta): &(T, T),
@@ -217,10 +220,12 @@ impl<T: Real> RotationGroup<3> for SO3<T> {
     }
 
     /// `Q(-rho, -w)`.
+    #[inline(always)]
     fn right_coupling(rho: &Vector3<T>, w: &Vector3<T>) -> Matrix3<T> {
         q_block(&-rho, &-w)
     }
 
+    #[inline(always)]
     fn right_coupling_with(
         rho: &Vector3<T>,
         w: &Vector3<T>,
@@ -229,11 +234,13 @@ impl<T: Real> RotationGroup<3> for SO3<T> {
         q_block_with(&-rho, &-w, alpha, beta)
     }
 
+    #[inline(always)]
     fn right_jacobian_inverse_blocks(w: &Vector3<T>) -> Result<(Matrix3<T>, Matrix3<T>), LieError> {
         let j = SO3::jacobian_inverse(w, T::one(), "right")?;
         Ok((j, j))
     }
 
+    #[inline(always)]
     fn coupling_inverse(
         v_inverse: &Matrix3<T>,
         q: &Matrix3<T>,
@@ -243,7 +250,7 @@ impl<T: Real> RotationGroup<3> for SO3<T> {
     }
 
     /// `[c]x R`.
-    #[inline]
+    #[inline(always)]
     fn adjoint_coupling(&self, c: &Vector3<T>) -> Matrix3<T> {
         c.cross_matrix() * self.as_matrix()
     }
