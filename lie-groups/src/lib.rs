@@ -17,6 +17,7 @@
 //! | [`SE3`] | rigid motions of space | `(rho, theta)` |
 //! | [`Sim3`] | similarities of space (`s R p + t`) | `(rho, theta, sigma = log s)` |
 //! | [`SE23`] | extended poses `(R, p, v)` | `(rho, theta, nu)` |
+//! | [`Rigid`] | a rotation with `K` columns (SE_K(3); SE(2), SE(3), SE_2(3) are its instances) | `(rho_1, theta, rho_2, ..)` |
 //!
 //! The rigid-motion groups follow manif's coordinates and right-perturbation
 //! convention (Sim(3) Sophus's) and convert to and from nalgebra's
