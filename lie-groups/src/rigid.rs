@@ -52,7 +52,7 @@ pub(crate) fn compose_parts<L: LinearAction<T, N>, T: Real, const N: usize, cons
     b: &L,
     d: &[SVector<T, N>; K],
 ) -> (L, [SVector<T, N>; K]) {
-    (a.then(b), each(|k| a.apply(&d[k]) + c[k]))
+    (a.then(b), std::array::from_fn(|k| a.apply(&d[k]) + c[k]))
 }
 
 /// `(A^-1, -A^-1 c)`: the inverse of `(A, c)`.
@@ -62,7 +62,7 @@ pub(crate) fn inverse_parts<L: LinearAction<T, N>, T: Real, const N: usize, cons
     c: &[SVector<T, N>; K],
 ) -> (L, [SVector<T, N>; K]) {
     let inverse = a.inverted();
-    let columns = each(|k| -inverse.apply(&c[k]));
+    let columns = std::array::from_fn(|k| -inverse.apply(&c[k]));
     (inverse, columns)
 }
 
