@@ -627,11 +627,11 @@ impl<R: RotationGroup<N>, const N: usize, const K: usize, const D: usize, const 
     #[inline]
     fn act_with_jacobians(
         &self,
-        point: &Self::Point,
+        point: &SVector<R::Scalar, N>,
     ) -> (
-        Self::Point,
-        Self::ActElementJacobian,
-        Self::ActPointJacobian,
+        SVector<R::Scalar, N>,
+        SMatrix<R::Scalar, N, D>,
+        SMatrix<R::Scalar, N, N>,
     ) {
         let (turned, j_rotation, r) = self.rotation.act_with_jacobians(point);
         let j_element = SMatrix::from_fn(|i, j| {

@@ -87,3 +87,27 @@ proptest! {
         element_and_tangent(&e);
     }
 }
+
+#[test]
+fn rigid_motions_keep_their_field_names_and_debug_form() {
+    // One generic type behind the aliases, but each keeps the fields (and
+    // the `Debug` form) it had as a struct of its own.
+    use lie_groups::{FixedLieGroup, SE2, SE3, SE23, SO2};
+    use nalgebra::{Vector2, Vector3};
+    let t = Vector3::new(1.0, 2.0, 3.0);
+    let se3 = SE3::new_unchecked(SO3::identity(), t);
+    let json = serde_json::to_string(&se3).unwrap();
+    assert!(json.starts_with(r#"{"rotation":{"#), "{json}");
+    assert!(json.ends_with(r#""translation":[1.0,2.0,3.0]}"#), "{json}");
+    assert!(format!("{se3:?}").starts_with("SE3 { rotation: SO3 {"));
+    let se23 = SE23::new_unchecked(SO3::identity(), t, -t);
+    let json = serde_json::to_string(&se23).unwrap();
+    assert!(
+        json.ends_with(r#""position":[1.0,2.0,3.0],"velocity":[-1.0,-2.0,-3.0]}"#),
+        "{json}"
+    );
+    let se2 = SE2::new_unchecked(SO2::identity(), Vector2::new(4.0, 5.0));
+    let json = serde_json::to_string(&se2).unwrap();
+    assert!(json.ends_with(r#""translation":[4.0,5.0]}"#), "{json}");
+    assert!(serde_json::from_str::<SE3>(r#"{"rotation":{"matrix":[1,0,0,0,1,0,0,0,1]}}"#).is_err());
+}
