@@ -17,6 +17,7 @@
 //! | [`SE3`] | rigid motions of space | `(rho, theta)` |
 //! | [`Sim3`] | similarities of space (`s R p + t`) | `(rho, theta, sigma = log s)` |
 //! | [`SE23`] | extended poses `(R, p, v)` | `(rho, theta, nu)` |
+//! | [`Rigid`] | a rotation with `K` columns (SE_K(3); SE(2), SE(3), SE_2(3) are its instances) | `(rho_1, theta, rho_2, ..)` |
 //!
 //! The rigid-motion groups follow manif's coordinates and right-perturbation
 //! convention (Sim(3) Sophus's) and convert to and from nalgebra's
@@ -72,6 +73,7 @@ mod metric;
 mod power;
 mod product;
 mod real;
+mod rigid;
 mod rn;
 mod se2;
 mod se23;
@@ -96,6 +98,7 @@ pub use metric::{FrobeniusMetric, Metric};
 pub use power::Power;
 pub use product::Product;
 pub use real::Real;
+pub use rigid::{LinearAction, MotionNames, Rigid, RotationGroup};
 pub use rn::Rn;
 pub use se2::SE2;
 pub use se3::SE3;
