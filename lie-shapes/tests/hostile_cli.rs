@@ -1594,45 +1594,100 @@ fn signals_remove_the_staging_and_a_killed_runs_leftovers_are_removed_next_time(
     assert!(staging(&s.dir).is_empty());
 }
 
-#[test]
-fn two_runs_at_once_never_both_write_one_output() {
-    let s = Scene::new("twice");
-    big_pair(&s.dir, 40);
-    let template = io::read_mesh(&s.dir.join("a.obj")).unwrap();
-    std::fs::create_dir_all(s.dir.join("many")).unwrap();
-    for (k, mesh) in warps(&template, 12).iter().enumerate() {
-        io::write_mesh(&s.dir.join(format!("many/w{k:02}.obj")), mesh).unwrap();
-    }
-    for round in 0..3 {
-        let output = format!("m{round}.lsm");
-        let spawn = |components: &str| {
+/// Runs the command lines together in the scene, each held at its commit by
+/// the test-only barrier (`LIE_SHAPES_TEST_COMMIT_BARRIER`) until every one
+/// has done its work and passed its checks, then released at once; their
+/// outputs in order. A run that ends before its commit fails the test (the
+/// race would not have been run).
+fn at_once(s: &Scene, runs: &[&[&str]]) -> Vec<std::process::Output> {
+    let barrier = s.dir.join("barrier");
+    let _ = std::fs::remove_dir_all(&barrier);
+    std::fs::create_dir_all(&barrier).unwrap();
+    let mut children: Vec<_> = runs
+        .iter()
+        .map(|args| {
             Command::new(env!("CARGO_BIN_EXE_lie-bodies"))
-                .args(["fit", "many", "--components", components, "-o", &output])
+                .args(*args)
                 .current_dir(&s.dir)
+                .env("LIE_SHAPES_TEST_COMMIT_BARRIER", &barrier)
                 .stdout(Stdio::null())
                 .stderr(Stdio::piped())
                 .spawn()
                 .unwrap()
-        };
-        let (a, b) = (spawn("2"), spawn("3"));
-        let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
-        let succeeded = [&a, &b].iter().filter(|o| o.status.success()).count();
-        assert_eq!(
-            succeeded,
-            1,
-            "round {round}: {} and {}",
-            String::from_utf8_lossy(&a.stderr),
-            String::from_utf8_lossy(&b.stderr)
-        );
-        let refused = if a.status.success() { &b } else { &a };
-        let message = String::from_utf8_lossy(&refused.stderr);
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    while std::fs::read_dir(&barrier).unwrap().count() < runs.len() {
+        for (k, child) in children.iter_mut().enumerate() {
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "{:?} ended before its commit",
+                runs[k]
+            );
+        }
         assert!(
-            message.contains("appeared while this run worked")
-                || message.contains("exists; pass --force"),
-            "{message}"
+            start.elapsed().as_secs() < 120,
+            "the runs never reached the commit"
         );
+        std::thread::sleep(std::time::Duration::from_millis(10));
     }
-    assert!(staging(&s.dir).is_empty());
+    std::fs::write(barrier.join("go"), "").unwrap();
+    let outputs = children
+        .into_iter()
+        .map(|c| c.wait_with_output().unwrap())
+        .collect();
+    std::fs::remove_dir_all(&barrier).unwrap();
+    outputs
+}
+
+/// Of runs that reached the commit together, exactly one wrote; the other
+/// was refused at the commit (never at the start: the target did not exist
+/// then). Returns the index of the one that wrote.
+fn one_wins(what: &str, outputs: &[std::process::Output]) -> usize {
+    let messages: Vec<_> = outputs
+        .iter()
+        .map(|o| String::from_utf8_lossy(&o.stderr).into_owned())
+        .collect();
+    let won: Vec<usize> = (0..outputs.len())
+        .filter(|&k| outputs[k].status.success())
+        .collect();
+    assert_eq!(
+        won.len(),
+        1,
+        "{what}: {} runs exited 0: {messages:?}",
+        won.len()
+    );
+    for (k, message) in messages.iter().enumerate() {
+        if k != won[0] {
+            assert!(
+                message.contains("appeared while this run worked")
+                    && message.contains("nothing was written"),
+                "{what}: the loser's message: {message}"
+            );
+        }
+    }
+    won[0]
+}
+
+#[test]
+fn two_runs_at_once_never_both_write_one_output() {
+    let s = Scene::new("twice");
+    // Two fits of one file, of 2 and 3 components: the file is the winner's.
+    let fits: [&[&str]; 2] = [
+        &["fit", "scans", "--components", "2", "-o", "m.lsm"],
+        &["fit", "scans", "--components", "3", "-o", "m.lsm"],
+    ];
+    let winner = one_wins("fit -o m.lsm", &at_once(&s, &fits));
+    let model = lie_shapes::ShapeModel::load(&s.dir.join("m.lsm")).unwrap();
+    assert_eq!(model.component_count(), 2 + winner);
+    // Two experiments into one folder: the folder is one run's, whole.
+    let experiments: [&[&str]; 2] = [
+        &["experiment", "scans", "--components", "1", "--out", "new"],
+        &["experiment", "scans", "--components", "1,2", "--out", "new"],
+    ];
+    one_wins("experiment --out new", &at_once(&s, &experiments));
+    assert!(s.dir.join("new/report.md").is_file());
+    assert!(staging(&s.dir).is_empty(), "{:?}", staging(&s.dir));
 }
 
 #[cfg(target_os = "linux")]

@@ -233,6 +233,26 @@ fn sync_folder(folder: &Path) {
     }
 }
 
+/// The environment variable of the test-only commit barrier (see
+/// [`wait_at_test_barrier`]). No user sets it; only `tests/hostile_cli.rs`.
+const TEST_BARRIER: &str = "LIE_SHAPES_TEST_COMMIT_BARRIER";
+
+/// Test-only: when [`TEST_BARRIER`] names a folder, a commit first writes
+/// `PID.ready` there and waits (at most 60 s) until `go` appears in it, so
+/// that a test can let two runs finish their work and then commit at the
+/// same moment (`two_runs_at_once_never_both_write_one_output`). Read only
+/// here, in the commit path; unset, it costs one environment look-up.
+fn wait_at_test_barrier() {
+    let Some(folder) = std::env::var_os(TEST_BARRIER).map(PathBuf::from) else {
+        return;
+    };
+    let _ = std::fs::write(folder.join(format!("{}.ready", std::process::id())), "");
+    let start = std::time::Instant::now();
+    while !folder.join("go").exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
 /// What a commit says when its target appeared during the run.
 fn appeared(target: &Path) -> String {
     format!(
@@ -352,6 +372,7 @@ impl StagedFolder {
     pub fn commit(mut self) -> Result<PathBuf, String> {
         let shown = self.target.display().to_string();
         sync_tree(&self.entry.path).map_err(|e| format!("{shown}: {e}"))?;
+        wait_at_test_barrier();
         let guard = live();
         let old = match rename_no_replace(&self.entry.path, &self.target) {
             Ok(()) => None,
@@ -488,6 +509,7 @@ impl StagedFile {
             .lock
             .sync_all()
             .map_err(|e| format!("{shown}: {e}"))?;
+        wait_at_test_barrier();
         let guard = live();
         let moved = if self.force {
             std::fs::rename(&self.entry.path, &self.target)
