@@ -1261,13 +1261,35 @@ const DATA_REFUSALS: &[Refusal] = &[
     ),
 ];
 
+/// Copies the folder `from` to `to` (files copied, never linked), leaving out
+/// the entries of `from` named in `skip`.
+fn copy_tree(from: &Path, to: &Path, skip: &[&str]) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        if skip.iter().any(|n| entry.file_name() == *n) {
+            continue;
+        }
+        let (source, copy) = (entry.path(), to.join(entry.file_name()));
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&source, &copy, &[]);
+        } else {
+            std::fs::copy(&source, &copy).unwrap();
+        }
+    }
+}
+
 #[test]
 fn refusals_with_the_real_assets() {
     let Some(data) = common::makehuman_dir() else {
         return;
     };
     let s = Scene::new("data");
-    let data = data.to_str().unwrap();
+    // A copy of the assets inside the scene: a broken guard can only damage
+    // the copy, and the scene's byte-for-byte check after each case covers it.
+    let copy = s.dir.join("makehuman");
+    copy_tree(&data, &copy, &["reference"]);
+    let data = copy.to_str().unwrap();
     let ok = s.run(&["population", "--data", data, "--n", "1", "-o", "one"]);
     assert_eq!(ok.code, 0, "{}", ok.stderr);
     // A table with a BOM and a weight of 1e300 (refused naming the table).
