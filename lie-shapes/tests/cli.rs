@@ -29,8 +29,7 @@ fn lie_bodies(args: &[&str]) -> (bool, String, String) {
 
 #[test]
 fn missing_assets_are_one_line_and_a_failure() {
-    let dir = std::env::temp_dir().join(format!("lie-bodies-cli-empty-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("cli-empty");
     let (ok, _, err) = lie_bodies(&[
         "reproduce",
         "--data",
@@ -41,12 +40,11 @@ fn missing_assets_are_one_line_and_a_failure() {
     assert!(!ok);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("scripts/fetch-assets.sh"), "{err}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn fit_project_synthesize_distance_interpolate() {
-    let dir = std::env::temp_dir().join(format!("lie-bodies-cli-{}", std::process::id()));
+    let dir = common::Scratch::new("cli");
     let meshes = dir.join("meshes");
     std::fs::create_dir_all(&meshes).unwrap();
     for k in 0..6 {
@@ -229,7 +227,7 @@ fn a_posed_population_is_reproducible_from_its_files() {
         return;
     };
     use lie_shapes::app::makehuman::{Assets, Rig, read_parameters, read_pose_table};
-    let dir = std::env::temp_dir().join(format!("lie-bodies-cli-posed-{}", std::process::id()));
+    let dir = common::Scratch::new("cli-posed");
     let p = |path: &Path| path.to_str().unwrap().to_string();
     let (ok, out, err) = lie_bodies(&[
         "population",
@@ -283,8 +281,7 @@ fn a_posed_population_is_reproducible_from_its_files() {
 
 #[test]
 fn experiment_on_a_folder_of_meshes_writes_the_report() {
-    let dir =
-        std::env::temp_dir().join(format!("lie-bodies-cli-experiment-{}", std::process::id()));
+    let dir = common::Scratch::new("cli-experiment");
     let meshes = dir.join("scans");
     std::fs::create_dir_all(&meshes).unwrap();
     let mut targets = String::from("file,stretch\n");

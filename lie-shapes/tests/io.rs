@@ -356,9 +356,7 @@ proptest! {
 
 #[test]
 fn registered_directories_check_topology() {
-    let dir = std::env::temp_dir().join(format!("lie-shapes-registered-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("registered");
     assert!(matches!(
         io::read_registered(&dir),
         Err(MeshError::EmptyDirectory { .. })

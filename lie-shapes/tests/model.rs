@@ -46,8 +46,7 @@ fn every_encoding_fits_and_reconstructs_with_all_components() {
 #[test]
 fn saved_models_load_back_identically() {
     let meshes = octahedron_family(8);
-    let dir = std::env::temp_dir().join(format!("lie-shapes-model-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("model");
     for encoding in [
         Encoding::Lie,
         Encoding::SumnerPopovic,

@@ -12,12 +12,6 @@ use lie_shapes::app::reproduce::{ReproduceError, ReproduceOptions, reproduce, wr
 use lie_shapes::{Encoding, LengthUnit, MeshEncoder, io};
 use nalgebra::Matrix3;
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("lie-shapes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
 fn small_experiment(out: std::path::PathBuf) -> ExperimentOptions {
     ExperimentOptions {
         out,
@@ -52,7 +46,8 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     let Some(data) = common::makehuman_dir() else {
         return;
     };
-    let out = scratch("reproduce");
+    let tmp = common::Scratch::new("reproduce");
+    let out = tmp.join("reproduce");
     let options = ReproduceOptions {
         data: data.clone(),
         bodies: 16,
@@ -156,7 +151,7 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     }
 
     // The experiment on the population's files gives the same numbers.
-    let folder = scratch("population-files");
+    let folder = tmp.join("population-files");
     std::fs::create_dir_all(&folder).unwrap();
     write_population(&assets, &parameters, &folder).unwrap();
     let population =
@@ -164,12 +159,12 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     assert_eq!(population.unit, LengthUnit::Decimetre);
     assert_eq!(&population.template, template);
     let from_files =
-        experiment::run(&population, &small_experiment(scratch("experiment-obj"))).unwrap();
+        experiment::run(&population, &small_experiment(tmp.join("experiment-obj"))).unwrap();
     assert_eq!(from_files.table, summary.table);
     assert_eq!(from_files.variance_ratios, summary.variance_ratios);
 
     // And as PLY files.
-    let ply = scratch("population-ply");
+    let ply = tmp.join("population-ply");
     std::fs::create_dir_all(&ply).unwrap();
     for (name, mesh) in population.names.iter().zip(&population.meshes) {
         io::write_mesh(&ply.join(name.replace(".obj", ".ply")), mesh).unwrap();
@@ -182,20 +177,13 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     )
     .unwrap();
     let from_ply =
-        experiment::run(&population, &small_experiment(scratch("experiment-ply"))).unwrap();
+        experiment::run(&population, &small_experiment(tmp.join("experiment-ply"))).unwrap();
     assert_eq!(from_ply.table, summary.table);
-    for dir in [out, folder, ply] {
-        std::fs::remove_dir_all(dir).unwrap();
-    }
-    for name in ["experiment-obj", "experiment-ply"] {
-        let _ = std::fs::remove_dir_all(
-            std::env::temp_dir().join(format!("lie-shapes-{name}-{}", std::process::id())),
-        );
-    }
 }
 
 #[test]
 fn bad_options_are_typed_errors() {
+    let tmp = common::Scratch::new("reproduce-options");
     let options = ReproduceOptions {
         bodies: 3,
         ..ReproduceOptions::default()
@@ -214,7 +202,7 @@ fn bad_options_are_typed_errors() {
         data: "/nonexistent".into(),
         bodies: 20,
         experiment: ExperimentOptions {
-            out: scratch("none"),
+            out: tmp.join("none"),
             ..ExperimentOptions::default()
         },
         ..ReproduceOptions::default()
@@ -223,6 +211,8 @@ fn bad_options_are_typed_errors() {
         reproduce(&options),
         Err(ReproduceError::MakeHuman(_))
     ));
+    // The assets are read before anything is made: a failure leaves nothing.
+    assert!(!options.experiment.out.exists());
 }
 
 #[test]
@@ -230,7 +220,8 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
     let Some(data) = common::makehuman_dir() else {
         return;
     };
-    let out = scratch("reproduce-posed");
+    let tmp = common::Scratch::new("reproduce-posed");
+    let out = tmp.join("reproduce-posed");
     let options = ReproduceOptions {
         data,
         bodies: 12,
@@ -328,7 +319,8 @@ fn a_small_spread_sweep_writes_one_run_per_spread_and_the_sweep() {
     let Some(data) = common::makehuman_dir() else {
         return;
     };
-    let out = scratch("reproduce-sweep");
+    let tmp = common::Scratch::new("reproduce-sweep");
+    let out = tmp.join("reproduce-sweep");
     let options = ReproduceOptions {
         data,
         bodies: 10,

@@ -75,12 +75,13 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     experiment::check_options(&options.experiment, options.bodies)?;
     let out = &options.experiment.out;
     check_sizes(options, &[1.0])?;
+    let mut clock = Stopwatch::new();
+    // The assets first: a run that cannot read them makes nothing.
+    let assets = Assets::load(&options.data)?;
     std::fs::create_dir_all(out).map_err(|source| crate::MeshError::Io {
         path: out.clone(),
         source,
     })?;
-    let mut clock = Stopwatch::new();
-    let assets = Assets::load(&options.data)?;
     let parameters = sample_parameters(options.bodies, options.seed, &assets.measure_names());
     write_parameters(&out.join("population.csv"), &parameters)?;
     let (bodies, posed, rig_poses) = match options.pose_spread {

@@ -27,6 +27,7 @@ use std::path::{Path, PathBuf};
 /// io::write_mesh(&path, &mesh)?;
 /// assert_eq!(io::read_mesh(&path)?, mesh);
 /// assert!(io::read_mesh("mesh.stl".as_ref()).is_err());
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn read_mesh(path: &Path) -> Result<Mesh, MeshError> {
@@ -57,6 +58,7 @@ pub fn read_mesh(path: &Path) -> Result<Mesh, MeshError> {
 /// let path = std::env::temp_dir().join("lie-shapes-doc-write-mesh.obj");
 /// io::write_mesh(&path, &mesh)?;
 /// assert_eq!(io::read_mesh(&path)?, mesh);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), MeshError> {
@@ -107,6 +109,7 @@ pub fn mesh_bytes(path: &Path, mesh: &Mesh) -> Result<Vec<u8>, MeshError> {
 /// let set = io::read_registered(&dir)?;
 /// assert_eq!(set.meshes.len(), 2);
 /// assert_eq!(set.paths[0].file_name().unwrap(), "a.obj");
+/// # std::fs::remove_dir_all(&dir).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 #[derive(Clone, Debug)]

@@ -43,6 +43,7 @@ pub struct ObjOptions {
 /// std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").unwrap();
 /// let mesh = lie_shapes::io::read_obj(&path)?;
 /// assert_eq!(mesh.triangles(), &[[0, 1, 2], [0, 2, 3]]);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn read_obj(path: &Path) -> Result<Mesh, MeshError> {
@@ -63,6 +64,7 @@ pub fn read_obj(path: &Path) -> Result<Mesh, MeshError> {
 /// let a = read_obj_with(&path, &ObjOptions { group: Some("a".into()) })?;
 /// assert_eq!(a.vertex_count(), 3);
 /// assert_eq!(a.triangles(), &[[0, 1, 2]]);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn read_obj_with(path: &Path, options: &ObjOptions) -> Result<Mesh, MeshError> {
@@ -267,6 +269,7 @@ pub fn obj_text(mesh: &Mesh) -> String {
 /// let path = std::env::temp_dir().join("lie-shapes-doc-write.obj");
 /// io::write_obj(&path, &mesh)?;
 /// assert_eq!(io::read_obj(&path)?, mesh);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn write_obj(path: &Path, mesh: &Mesh) -> Result<(), MeshError> {

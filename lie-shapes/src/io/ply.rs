@@ -99,6 +99,7 @@ struct Element {
 /// let text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
 /// std::fs::write(&path, text).unwrap();
 /// assert_eq!(lie_shapes::io::read_ply(&path)?.triangles(), &[[0, 1, 2]]);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn read_ply(path: &Path) -> Result<Mesh, MeshError> {
@@ -620,6 +621,7 @@ pub fn ply_bytes(mesh: &Mesh, format: PlyFormat) -> Vec<u8> {
 /// let path = std::env::temp_dir().join("lie-shapes-doc-write.ply");
 /// io::write_ply(&path, &mesh, io::PlyFormat::BinaryLittleEndian)?;
 /// assert_eq!(io::read_ply(&path)?, mesh);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::MeshError>(())
 /// ```
 pub fn write_ply(path: &Path, mesh: &Mesh, format: PlyFormat) -> Result<(), MeshError> {

@@ -330,3 +330,37 @@ pub fn longest_edge(mesh: &Mesh) -> f64 {
         })
         .fold(0.0, f64::max)
 }
+
+/// A scratch folder `lie-shapes-NAME-PID` in the system's temporary folder,
+/// made empty when created and removed with everything in it when dropped,
+/// also when the test fails (a panic unwinds through the drop).
+pub struct Scratch(PathBuf);
+
+impl Scratch {
+    /// An empty scratch folder for `name`.
+    pub fn new(name: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("lie-shapes-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}

@@ -424,6 +424,7 @@ pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, 
 /// write_parameters(&path, &table)?;
 /// let back = read_parameters(&path)?;
 /// assert!((back[2].weight - table[2].weight).abs() < 1e-6);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::app::makehuman::MakeHumanError>(())
 /// ```
 pub fn write_parameters(path: &Path, table: &[BodyParameters]) -> Result<(), MakeHumanError> {

@@ -182,6 +182,7 @@ const AXES: [&str; 3] = ["x", "y", "z"];
 /// let path = std::env::temp_dir().join("lie-shapes-doc-poses.csv");
 /// write_pose_table(&path, &poses)?;
 /// assert_eq!(read_pose_table(&path)?, poses);
+/// # std::fs::remove_file(&path).unwrap();
 /// # Ok::<(), lie_shapes::app::makehuman::RigError>(())
 /// ```
 pub fn write_pose_table(path: &Path, poses: &[Pose]) -> Result<(), RigError> {
