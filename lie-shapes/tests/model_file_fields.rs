@@ -94,8 +94,17 @@ fn version_1_files_are_read_with_the_frobenius_metric() {
         let mut body = unsigned(&coordinate);
         body[8..12].copy_from_slice(&1u32.to_le_bytes());
         body.remove(layout.metric);
-        let read = ShapeModel::from_bytes(&signed(body)).unwrap();
-        assert_eq!(read.metric(), &Metric::frobenius());
+        match ShapeModel::from_bytes(&signed(body)) {
+            Ok(read) => assert_eq!(read.metric(), &Metric::frobenius()),
+            // Where the two metrics differ (the Lie encoding), components
+            // orthonormal in the coordinate metric are not in the Frobenius
+            // one the reader took: refused.
+            Err(ModelError::File {
+                problem: ModelFileError::NotOrthonormal { .. },
+                ..
+            }) => assert_eq!(encoding, Encoding::Lie),
+            Err(e) => panic!("{}: {e}", encoding.name()),
+        }
     }
 }
 
@@ -394,10 +403,76 @@ fn every_field_is_checked_behind_a_valid_checksum() {
     assert!(ShapeModel::from_bytes(&signed(unsigned(&euclidean))).is_ok());
 }
 
+/// `file`'s component `index` (of dimension `d`).
+fn component(file: &[u8], l: &Layout, index: usize) -> Vec<f64> {
+    let d = l.counts[2];
+    (0..d)
+        .map(|j| f64_at(file, l.components + 8 * (index * d + j)))
+        .collect()
+}
+
+/// `file` with component `index` replaced by `values`, re-signed.
+fn with_component(file: &[u8], l: &Layout, index: usize, values: &[f64]) -> Vec<u8> {
+    let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+    patched(file, l.components + 8 * index * l.counts[2], &bytes)
+}
+
 #[test]
-fn a_model_the_reader_accepts_never_panics_later() {
-    // Six weights for a Lie model (one per coordinate of a triangle's
-    // tangent): accepted, and projection and synthesis work.
+fn components_that_are_not_orthonormal_are_refused_naming_them() {
+    for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+        for metric in metrics(encoding) {
+            let what = format!("{} / {}", encoding.name(), metric.kind_name());
+            let file = fit(encoding, metric).to_bytes();
+            let l = Layout::of(&file);
+            let (first, second) = (component(&file, &l, 0), component(&file, &l, 1));
+            // Component 1 moved by 1e-6 of component 0: their inner product
+            // is 1e-6, about 1e7 times the tolerance at d = 48.
+            let moved: Vec<f64> = second
+                .iter()
+                .zip(&first)
+                .map(|(b, a)| b + 1e-6 * a)
+                .collect();
+            let found = problem(&with_component(&file, &l, 1, &moved));
+            assert!(
+                matches!(
+                    found,
+                    Ok(ModelFileError::NotOrthonormal {
+                        first: 0,
+                        second: 1,
+                        ..
+                    })
+                ),
+                "{what}: {found:?}"
+            );
+            let message = ModelError::File {
+                path: Some("m.lsm".into()),
+                problem: found.unwrap(),
+            }
+            .to_string();
+            assert!(
+                message.starts_with("m.lsm: components 0 and 1: their inner product"),
+                "{what}: {message}"
+            );
+            // Component 0 lengthened by 1e-6: its squared norm is 1 + 2e-6.
+            let longer: Vec<f64> = first.iter().map(|a| a * (1.0 + 1e-6)).collect();
+            let found = problem(&with_component(&file, &l, 0, &longer));
+            assert!(
+                matches!(
+                    found,
+                    Ok(ModelFileError::NotOrthonormal {
+                        first: 0,
+                        second: 0,
+                        ..
+                    })
+                ),
+                "{what}: {found:?}"
+            );
+            // Rewritten unchanged, the components load.
+            assert!(ShapeModel::from_bytes(&with_component(&file, &l, 1, &second)).is_ok());
+        }
+    }
+    // A Frobenius fit's components read with another metric (six weights
+    // that divide the dimension) are not orthonormal in it.
     let lie = fit(Encoding::Lie, Metric::frobenius()).to_bytes();
     let l = Layout::of(&lie);
     let six = spliced(
@@ -406,7 +481,20 @@ fn a_model_the_reader_accepts_never_panics_later() {
         1,
         &diagonal_metric(&[1.0, 2.0, 1.0, 2.0, 1.0, 2.0]),
     );
-    let model = ShapeModel::from_bytes(&six).unwrap();
+    assert!(
+        matches!(problem(&six), Ok(ModelFileError::NotOrthonormal { .. })),
+        "{:?}",
+        problem(&six)
+    );
+}
+
+#[test]
+fn a_model_the_reader_accepts_never_panics_later() {
+    // Six weights for a Lie model (one per coordinate of a triangle's
+    // tangent): accepted, and projection and synthesis work.
+    let six = Metric::diagonal(vec![1.0, 2.0, 1.0, 2.0, 1.0, 2.0]).unwrap();
+    let lie = fit(Encoding::Lie, six).to_bytes();
+    let model = ShapeModel::from_bytes(&lie).unwrap();
     assert!(model.project(&octahedron_family(6)[2]).is_ok());
     assert!(model.synthesize(&[0.1, 0.1]).is_ok());
     let loaded = ShapeModel::load("no/such/model.lsm".as_ref()).unwrap_err();

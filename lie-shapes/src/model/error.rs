@@ -174,6 +174,25 @@ pub enum ModelFileError {
         #[source]
         source: lie_groups::LieError,
     },
+    /// Two components (or one with itself) whose inner product in the
+    /// model's metric is not 0 (or 1) within the tolerance the fit's
+    /// rounding allows (see the derivation in `model/file.rs`). Components
+    /// are numbered from 0, `first <= second`.
+    #[error(
+        "{}: their inner product in the model's metric is {inner:e}, expected {} within {tolerance:e} (the components must be orthonormal)",
+        if first == second { format!("component {first}") } else { format!("components {first} and {second}") },
+        if first == second { 1 } else { 0 }
+    )]
+    NotOrthonormal {
+        /// The first component.
+        first: usize,
+        /// The second (the first again for its norm).
+        second: usize,
+        /// Their inner product in the model's metric.
+        inner: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
     /// Bytes after the last field.
     #[error("{0} unexpected bytes at the end")]
     Trailing(usize),

@@ -18,10 +18,14 @@
 //! allocated, and the checksum before anything is parsed, so a truncated or
 //! corrupted file is a typed error. Behind the checksum every field is
 //! checked against the others ([`ModelFileError`] lists how), so that no
-//! later call can panic or go wrong on a model the reader accepted.
+//! later call can panic or go wrong on a model the reader accepted; the
+//! components must be orthonormal in the model's metric (within a tolerance
+//! derived at `ORTHONORMALITY_SLACK`).
 
 use super::{Encoding, MeshEncoder, ModelError, ModelFileError, ModelStatistics};
 use crate::{Mesh, ShapeModel};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, Par};
 use lie_groups::{GA, GS, GT, LieGroup, Metric, Power, Rn, SO3};
 use lie_stats::Pga;
 use nalgebra::{DVector, Matrix3, Vector3};
@@ -141,6 +145,95 @@ fn check_variances(eigenvalues: &[f64], total: f64) -> Result<(), ModelFileError
         return bad(format!(
             "the eigenvalues sum to {sum:e}, more than the total variance {total:e}"
         ));
+    }
+    Ok(())
+}
+
+/// The slack `C` of the components' orthonormality tolerance
+/// `C d eps T / sqrt(lambda_k lambda_l)` for the pair `(k, l)`, with `d` the
+/// tangent dimension, `eps` the f64 machine epsilon (the file's numbers and
+/// the fits' arithmetic are f64), `T` the total variance and `lambda` the
+/// eigenvalues. The derivation: in the metric `<x, y> = sum w_j x_j y_j`,
+/// `V_k = u_k / sqrt(w)` with `u_k` a unit vector of the whitened space, so
+/// `<V_k, V_l> = u_k . u_l`.
+/// - Where `d <= n` (primal route) the `u_k` are the eigenvectors of the
+///   `d x d` covariance from a backward-stable symmetric solver: orthonormal
+///   within `c d eps`.
+/// - Where `d > n` (dual route) `u_k = X a_k / sqrt(lambda_k)`, `a_k` the
+///   eigenvectors of the Gram matrix `G = X^T X` (`n x n`). Its entries are
+///   f64 dot products of length `d` (the f32-stored tangents are exact in
+///   f64), off by `|E_ij| <= gamma_d |x_i| |x_j|`, so `|E| <= gamma_d T`
+///   (`gamma_d ~ d eps`; `sum |x_i|^2 = T`); the solver's backward error is
+///   `c n eps |G| <= c n eps T`. Then `u_k . u_l = a_k^T (G + E) a_l /
+///   sqrt(lambda_k lambda_l)` is `delta_kl` within `(d + c n) eps T /
+///   sqrt(lambda_k lambda_l)`, and `n < d` there (`n` is not in the file).
+/// - Saving `V = u / sqrt(w)` in f64 and this check's own f64 sums add a
+///   few `d eps`.
+///
+/// So `(d + n + c d) eps T / sqrt(lambda_k lambda_l) <= (2 + c) d eps T /
+/// sqrt(...)`, and `T / sqrt(lambda_k lambda_l) >= 1` covers the primal
+/// bound too; `C = 16` leaves room for solver constants `c` up to 14. For a
+/// MakeHuman body (`d` = 240,804) it is `8.6e-10 T / sqrt(lambda_k
+/// lambda_l)`: a component moved by 1e-6 of another is caught as long as the
+/// two carry more than about 1e-3 of the total variance each.
+const ORTHONORMALITY_SLACK: f64 = 16.0;
+
+/// Coordinates per block of the components' Gram matrix.
+const GRAM_ROWS: usize = 1024;
+
+/// The Gram matrix `<V_k, V_l>` of the components in the metric of
+/// coordinate weights `weights`, summed over blocks of coordinates (one
+/// `GRAM_ROWS x k` copy at a time).
+fn component_gram(components: &[DVector<f64>], weights: &[f64]) -> Mat<f64> {
+    let k = components.len();
+    let roots: Vec<f64> = weights.iter().map(|w| w.sqrt()).collect();
+    let mut gram = Mat::<f64>::zeros(k, k);
+    let mut block = Mat::<f64>::zeros(GRAM_ROWS.min(roots.len()), k);
+    for start in (0..roots.len()).step_by(GRAM_ROWS) {
+        let rows = GRAM_ROWS.min(roots.len() - start);
+        for (c, component) in components.iter().enumerate() {
+            let column = &mut block.col_as_slice_mut(c)[..rows];
+            let values = &component.as_slice()[start..start + rows];
+            for ((x, v), r) in column.iter_mut().zip(values).zip(&roots[start..]) {
+                *x = v * r;
+            }
+        }
+        let b = block.as_ref().subrows(0, rows);
+        matmul(gram.as_mut(), Accum::Add, b.transpose(), b, 1.0, Par::Seq);
+    }
+    gram
+}
+
+/// Checks that the components are orthonormal in the model's metric
+/// (`weights`, one per coordinate), within the tolerance of
+/// [`ORTHONORMALITY_SLACK`] for each pair.
+fn check_orthonormal(
+    components: &[DVector<f64>],
+    weights: &[f64],
+    eigenvalues: &[f64],
+    total: f64,
+) -> Result<(), ModelFileError> {
+    let gram = component_gram(components, weights);
+    let scale = ORTHONORMALITY_SLACK * weights.len() as f64 * f64::EPSILON * total;
+    for first in 0..components.len() {
+        for second in 0..=first {
+            let product = (eigenvalues[first] * eigenvalues[second]).sqrt();
+            let tolerance = if product > 0.0 {
+                scale / product
+            } else {
+                f64::INFINITY
+            };
+            let expected = if first == second { 1.0 } else { 0.0 };
+            let inner = gram[(first, second)];
+            if !((inner - expected).abs() <= tolerance) {
+                return Err(ModelFileError::NotOrthonormal {
+                    first: second,
+                    second: first,
+                    inner,
+                    tolerance,
+                });
+            }
+        }
     }
     Ok(())
 }
@@ -325,7 +418,8 @@ impl ShapeModel {
     /// corrupted, or a field inconsistent with the others (the template's
     /// mesh, the tangent dimension against the triangles and the encoding,
     /// the metric's weights against that dimension, the components against
-    /// it, the variances against each other, the mean's elements, the
+    /// it, the variances against each other, the components' orthonormality
+    /// in the model's metric, the mean's elements, the
     /// template's ability to carry deformations and be reconstructed from).
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, ModelError> {
         parse(bytes).map_err(ModelError::in_bytes)
@@ -415,6 +509,8 @@ fn parse(bytes: &[u8]) -> Result<ShapeModel, ModelFileError> {
         let components = (0..k)
             .map(|_| r.f64s(d, "components").map(DVector::from_vec))
             .collect::<Result<Vec<_>, _>>()?;
+        let weights: Vec<f64> = (0..d).map(|j| metric.weight(&mean, j)).collect();
+        check_orthonormal(&components, &weights, &eigenvalues, total)?;
         ModelStatistics::Lie(
             Pga::from_parts(mean, metric, components, eigenvalues, total)
                 .map_err(|e| statistics_error(e.to_string()))?
@@ -425,6 +521,8 @@ fn parse(bytes: &[u8]) -> Result<ShapeModel, ModelFileError> {
         let components = (0..k)
             .map(|_| r.f64s(d, "components").map(DVector::from_vec))
             .collect::<Result<Vec<_>, _>>()?;
+        let weights: Vec<f64> = (0..d).map(|j| metric.weight(&mean, j)).collect();
+        check_orthonormal(&components, &weights, &eigenvalues, total)?;
         ModelStatistics::Euclidean(
             Pga::from_parts(mean, metric, components, eigenvalues, total)
                 .map_err(|e| statistics_error(e.to_string()))?,
