@@ -172,12 +172,13 @@ impl Scene {
                 .args(args);
             c
         };
-        let output = command
-            .current_dir(&self.dir)
-            .env_remove("LIE_SHAPES_DATA")
-            .env_remove("RUST_BACKTRACE")
-            .output()
-            .unwrap();
+        let output = bounded(
+            command
+                .current_dir(&self.dir)
+                .env_remove("LIE_SHAPES_DATA")
+                .env_remove("RUST_BACKTRACE"),
+            args,
+        );
         let outcome = Outcome {
             code: output.status.code().unwrap_or(-1),
             stdout: String::from_utf8_lossy(&output.stdout).into(),
@@ -226,6 +227,34 @@ impl Scene {
             }
         }
         Ok(())
+    }
+}
+
+/// The longest a run of the scene may take: every case is small or refused
+/// before any work, so a run still going after this has lost a guard (the
+/// disk check, say, would otherwise let `population --n 10000000` fill the
+/// disk).
+const RUN_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
+
+/// Runs `command` to its end, killed (and the test failed) after
+/// [`RUN_LIMIT`].
+fn bounded(command: &mut Command, args: &[&str]) -> std::process::Output {
+    let child = command
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id().to_string();
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || send.send(child.wait_with_output()));
+    match receive.recv_timeout(RUN_LIMIT) {
+        Ok(output) => output.unwrap(),
+        Err(_) => {
+            let _ = Command::new("kill").args(["-9", &pid]).status();
+            panic!(
+                "{args:?} still ran after {RUN_LIMIT:?} (a guard that refuses it before any work is gone?)"
+            );
+        }
     }
 }
 

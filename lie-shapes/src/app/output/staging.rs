@@ -29,8 +29,11 @@ struct Entry {
 }
 
 impl Entry {
-    fn new(path: PathBuf, lock: File) -> Entry {
-        live().push(path.clone());
+    /// Registers the entry in `registry` (the held [`LIVE`] list): the
+    /// caller holds it from the entry's creation on, so that a signal
+    /// arriving in between waits, and its handler then removes the entry.
+    fn registered(path: PathBuf, lock: File, registry: &mut Vec<PathBuf>) -> Entry {
+        registry.push(path.clone());
         Entry { path, lock }
     }
 }
@@ -136,11 +139,12 @@ fn create_folder_entry(target: &Path) -> std::io::Result<Entry> {
     let mut last = std::io::Error::other("no staging name was free");
     for _ in 0..temporary::ATTEMPTS {
         let path = temporary::beside(target, "out");
+        let mut registry = live();
         match std::fs::create_dir(&path) {
             Ok(()) => {
                 let lock = File::open(&path)?;
                 if lock.try_lock().is_ok() && is_same_entry(&path, &lock) {
-                    return Ok(Entry::new(path, lock));
+                    return Ok(Entry::registered(path, lock, &mut registry));
                 }
                 // A cleaner took it for a leftover before the lock: it
                 // removes it, and this run takes another name.
@@ -476,11 +480,13 @@ impl StagedFile {
     /// temporary file cannot be made.
     pub fn new(target: &Path, force: bool) -> Result<Self, String> {
         check_output_file(target, force)?;
+        // Held from the creation to the registration (see `Entry::registered`).
+        let mut registry = live();
         let (path, lock) = temporary::create_locked_file(target)
             .map_err(|e| format!("{}: {e}", target.display()))?;
         Ok(StagedFile {
             target: target.to_path_buf(),
-            entry: Entry::new(path, lock),
+            entry: Entry::registered(path, lock, &mut registry),
             force,
             committed: false,
         })
