@@ -72,9 +72,8 @@ const UNLIMITED: u64 = 1 << 60;
 /// }
 /// ```
 pub fn memory_limit() -> Option<MemoryLimit> {
-    let threads = rayon::current_num_threads() as u64;
-    let arenas = threads.saturating_mul(ARENA_RESERVE);
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let arenas = arena_threads(&status).saturating_mul(ARENA_RESERVE);
     let limits = std::fs::read_to_string("/proc/self/limits").unwrap_or_default();
     let rlimit_left = |name: &str, used: &str| {
         let limit = soft_limit(&limits, name)?;
@@ -96,6 +95,24 @@ pub fn memory_limit() -> Option<MemoryLimit> {
     .into_iter()
     .filter_map(|(bytes, source)| bytes.map(|bytes| MemoryLimit { bytes, source }))
     .min_by_key(|limit| limit.bytes)
+}
+
+/// The threads that may each make an allocator arena: every thread of the
+/// process but the main one (which allocates from the main heap, whose
+/// growth is the work itself), and at least the rayon workers (asking for
+/// their count starts them). The signal handler's thread (`lie-bodies`
+/// starts one first) counts too: counting the workers alone missed its
+/// arena, which it makes (64 MiB of address space) at a moment that races
+/// with the check, so that under `ulimit -v` near the need a run sometimes
+/// passed the check and then aborted allocating.
+fn arena_threads(status: &str) -> u64 {
+    let workers = rayon::current_num_threads() as u64;
+    let others = status
+        .lines()
+        .find_map(|l| l.strip_prefix("Threads:"))
+        .and_then(|n| n.trim().parse::<u64>().ok())
+        .map_or(0, |n| n.saturating_sub(1));
+    workers.max(others)
 }
 
 /// The memory available to a new allocation: [`memory_limit`]'s bytes.
@@ -291,6 +308,17 @@ pub(crate) fn times(count: usize, each: usize) -> Option<u128> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_thread_but_the_main_one_is_counted_for_an_arena() {
+        let workers = rayon::current_num_threads() as u64;
+        // The workers and the signal handler's thread: one more than rayon's.
+        let status = format!("Name:\tlie-bodies\nThreads:\t{}\n", workers + 2);
+        assert_eq!(arena_threads(&status), workers + 1);
+        // Never fewer than the workers, whatever the status says.
+        assert_eq!(arena_threads("Threads:\t1\n"), workers);
+        assert_eq!(arena_threads(""), workers);
+    }
 
     #[test]
     fn the_tightest_cgroup_of_the_hierarchy_limits() {
