@@ -225,7 +225,9 @@ fn check_orthonormal(
             };
             let expected = if first == second { 1.0 } else { 0.0 };
             let inner = gram[(first, second)];
-            if !((inner - expected).abs() <= tolerance) {
+            // False for a NaN too (an overflowed sum).
+            let within = (inner - expected).abs() <= tolerance;
+            if !within {
                 return Err(ModelFileError::NotOrthonormal {
                     first: second,
                     second: first,
