@@ -375,4 +375,60 @@ mod tests {
         assert_eq!(fixed(2.5e300, 3), "2.500e300");
         assert_eq!(fixed(1e15, 2), "1.00e15");
     }
+
+    /// The last guard: a report holding an infinity is refused before
+    /// anything is written, naming the number (no input reaches it today:
+    /// the steps before refuse first, so only this test shows it works).
+    #[test]
+    fn a_report_with_a_non_finite_number_is_not_written() {
+        use super::{ReportData, Variance, write};
+        use crate::app::experiment::{ExperimentError, ExperimentOptions, Population};
+        use nalgebra::Vector3;
+        let triangle = vec![Vector3::zeros(), Vector3::x(), Vector3::y()];
+        let mesh = crate::Mesh::new(triangle, vec![[0, 1, 2]]).unwrap();
+        let population = Population {
+            template: mesh.clone(),
+            meshes: vec![mesh.clone(), mesh],
+            names: vec!["a.obj".into(), "b.obj".into()],
+            targets: None,
+            unit: crate::LengthUnit::Metre,
+            source: "a test".into(),
+            template_name: "a.obj".into(),
+            files: Vec::new(),
+        };
+        let out = std::env::temp_dir().join(format!("lie-report-scan-{}", std::process::id()));
+        let options = ExperimentOptions {
+            out: out.clone(),
+            ..ExperimentOptions::default()
+        };
+        let table = [(1, vec![(0.5, f64::INFINITY)])];
+        let data = ReportData {
+            population: &population,
+            n_train: 1,
+            variance: Variance {
+                lie: 1.0,
+                regularized: 2.0,
+                sumner_popovic: 3.0,
+            },
+            methods: &[crate::Encoding::Lie],
+            table: &table,
+            flips: &[],
+            splits: (1, 1),
+            requested_components: &[1],
+            max_components: 1,
+            regression: None,
+            regression_ks: &[],
+            geodesic_ends: ("a.obj", "b.obj"),
+            figure4_directions: 0,
+            timings: &[],
+            peak: None,
+            eigen_share: vec![0.5],
+        };
+        let refused = write(&options, &data);
+        assert!(
+            matches!(&refused, Err(ExperimentError::NonFinite(m)) if m.contains("Table 1, k = 1, PGA (Lie) (held out) is inf")),
+            "{refused:?}"
+        );
+        assert!(!out.exists());
+    }
 }
