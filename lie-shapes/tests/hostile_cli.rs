@@ -196,9 +196,14 @@ impl Scene {
     /// Runs a refusal: `Err` saying what went wrong when the exit code, the
     /// message or the scene's files are not as the case says.
     fn check(&self, case: &Refusal, data: Option<&str>) -> Result<(), String> {
-        let mut runs = vec![case.args.to_vec()];
+        let words: Vec<&str> = case
+            .args
+            .split(' ')
+            .map(|w| if w == "''" { "" } else { w })
+            .collect();
+        let mut runs = vec![words.clone()];
         if case.forced {
-            runs.push([case.args, &["--force"]].concat());
+            runs.push([&words[..], &["--force"]].concat());
         }
         for args in runs {
             let args: Vec<String> = args
@@ -324,16 +329,17 @@ fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     all
 }
 
-/// A command line that must fail: its exit code, the parts its message must
-/// hold, and whether it must fail the same way with `--force` too.
+/// A command line that must fail: its words (split at spaces; `''` is an
+/// empty word), its exit code, the parts its message must hold, and whether
+/// it must fail the same way with `--force` too.
 struct Refusal {
-    args: &'static [&'static str],
+    args: &'static str,
     code: i32,
     says: &'static [&'static str],
     forced: bool,
 }
 
-const fn usage(args: &'static [&'static str], says: &'static [&'static str]) -> Refusal {
+const fn usage(args: &'static str, says: &'static [&'static str]) -> Refusal {
     Refusal {
         args,
         code: 2,
@@ -342,7 +348,7 @@ const fn usage(args: &'static [&'static str], says: &'static [&'static str]) -> 
     }
 }
 
-const fn failed(args: &'static [&'static str], says: &'static [&'static str]) -> Refusal {
+const fn failed(args: &'static str, says: &'static [&'static str]) -> Refusal {
     Refusal {
         args,
         code: 1,
@@ -352,7 +358,7 @@ const fn failed(args: &'static [&'static str], says: &'static [&'static str]) ->
 }
 
 /// Fails the same way with `--force`.
-const fn always(args: &'static [&'static str], says: &'static [&'static str]) -> Refusal {
+const fn always(args: &'static str, says: &'static [&'static str]) -> Refusal {
     Refusal {
         args,
         code: 1,
@@ -368,409 +374,243 @@ const M1: &str = "meshes/m1.obj";
 const REFUSALS: &[Refusal] = &[
     // Options: checked by their parsers before any file is read (exit 2).
     usage(
-        &["fit", "meshes", "--components", "0", "-o", "x.lsm"],
+        "fit meshes --components 0 -o x.lsm",
         &["expected a whole number >= 1, found '0'"],
     ),
+    usage("fit meshes --components -3 -o x.lsm", &["found '-3'"]),
+    usage("fit meshes --components -inf -o x.lsm", &["found '-inf'"]),
+    usage("fit meshes --components 1.5 -o x.lsm", &["found '1.5'"]),
     usage(
-        &["fit", "meshes", "--components", "-3", "-o", "x.lsm"],
-        &["found '-3'"],
-    ),
-    usage(
-        &["fit", "meshes", "--components", "-inf", "-o", "x.lsm"],
-        &["found '-inf'"],
-    ),
-    usage(
-        &["fit", "meshes", "--components", "1.5", "-o", "x.lsm"],
-        &["found '1.5'"],
-    ),
-    usage(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "x.lsm",
-            "--encoding",
-            "pca",
-        ],
+        "fit meshes --components 2 -o x.lsm --encoding pca",
         &["'pca'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--steps", "1"],
+        "interpolate meshes/m0.obj meshes/m1.obj --steps 1",
         &["from 2 to 10000, found '1'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--steps", "1000000"],
+        "interpolate meshes/m0.obj meshes/m1.obj --steps 1000000",
         &["from 2 to 10000"],
     ),
-    usage(&["interpolate", M0, M1, "--steps", "-2"], &["found '-2'"]),
     usage(
-        &["interpolate", M0, M1, "--extrapolate", "-5"],
+        "interpolate meshes/m0.obj meshes/m1.obj --steps -2",
+        &["found '-2'"],
+    ),
+    usage(
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate -5",
         &["expected a finite number >= 0, found '-5'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--extrapolate=-5"],
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate=-5",
         &["found '-5'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--extrapolate", "-inf"],
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate -inf",
         &["found '-inf'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--extrapolate", "nan"],
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate nan",
         &["found 'nan'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--extrapolate", "inf"],
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate inf",
         &["found 'inf'"],
     ),
     usage(
-        &["interpolate", M0, M1, "--extrapolate", ""],
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate ''",
         &["--extrapolate"],
     ),
     usage(
-        &["reproduce", "--test-fraction", "0"],
+        "reproduce --test-fraction 0",
         &["strictly between 0 and 1, found '0'"],
     ),
-    usage(&["reproduce", "--test-fraction", "1"], &["found '1'"]),
-    usage(&["reproduce", "--test-fraction", "-0.5"], &["found '-0.5'"]),
-    usage(&["reproduce", "--test-fraction", "nan"], &["found 'nan'"]),
+    usage("reproduce --test-fraction 1", &["found '1'"]),
+    usage("reproduce --test-fraction -0.5", &["found '-0.5'"]),
+    usage("reproduce --test-fraction nan", &["found 'nan'"]),
+    usage("reproduce --test-fraction 1e300", &["found '1e300'"]),
     usage(
-        &["reproduce", "--test-fraction", "1e300"],
-        &["found '1e300'"],
-    ),
-    usage(
-        &["reproduce", "--posed", "--pose-spread", "-inf"],
+        "reproduce --posed --pose-spread -inf",
         &["expected a number from 0 to 1, found '-inf'"],
     ),
+    usage("reproduce --bodies 0", &["expected a whole number >= 1"]),
+    usage("reproduce --bodies 18446744073709551616", &["--bodies"]),
     usage(
-        &["reproduce", "--bodies", "0"],
-        &["expected a whole number >= 1"],
-    ),
-    usage(
-        &["reproduce", "--bodies", "18446744073709551616"],
-        &["--bodies"],
-    ),
-    usage(
-        &["reproduce", "--seed", "-1"],
+        "reproduce --seed -1",
         &["expected a whole number from 0 to"],
     ),
-    usage(&["population", "--n", "0", "-o", "pop"], &["found '0'"]),
-    usage(&["population", "--n", "-1", "-o", "pop"], &["found '-1'"]),
-    usage(&["population", "--n", "3"], &["--output"]),
-    usage(&["project", "--model", "model.lsm"], &["<MESHES>"]),
-    usage(&["synthesize", "--model", "model.lsm"], &["--output"]),
-    usage(&["unknown-command"], &["unrecognized subcommand"]),
-    usage(&[], &["Usage"]),
+    usage("population --n 0 -o pop", &["found '0'"]),
+    usage("population --n -1 -o pop", &["found '-1'"]),
+    usage("population --n 3", &["--output"]),
+    usage("project --model model.lsm", &["<MESHES>"]),
+    usage("synthesize --model model.lsm", &["--output"]),
+    usage("unknown-command", &["unrecognized subcommand"]),
+    usage("", &["Usage"]),
     usage(
-        &["experiment", "meshes", "--components", "0"],
+        "experiment meshes --components 0",
         &["expected a whole number >= 1, found '0'"],
     ),
+    usage("experiment meshes --components 1,,2", &["found ''"]),
+    usage("experiment meshes --components -1", &["found '-1'"]),
     usage(
-        &["experiment", "meshes", "--components", "1,,2"],
-        &["found ''"],
-    ),
-    usage(
-        &["experiment", "meshes", "--components", "-1"],
-        &["found '-1'"],
-    ),
-    usage(
-        &["experiment", "meshes", "--methods", "lie,,regularized"],
+        "experiment meshes --methods lie,,regularized",
         &["unknown encoding ``"],
     ),
     usage(
-        &["experiment", "meshes", "--unit", "furlong"],
+        "experiment meshes --unit furlong",
         &["unknown unit `furlong`"],
     ),
+    usage("experiment meshes --test-fraction -0.5", &["found '-0.5'"]),
+    usage("experiment meshes --table-bodies -1", &["found '-1'"]),
     usage(
-        &["experiment", "meshes", "--test-fraction", "-0.5"],
-        &["found '-0.5'"],
-    ),
-    usage(
-        &["experiment", "meshes", "--table-bodies", "-1"],
-        &["found '-1'"],
-    ),
-    usage(
-        &["experiment", "scans", "--components", "1,2,2"],
+        "experiment scans --components 1,2,2",
         &["--components names `2` twice"],
     ),
     usage(
-        &["experiment", "scans", "--methods", "lie,regularized,lie"],
+        "experiment scans --methods lie,regularized,lie",
         &["--methods names `lie` twice"],
     ),
+    usage("experiment meshes --out ''", &["a value is required"]),
     usage(
-        &["experiment", "meshes", "--out", ""],
-        &["a value is required"],
-    ),
-    usage(&["interpolate", M0, M1, "-o", ""], &["a value is required"]),
-    usage(
-        &["synthesize", "--model", "model.lsm", "-o", ""],
+        "interpolate meshes/m0.obj meshes/m1.obj -o ''",
         &["a value is required"],
     ),
     usage(
-        &["fit", "meshes", "--components", "1", "-o", ""],
+        "synthesize --model model.lsm -o ''",
         &["a value is required"],
     ),
+    usage("fit meshes --components 1 -o ''", &["a value is required"]),
     // Coefficients: one list, each item a finite number, at most the model's count.
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1,,2",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients 1,,2 -o n.obj",
         &["item 1 is empty"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            ",1",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients ,1 -o n.obj",
         &["item 0 is empty"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1,",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients 1, -o n.obj",
         &["item 1 is empty"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "x",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients x -o n.obj",
         &["'x' is not a number"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1;2",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients 1;2 -o n.obj",
         &["'1;2' is not a number"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "nan,0",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients nan,0 -o n.obj",
         &["is not finite"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1e309",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients 1e309 -o n.obj",
         &["is not finite"],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1,2,3",
-            "-o",
-            "n.obj",
-        ],
+        "synthesize --model model.lsm --coefficients 1,2,3 -o n.obj",
         &["3 given, the model model.lsm has 2 components"],
     ),
     // Outputs that are, hold or lie inside an input: refused even with --force.
     always(
-        &["fit", "meshes", "--components", "2", "-o", "meshes/m1.obj"],
+        "fit meshes --components 2 -o meshes/m1.obj",
         &["the output meshes/m1.obj would overwrite the input"],
     ),
     always(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "meshes/../meshes/m0.obj",
-        ],
+        "fit meshes --components 2 -o meshes/../meshes/m0.obj",
         &["would overwrite the input"],
     ),
     always(
-        &["fit", "meshes", "--components", "2", "-o", "meshes/new.lsm"],
+        "fit meshes --components 2 -o meshes/new.lsm",
         &["lies inside the input folder meshes"],
     ),
     always(
-        &["interpolate", M0, M1, "-o", "meshes"],
+        "interpolate meshes/m0.obj meshes/m1.obj -o meshes",
         &["the output meshes would replace the folder holding the input meshes/m0.obj"],
     ),
     always(
-        &["interpolate", M0, M1, "-o", "meshes/m0.obj"],
+        "interpolate meshes/m0.obj meshes/m1.obj -o meshes/m0.obj",
         &["would overwrite the input"],
     ),
     always(
-        &["interpolate", M0, M1, "-o", "."],
+        "interpolate meshes/m0.obj meshes/m1.obj -o .",
         &["would replace the folder holding the input"],
     ),
     always(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "20",
-            "--out",
-            "assets",
-        ],
+        "reproduce --data assets --bodies 20 --out assets",
         &["the output assets would overwrite the input assets"],
     ),
     always(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "20",
-            "--out",
-            "assets/sub",
-        ],
+        "reproduce --data assets --bodies 20 --out assets/sub",
         &["the output assets/sub lies inside the input folder assets"],
     ),
     always(
-        &["population", "--data", "assets", "--n", "2", "-o", "."],
+        "population --data assets --n 2 -o .",
         &["would replace the folder holding the input assets"],
     ),
     always(
-        &[
-            "population",
-            "--data",
-            "assets",
-            "--n",
-            "2",
-            "-o",
-            "assets/targets",
-        ],
+        "population --data assets --n 2 -o assets/targets",
         &["lies inside the input folder assets"],
     ),
     always(
-        &["experiment", "meshes", "--out", "meshes"],
+        "experiment meshes --out meshes",
         &["the output meshes would overwrite the input meshes"],
     ),
     always(
-        &["experiment", "scans", "--out", "scans/template"],
+        "experiment scans --out scans/template",
         &["the output scans/template would overwrite the input scans/template"],
     ),
     always(
-        &["experiment", "scans", "--out", "scans/unit.txt"],
+        "experiment scans --out scans/unit.txt",
         &["the output scans/unit.txt would overwrite the input scans/unit.txt"],
     ),
     always(
-        &[
-            "experiment",
-            "meshes",
-            "--template",
-            "old/report.md",
-            "--out",
-            "old",
-        ],
+        "experiment meshes --template old/report.md --out old",
         &["would replace the folder holding the input old/report.md"],
     ),
     // Output paths that name no place of their own, or whose place is a file.
     always(
-        &["experiment", "meshes", "--out", "."],
+        "experiment meshes --out .",
         &["would replace the folder holding the input meshes"],
     ),
     always(
-        &["interpolate", M0, M1, "-o", "afile/sub"],
+        "interpolate meshes/m0.obj meshes/m1.obj -o afile/sub",
         &["afile/sub: afile is a file, not a folder"],
     ),
     always(
-        &["synthesize", "--model", "model.lsm", "-o", "afile/x.obj"],
+        "synthesize --model model.lsm -o afile/x.obj",
         &["afile/x.obj: afile is a file, not a folder"],
     ),
     always(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "-o",
-            "no/such/dir/new.obj",
-        ],
+        "synthesize --model model.lsm -o no/such/dir/new.obj",
         &["no/such/dir/new.obj: the folder no/such/dir does not exist"],
     ),
     always(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "no/such/dir/m.lsm",
-        ],
+        "fit meshes --components 2 -o no/such/dir/m.lsm",
         &["no/such/dir/m.lsm"],
     ),
+    always("fit meshes --components 2 -o old", &["old: is a folder"]),
     always(
-        &["fit", "meshes", "--components", "2", "-o", "old"],
-        &["old: is a folder"],
-    ),
-    always(
-        &["interpolate", M0, M1, "-o", "model.lsm"],
+        "interpolate meshes/m0.obj meshes/m1.obj -o model.lsm",
         &["model.lsm: exists and is not a folder"],
     ),
     // Existing outputs without --force.
     failed(
-        &["interpolate", M0, M1, "-o", "old"],
+        "interpolate meshes/m0.obj meshes/m1.obj -o old",
         &["old: the output folder is not empty; pass --force"],
     ),
     failed(
-        &["fit", "meshes", "--components", "2", "-o", "model.lsm"],
+        "fit meshes --components 2 -o model.lsm",
         &["model.lsm: exists; pass --force"],
     ),
     // Failures after the staging exists: the old output stays as it was.
     failed(
-        &["interpolate", M0, "degenerate.obj", "-o", "old", "--force"],
+        "interpolate meshes/m0.obj degenerate.obj -o old --force",
         &["degenerate.obj: target triangle 0 is degenerate"],
     ),
     failed(
-        &[
-            "interpolate",
-            M0,
-            M1,
-            "--extrapolate",
-            "1e308",
-            "-o",
-            "old",
-            "--force",
-        ],
+        "interpolate meshes/m0.obj meshes/m1.obj --extrapolate 1e308 -o old --force",
         &[
             "--extrapolate 1e308",
             "leaves the floating-point range",
@@ -778,404 +618,215 @@ const REFUSALS: &[Refusal] = &[
         ],
     ),
     failed(
-        &[
-            "synthesize",
-            "--model",
-            "model.lsm",
-            "--coefficients",
-            "1e300",
-            "-o",
-            "old.obj",
-            "--force",
-        ],
+        "synthesize --model model.lsm --coefficients 1e300 -o old.obj --force",
         &["--coefficients '1e300'", "leaves the floating-point range"],
     ),
     // A model file whose fields disagree behind a valid checksum.
     failed(
-        &["project", "--model", "diag5.lsm", M1],
+        "project --model diag5.lsm meshes/m1.obj",
         &["diag5.lsm: 5 metric weights do not divide the tangent dimension 48"],
     ),
     always(
-        &["synthesize", "--model", "diag5.lsm", "-o", "new.obj"],
+        "synthesize --model diag5.lsm -o new.obj",
         &["diag5.lsm: 5 metric weights do not divide"],
     ),
     failed(
-        &["project", "--model", M0, M1],
+        "project --model meshes/m0.obj meshes/m1.obj",
         &["meshes/m0.obj: not a lie-shapes model file"],
     ),
-    failed(&["project", "--model", "missing.lsm", M1], &["missing.lsm"]),
+    failed(
+        "project --model missing.lsm meshes/m1.obj",
+        &["missing.lsm"],
+    ),
     // Messages name the file (and line or triangle), never an index.
     failed(
-        &["distance", "degenerate.obj", M0],
+        "distance degenerate.obj meshes/m0.obj",
         &["template degenerate.obj: template triangle 0 is degenerate"],
     ),
     failed(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "x.lsm",
-            "--template",
-            "degenerate.obj",
-        ],
+        "fit meshes --components 2 -o x.lsm --template degenerate.obj",
         &["template degenerate.obj: template triangle 0 is degenerate"],
     ),
     failed(
-        &[
-            "fit",
-            "meshes",
-            "--components",
-            "2",
-            "-o",
-            "x.lsm",
-            "--template",
-            "seven.obj",
-        ],
+        "fit meshes --components 2 -o x.lsm --template seven.obj",
         &[
             "meshes/m0.obj: topology differs from the template seven.obj: it has 6 vertices, the template 7",
         ],
     ),
     failed(
-        &["project", "--model", "model.lsm", "seven.obj"],
+        "project --model model.lsm seven.obj",
         &[
             "seven.obj: topology differs from the template model.lsm: it has 7 vertices, the template 6",
         ],
     ),
     failed(
-        &["distance", M0, "seven.obj"],
+        "distance meshes/m0.obj seven.obj",
         &["seven.obj: topology differs", "7 vertices"],
     ),
     failed(
-        &["distance", M0, "degenerate.obj"],
+        "distance meshes/m0.obj degenerate.obj",
         &["degenerate.obj: target triangle 0 is degenerate"],
     ),
     failed(
-        &["interpolate", M0, "seven.obj", "-o", "p"],
+        "interpolate meshes/m0.obj seven.obj -o p",
         &["seven.obj: topology differs"],
     ),
-    failed(&["distance", "garbage.obj", M0], &["garbage.obj, line 1"]),
     failed(
-        &["distance", "bomgarbage.obj", M0],
-        &["bomgarbage.obj, line 1: a vertex needs three coordinates"],
-    ),
-    failed(&["distance", "missing.obj", M0], &["missing.obj"]),
-    failed(
-        &["distance", M0, "model.lsm"],
-        &["model.lsm", ".obj or .ply"],
-    ),
-    failed(
-        &["project", "--model", "model.lsm", M1, "garbage.obj"],
+        "distance garbage.obj meshes/m0.obj",
         &["garbage.obj, line 1"],
     ),
     failed(
-        &["fit", "empty", "--components", "2", "-o", "x.lsm"],
+        "distance bomgarbage.obj meshes/m0.obj",
+        &["bomgarbage.obj, line 1: a vertex needs three coordinates"],
+    ),
+    failed("distance missing.obj meshes/m0.obj", &["missing.obj"]),
+    failed(
+        "distance meshes/m0.obj model.lsm",
+        &["model.lsm", ".obj or .ply"],
+    ),
+    failed(
+        "project --model model.lsm meshes/m1.obj garbage.obj",
+        &["garbage.obj, line 1"],
+    ),
+    failed(
+        "fit empty --components 2 -o x.lsm",
         &["empty: no .obj or .ply files"],
     ),
+    failed("fit missing --components 2 -o x.lsm", &["missing"]),
     failed(
-        &["fit", "missing", "--components", "2", "-o", "x.lsm"],
-        &["missing"],
-    ),
-    failed(
-        &["fit", "meshes", "--components", "9", "-o", "x.lsm"],
+        "fit meshes --components 9 -o x.lsm",
         &["--components 9 on 4 meshes", "9 components requested"],
     ),
     failed(
-        &["synthesize", "--model", "model.lsm", "-o", "new.stl"],
+        "synthesize --model model.lsm -o new.stl",
         &["new.stl: unknown mesh format (expected a name ending in .obj or .ply)"],
     ),
     failed(
-        &[
-            "experiment",
-            "degmesh",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment degmesh --out new --components 1,2",
         &["m04.obj: target triangle 0 is degenerate"],
     ),
     failed(
-        &["fit", "degmesh", "--components", "2", "-o", "x.lsm"],
+        "fit degmesh --components 2 -o x.lsm",
         &["degmesh/m04.obj: target triangle 0 is degenerate"],
     ),
     failed(
-        &[
-            "experiment",
-            "degtemplate",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment degtemplate --out new --components 1,2",
         &["template degtemplate/template/t.obj: template triangle 0 is degenerate"],
     ),
     failed(
-        &[
-            "experiment",
-            "scans",
-            "--template",
-            "othertopo.obj",
-            "--out",
-            "new",
-        ],
+        "experiment scans --template othertopo.obj --out new",
         &["topology differs from the template othertopo.obj"],
     ),
     failed(
-        &["experiment", "same", "--out", "new", "--components", "1,2"],
+        "experiment same --out new --components 1,2",
         &[
             "the training meshes span 0 shape directions",
             "do not differ in shape",
         ],
     ),
     failed(
-        &["fit", "same", "--components", "1", "-o", "x.lsm"],
+        "fit same --components 1 -o x.lsm",
         &["--components 1 on 8 meshes", "do not differ in shape"],
     ),
     failed(
-        &[
-            "experiment",
-            "scans",
-            "--targets",
-            "norow.csv",
-            "--out",
-            "new",
-        ],
+        "experiment scans --targets norow.csv --out new",
         &["norow.csv: no row for `m01.obj`"],
     ),
-    failed(&["experiment", "missing", "--out", "new"], &["missing"]),
+    failed("experiment missing --out new", &["missing"]),
     failed(
-        &[
-            "experiment",
-            "meshes",
-            "--targets",
-            "garbage.obj",
-            "--out",
-            "new",
-        ],
+        "experiment meshes --targets garbage.obj --out new",
         &["garbage.obj"],
     ),
     // Read errors of optional inputs are errors, not the defaults.
     failed(
-        &[
-            "experiment",
-            "badunit",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment badunit --out new --components 1,2",
         &["badunit/unit.txt: not UTF-8 text"],
     ),
     failed(
-        &[
-            "experiment",
-            "unitdir",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment unitdir --out new --components 1,2",
         &["unitdir/unit.txt"],
     ),
     failed(
-        &[
-            "experiment",
-            "furlong",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment furlong --out new --components 1,2",
         &["furlong/unit.txt: `furlong` is not a unit"],
     ),
     failed(
-        &[
-            "experiment",
-            "templatefile",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment templatefile --out new --components 1,2",
         &["templatefile/template: is not a folder"],
     ),
     // Overflow: an error naming the mesh, never inf or NaN in a report.
     failed(
-        &[
-            "experiment",
-            "huge",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-            "--methods",
-            "lie",
-        ],
+        "experiment huge --out new --components 1,2 --methods lie",
         &[
             "Table 1 (k = ",
             ", PGA (Lie)): the edge error of m07.obj's reconstruction leaves the floating-point range",
         ],
     ),
     failed(
-        &[
-            "experiment",
-            "huge",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-            "--methods",
-            "lie-matrices",
-        ],
+        "experiment huge --out new --components 1,2 --methods lie-matrices",
         &["m07.obj: its PCA (Lie matrices) deformation matrices leave the floating-point range"],
     ),
     failed(
-        &[
-            "experiment",
-            "huge",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-            "--methods",
-            "sumner-popovic",
-        ],
+        "experiment huge --out new --components 1,2 --methods sumner-popovic",
         &["m07.obj: its PCA (Sumner-Popovic) deformation matrices leave"],
     ),
     failed(
-        &[
-            "fit",
-            "huge",
-            "--components",
-            "2",
-            "--encoding",
-            "regularized",
-            "-o",
-            "x.lsm",
-        ],
+        "fit huge --components 2 --encoding regularized -o x.lsm",
         &["huge/m07.obj: its PCA (regularized) deformation matrices leave"],
     ),
     // Degenerate experiment sizes, before the assets are read.
     always(
-        &[
-            "reproduce",
-            "--bodies",
-            "8",
-            "--test-fraction",
-            "0.1",
-            "--out",
-            "old",
-        ],
+        "reproduce --bodies 8 --test-fraction 0.1 --out old",
         &["give 7 for fitting and 1 held out"],
     ),
     failed(
-        &[
-            "reproduce",
-            "--bodies",
-            "986",
-            "--test-fraction",
-            "0.001",
-            "--out",
-            "old",
-        ],
+        "reproduce --bodies 986 --test-fraction 0.001 --out old",
         &["give 985 for fitting and 1 held out"],
     ),
     failed(
-        &["reproduce", "--bodies", "9", "--out", "old"],
+        "reproduce --bodies 9 --out old",
         &[
             "give 4 for fitting: a model of them has at most 3 components, fewer than Table 1's smallest count 5",
         ],
     ),
     failed(
-        &["reproduce", "--bodies", "1", "--out", "old"],
+        "reproduce --bodies 1 --out old",
         &["the geodesic path runs between 2 held-out meshes"],
     ),
     failed(
-        &[
-            "reproduce",
-            "--bodies",
-            "20",
-            "--test-fraction",
-            "0.9",
-            "--out",
-            "old",
-        ],
+        "reproduce --bodies 20 --test-fraction 0.9 --out old",
         &["give 2 for fitting and 18 held out"],
     ),
     failed(
-        &["experiment", "meshes", "--out", "old", "--force"],
+        "experiment meshes --out old --force",
         &[
             "meshes: invalid option: 4 meshes with test fraction 0.5 give 2 for fitting and 2 held out",
         ],
     ),
     failed(
-        &["reproduce", "--data", "nowhere", "--bodies", "20"],
+        "reproduce --data nowhere --bodies 20",
         &["no MakeHuman assets", "nowhere"],
     ),
     failed(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "20",
-            "--out",
-            "old",
-        ],
+        "reproduce --data assets --bodies 20 --out old",
         &["old: the output folder is not empty"],
     ),
     // Crafted assets that are found but incomplete: refused, the old run kept.
     failed(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "20",
-            "--out",
-            "old",
-            "--force",
-        ],
+        "reproduce --data assets --bodies 20 --out old --force",
         &["assets/base.obj: group 'body' has no faces"],
     ),
     failed(
-        &[
-            "population",
-            "--data",
-            "assets",
-            "--n",
-            "2",
-            "-o",
-            "old",
-            "--force",
-        ],
+        "population --data assets --n 2 -o old --force",
         &["assets/base.obj: group 'body' has no faces"],
     ),
     // Sizes that cannot fit, refused before any work with the size needed.
     failed(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "1000000000000",
-            "--out",
-            "new",
-        ],
+        "reproduce --data assets --bodies 1000000000000 --out new",
         &["--bodies 1000000000000", "would need", "of disk space"],
     ),
     failed(
-        &[
-            "reproduce",
-            "--data",
-            "assets",
-            "--bodies",
-            "3000000",
-            "--out",
-            "new",
-        ],
+        "reproduce --data assets --bodies 3000000 --out new",
         &[
             "--bodies 3000000: the bodies, their encodings and the models would need",
             "of memory",
@@ -1187,34 +838,27 @@ const REFUSALS: &[Refusal] = &[
 #[cfg(unix)]
 const UNIX_REFUSALS: &[Refusal] = &[
     always(
-        &["experiment", "linked", "--out", "keep"],
+        "experiment linked --out keep",
         &["the output keep would replace the folder holding the input linked/m07.obj"],
     ),
     always(
-        &["fit", "linked", "--components", "2", "-o", "keep/m07.obj"],
+        "fit linked --components 2 -o keep/m07.obj",
         &["would overwrite the input linked/m07.obj"],
     ),
     always(
-        &["interpolate", M0, M1, "-o", "emptylink"],
+        "interpolate meshes/m0.obj meshes/m1.obj -o emptylink",
         &["emptylink: is a symbolic link"],
     ),
     failed(
-        &["synthesize", "--model", "model.lsm", "-o", "dangling.obj"],
+        "synthesize --model model.lsm -o dangling.obj",
         &["dangling.obj: exists (a symbolic link); pass --force"],
     ),
     failed(
-        &[
-            "experiment",
-            "danglingtemplate",
-            "--out",
-            "new",
-            "--components",
-            "1,2",
-        ],
+        "experiment danglingtemplate --out new --components 1,2",
         &["danglingtemplate/template: a symbolic link to nothing"],
     ),
     failed(
-        &["fit", "danglingmesh", "--components", "2", "-o", "x.lsm"],
+        "fit danglingmesh --components 2 -o x.lsm",
         &["danglingmesh/m99.obj: a symbolic link to nothing"],
     ),
 ];
@@ -1241,51 +885,19 @@ fn every_refusal_of_the_table() {
 /// Refusals that need the real assets (`{data}` is their folder).
 const DATA_REFUSALS: &[Refusal] = &[
     failed(
-        &[
-            "population",
-            "--data",
-            "{data}",
-            "--n",
-            "1000000000000",
-            "-o",
-            "pop",
-        ],
+        "population --data {data} --n 1000000000000 -o pop",
         &["1000000000000 bodies", "would need", "of memory"],
     ),
     failed(
-        &[
-            "population",
-            "--data",
-            "{data}",
-            "--n",
-            "10000000",
-            "-o",
-            "pop",
-        ],
+        "population --data {data} --n 10000000 -o pop",
         &["10000000 bodies of about", "of disk space"],
     ),
     always(
-        &[
-            "population",
-            "--data",
-            "{data}",
-            "--n",
-            "2",
-            "-o",
-            "{data}/rigs/new",
-        ],
+        "population --data {data} --n 2 -o {data}/rigs/new",
         &["lies inside the input folder"],
     ),
     failed(
-        &[
-            "population",
-            "--data",
-            "{data}",
-            "--parameters",
-            "bad.csv",
-            "-o",
-            "pop",
-        ],
+        "population --data {data} --parameters bad.csv -o pop",
         &["bad.csv: body 0: weight = 1e300 is outside [0, 1]"],
     ),
 ];
