@@ -29,8 +29,11 @@ struct Entry {
 }
 
 impl Entry {
-    fn new(path: PathBuf, lock: File) -> Entry {
-        live().push(path.clone());
+    /// Registers the entry in `registry` (the held [`LIVE`] list): the
+    /// caller holds it from the entry's creation on, so that a signal
+    /// arriving in between waits, and its handler then removes the entry.
+    fn registered(path: PathBuf, lock: File, registry: &mut Vec<PathBuf>) -> Entry {
+        registry.push(path.clone());
         Entry { path, lock }
     }
 }
@@ -136,11 +139,12 @@ fn create_folder_entry(target: &Path) -> std::io::Result<Entry> {
     let mut last = std::io::Error::other("no staging name was free");
     for _ in 0..temporary::ATTEMPTS {
         let path = temporary::beside(target, "out");
+        let mut registry = live();
         match std::fs::create_dir(&path) {
             Ok(()) => {
                 let lock = File::open(&path)?;
                 if lock.try_lock().is_ok() && is_same_entry(&path, &lock) {
-                    return Ok(Entry::new(path, lock));
+                    return Ok(Entry::registered(path, lock, &mut registry));
                 }
                 // A cleaner took it for a leftover before the lock: it
                 // removes it, and this run takes another name.
@@ -230,6 +234,26 @@ fn sync_tree(root: &Path) -> std::io::Result<()> {
 fn sync_folder(folder: &Path) {
     if let Ok(handle) = File::open(folder) {
         let _ = handle.sync_all();
+    }
+}
+
+/// The environment variable of the test-only commit barrier (see
+/// [`wait_at_test_barrier`]). No user sets it; only `tests/hostile_cli.rs`.
+const TEST_BARRIER: &str = "LIE_SHAPES_TEST_COMMIT_BARRIER";
+
+/// Test-only: when [`TEST_BARRIER`] names a folder, a commit first writes
+/// `PID.ready` there and waits (at most 60 s) until `go` appears in it, so
+/// that a test can let two runs finish their work and then commit at the
+/// same moment (`two_runs_at_once_never_both_write_one_output`). Read only
+/// here, in the commit path; unset, it costs one environment look-up.
+fn wait_at_test_barrier() {
+    let Some(folder) = std::env::var_os(TEST_BARRIER).map(PathBuf::from) else {
+        return;
+    };
+    let _ = std::fs::write(folder.join(format!("{}.ready", std::process::id())), "");
+    let start = std::time::Instant::now();
+    while !folder.join("go").exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
 }
 
@@ -352,6 +376,7 @@ impl StagedFolder {
     pub fn commit(mut self) -> Result<PathBuf, String> {
         let shown = self.target.display().to_string();
         sync_tree(&self.entry.path).map_err(|e| format!("{shown}: {e}"))?;
+        wait_at_test_barrier();
         let guard = live();
         let old = match rename_no_replace(&self.entry.path, &self.target) {
             Ok(()) => None,
@@ -455,11 +480,13 @@ impl StagedFile {
     /// temporary file cannot be made.
     pub fn new(target: &Path, force: bool) -> Result<Self, String> {
         check_output_file(target, force)?;
+        // Held from the creation to the registration (see `Entry::registered`).
+        let mut registry = live();
         let (path, lock) = temporary::create_locked_file(target)
             .map_err(|e| format!("{}: {e}", target.display()))?;
         Ok(StagedFile {
             target: target.to_path_buf(),
-            entry: Entry::new(path, lock),
+            entry: Entry::registered(path, lock, &mut registry),
             force,
             committed: false,
         })
@@ -488,6 +515,7 @@ impl StagedFile {
             .lock
             .sync_all()
             .map_err(|e| format!("{shown}: {e}"))?;
+        wait_at_test_barrier();
         let guard = live();
         let moved = if self.force {
             std::fs::rename(&self.entry.path, &self.target)
