@@ -8,6 +8,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use lie_shapes::testing::octahedron;
 use lie_shapes::{Encoding, Mesh, ShapeModel};
 use lie_stats::ComponentCount;
 use nalgebra::Vector3;
@@ -16,27 +17,7 @@ use std::sync::OnceLock;
 fn valid_model() -> &'static [u8] {
     static BYTES: OnceLock<Vec<u8>> = OnceLock::new();
     BYTES.get_or_init(|| {
-        let t = Mesh::new(
-            vec![
-                Vector3::x(),
-                -Vector3::x(),
-                Vector3::y(),
-                -Vector3::y(),
-                Vector3::z(),
-                -Vector3::z(),
-            ],
-            vec![
-                [0, 2, 4],
-                [2, 1, 4],
-                [1, 3, 4],
-                [3, 0, 4],
-                [2, 0, 5],
-                [1, 2, 5],
-                [3, 1, 5],
-                [0, 3, 5],
-            ],
-        )
-        .expect("octahedron");
+        let t = octahedron(1.0);
         let meshes: Vec<Mesh> = (0..4)
             .map(|k| {
                 t.with_vertices(
