@@ -119,55 +119,113 @@ pub fn read_ply(path: &Path) -> Result<Mesh, MeshError> {
 /// ```
 pub fn parse_ply(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
     let (format, elements, body_start, body_line) = parse_header(bytes, path)?;
-    let body = &bytes[body_start..];
-    let mut reader: Box<dyn ValueReader + '_> = match format {
-        PlyFormat::Ascii => Box::new(AsciiReader::new(body, body_line, path)?),
-        PlyFormat::BinaryLittleEndian => Box::new(BinaryReader {
-            bytes: body,
-            offset: 0,
-            start: body_start,
-            little: true,
-            path,
-        }),
-        PlyFormat::BinaryBigEndian => Box::new(BinaryReader {
-            bytes: body,
-            offset: 0,
-            start: body_start,
-            little: false,
-            path,
-        }),
-    };
-    let mut vertices: Vec<Vector3<f64>> = Vec::new();
-    let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut saw_faces = false;
-    // Faces are triangulated once every vertex is read: a file may give its
-    // face element before its vertex element. Their indices, flat, and per
-    // face where its list starts, its length and its place in the file.
-    let mut face_indices: Vec<f64> = Vec::new();
-    let mut faces: Vec<(usize, usize, Location)> = Vec::new();
+    let mut reader = body_reader(format, bytes, body_start, body_line, path)?;
+    let mut body = Body::default();
     for element in &elements {
+        body.read_element(element, reader.as_mut(), path)?;
+    }
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
+    for (start, n, location) in &body.faces {
+        let indices = &body.face_indices[*start..start + n];
+        triangles.extend(fan(indices, body.vertices.len(), path, *location)?);
+    }
+    if !body.saw_faces || triangles.is_empty() {
+        return Err(MeshError::parse(
+            path,
+            Location::File,
+            "the file has no faces",
+        ));
+    }
+    Mesh::new(body.vertices, triangles)
+        .map_err(|e| MeshError::parse(path, Location::File, e.to_string()))
+}
+
+/// The reader of the body after the header, in the header's format.
+fn body_reader<'a>(
+    format: PlyFormat,
+    bytes: &'a [u8],
+    body_start: usize,
+    body_line: usize,
+    path: &'a Path,
+) -> Result<Box<dyn ValueReader + 'a>, MeshError> {
+    let body = &bytes[body_start..];
+    let binary = |little| -> Box<dyn ValueReader + 'a> {
+        Box::new(BinaryReader {
+            bytes: body,
+            offset: 0,
+            start: body_start,
+            little,
+            path,
+        })
+    };
+    Ok(match format {
+        PlyFormat::Ascii => Box::new(AsciiReader::new(body, body_line, path)?),
+        PlyFormat::BinaryLittleEndian => binary(true),
+        PlyFormat::BinaryBigEndian => binary(false),
+    })
+}
+
+/// What the body's elements gave: the vertices, and the faces to triangulate
+/// once every vertex is read (a file may give its face element before its
+/// vertex element): their indices, flat, and per face where its list
+/// starts, its length and its place in the file.
+#[derive(Default)]
+struct Body {
+    vertices: Vec<Vector3<f64>>,
+    face_indices: Vec<f64>,
+    faces: Vec<(usize, usize, Location)>,
+    saw_faces: bool,
+}
+
+/// Where an element's parts are: the vertex coordinates' properties (for
+/// the vertex element) and the face list's property (for the face element).
+struct Roles {
+    xyz: Option<[usize; 3]>,
+    face_list: Option<usize>,
+}
+
+impl Roles {
+    fn of(element: &Element, path: &Path) -> Result<Roles, MeshError> {
         let position_of = |wanted: &str| {
             element
                 .properties
                 .iter()
                 .position(|p| matches!(p, Property::Scalar { name, .. } if name == wanted))
         };
-        let is_vertex = element.name == "vertex";
-        let xyz = [position_of("x"), position_of("y"), position_of("z")];
-        if is_vertex && xyz.iter().any(Option::is_none) {
-            return Err(MeshError::parse(
-                path,
-                Location::File,
-                "the vertex element lacks x, y or z",
-            ));
-        }
-        let face_list = element.properties.iter().position(
+        let xyz = if element.name == "vertex" {
+            match [position_of("x"), position_of("y"), position_of("z")] {
+                [Some(x), Some(y), Some(z)] => Some([x, y, z]),
+                _ => {
+                    return Err(MeshError::parse(
+                        path,
+                        Location::File,
+                        "the vertex element lacks x, y or z",
+                    ));
+                }
+            }
+        } else {
+            None
+        };
+        let list = element.properties.iter().position(
             |p| matches!(p, Property::List { name, .. } if name == "vertex_indices" || name == "vertex_index"),
         );
-        let is_face = element.name == "face" && face_list.is_some();
-        saw_faces |= is_face;
-        if is_vertex {
-            vertices.reserve(element.count);
+        let face_list = if element.name == "face" { list } else { None };
+        Ok(Roles { xyz, face_list })
+    }
+}
+
+impl Body {
+    /// Reads every item of `element`, keeping what a mesh needs.
+    fn read_element(
+        &mut self,
+        element: &Element,
+        reader: &mut dyn ValueReader,
+        path: &Path,
+    ) -> Result<(), MeshError> {
+        let roles = Roles::of(element, path)?;
+        self.saw_faces |= roles.face_list.is_some();
+        if roles.xyz.is_some() {
+            self.vertices.reserve(element.count);
         }
         for _ in 0..element.count {
             let mut position = [0.0; 3];
@@ -175,67 +233,70 @@ pub fn parse_ply(bytes: &[u8], path: &Path) -> Result<Mesh, MeshError> {
                 match property {
                     Property::Scalar { kind, .. } => {
                         let value = reader.scalar(*kind)?;
-                        if let Some(axis) = xyz.iter().position(|p| is_vertex && *p == Some(k)) {
+                        if let Some(axis) =
+                            roles.xyz.and_then(|xyz| xyz.iter().position(|&p| p == k))
+                        {
                             position[axis] = value;
                         }
                     }
                     Property::List { count, item, .. } => {
-                        let location = reader.location();
-                        let n = reader.scalar(*count)?;
-                        if !(n >= 0.0 && n.fract() == 0.0) {
-                            return Err(MeshError::parse(
-                                path,
-                                location,
-                                format!("list length {n} is not a count"),
-                            ));
-                        }
-                        let n = n as usize;
-                        if !reader.has_room(n, *item) {
-                            return Err(MeshError::parse(
-                                path,
-                                location,
-                                format!("a list of {n} items runs past the end of the file"),
-                            ));
-                        }
-                        let keep = is_face && Some(k) == face_list;
-                        let start = face_indices.len();
-                        for _ in 0..n {
-                            let value = reader.scalar(*item)?;
-                            if keep {
-                                face_indices.push(value);
-                            }
-                        }
-                        if keep {
-                            faces.push((start, n, location));
-                        }
+                        let keep = roles.face_list == Some(k);
+                        self.read_list(*count, *item, keep, reader, path)?;
                     }
                 }
             }
-            if is_vertex {
+            if roles.xyz.is_some() {
                 if position.iter().any(|c| !c.is_finite()) {
                     return Err(MeshError::parse(
                         path,
                         reader.last_location(),
-                        format!("vertex {} is not finite", vertices.len()),
+                        format!("vertex {} is not finite", self.vertices.len()),
                     ));
                 }
-                vertices.push(Vector3::from(position));
+                self.vertices.push(Vector3::from(position));
             }
         }
+        Ok(())
     }
-    for (start, n, location) in faces {
-        let indices = &face_indices[start..start + n];
-        triangles.extend(fan(indices, vertices.len(), path, location)?);
+
+    /// Reads one list property's value, kept as a face when `keep`.
+    fn read_list(
+        &mut self,
+        count: Scalar,
+        item: Scalar,
+        keep: bool,
+        reader: &mut dyn ValueReader,
+        path: &Path,
+    ) -> Result<(), MeshError> {
+        let location = reader.location();
+        let n = reader.scalar(count)?;
+        if !(n >= 0.0 && n.fract() == 0.0) {
+            return Err(MeshError::parse(
+                path,
+                location,
+                format!("list length {n} is not a count"),
+            ));
+        }
+        let n = n as usize;
+        if !reader.has_room(n, item) {
+            return Err(MeshError::parse(
+                path,
+                location,
+                format!("a list of {n} items runs past the end of the file"),
+            ));
+        }
+        let start = self.face_indices.len();
+        for _ in 0..n {
+            let value = reader.scalar(item)?;
+            if keep {
+                self.face_indices.push(value);
+            }
+        }
+        if keep {
+            self.faces.push((start, n, location));
+        }
+        Ok(())
     }
-    if !saw_faces || triangles.is_empty() {
-        return Err(MeshError::parse(
-            path,
-            Location::File,
-            "the file has no faces",
-        ));
-    }
-    Mesh::new(vertices, triangles)
-        .map_err(|e| MeshError::parse(path, Location::File, e.to_string()))
 }
 
 /// The fan triangulation of one face's index list.
@@ -279,8 +340,7 @@ type Header = (PlyFormat, Vec<Element>, usize, usize);
 fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
     let mut offset = 0;
     let mut line_number = 0;
-    let mut format = None;
-    let mut elements: Vec<Element> = Vec::new();
+    let mut header = HeaderLines::default();
     loop {
         let rest = &bytes[offset..];
         let end = rest.iter().position(|&b| b == b'\n').ok_or_else(|| {
@@ -296,7 +356,6 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
             .map_err(|_| MeshError::parse(path, at, "the header is not text"))?
             .trim_end_matches('\r');
         offset += end + 1;
-        let tokens: Vec<&str> = line.split_whitespace().collect();
         if line_number == 1 {
             // A byte-order mark before the magic is no part of it.
             if super::strip_byte_order_mark(line) != "ply" {
@@ -308,46 +367,50 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
             }
             continue;
         }
+        let error = |message: String| MeshError::parse(path, at, message);
+        if header.read(line, bytes.len()).map_err(error)? {
+            break;
+        }
+    }
+    let format = header
+        .format
+        .ok_or_else(|| MeshError::parse(path, Location::File, "the header has no format line"))?;
+    if !header.elements.iter().any(|e| e.name == "vertex") {
+        return Err(MeshError::parse(
+            path,
+            Location::File,
+            "the header has no vertex element",
+        ));
+    }
+    Ok((format, header.elements, offset, line_number + 1))
+}
+
+/// The header read so far: its format and elements.
+#[derive(Default)]
+struct HeaderLines {
+    format: Option<PlyFormat>,
+    elements: Vec<Element>,
+}
+
+impl HeaderLines {
+    /// Takes one header line after the magic (`file_size`: the file's bytes);
+    /// `Ok(true)` at `end_header`, `Err` with what is wrong in the line.
+    fn read(&mut self, line: &str, file_size: usize) -> Result<bool, String> {
+        let tokens: Vec<&str> = line.split_whitespace().collect();
         match tokens.as_slice() {
-            [] => {}
-            ["comment", ..] | ["obj_info", ..] => {}
-            ["format", kind, version] => {
-                if *version != "1.0" {
-                    return Err(MeshError::parse(
-                        path,
-                        at,
-                        format!("unsupported PLY version {version}"),
-                    ));
-                }
-                format = Some(match *kind {
-                    "ascii" => PlyFormat::Ascii,
-                    "binary_little_endian" => PlyFormat::BinaryLittleEndian,
-                    "binary_big_endian" => PlyFormat::BinaryBigEndian,
-                    other => {
-                        return Err(MeshError::parse(
-                            path,
-                            at,
-                            format!("unknown format '{other}'"),
-                        ));
-                    }
-                });
-            }
+            [] | ["comment", ..] | ["obj_info", ..] => {}
+            ["format", kind, version] => self.format = Some(body_format(kind, version)?),
             ["element", name, count] => {
-                let count: usize = count.parse().map_err(|_| {
-                    MeshError::parse(path, at, format!("element count '{count}' is not a count"))
-                })?;
+                let count: usize = count
+                    .parse()
+                    .map_err(|_| format!("element count '{count}' is not a count"))?;
                 // Every element takes at least one byte: more than the file holds is a lie.
-                if count > bytes.len() {
-                    return Err(MeshError::parse(
-                        path,
-                        at,
-                        format!(
-                            "element '{name}' claims {count} items, more than the file's {} bytes",
-                            bytes.len()
-                        ),
+                if count > file_size {
+                    return Err(format!(
+                        "element '{name}' claims {count} items, more than the file's {file_size} bytes"
                     ));
                 }
-                elements.push(Element {
+                self.elements.push(Element {
                     name: name.to_string(),
                     count,
                     properties: Vec::new(),
@@ -355,49 +418,47 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header, MeshError> {
             }
             ["property", "list", count, item, name] => {
                 let (Some(count), Some(item)) = (Scalar::parse(count), Scalar::parse(item)) else {
-                    return Err(MeshError::parse(path, at, "unknown property type"));
+                    return Err("unknown property type".into());
                 };
-                let element = elements
-                    .last_mut()
-                    .ok_or_else(|| MeshError::parse(path, at, "a property before any element"))?;
-                element.properties.push(Property::List {
+                self.last_element()?.properties.push(Property::List {
                     name: name.to_string(),
                     count,
                     item,
                 });
             }
             ["property", kind, name] => {
-                let kind = Scalar::parse(kind).ok_or_else(|| {
-                    MeshError::parse(path, at, format!("unknown property type '{kind}'"))
-                })?;
-                let element = elements
-                    .last_mut()
-                    .ok_or_else(|| MeshError::parse(path, at, "a property before any element"))?;
-                element.properties.push(Property::Scalar {
+                let kind =
+                    Scalar::parse(kind).ok_or_else(|| format!("unknown property type '{kind}'"))?;
+                self.last_element()?.properties.push(Property::Scalar {
                     name: name.to_string(),
                     kind,
                 });
             }
-            ["end_header"] => break,
-            _ => {
-                return Err(MeshError::parse(
-                    path,
-                    at,
-                    format!("unexpected header line '{line}'"),
-                ));
-            }
+            ["end_header"] => return Ok(true),
+            _ => return Err(format!("unexpected header line '{line}'")),
         }
+        Ok(false)
     }
-    let format = format
-        .ok_or_else(|| MeshError::parse(path, Location::File, "the header has no format line"))?;
-    if !elements.iter().any(|e| e.name == "vertex") {
-        return Err(MeshError::parse(
-            path,
-            Location::File,
-            "the header has no vertex element",
-        ));
+
+    /// The element a property line belongs to.
+    fn last_element(&mut self) -> Result<&mut Element, String> {
+        self.elements
+            .last_mut()
+            .ok_or_else(|| "a property before any element".to_string())
     }
-    Ok((format, elements, offset, line_number + 1))
+}
+
+/// The body's format of a `format KIND VERSION` line.
+fn body_format(kind: &str, version: &str) -> Result<PlyFormat, String> {
+    if version != "1.0" {
+        return Err(format!("unsupported PLY version {version}"));
+    }
+    match kind {
+        "ascii" => Ok(PlyFormat::Ascii),
+        "binary_little_endian" => Ok(PlyFormat::BinaryLittleEndian),
+        "binary_big_endian" => Ok(PlyFormat::BinaryBigEndian),
+        other => Err(format!("unknown format '{other}'")),
+    }
 }
 
 /// Reads the body's values one at a time.
