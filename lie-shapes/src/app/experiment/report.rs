@@ -285,6 +285,12 @@ fn table_section(r: &mut String, d: &ReportData<'_>) {
         );
     }
     let _ = writeln!(r, "\n![Table 1](table1.png)\n");
+    flips_section(r, d);
+}
+
+/// The orientation flips of the held-out reconstructions, per component
+/// count and method, and the variance share of the first directions.
+fn flips_section(r: &mut String, d: &ReportData<'_>) {
     let _ = writeln!(
         r,
         "Triangles of the held-out reconstructions whose orientation flips (`det Q <= 0` of the model's matrix, or the normal reversed against the original's): count and share.\n"

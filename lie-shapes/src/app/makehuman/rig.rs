@@ -209,6 +209,144 @@ fn parse_json(text: &str, path: &Path) -> Result<Value, RigError> {
     })
 }
 
+/// The bones depth first from the root, each with its parent's place in
+/// that order: the rig's one root, every parent a bone, no cycle.
+fn bone_order<'a>(
+    entries: &'a serde_json::Map<String, Value>,
+    rig_path: &Path,
+) -> Result<Vec<(&'a str, Option<usize>)>, RigError> {
+    let mut parent_names = Vec::with_capacity(entries.len());
+    for (name, bone) in entries {
+        let parent =
+            bone.get("parent")
+                .and_then(Value::as_str)
+                .ok_or_else(|| RigError::Format {
+                    path: rig_path.to_path_buf(),
+                    message: format!("bone '{name}': no string 'parent'"),
+                })?;
+        parent_names.push((name.as_str(), parent));
+    }
+    let roots: Vec<&str> = parent_names
+        .iter()
+        .filter(|(_, p)| p.is_empty())
+        .map(|(n, _)| *n)
+        .collect();
+    if roots.len() != 1 {
+        return Err(RigError::Roots {
+            path: rig_path.to_path_buf(),
+            roots: roots.iter().map(|r| r.to_string()).collect(),
+        });
+    }
+    let mut children: HashMap<&str, Vec<&str>> = HashMap::new();
+    for &(name, parent) in &parent_names {
+        if parent.is_empty() {
+            continue;
+        }
+        if !entries.contains_key(parent) {
+            return Err(RigError::MissingParent {
+                bone: name.into(),
+                parent: parent.into(),
+            });
+        }
+        children.entry(parent).or_default().push(name);
+    }
+    // Depth first from the root; bones never reached hang on a cycle.
+    let mut order: Vec<(&str, Option<usize>)> = Vec::with_capacity(entries.len());
+    let mut stack = vec![(roots[0], None)];
+    while let Some((name, parent)) = stack.pop() {
+        let me = order.len();
+        order.push((name, parent));
+        for &child in children.get(name).into_iter().flatten().rev() {
+            stack.push((child, Some(me)));
+        }
+    }
+    if order.len() != entries.len() {
+        let mut reached: Vec<&str> = order.iter().map(|b| b.0).collect();
+        reached.sort_unstable();
+        let stranded = parent_names
+            .iter()
+            .find(|(n, _)| reached.binary_search(n).is_err())
+            .map_or("?", |(n, _)| *n);
+        return Err(RigError::Cycle {
+            bone: stranded.into(),
+        });
+    }
+    Ok(order)
+}
+
+/// What a bone's head or tail specification is read against: the base
+/// mesh's vertex count and face groups, and the files (for errors).
+struct BoneEnds<'a> {
+    vertex_count: usize,
+    groups: &'a HashMap<String, Vec<u32>>,
+    files: &'a RigFiles,
+}
+
+impl BoneEnds<'_> {
+    /// The base-mesh vertices whose mean is the bone's `end` (head or tail).
+    fn regressor(&self, bone: &str, end: &str, spec: Option<&Value>) -> Result<Vec<u32>, RigError> {
+        let format = |message: String| RigError::Format {
+            path: self.files.rig.clone(),
+            message,
+        };
+        let missing = |what: &str| format(format!("bone '{bone}': {end} has no {what}"));
+        let spec = spec.ok_or_else(|| missing("specification"))?;
+        let indices = match spec.get("strategy").and_then(Value::as_str) {
+            Some("VERTEX") => {
+                let i = spec.get("vertex_index").and_then(Value::as_u64);
+                vec![self.in_range(bone, i.ok_or_else(|| missing("'vertex_index'"))?)?]
+            }
+            Some("MEAN") => spec
+                .get("vertex_indices")
+                .and_then(Value::as_array)
+                .ok_or_else(|| missing("'vertex_indices'"))?
+                .iter()
+                .map(|i| {
+                    self.in_range(
+                        bone,
+                        i.as_u64().ok_or_else(|| missing("integer vertex index"))?,
+                    )
+                })
+                .collect::<Result<Vec<u32>, RigError>>()?,
+            Some("CUBE") => {
+                let cube = spec
+                    .get("cube_name")
+                    .and_then(Value::as_str)
+                    .ok_or_else(|| missing("'cube_name'"))?;
+                self.groups.get(cube).cloned().ok_or_else(|| {
+                    format(format!(
+                        "bone '{bone}': {end} cube '{cube}' is not a face group of {}",
+                        self.files.base.display()
+                    ))
+                })?
+            }
+            other => {
+                return Err(format(format!(
+                    "bone '{bone}': {end} strategy {other:?} is not CUBE, VERTEX or MEAN"
+                )));
+            }
+        };
+        if indices.is_empty() {
+            return Err(missing("vertices"));
+        }
+        Ok(indices)
+    }
+
+    /// A vertex index of the base mesh, or the error naming the bone.
+    fn in_range(&self, bone: &str, index: u64) -> Result<u32, RigError> {
+        if index < self.vertex_count as u64 {
+            Ok(index as u32)
+        } else {
+            Err(RigError::VertexOutOfRange {
+                path: self.files.rig.clone(),
+                bone: bone.into(),
+                index,
+                vertices: self.vertex_count,
+            })
+        }
+    }
+}
+
 /// The vertices of each OBJ face group, and the vertex count.
 fn face_groups(obj: &str, path: &Path) -> Result<(usize, HashMap<String, Vec<u32>>), RigError> {
     let mut vertex_count = 0usize;
@@ -306,115 +444,12 @@ impl Rig {
         let Value::Object(entries) = parse_json(rig, rig_path)? else {
             return Err(format("the rig is not a JSON object of bones".into()));
         };
-        let mut parent_names = Vec::with_capacity(entries.len());
-        for (name, bone) in &entries {
-            let parent = bone
-                .get("parent")
-                .and_then(Value::as_str)
-                .ok_or_else(|| format(format!("bone '{name}': no string 'parent'")))?;
-            parent_names.push((name.as_str(), parent));
-        }
-        let roots: Vec<&str> = parent_names
-            .iter()
-            .filter(|(_, p)| p.is_empty())
-            .map(|(n, _)| *n)
-            .collect();
-        if roots.len() != 1 {
-            return Err(RigError::Roots {
-                path: rig_path.clone(),
-                roots: roots.iter().map(|r| r.to_string()).collect(),
-            });
-        }
-        let mut children: HashMap<&str, Vec<&str>> = HashMap::new();
-        for &(name, parent) in &parent_names {
-            if parent.is_empty() {
-                continue;
-            }
-            if !entries.contains_key(parent) {
-                return Err(RigError::MissingParent {
-                    bone: name.into(),
-                    parent: parent.into(),
-                });
-            }
-            children.entry(parent).or_default().push(name);
-        }
-        // Depth first from the root; bones never reached hang on a cycle.
-        let mut order: Vec<(&str, Option<usize>)> = Vec::with_capacity(entries.len());
-        let mut stack = vec![(roots[0], None)];
-        while let Some((name, parent)) = stack.pop() {
-            let me = order.len();
-            order.push((name, parent));
-            for &child in children.get(name).into_iter().flatten().rev() {
-                stack.push((child, Some(me)));
-            }
-        }
-        if order.len() != entries.len() {
-            let mut reached: Vec<&str> = order.iter().map(|b| b.0).collect();
-            reached.sort_unstable();
-            let stranded = parent_names
-                .iter()
-                .find(|(n, _)| reached.binary_search(n).is_err())
-                .map_or("?", |(n, _)| *n);
-            return Err(RigError::Cycle {
-                bone: stranded.into(),
-            });
-        }
-        let in_range = |bone: &str, index: u64| -> Result<u32, RigError> {
-            if index < vertex_count as u64 {
-                Ok(index as u32)
-            } else {
-                Err(RigError::VertexOutOfRange {
-                    path: rig_path.clone(),
-                    bone: bone.into(),
-                    index,
-                    vertices: vertex_count,
-                })
-            }
+        let order = bone_order(&entries, rig_path)?;
+        let ends = BoneEnds {
+            vertex_count,
+            groups: &groups,
+            files,
         };
-        let regressor =
-            |bone: &str, end: &str, spec: Option<&Value>| -> Result<Vec<u32>, RigError> {
-                let missing = |what: &str| format(format!("bone '{bone}': {end} has no {what}"));
-                let spec = spec.ok_or_else(|| missing("specification"))?;
-                let indices = match spec.get("strategy").and_then(Value::as_str) {
-                    Some("VERTEX") => {
-                        let i = spec.get("vertex_index").and_then(Value::as_u64);
-                        vec![in_range(bone, i.ok_or_else(|| missing("'vertex_index'"))?)?]
-                    }
-                    Some("MEAN") => spec
-                        .get("vertex_indices")
-                        .and_then(Value::as_array)
-                        .ok_or_else(|| missing("'vertex_indices'"))?
-                        .iter()
-                        .map(|i| {
-                            in_range(
-                                bone,
-                                i.as_u64().ok_or_else(|| missing("integer vertex index"))?,
-                            )
-                        })
-                        .collect::<Result<Vec<u32>, RigError>>()?,
-                    Some("CUBE") => {
-                        let cube = spec
-                            .get("cube_name")
-                            .and_then(Value::as_str)
-                            .ok_or_else(|| missing("'cube_name'"))?;
-                        groups.get(cube).cloned().ok_or_else(|| {
-                            format(format!(
-                                "bone '{bone}': {end} cube '{cube}' is not a face group of {}",
-                                files.base.display()
-                            ))
-                        })?
-                    }
-                    other => {
-                        return Err(format(format!(
-                            "bone '{bone}': {end} strategy {other:?} is not CUBE, VERTEX or MEAN"
-                        )));
-                    }
-                };
-                if indices.is_empty() {
-                    return Err(missing("vertices"));
-                }
-                Ok(indices)
-            };
         let mut bones = Vec::with_capacity(order.len());
         for &(name, parent) in &order {
             let entry = &entries[name];
@@ -427,8 +462,8 @@ impl Rig {
                 name: name.to_string(),
                 parent,
                 roll,
-                head: regressor(name, "head", entry.get("head"))?,
-                tail: regressor(name, "tail", entry.get("tail"))?,
+                head: ends.regressor(name, "head", entry.get("head"))?,
+                tail: ends.regressor(name, "tail", entry.get("tail"))?,
             });
         }
         let mut rig = Rig {
