@@ -480,13 +480,27 @@ where
             "a sample is not a valid element".to_string(),
         )));
     };
+    merge_factors(results.into_iter().flatten(), factors)
+}
+
+/// The mean of a power from its factors' results, in factor order: the
+/// first factor that did not converge (its estimate kept in the power's), or
+/// the first other failure, named by its factor.
+fn merge_factors<G, T>(
+    results: impl Iterator<Item = Result<MeanResult<G>, StatsError<G>>>,
+    factors: usize,
+) -> Result<MeanResult<Power<G>>, StatsError<Power<G>>>
+where
+    G: FixedLieGroup<Scalar = T> + LieGroupExt + Factored,
+    T: Real,
+{
     let mut means = Vec::with_capacity(factors);
     let mut updates = Vec::with_capacity(factors);
     let mut iterations = 0;
     let mut warnings = Vec::new();
     let mut warning_count = 0;
     let mut failure: Option<(usize, usize, f64)> = None;
-    for (t, result) in results.into_iter().flatten().enumerate() {
+    for (t, result) in results.enumerate() {
         match result {
             Ok(r) => {
                 iterations = iterations.max(r.iterations);
