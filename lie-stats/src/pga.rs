@@ -292,41 +292,9 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
         project: bool,
     ) -> Result<(Self, Option<Vec<Vec<G::Scalar>>>), E> {
         let n = samples.count();
-        if n < 2 {
-            return Err(StatsError::TooFewSamples {
-                needed: 2,
-                found: n,
-            }
-            .into());
-        }
-        if let Some(all) = samples.held() {
-            check_samples(all)?;
-        }
-        if let ComponentCount::VarianceFraction(f) = options.components
-            && !(f > 0.0 && f <= 1.0)
-        {
-            return Err(StatsError::InvalidOption(format!(
-                "variance fraction {f} is not in (0, 1]"
-            ))
-            .into());
-        }
-        let mean = match (&options.mean, samples.held()) {
-            (Some(mean), held) => {
-                check_given(mean, held.map_or(mean.dim(), |all| all[0].dim()), "mean")?;
-                mean.clone()
-            }
-            (None, Some(all)) => karcher_mean(all, None, &options.mean_options)?.mean,
-            (None, None) => {
-                return Err(StatsError::InvalidOption(
-                    "a fit of produced samples needs the mean given (options.mean)".to_string(),
-                )
-                .into());
-            }
-        };
+        let mean = Self::checked_mean(&samples, options)?;
         let d = mean.dim();
-        let scale: Vec<f64> = (0..d)
-            .map(|j| options.metric.weight(&mean, j).as_f64().sqrt())
-            .collect();
+        let scale = whitening_scale(&options.metric, &mean);
         // Columns: metric-whitened tangents over sqrt(n), so that X X^T is
         // the covariance.
         let relative_logs = options.kernels.relative_logs(&mean);
@@ -398,71 +366,78 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
             )
         };
         let values = &decomposition.values;
-        // Numerical rank: directions with variance above rounding.
-        let largest = values.first().copied().unwrap_or(0.0);
-        let rank = values
-            .iter()
-            .take_while(|&&v| v > largest * 1e-12 * (n.max(d) as f64) && v > 0.0)
-            .count();
-        let keep = match options.components {
-            ComponentCount::All => rank,
-            ComponentCount::Count(k) if k > rank => {
-                return Err(StatsError::TooManyComponents {
-                    requested: k,
-                    available: rank,
-                }
-                .into());
-            }
-            ComponentCount::Count(k) => k,
-            ComponentCount::VarianceFraction(f) => {
-                let mut sum = 0.0;
-                values[..rank]
-                    .iter()
-                    .position(|&v| {
-                        sum += v;
-                        sum >= f * total * (1.0 - 1e-12)
-                    })
-                    .map_or(rank, |k| k + 1)
-            }
-        };
+        let keep = kept_directions::<G>(values, total, n.max(d), options.components)?;
         let (directions, factors) = decomposition.directions(tangents, keep);
-        let components = (0..keep)
-            .map(|k| {
-                let coordinates: Vec<G::Scalar> = directions
-                    .iter()
-                    .flat_map(|block| block.col(k).iter().copied())
-                    .zip(&scale)
-                    .map(|(c, s)| G::Scalar::constant(c / s))
-                    .collect();
-                G::Tangent::from_slice(&coordinates)
-            })
-            .collect();
         let pga = Pga {
             mean,
             metric: options.metric.clone(),
-            components,
-            eigenvalues: values[..keep]
-                .iter()
-                .map(|&v| G::Scalar::constant(v))
-                .collect(),
+            components: unwhitened::<G>(&directions, keep, &scale),
+            eigenvalues: scalars(&values[..keep]),
             total_variance: G::Scalar::constant(total),
             kernels: options.kernels.clone(),
             batch: BatchCache::default(),
         };
         let coefficients = match gram {
             Some(gram) => Some(decomposition.sample_coefficients(&gram, &factors, root_n)),
-            None if project => {
-                let batch = pga.batch();
-                let mut coefficients = Vec::with_capacity(n);
-                samples.visit(false, d, |_, chunk| {
-                    coefficients.extend(batch.project(chunk)?);
-                    Ok(())
-                })?;
-                Some(coefficients)
-            }
+            None if project => Some(pga.project_samples(&mut samples)?),
             None => None,
         };
         Ok((pga, coefficients))
+    }
+
+    /// The coefficients of every sample, by another pass over them.
+    fn project_samples<E: From<StatsError<G>>>(
+        &self,
+        samples: &mut Samples<'_, G, E>,
+    ) -> Result<Vec<Vec<G::Scalar>>, E> {
+        let batch = self.batch();
+        let mut coefficients = Vec::with_capacity(samples.count());
+        samples.visit(false, self.mean.dim(), |_, chunk| {
+            coefficients.extend(batch.project(chunk)?);
+            Ok(())
+        })?;
+        Ok(coefficients)
+    }
+
+    /// The checks of a fit's samples and options, then the mean: the one
+    /// given, or the Karcher mean of held samples.
+    fn checked_mean<E: From<StatsError<G>>>(
+        samples: &Samples<'_, G, E>,
+        options: &PgaOptions<G, K>,
+    ) -> Result<G, E> {
+        let n = samples.count();
+        if n < 2 {
+            return Err(StatsError::TooFewSamples {
+                needed: 2,
+                found: n,
+            }
+            .into());
+        }
+        if let Some(all) = samples.held() {
+            check_samples(all)?;
+        }
+        if let ComponentCount::VarianceFraction(f) = options.components
+            && !(f > 0.0 && f <= 1.0)
+        {
+            return Err(StatsError::InvalidOption(format!(
+                "variance fraction {f} is not in (0, 1]"
+            ))
+            .into());
+        }
+        let mean = match (&options.mean, samples.held()) {
+            (Some(mean), held) => {
+                check_given(mean, held.map_or(mean.dim(), |all| all[0].dim()), "mean")?;
+                mean.clone()
+            }
+            (None, Some(all)) => karcher_mean(all, None, &options.mean_options)?.mean,
+            (None, None) => {
+                return Err(StatsError::InvalidOption(
+                    "a fit of produced samples needs the mean given (options.mean)".to_string(),
+                )
+                .into());
+            }
+        };
+        Ok(mean)
     }
 
     /// The same analysis with other kernels.
@@ -1184,5 +1159,72 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
             *t = G::Scalar::constant(c);
         }
         synthesized(self.pga.kernels.at_mean(&self.pga.mean, &tangent), index)
+    }
+}
+
+/// The first `keep` directions as tangents: the whitened directions'
+/// columns (in blocks of coordinates) divided back by the metric's scale.
+fn unwhitened<G: LieGroupExt + Factored>(
+    directions: &[Mat<f64>],
+    keep: usize,
+    scale: &[f64],
+) -> Vec<G::Tangent> {
+    (0..keep)
+        .map(|k| {
+            let coordinates: Vec<G::Scalar> = directions
+                .iter()
+                .flat_map(|block| block.col(k).iter().copied())
+                .zip(scale)
+                .map(|(c, s)| G::Scalar::constant(c / s))
+                .collect();
+            G::Tangent::from_slice(&coordinates)
+        })
+        .collect()
+}
+
+/// Per coordinate at `mean`, the square root of the metric's weight: the
+/// factor that whitens a tangent (makes the metric the Euclidean one).
+fn whitening_scale<G: LieGroupExt + Factored>(metric: &Metric<G::Scalar>, mean: &G) -> Vec<f64> {
+    (0..mean.dim())
+        .map(|j| metric.weight(mean, j).as_f64().sqrt())
+        .collect()
+}
+
+/// The numbers in the group's scalar type.
+fn scalars<T: Real>(values: &[f64]) -> Vec<T> {
+    values.iter().map(|&v| T::constant(v)).collect()
+}
+
+/// How many directions a fit keeps: those `components` asks for, within the
+/// numerical rank (the variances above `1e-12 size` of the largest, `size`
+/// the larger of the sample count and the dimension: rounding's scale).
+fn kept_directions<G: LieGroupExt + Factored>(
+    values: &[f64],
+    total: f64,
+    size: usize,
+    components: ComponentCount,
+) -> Result<usize, StatsError<G>> {
+    let largest = values.first().copied().unwrap_or(0.0);
+    let rank = values
+        .iter()
+        .take_while(|&&v| v > largest * 1e-12 * (size as f64) && v > 0.0)
+        .count();
+    match components {
+        ComponentCount::All => Ok(rank),
+        ComponentCount::Count(k) if k > rank => Err(StatsError::TooManyComponents {
+            requested: k,
+            available: rank,
+        }),
+        ComponentCount::Count(k) => Ok(k),
+        ComponentCount::VarianceFraction(f) => {
+            let mut sum = 0.0;
+            Ok(values[..rank]
+                .iter()
+                .position(|&v| {
+                    sum += v;
+                    sum >= f * total * (1.0 - 1e-12)
+                })
+                .map_or(rank, |k| k + 1))
+        }
     }
 }
