@@ -235,19 +235,7 @@ pub(super) fn execute(
             force,
             out,
         ),
-        Command::Project { model, meshes } => {
-            let loaded = load_model(&model)?;
-            for path in meshes {
-                let mesh = io::read_mesh(&path).map_err(text)?;
-                same_topology(loaded.template(), &model, &mesh, &path)?;
-                let c = loaded
-                    .project(&mesh)
-                    .map_err(|e| name_files(e, &[&path], &model))?;
-                let shown: Vec<String> = c.iter().map(|x| format!("{x:.6}")).collect();
-                let _ = writeln!(out, "{}: {}", path.display(), shown.join(","));
-            }
-            Ok(())
-        }
+        Command::Project { model, meshes } => project_command(&model, &meshes, out),
         Command::Synthesize {
             model,
             coefficients,
@@ -292,18 +280,7 @@ pub(super) fn execute(
             inputs.extend(parameters.clone());
             refuse_overwriting_inputs(&output, &refs(&inputs))?;
             check_output_folder(&output, force)?;
-            let given = parameters
-                .map(|path| {
-                    let table = read_parameters(&path).map_err(text)?;
-                    // Each row checked now, naming the table (body `i` is
-                    // row `i`, `body{i:04}.obj`).
-                    for (i, row) in table.iter().enumerate() {
-                        row.check(i)
-                            .map_err(|e| format!("{}: {e}", path.display()))?;
-                    }
-                    Ok::<_, String>(table)
-                })
-                .transpose()?;
+            let given = parameters.as_deref().map(checked_parameters).transpose()?;
             let count = given.as_ref().map_or(n.unwrap_or(0), Vec::len);
             if count == 0 {
                 return Err("no bodies to write (expected --n of at least 1, or a parameter table with rows)".into());
@@ -316,6 +293,32 @@ pub(super) fn execute(
             population_command(&body, given, count, &output, force, out)
         }
     }
+}
+
+/// `project`: each mesh's coefficients in the model, one line per mesh.
+fn project_command(model: &Path, meshes: &[PathBuf], out: &mut String) -> Result<(), String> {
+    let loaded = load_model(model)?;
+    for path in meshes {
+        let mesh = io::read_mesh(path).map_err(text)?;
+        same_topology(loaded.template(), model, &mesh, path)?;
+        let c = loaded
+            .project(&mesh)
+            .map_err(|e| name_files(e, &[path], model))?;
+        let shown: Vec<String> = c.iter().map(|x| format!("{x:.6}")).collect();
+        let _ = writeln!(out, "{}: {}", path.display(), shown.join(","));
+    }
+    Ok(())
+}
+
+/// A parameter table of `population --parameters`, each row checked now,
+/// naming the table (body `i` is row `i`, `body{i:04}.obj`).
+fn checked_parameters(path: &Path) -> Result<Vec<BodyParameters>, String> {
+    let table = read_parameters(path).map_err(text)?;
+    for (i, row) in table.iter().enumerate() {
+        row.check(i)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(table)
 }
 
 /// `reproduce`: the checks, then the experiment (or the sweep) staged.
