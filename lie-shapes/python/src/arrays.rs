@@ -277,3 +277,12 @@ pub(crate) fn array<'py, T: Float>(
     shape.extend_from_slice(inner);
     Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())
 }
+
+/// The parameters `ts` of a path between meshes, each finite, or the error
+/// naming the first that is not (the library's own refusal names no index).
+pub(crate) fn check_path_parameters(ts: &[f64]) -> PyResult<()> {
+    match ts.iter().position(|t| !t.is_finite()) {
+        Some(k) => Err(PyValueError::new_err(format!("ts: t {k} is not finite"))),
+        None => Ok(()),
+    }
+}

@@ -375,9 +375,7 @@ impl PyDeformations {
         let (template, reconstructor) =
             (Arc::clone(&self.template), Arc::clone(&self.reconstructor));
         let (a, b) = (Arc::clone(&a.mesh), Arc::clone(&b.mesh));
-        if let Some(k) = ts.iter().position(|t| !t.is_finite()) {
-            return Err(PyValueError::new_err(format!("ts: t {k} is not finite")));
-        }
+        crate::arrays::check_path_parameters(&ts)?;
         let meshes = py
             .detach(|| lie_shapes::interpolate_meshes(&template, &reconstructor, &a, &b, &ts))
             .map_err(errors::model)?;

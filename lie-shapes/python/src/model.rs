@@ -251,9 +251,7 @@ impl PyShapeModel {
         b: PyRef<'_, PyMesh>,
         ts: Vec<f64>,
     ) -> PyResult<Vec<PyMesh>> {
-        if let Some(k) = ts.iter().position(|t| !t.is_finite()) {
-            return Err(PyValueError::new_err(format!("ts: t {k} is not finite")));
-        }
+        crate::arrays::check_path_parameters(&ts)?;
         let (a, b) = (Arc::clone(&a.mesh), Arc::clone(&b.mesh));
         let meshes = self.run(py, move |m| m.interpolate(&a, &b, &ts))?;
         Ok(meshes.into_iter().map(PyMesh::new).collect())

@@ -167,6 +167,15 @@ def small_model():
     return template, ls.ShapeModel.fit(template, meshes, components=2)
 
 
+@pytest.mark.parametrize("t", [np.nan, np.inf, -np.inf])
+def test_paths_between_meshes_name_the_first_non_finite_t(t):
+    template, model = small_model()
+    moved = template.with_vertices(template.vertices * 1.5)
+    for path in [model.interpolate, ls.Deformations(template).interpolate]:
+        with pytest.raises(ValueError, match="ts: t 1 is not finite"):
+            path(template, moved, [0.5, t, 0.25])
+
+
 def test_corrupted_model_files_are_value_errors_and_nothing_is_written(tmp_path):
     _, model = small_model()
     good = model.to_bytes()
