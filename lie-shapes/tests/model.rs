@@ -7,14 +7,18 @@ use lie_shapes::{Encoding, ModelError, ShapeModel, rms_edge_error};
 use lie_stats::ComponentCount;
 use nalgebra::Vector3;
 
+/// The encodings whose full-component rebuilds these tests bound (the
+/// regularized encoding has its own tests, in `regularized.rs`).
+const REBUILDING: [Encoding; 3] = [
+    Encoding::Lie,
+    Encoding::SumnerPopovic,
+    Encoding::LieMatrices,
+];
+
 #[test]
 fn every_encoding_fits_and_reconstructs_with_all_components() {
     let meshes = octahedron_family(12);
-    for encoding in [
-        Encoding::Lie,
-        Encoding::SumnerPopovic,
-        Encoding::LieMatrices,
-    ] {
+    for encoding in REBUILDING {
         let model =
             ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
         // This one-parameter family's tail variances fall below PGA's
@@ -78,11 +82,7 @@ fn a_family_of_full_numerical_rank_is_rebuilt_to_rounding_by_all_components() {
     // for exp's derivative here, see above) on top of the solve's own floor
     // (twice it, as the solve's rounding is of the floor's size).
     let meshes = octahedron_family(4);
-    for encoding in [
-        Encoding::Lie,
-        Encoding::SumnerPopovic,
-        Encoding::LieMatrices,
-    ] {
+    for encoding in REBUILDING {
         let model =
             ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
         assert_eq!(model.component_count(), 3, "{encoding:?}");
