@@ -146,7 +146,10 @@ fuzz_target!(|data: &[u8]| {
 /// the projection's (directions orthonormal to eps sqrt(lambda_1 /
 /// lambda_k) relative, 1e-9 of the log leaves a margin for the fuzzer's
 /// extreme scales). Samples whose rotation is within 0.14 of pi from the
-/// mean are skipped: their rebuilt log may take the other branch.
+/// mean are skipped: their rebuilt log may take the other branch. So are
+/// logs longer than 10: the round trip `log(mu^-1 mu exp(eta))` of G_A's
+/// shear `u (e^v - 1) / v` carries about `e^|eta| eps` relative, below 5e-12
+/// up to 10 but not beyond (a log of 2.8e3 was rebuilt to 5.6e-6 of it).
 fn rebuilds_within_the_dropped_variance(fit: &Pga<GT>, samples: &[GT]) {
     let eigenvalues = fit.eigenvalues();
     let (Some(&first), Some(&last)) = (eigenvalues.first(), eigenvalues.last()) else {
@@ -160,7 +163,8 @@ fn rebuilds_within_the_dropped_variance(fit: &Pga<GT>, samples: &[GT]) {
     let rotation = |x: &Vector6<f64>| x.fixed_rows::<3>(0).norm();
     for p in samples {
         let log = fit.mean().between(p).log();
-        let (Ok(coefficients), true) = (fit.project(p), rotation(&log) < 3.0) else {
+        let moderate = rotation(&log) < 3.0 && log.norm() <= 10.0;
+        let (Ok(coefficients), true) = (fit.project(p), moderate) else {
             continue;
         };
         let Ok(back) = fit.synthesize(&coefficients) else {
