@@ -176,7 +176,13 @@ fn rebuilds_within_the_dropped_variance(fit: &Pga<GT>, samples: &[GT]) {
         }
         let size = fit.metric().norm(fit.mean(), &log);
         let residual = fit.metric().norm(fit.mean(), &(rebuilt - log));
-        let bound = (n * dropped).sqrt() + 1e-9 * (1.0 + size) * spread;
+        // Composing mu^-1 with p (and with the rebuilt element) rounds each
+        // entry to eps of the entries' products: an absolute error however
+        // small the relative log (a mean with a shear of 1e14 rounds to 2^-6).
+        let entries =
+            fit.mean().inverse().matrix().amax() * p.matrix().amax().max(back.matrix().amax());
+        let bound =
+            (n * dropped).sqrt() + 1e-9 * (1.0 + size) * spread + 64.0 * f64::EPSILON * entries;
         assert!(
             residual <= bound,
             "full-rank rebuild {residual:e} > {bound:e} (log {size:e})"
