@@ -9,9 +9,10 @@ that the machine's load and speed cancel as far as they can):
    on one thread (the parallel threshold raised) and with the default
    threshold (two threads here); one call on a single element (target: under
    2 us).
-3. The Karcher mean of 10,000 SE(3) poses against geomstats' FrechetMean on
-   SpecialEuclidean(3) with the numpy backend, to the same tolerance, and
-   the difference of the two means (target: at least 20x faster).
+3. The Karcher mean of 10,000 SE(3) poses against geomstats (numpy
+   backend): its ExponentialBarycenter (the same mean, the same stopping
+   rule; the two must agree) and, once, its FrechetMean on
+   SpecialEuclidean(3) (target: at least 20x faster).
 4. ShapeModel.fit on the 493 training bodies of the main job (needs the
    MakeHuman data; compare with the fit stage of lie-bodies reproduce's
    timing report).
@@ -103,36 +104,52 @@ def se3_against_rust(rounds, n=1_000_000):
 
 
 def karcher_against_geomstats(rounds, n=10_000, tolerance=1e-8):
+    """Two geomstats estimators on the same poses. ExponentialBarycenter is
+    the same mean as ours (the group's exponential barycenter: the fixed point
+    of mean log(mu^-1 g) = 0), so with the same stopping rule the two must
+    agree to rounding. FrechetMean, the estimator the issue names, minimises
+    distances in geomstats' canonical left-invariant metric on SE(3), whose
+    geodesics are SO(3)'s times straight lines: its rotation is the same
+    Karcher mean as ours, its translation the arithmetic mean of the
+    translations. It takes minutes, so it runs once."""
     os.environ.setdefault("GEOMSTATS_BACKEND", "numpy")
     import logging
 
     logging.disable(logging.WARNING)
     from geomstats.geometry.special_euclidean import SpecialEuclidean
+    from geomstats.learning.exponential_barycenter import ExponentialBarycenter
     from geomstats.learning.frechet_mean import FrechetMean
 
     rng = np.random.default_rng(3)
     poses = ls.SE3.exp(rng.normal(scale=[0.5, 0.5, 0.5, 0.3, 0.3, 0.3], size=(n, 6)))
     matrices = poses.matrix()
     space = SpecialEuclidean(n=3)
-    estimator = FrechetMean(space)
-    estimator.set(epsilon=tolerance**2 / space.dim, max_iter=200)
+    barycenter = ExponentialBarycenter(space)
+    # Both stop when the mean's update is below the tolerance.
+    barycenter.set(epsilon=tolerance, max_iter=200)
 
     def ours():
         return ls.karcher_mean(poses, tolerance=tolerance, metric="coordinate")
 
-    def theirs():
-        return estimator.fit(matrices).estimate_
-
-    ours_time, theirs_time = best_of(rounds, ours, theirs)
+    ours_time, theirs_time = best_of(rounds, ours, lambda: barycenter.fit(matrices))
     ours_mean = ours().mean.matrix()
-    theirs_mean = theirs()
+    difference = np.abs(ours_mean - barycenter.fit(matrices).estimate_).max()
     print(f"Karcher mean of {n:,} SE(3) poses (tolerance {tolerance:g}): lie_shapes {ours_time * 1e3:.1f} ms, "
-          f"geomstats FrechetMean {theirs_time * 1e3:.1f} ms, {theirs_time / ours_time:.1f}x faster (target >= 20x)")
-    rotation = np.linalg.norm(ours_mean[:3, :3] - theirs_mean[:3, :3])
-    translation = np.linalg.norm(ours_mean[:3, 3] - theirs_mean[:3, 3])
-    print(f"  the two means differ by {rotation:.2e} in the rotation (Frobenius) and {translation:.2e} in the "
-          "translation (geomstats' canonical left metric on SE(3) is that of SO(3) x R^3, whose mean "
-          "translation is the arithmetic one; the group's Karcher mean is the exponential barycenter)")
+          f"geomstats ExponentialBarycenter {theirs_time * 1e3:.1f} ms, {theirs_time / ours_time:.0f}x faster "
+          f"(target >= 20x); the means differ by {difference:.1e} (largest matrix entry)")
+
+    frechet = FrechetMean(space)
+    frechet.set(epsilon=tolerance**2 / space.dim, max_iter=200)
+    start = time.perf_counter()
+    frechet_mean = frechet.fit(matrices).estimate_
+    frechet_time = time.perf_counter() - start
+    ours_time = best_of(rounds, ours)[0]
+    rotations = ls.karcher_mean(poses.rotation(), tolerance=tolerance, metric="coordinate").mean.matrix()
+    rotation = np.abs(rotations - frechet_mean[:3, :3]).max()
+    translation = np.abs(poses.translation().mean(axis=0) - frechet_mean[:3, 3]).max()
+    print(f"  geomstats FrechetMean (its left-invariant metric; once): {frechet_time:.1f} s, "
+          f"{frechet_time / ours_time:.0f}x our SE(3) mean's time; its rotation differs from our SO(3) mean "
+          f"of the rotations by {rotation:.1e}, its translation from the mean translation by {translation:.1e}")
 
 
 def model_fit(rounds):

@@ -273,9 +273,19 @@ pub(crate) fn array<'py, T: Float>(
     batch: Option<usize>,
     inner: &[usize],
 ) -> PyResult<Bound<'py, PyAny>> {
+    shaped(PyArray1::from_vec(py, data), batch, inner)
+}
+
+/// The flat array `data` shaped `(n, *inner)`, or `inner` for a single
+/// item (a view, no copy).
+pub(crate) fn shaped<'py, T: Float>(
+    data: Bound<'py, PyArray1<T>>,
+    batch: Option<usize>,
+    inner: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
     let mut shape: Vec<usize> = batch.into_iter().collect();
     shape.extend_from_slice(inner);
-    Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())
+    Ok(data.reshape(shape)?.into_any())
 }
 
 /// The parameters `ts` of a path between meshes, each finite, or the error

@@ -126,7 +126,7 @@ pub(crate) fn power(object: &Bound<'_, PyAny>) -> PyResult<Power<GT>> {
             "a deformation is a batch of GT elements, one per triangle",
         ));
     }
-    Ok(Power::new(batch.elements_vec()))
+    Ok(Power::new(batch.elements_vec(object.py())?))
 }
 
 /// A point of `GT^N` as a GT batch.
@@ -134,7 +134,7 @@ pub(crate) fn gt_batch<'py>(
     py: Python<'py>,
     deformation: &Power<GT>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    <GT<f64> as Wrap>::wrap(py, Batch::from_elements(deformation.factors(), false))
+    <GT<f64> as Wrap>::wrap(py, Batch::from_elements(py, deformation.factors(), false))
 }
 
 /// Rotation matrices `(F, 3, 3)` as nalgebra matrices.

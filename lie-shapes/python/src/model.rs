@@ -310,7 +310,7 @@ impl PyShapeModel {
 /// One rotation per triangle from an SO3 batch.
 fn triangle_pose(rotations: &Bound<'_, PyAny>) -> PyResult<TrianglePose> {
     let batch = <SO3<f64> as Wrap>::unwrap(rotations)?;
-    TrianglePose::from_rotations(batch.elements_vec()).map_err(errors::factoring)
+    TrianglePose::from_rotations(batch.elements_vec(rotations.py())?).map_err(errors::factoring)
 }
 
 /// A mesh's triangles labelled with body parts, for unposing by parts.
@@ -389,13 +389,13 @@ impl PyPartLabels {
                 )));
             }
         };
-        let pose = Pose::new(<SO3<f64> as Wrap>::unwrap(part_rotations)?.elements_vec())
+        let pose = Pose::new(<SO3<f64> as Wrap>::unwrap(part_rotations)?.elements_vec(py)?)
             .map_err(errors::factoring)?;
         let parts = Arc::clone(&self.parts);
         let rotations = py
             .detach(|| TrianglePose::new(&parts, &pose, blend))
             .map_err(errors::factoring)?;
-        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(rotations.rotations(), false))
+        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(py, rotations.rotations(), false))
     }
 
     /// Each part's rotation taking the template's vertices of the part onto
@@ -416,7 +416,7 @@ impl PyPartLabels {
         let pose = py
             .detach(|| estimate_pose(&template, &posed, &parts))
             .map_err(errors::factoring)?;
-        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(pose.rotations(), false))
+        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(py, pose.rotations(), false))
     }
 }
 

@@ -1,5 +1,7 @@
 //! Batches filled element by element, on rayon's pool above a size threshold.
 
+use numpy::{Element, PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -20,9 +22,8 @@ pub(crate) fn set_threshold(elements: usize) {
 }
 
 /// `K` output buffers of `len` elements of `widths[k]` numbers each, filled
-/// by `fill(i, [slot_0, ..., slot_K-1])` for every element `i`. The first
-/// element whose `fill` fails (in index order) is returned with its error, so
-/// an error names the same element however the work was split.
+/// by `fill(i, [slot_0, ..., slot_K-1])` for every element `i`; see
+/// [`fill_into`].
 pub(crate) fn fill<T, E, F, const K: usize>(
     len: usize,
     widths: [usize; K],
@@ -34,6 +35,63 @@ where
     F: Fn(usize, [&mut [T]; K]) -> Result<(), E> + Sync,
 {
     let mut buffers: [Vec<T>; K] = std::array::from_fn(|k| vec![T::default(); len * widths[k]]);
+    fill_into(
+        len,
+        widths,
+        buffers.each_mut().map(|b| b.as_mut_slice()),
+        fill,
+    )?;
+    Ok(buffers)
+}
+
+/// `K` numpy arrays (flat) of `len` elements of `widths[k]` numbers each,
+/// filled as [`fill_into`] fills them, with the GIL released. numpy
+/// allocates them, so large outputs get its huge-page hint (a fresh `Vec`
+/// of 72 MB costs 18,000 page faults, numpy's 36).
+///
+/// # Errors
+/// The first element whose `fill` fails, in index order, with its error.
+pub(crate) fn fill_arrays<'py, T, E, F, const K: usize>(
+    py: Python<'py>,
+    len: usize,
+    widths: [usize; K],
+    fill: F,
+) -> Result<[Bound<'py, PyArray1<T>>; K], (usize, E)>
+where
+    T: Element + Copy + Send + Sync,
+    E: Send,
+    F: Fn(usize, [&mut [T]; K]) -> Result<(), E> + Sync,
+{
+    let arrays: [Bound<'py, PyArray1<T>>; K] =
+        std::array::from_fn(|k| PyArray1::zeros(py, len * widths[k], false));
+    {
+        // Fresh arrays: never borrowed elsewhere, always contiguous.
+        let mut guards = arrays.each_ref().map(|a| a.readwrite());
+        let slices = guards
+            .each_mut()
+            .map(|g| g.as_slice_mut().unwrap_or_default());
+        let fill = &fill;
+        py.detach(move || fill_into(len, widths, slices, fill))?;
+    }
+    Ok(arrays)
+}
+
+/// Fills `buffers` (`len` elements of `widths[k]` numbers each) by
+/// `fill(i, [slot_0, ..., slot_K-1])` for every element `i`, on rayon's pool
+/// from [`threshold`] elements on. The first element whose `fill` fails (in
+/// index order) is returned with its error, so an error names the same
+/// element however the work was split.
+pub(crate) fn fill_into<T, E, F, const K: usize>(
+    len: usize,
+    widths: [usize; K],
+    buffers: [&mut [T]; K],
+    fill: F,
+) -> Result<(), (usize, E)>
+where
+    T: Send + Sync,
+    E: Send,
+    F: Fn(usize, [&mut [T]; K]) -> Result<(), E> + Sync,
+{
     let chunk = if len >= threshold() {
         len.div_ceil(8 * rayon::current_num_threads()).max(1024)
     } else {
@@ -41,7 +99,7 @@ where
     };
     let mut pieces = Vec::with_capacity(len.div_ceil(chunk));
     {
-        let mut rests: [&mut [T]; K] = buffers.each_mut().map(|b| b.as_mut_slice());
+        let mut rests = buffers;
         let mut start = 0;
         while start < len {
             let end = (start + chunk).min(len);
@@ -75,5 +133,5 @@ where
     };
     // Pieces are in index order, and each stops at its own first failure.
     results.into_iter().collect::<Result<Vec<()>, _>>()?;
-    Ok(buffers)
+    Ok(())
 }

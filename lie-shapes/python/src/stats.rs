@@ -44,7 +44,7 @@ macro_rules! with_batch {
 /// that carries the last estimate).
 fn stats_error<G: Wrap>(py: Python<'_>, error: StatsError<G>) -> PyErr {
     stats_error_with(py, error, |g| {
-        Batch::<G>::from_elements(std::slice::from_ref(&g), true)
+        Batch::<G>::from_elements(py, std::slice::from_ref(&g), true)
     })
 }
 
@@ -113,7 +113,7 @@ fn mean_options<G: Wrap>(
                 if start.batch().is_some() {
                     return Err(PyValueError::new_err("start: a single element is needed"));
                 }
-                MeanStart::Given(start.element(0))
+                MeanStart::Given(start.first(options.py())?)
             }
         };
     }
@@ -172,15 +172,15 @@ fn mean_of<'py, G: Wrap>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let options_one = mean_options::<G>(options, G::DIM)?;
     let Some(factors) = factors else {
-        let elements = samples.elements_vec();
+        let elements = samples.elements_vec(py)?;
         let weights = weights::<G::Scalar>(weights_object, elements.len())?;
         let result = py
             .detach(|| karcher_mean(&elements, weights.as_deref(), &options_one))
             .map_err(|e| stats_error(py, e))?;
-        let mean = G::wrap(py, Batch::from_elements(&[result.mean], true))?;
+        let mean = G::wrap(py, Batch::from_elements(py, &[result.mean], true))?;
         return report(py, mean, &result);
     };
-    let elements = samples.elements_vec();
+    let elements = samples.elements_vec(py)?;
     if factors == 0 || !elements.len().is_multiple_of(factors) {
         return Err(PyValueError::new_err(format!(
             "factors={factors}: the {} elements are not whole samples of {factors} factors",
@@ -211,10 +211,10 @@ fn mean_of<'py, G: Wrap>(
         .detach(|| karcher_mean_of_power(&power, weights.as_deref(), &options, &ScalarKernels))
         .map_err(|e| {
             stats_error_with(py, e, |g: Power<G>| {
-                Batch::<G>::from_elements(g.factors(), false)
+                Batch::<G>::from_elements(py, g.factors(), false)
             })
         })?;
-    let mean = G::wrap(py, Batch::from_elements(result.mean.factors(), false))?;
+    let mean = G::wrap(py, Batch::from_elements(py, result.mean.factors(), false))?;
     report(py, mean, &result)
 }
 
@@ -241,7 +241,7 @@ fn distances_of<'py, G: Wrap>(
     metric_object: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let metric = metric::<G::Scalar>(metric_object, G::DIM)?;
-    let first = a.elements_vec();
+    let first = a.elements_vec(py)?;
     let Some(b) = b.filter(|b| !b.is_none()) else {
         let matrix = py
             .detach(|| pairwise_distances(&first, &metric))
@@ -250,7 +250,7 @@ fn distances_of<'py, G: Wrap>(
         let rows: Vec<G::Scalar> = (0..n * n).map(|k| matrix[(k / n, k % n)]).collect();
         return array(py, rows, Some(n), &[n]);
     };
-    let second = G::unwrap(b)?.elements_vec();
+    let second = G::unwrap(b)?.elements_vec(py)?;
     let m = second.len();
     let [out] = py
         .detach(|| {
@@ -307,7 +307,7 @@ impl<G: Wrap> AnyPga for Fitted<G> {
     fn mean<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         G::wrap(
             py,
-            Batch::from_elements(std::slice::from_ref(self.0.mean()), true),
+            Batch::from_elements(py, std::slice::from_ref(self.0.mean()), true),
         )
     }
     fn components<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -333,7 +333,7 @@ impl<G: Wrap> AnyPga for Fitted<G> {
         elements: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let batch = G::unwrap(elements)?;
-        let elements = batch.elements_vec();
+        let elements = batch.elements_vec(py)?;
         let k = self.0.components().len();
         let rows = py
             .detach(|| self.0.batch().project(&elements))
@@ -364,7 +364,7 @@ impl<G: Wrap> AnyPga for Fitted<G> {
         let elements = py
             .detach(|| self.0.batch().synthesize(&lists))
             .map_err(|e| stats_error(py, e))?;
-        G::wrap(py, Batch::from_elements(&elements, batch.is_none()))
+        G::wrap(py, Batch::from_elements(py, &elements, batch.is_none()))
     }
     fn group(&self) -> &'static str {
         G::NAME
@@ -405,7 +405,7 @@ fn fit_of<G: Wrap>(
             if batch.batch().is_some() {
                 return Err(PyValueError::new_err("mean: a single element is needed"));
             }
-            Some(batch.element(0))
+            Some(batch.first(py)?)
         }
     };
     let storage = match storage {
@@ -425,7 +425,7 @@ fn fit_of<G: Wrap>(
         storage,
         kernels: ScalarKernels,
     };
-    let elements = samples.elements_vec();
+    let elements = samples.elements_vec(py)?;
     let pga = py
         .detach(|| Pga::fit(&elements, &pga_options))
         .map_err(|e| stats_error(py, e))?;

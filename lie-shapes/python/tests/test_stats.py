@@ -144,3 +144,21 @@ def test_batches_pickle_exactly():
             assert np.array_equal(back.parameters(), g.parameters())
             single = pickle.loads(pickle.dumps(g[2]))
             assert single.shape == [] and np.array_equal(single.parameters(), g[2].parameters())
+
+
+def test_batches_are_immutable_and_their_outputs_are_fresh_copies():
+    # The batch stores its numbers in a numpy array of its own; every output
+    # must be a writable copy, and no input array may be kept by reference.
+    for spec in SPECS:
+        x = RNG.uniform(-1, 1, (4, spec.dim))
+        g = spec.group.exp(x)
+        before = g.parameters().copy()
+        for out in [g.matrix(), g.parameters(), g.log()]:
+            assert out.flags.writeable
+            out[...] = 7.0
+        parameters = g.parameters()
+        rebuilt = spec.group.from_parameters(parameters)
+        parameters[...] = 0.0
+        x[...] = 0.0
+        assert np.array_equal(g.parameters(), before)
+        assert np.array_equal(rebuilt.parameters(), before)

@@ -3,20 +3,23 @@
 //! here.
 
 use super::kinds::{Group, PointIo};
-use crate::arrays::{Float, Floats, Rows, array, broadcast};
+use crate::arrays::{Float, Floats, Rows, broadcast, shaped};
 use crate::parallel;
 use lie_groups::prelude::*;
 use lie_groups::{DenseMatrix, Metric, Real, SquareMatrix, TangentVector};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyInt;
 use std::sync::Arc;
 
 /// `N` elements of `G` (or a single one), stored as `G::PARAMETERS` numbers
-/// each. Immutable: operations make new batches, and clones share the
-/// numbers.
+/// each in a flat numpy array. Immutable: operations make new batches, clones
+/// share the numbers, and the array is never handed out writable (numpy
+/// allocates it, with its huge-page hint for large batches, so that filling
+/// it does not fault on every 4 KiB page).
 pub(crate) struct Batch<G: Group> {
-    parameters: Arc<Vec<G::Scalar>>,
+    parameters: Arc<Py<PyArray1<G::Scalar>>>,
     /// `None` for a single element, `Some(n)` for a batch of `n`.
     batch: Option<usize>,
 }
@@ -96,7 +99,15 @@ struct Elements<'a, G: Group> {
     _group: std::marker::PhantomData<G>,
 }
 
-impl<G: Group> Elements<'_, G> {
+impl<'a, G: Group> Elements<'a, G> {
+    /// The `batch` elements stored in `numbers`.
+    fn new(numbers: &'a [T<G>], batch: Option<usize>) -> Self {
+        Elements {
+            rows: Rows::new(numbers, G::PARAMETERS, batch),
+            _group: std::marker::PhantomData,
+        }
+    }
+
     #[inline]
     fn get(&self, i: usize) -> G {
         G::from_parameters(self.rows.row(i))
@@ -108,20 +119,43 @@ impl<G: Wrap> Batch<G> {
     const N: usize = G::MATRIX_SIZE;
     const P: usize = G::PARAMETERS;
 
-    /// A batch of these numbers, unchecked.
-    fn new(parameters: Vec<T<G>>, batch: Option<usize>) -> Self {
+    /// A batch of these numbers (`P` per element), unchecked.
+    fn new(parameters: Bound<'_, PyArray1<T<G>>>, batch: Option<usize>) -> Self {
         Batch {
-            parameters: Arc::new(parameters),
+            parameters: Arc::new(parameters.unbind()),
             batch,
         }
     }
 
+    /// A batch of these numbers (`P` per element), unchecked.
+    fn from_vec(py: Python<'_>, parameters: Vec<T<G>>, batch: Option<usize>) -> Self {
+        Self::new(PyArray1::from_vec(py, parameters), batch)
+    }
+
     fn wrap_new<'py>(
         py: Python<'py>,
-        parameters: Vec<T<G>>,
+        parameters: Bound<'py, PyArray1<T<G>>>,
         batch: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
         G::wrap(py, Self::new(parameters, batch))
+    }
+
+    /// The stored numbers, borrowed for reading.
+    fn numbers<'py>(&self, py: Python<'py>) -> PyResult<PyReadonlyArray1<'py, T<G>>> {
+        self.parameters.bind(py).try_readonly().map_err(|e| {
+            PyValueError::new_err(format!(
+                "{}: the elements' numbers are being written elsewhere ({e})",
+                G::NAME
+            ))
+        })
+    }
+
+    /// The elements whose numbers `numbers` holds (this batch's).
+    fn elements<'a>(&self, numbers: &'a PyReadonlyArray1<'_, T<G>>) -> PyResult<Elements<'a, G>> {
+        let slice = numbers
+            .as_slice()
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", G::NAME)))?;
+        Ok(Elements::new(slice, self.batch))
     }
 
     /// `None` for a single element, else the number of elements.
@@ -134,31 +168,27 @@ impl<G: Wrap> Batch<G> {
         self.batch.unwrap_or(1)
     }
 
-    /// Element `i`.
-    pub(crate) fn element(&self, i: usize) -> G {
-        G::from_parameters(&self.parameters[i * Self::P..(i + 1) * Self::P])
+    /// The first element.
+    pub(crate) fn first(&self, py: Python<'_>) -> PyResult<G> {
+        let numbers = self.numbers(py)?;
+        Ok(self.elements(&numbers)?.get(0))
     }
 
     /// Every element, in order.
-    pub(crate) fn elements_vec(&self) -> Vec<G> {
-        (0..self.len()).map(|i| self.element(i)).collect()
+    pub(crate) fn elements_vec(&self, py: Python<'_>) -> PyResult<Vec<G>> {
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
+        Ok((0..self.len()).map(|i| elements.get(i)).collect())
     }
 
     /// A batch of these elements (`single`: one element, not a batch of one).
-    pub(crate) fn from_elements(elements: &[G], single: bool) -> Self {
+    pub(crate) fn from_elements(py: Python<'_>, elements: &[G], single: bool) -> Self {
         let mut parameters = vec![T::<G>::default(); elements.len() * Self::P];
         for (g, out) in elements.iter().zip(parameters.chunks_exact_mut(Self::P)) {
             g.write_parameters(out);
         }
         let batch = if single { None } else { Some(elements.len()) };
-        Self::new(parameters, batch)
-    }
-
-    fn elements(&self) -> Elements<'_, G> {
-        Elements {
-            rows: Rows::new(&self.parameters, Self::P, self.batch),
-            _group: std::marker::PhantomData,
-        }
+        Self::from_vec(py, parameters, batch)
     }
 
     fn operation(name: &str) -> String {
@@ -177,26 +207,28 @@ impl<G: Wrap> Batch<G> {
         let rows = Rows::new(x.slice(), Self::D, n);
         let len = n.unwrap_or(1);
         let (d, p) = (Self::D, Self::P);
-        let [parameters, jacobians] = py
-            .detach(|| {
-                parallel::fill(len, [p, if jacobian { d * d } else { 0 }], |i, [out, j]| {
-                    let x = tangent::<G>(rows.row(i));
-                    let g = if jacobian {
-                        let (g, jr) = G::exp_with_jacobian(&x);
-                        write_square(&jr, j);
-                        g
-                    } else {
-                        G::exp(&x)
-                    };
-                    g.validate_computed().map_err(|e| e.to_string())?;
-                    g.write_parameters(out);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("exp"), "tangent", n, f))?;
+        let [parameters, jacobians] = parallel::fill_arrays(
+            py,
+            len,
+            [p, if jacobian { d * d } else { 0 }],
+            |i, [out, j]| {
+                let x = tangent::<G>(rows.row(i));
+                let g = if jacobian {
+                    let (g, jr) = G::exp_with_jacobian(&x);
+                    write_square(&jr, j);
+                    g
+                } else {
+                    G::exp(&x)
+                };
+                g.validate_computed().map_err(|e| e.to_string())?;
+                g.write_parameters(out);
+                Ok(())
+            },
+        )
+        .map_err(|f| failed(&Self::operation("exp"), "tangent", n, f))?;
         let g = Self::wrap_new(py, parameters, n)?;
         if jacobian {
-            Ok((g, array(py, jacobians, n, &[d, d])?)
+            Ok((g, shaped(jacobians, n, &[d, d])?)
                 .into_pyobject(py)?
                 .into_any())
         } else {
@@ -212,14 +244,11 @@ impl<G: Wrap> Batch<G> {
         let floats = Floats::<T<G>>::read(m, "matrix")?;
         let n = floats.batch(&[Self::N, Self::N], "matrix")?;
         let rows = Rows::new(floats.slice(), Self::N * Self::N, n);
-        let [parameters] = py
-            .detach(|| {
-                parallel::fill(n.unwrap_or(1), [Self::P], |i, [out]| {
-                    G::from_matrix(rows.row(i))?.write_parameters(out);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("from_matrix"), "matrix", n, f))?;
+        let [parameters] = parallel::fill_arrays(py, n.unwrap_or(1), [Self::P], |i, [out]| {
+            G::from_matrix(rows.row(i))?.write_parameters(out);
+            Ok(())
+        })
+        .map_err(|f| failed(&Self::operation("from_matrix"), "matrix", n, f))?;
         Self::wrap_new(py, parameters, n)
     }
 
@@ -231,26 +260,25 @@ impl<G: Wrap> Batch<G> {
         let floats = Floats::<T<G>>::read(p, "parameters")?;
         let n = floats.batch(&[Self::P], "parameters")?;
         let rows = Rows::new(floats.slice(), Self::P, n);
-        let [parameters] = py
-            .detach(|| {
-                parallel::fill(n.unwrap_or(1), [Self::P], |i, [out]| {
-                    let row = rows.row(i);
-                    G::from_parameters(row)
-                        .validate()
-                        .map_err(|e| e.to_string())?;
-                    out.copy_from_slice(row);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("from_parameters"), "element", n, f))?;
+        let [parameters] = parallel::fill_arrays(py, n.unwrap_or(1), [Self::P], |i, [out]| {
+            let row = rows.row(i);
+            G::from_parameters(row)
+                .validate()
+                .map_err(|e| e.to_string())?;
+            out.copy_from_slice(row);
+            Ok(())
+        })
+        .map_err(|f| failed(&Self::operation("from_parameters"), "element", n, f))?;
         Self::wrap_new(py, parameters, n)
     }
 
     /// `n` identities (`None`: a single one).
     pub(crate) fn identity<'py>(py: Python<'py>, n: Option<usize>) -> PyResult<Bound<'py, PyAny>> {
-        let mut one = vec![T::<G>::default(); Self::P];
-        G::identity().write_parameters(&mut one);
-        let parameters = one.repeat(n.unwrap_or(1));
+        let [parameters] = parallel::fill_arrays(py, n.unwrap_or(1), [Self::P], |_, [out]| {
+            G::identity().write_parameters(out);
+            Ok::<(), String>(())
+        })
+        .map_err(|f| failed(&Self::operation("identity"), "element", n, f))?;
         Self::wrap_new(py, parameters, n)
     }
 
@@ -259,12 +287,12 @@ impl<G: Wrap> Batch<G> {
         py: Python<'py>,
         batches: &[Self],
     ) -> PyResult<Bound<'py, PyAny>> {
-        let mut parameters = Vec::with_capacity(batches.iter().map(|b| b.parameters.len()).sum());
+        let mut parameters = Vec::with_capacity(batches.iter().map(|b| b.len() * Self::P).sum());
         for b in batches {
-            parameters.extend_from_slice(&b.parameters);
+            parameters.extend_from_slice(b.numbers(py)?.as_slice()?);
         }
         let n = parameters.len() / Self::P;
-        Self::wrap_new(py, parameters, Some(n))
+        G::wrap(py, Self::from_vec(py, parameters, Some(n)))
     }
 
     /// A copy in scalar type `H` (the same group): the same numbers for the
@@ -274,7 +302,8 @@ impl<G: Wrap> Batch<G> {
     pub(crate) fn convert<'py, H: Wrap>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let same = std::any::TypeId::of::<T<G>>() == std::any::TypeId::of::<T<H>>();
         let mut converted: Vec<T<H>> = self
-            .parameters
+            .numbers(py)?
+            .as_slice()?
             .iter()
             .map(|v| T::<H>::constant(v.as_f64()))
             .collect();
@@ -292,34 +321,33 @@ impl<G: Wrap> Batch<G> {
             })?;
             element.write_parameters(row);
         }
-        H::wrap(py, Batch::<H>::new(converted, self.batch))
+        H::wrap(py, Batch::<H>::from_vec(py, converted, self.batch))
     }
 
-    /// The numbers of element `i`.
-    pub(crate) fn parameters_of(&self, i: usize) -> &[T<G>] {
-        &self.parameters[i * Self::P..(i + 1) * Self::P]
+    /// The numbers of the first element.
+    pub(crate) fn first_parameters(&self, py: Python<'_>) -> PyResult<Vec<T<G>>> {
+        Ok(self.numbers(py)?.as_slice()?[..Self::P].to_vec())
     }
 
     // Reading.
 
     /// The numbers that store the elements, `(N, P)` or `(P,)` (a copy).
     pub(crate) fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        array(py, self.parameters.to_vec(), self.batch, &[Self::P])
+        let copy = PyArray1::from_slice(py, self.numbers(py)?.as_slice()?);
+        shaped(copy, self.batch, &[Self::P])
     }
 
     /// The matrices, `(N, n, n)` or `(n, n)`.
     pub(crate) fn matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let elements = self.elements();
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
         let n = Self::N;
-        let [out] = py
-            .detach(|| {
-                parallel::fill(self.len(), [n * n], |i, [out]| {
-                    write_square(&elements.get(i).matrix(), out);
-                    Ok::<(), String>(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("matrix"), "element", self.batch, f))?;
-        array(py, out, self.batch, &[n, n])
+        let [out] = parallel::fill_arrays(py, self.len(), [n * n], |i, [out]| {
+            write_square(&elements.get(i).matrix(), out);
+            Ok::<(), String>(())
+        })
+        .map_err(|f| failed(&Self::operation("matrix"), "element", self.batch, f))?;
+        shaped(out, self.batch, &[n, n])
     }
 
     /// Element `index` (an integer) or a batch of the selected elements
@@ -347,7 +375,8 @@ impl<G: Wrap> Batch<G> {
                 )));
             }
             let k = position as usize;
-            return Self::wrap_new(py, self.parameters[k * p..(k + 1) * p].to_vec(), None);
+            let one = self.numbers(py)?.as_slice()?[k * p..(k + 1) * p].to_vec();
+            return G::wrap(py, Self::from_vec(py, one, None));
         }
         let numpy = py.import("numpy")?;
         let positions = numpy.getattr("arange")?.call1((len,))?.get_item(index)?;
@@ -357,44 +386,44 @@ impl<G: Wrap> Batch<G> {
             .call_method1("astype", ("int64",))?
             .call_method0("tolist")?
             .extract()?;
+        let numbers = self.numbers(py)?;
+        let numbers = numbers.as_slice()?;
         let mut parameters = Vec::with_capacity(positions.len() * p);
         for &k in &positions {
             let k = k as usize;
-            parameters.extend_from_slice(&self.parameters[k * p..(k + 1) * p]);
+            parameters.extend_from_slice(&numbers[k * p..(k + 1) * p]);
         }
-        Self::wrap_new(py, parameters, Some(positions.len()))
+        G::wrap(py, Self::from_vec(py, parameters, Some(positions.len())))
     }
 
     // Maps of one batch.
 
     /// `log(g)`, optionally with `J_r^-1(log g)`.
     pub(crate) fn log<'py>(&self, py: Python<'py>, jacobian: bool) -> PyResult<Bound<'py, PyAny>> {
-        let elements = self.elements();
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
         let d = Self::D;
-        let [x, j] = py
-            .detach(|| {
-                parallel::fill(
-                    self.len(),
-                    [d, if jacobian { d * d } else { 0 }],
-                    |i, [x, j]| {
-                        let g = elements.get(i);
-                        let value = if jacobian {
-                            let (value, jacobian) =
-                                g.log_with_jacobian().map_err(|e| e.to_string())?;
-                            write_square(&jacobian, j);
-                            value
-                        } else {
-                            g.log()
-                        };
-                        x.copy_from_slice(value.as_slice());
-                        finite_or(x, "log")
-                    },
-                )
-            })
-            .map_err(|f| failed(&Self::operation("log"), "element", self.batch, f))?;
-        let x = array(py, x, self.batch, &[d])?;
+        let [x, j] = parallel::fill_arrays(
+            py,
+            self.len(),
+            [d, if jacobian { d * d } else { 0 }],
+            |i, [x, j]| {
+                let g = elements.get(i);
+                let value = if jacobian {
+                    let (value, jacobian) = g.log_with_jacobian().map_err(|e| e.to_string())?;
+                    write_square(&jacobian, j);
+                    value
+                } else {
+                    g.log()
+                };
+                x.copy_from_slice(value.as_slice());
+                finite_or(x, "log")
+            },
+        )
+        .map_err(|f| failed(&Self::operation("log"), "element", self.batch, f))?;
+        let x = shaped(x, self.batch, &[d])?;
         if jacobian {
-            Ok((x, array(py, j, self.batch, &[d, d])?)
+            Ok((x, shaped(j, self.batch, &[d, d])?)
                 .into_pyobject(py)?
                 .into_any())
         } else {
@@ -408,45 +437,42 @@ impl<G: Wrap> Batch<G> {
         py: Python<'py>,
         jacobian: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let elements = self.elements();
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
         let (d, p) = (Self::D, Self::P);
-        let [out, j] = py
-            .detach(|| {
-                parallel::fill(
-                    self.len(),
-                    [p, if jacobian { d * d } else { 0 }],
-                    |i, [out, j]| {
-                        let g = elements.get(i);
-                        let inverse = if jacobian {
-                            let (inverse, jacobian) = g.inverse_with_jacobian();
-                            write_square(&jacobian, j);
-                            inverse
-                        } else {
-                            g.inverse()
-                        };
-                        inverse.validate_computed().map_err(|e| e.to_string())?;
-                        inverse.write_parameters(out);
-                        Ok(())
-                    },
-                )
-            })
-            .map_err(|f| failed(&Self::operation("inverse"), "element", self.batch, f))?;
+        let [out, j] = parallel::fill_arrays(
+            py,
+            self.len(),
+            [p, if jacobian { d * d } else { 0 }],
+            |i, [out, j]| {
+                let g = elements.get(i);
+                let inverse = if jacobian {
+                    let (inverse, jacobian) = g.inverse_with_jacobian();
+                    write_square(&jacobian, j);
+                    inverse
+                } else {
+                    g.inverse()
+                };
+                inverse.validate_computed().map_err(|e| e.to_string())?;
+                inverse.write_parameters(out);
+                Ok(())
+            },
+        )
+        .map_err(|f| failed(&Self::operation("inverse"), "element", self.batch, f))?;
         self.with_jacobians(py, out, self.batch, jacobian.then_some(j))
     }
 
     /// The adjoint matrices `Ad(g)`, `(N, d, d)`.
     pub(crate) fn adjoint<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let elements = self.elements();
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
         let d = Self::D;
-        let [out] = py
-            .detach(|| {
-                parallel::fill(self.len(), [d * d], |i, [out]| {
-                    write_square(&elements.get(i).adjoint(), out);
-                    finite_or(out, "adjoint")
-                })
-            })
-            .map_err(|f| failed(&Self::operation("adjoint"), "element", self.batch, f))?;
-        array(py, out, self.batch, &[d, d])
+        let [out] = parallel::fill_arrays(py, self.len(), [d * d], |i, [out]| {
+            write_square(&elements.get(i).adjoint(), out);
+            finite_or(out, "adjoint")
+        })
+        .map_err(|f| failed(&Self::operation("adjoint"), "element", self.batch, f))?;
+        shaped(out, self.batch, &[d, d])
     }
 
     /// The elements as a Python object, with the given Jacobians after it
@@ -454,14 +480,14 @@ impl<G: Wrap> Batch<G> {
     fn with_jacobians<'py>(
         &self,
         py: Python<'py>,
-        parameters: Vec<T<G>>,
+        parameters: Bound<'py, PyArray1<T<G>>>,
         batch: Option<usize>,
-        jacobians: Option<Vec<T<G>>>,
+        jacobians: Option<Bound<'py, PyArray1<T<G>>>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let g = Self::wrap_new(py, parameters, batch)?;
         match jacobians {
             None => Ok(g),
-            Some(j) => Ok((g, array(py, j, batch, &[Self::D, Self::D])?)
+            Some(j) => Ok((g, shaped(j, batch, &[Self::D, Self::D])?)
                 .into_pyobject(py)?
                 .into_any()),
         }
@@ -481,29 +507,29 @@ impl<G: Wrap> Batch<G> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let other = G::unwrap(other)?;
         let batch = broadcast(self.batch, other.batch, &Self::operation(name))?;
-        let (a, b) = (self.elements(), other.elements());
+        let (first, second) = (self.numbers(py)?, other.numbers(py)?);
+        let (a, b) = (self.elements(&first)?, other.elements(&second)?);
         let (d, p) = (Self::D, Self::P);
         let width = if jacobians { d * d } else { 0 };
-        let [out, ja, jb] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [p, width, width], |i, [out, ja, jb]| {
-                    let (value, js) = f(&a.get(i), &b.get(i));
-                    if let Some((j_a, j_b)) = js {
-                        write_square(&j_a, ja);
-                        write_square(&j_b, jb);
-                    }
-                    value.validate_computed().map_err(|e| e.to_string())?;
-                    value.write_parameters(out);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
+        let [out, ja, jb] = parallel::fill_arrays(
+            py,
+            batch.unwrap_or(1),
+            [p, width, width],
+            |i, [out, ja, jb]| {
+                let (value, js) = f(&a.get(i), &b.get(i));
+                if let Some((j_a, j_b)) = js {
+                    write_square(&j_a, ja);
+                    write_square(&j_b, jb);
+                }
+                value.validate_computed().map_err(|e| e.to_string())?;
+                value.write_parameters(out);
+                Ok(())
+            },
+        )
+        .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
         if jacobians {
-            let (ja, jb) = (
-                array(py, ja, batch, &[d, d])?,
-                array(py, jb, batch, &[d, d])?,
-            );
+            let (ja, jb) = (shaped(ja, batch, &[d, d])?, shaped(jb, batch, &[d, d])?);
             Ok((g, ja, jb).into_pyobject(py)?.into_any())
         } else {
             Ok(g)
@@ -556,29 +582,29 @@ impl<G: Wrap> Batch<G> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let (x, n) = Floats::<T<G>>::read_finite(x, &[Self::D], "tangent")?;
         let batch = broadcast(self.batch, n, &Self::operation(name))?;
-        let (a, rows) = (self.elements(), Rows::new(x.slice(), Self::D, n));
+        let numbers = self.numbers(py)?;
+        let (a, rows) = (self.elements(&numbers)?, Rows::new(x.slice(), Self::D, n));
         let (d, p) = (Self::D, Self::P);
         let width = if jacobians { d * d } else { 0 };
-        let [out, ja, jx] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [p, width, width], |i, [out, ja, jx]| {
-                    let (value, js) = f(&a.get(i), &tangent::<G>(rows.row(i)));
-                    if let Some((j_a, j_x)) = js {
-                        write_square(&j_a, ja);
-                        write_square(&j_x, jx);
-                    }
-                    value.validate_computed().map_err(|e| e.to_string())?;
-                    value.write_parameters(out);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
+        let [out, ja, jx] = parallel::fill_arrays(
+            py,
+            batch.unwrap_or(1),
+            [p, width, width],
+            |i, [out, ja, jx]| {
+                let (value, js) = f(&a.get(i), &tangent::<G>(rows.row(i)));
+                if let Some((j_a, j_x)) = js {
+                    write_square(&j_a, ja);
+                    write_square(&j_x, jx);
+                }
+                value.validate_computed().map_err(|e| e.to_string())?;
+                value.write_parameters(out);
+                Ok(())
+            },
+        )
+        .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
         if jacobians {
-            let (ja, jx) = (
-                array(py, ja, batch, &[d, d])?,
-                array(py, jx, batch, &[d, d])?,
-            );
+            let (ja, jx) = (shaped(ja, batch, &[d, d])?, shaped(jx, batch, &[d, d])?);
             Ok((g, ja, jx).into_pyobject(py)?.into_any())
         } else {
             Ok(g)
@@ -623,28 +649,28 @@ impl<G: Wrap> Batch<G> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let other = G::unwrap(other)?;
         let batch = broadcast(self.batch, other.batch, &Self::operation(name))?;
-        let (a, b) = (self.elements(), other.elements());
+        let (first, second) = (self.numbers(py)?, other.numbers(py)?);
+        let (a, b) = (self.elements(&first)?, other.elements(&second)?);
         let d = Self::D;
         let width = if jacobians { d * d } else { 0 };
-        let [out, ja, jb] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [d, width, width], |i, [out, ja, jb]| {
-                    let (value, js) = f(&a.get(i), &b.get(i))?;
-                    if let Some((j_a, j_b)) = js {
-                        write_square(&j_a, ja);
-                        write_square(&j_b, jb);
-                    }
-                    out.copy_from_slice(value.as_slice());
-                    finite_or(out, "tangent")
-                })
-            })
-            .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
-        let x = array(py, out, batch, &[d])?;
+        let [out, ja, jb] = parallel::fill_arrays(
+            py,
+            batch.unwrap_or(1),
+            [d, width, width],
+            |i, [out, ja, jb]| {
+                let (value, js) = f(&a.get(i), &b.get(i))?;
+                if let Some((j_a, j_b)) = js {
+                    write_square(&j_a, ja);
+                    write_square(&j_b, jb);
+                }
+                out.copy_from_slice(value.as_slice());
+                finite_or(out, "tangent")
+            },
+        )
+        .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
+        let x = shaped(out, batch, &[d])?;
         if jacobians {
-            let (ja, jb) = (
-                array(py, ja, batch, &[d, d])?,
-                array(py, jb, batch, &[d, d])?,
-            );
+            let (ja, jb) = (shaped(ja, batch, &[d, d])?, shaped(jb, batch, &[d, d])?);
             Ok((x, ja, jb).into_pyobject(py)?.into_any())
         } else {
             Ok(x)
@@ -692,21 +718,19 @@ impl<G: Wrap> Batch<G> {
             n,
             &operation,
         )?;
+        let (first, second) = (self.numbers(py)?, other.numbers(py)?);
         let (a, b, ts) = (
-            self.elements(),
-            other.elements(),
+            self.elements(&first)?,
+            other.elements(&second)?,
             Rows::new(t.slice(), 1, n),
         );
-        let [out] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [Self::P], |i, [out]| {
-                    let point = a.get(i).interpolate(&b.get(i), ts.row(i)[0]);
-                    point.validate_computed().map_err(|e| e.to_string())?;
-                    point.write_parameters(out);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&operation, "element", batch, f))?;
+        let [out] = parallel::fill_arrays(py, batch.unwrap_or(1), [Self::P], |i, [out]| {
+            let point = a.get(i).interpolate(&b.get(i), ts.row(i)[0]);
+            point.validate_computed().map_err(|e| e.to_string())?;
+            point.write_parameters(out);
+            Ok(())
+        })
+        .map_err(|f| failed(&operation, "element", batch, f))?;
         Self::wrap_new(py, out, batch)
     }
 
@@ -719,18 +743,21 @@ impl<G: Wrap> Batch<G> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let other = G::unwrap(other)?;
         let batch = broadcast(self.batch, other.batch, &Self::operation("distance"))?;
-        let (a, b) = (self.elements(), other.elements());
-        let [out] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [1], |i, [out]| {
-                    out[0] = a.get(i).distance_with(&b.get(i), metric);
-                    finite_or(out, "distance")
-                })
-            })
-            .map_err(|f| failed(&Self::operation("distance"), "element", batch, f))?;
+        let (first, second) = (self.numbers(py)?, other.numbers(py)?);
+        let (a, b) = (self.elements(&first)?, other.elements(&second)?);
+        let [out] = parallel::fill_arrays(py, batch.unwrap_or(1), [1], |i, [out]| {
+            out[0] = a.get(i).distance_with(&b.get(i), metric);
+            finite_or(out, "distance")
+        })
+        .map_err(|f| failed(&Self::operation("distance"), "element", batch, f))?;
         match batch {
-            Some(_) => array(py, out, batch, &[]),
-            None => Ok(out[0].as_f64().into_pyobject(py)?.into_any()),
+            Some(_) => shaped(out, batch, &[]),
+            None => Ok(out
+                .get_owned(0)
+                .unwrap_or_default()
+                .as_f64()
+                .into_pyobject(py)?
+                .into_any()),
         }
     }
 
@@ -745,32 +772,28 @@ impl<G: Wrap> Batch<G> {
         let k = <G::Point as PointIo<T<G>>>::DIM;
         let (points, n) = Floats::<T<G>>::read_finite(points, &[k], "point")?;
         let batch = broadcast(self.batch, n, &Self::operation("act"))?;
-        let (a, rows) = (self.elements(), Rows::new(points.slice(), k, n));
+        let numbers = self.numbers(py)?;
+        let (a, rows) = (self.elements(&numbers)?, Rows::new(points.slice(), k, n));
         let d = Self::D;
         let (wg, wp) = if jacobians { (k * d, k * k) } else { (0, 0) };
-        let [out, jg, jp] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [k, wg, wp], |i, [out, jg, jp]| {
-                    let (g, p) = (a.get(i), <G::Point as PointIo<T<G>>>::read(rows.row(i)));
-                    let q = if jacobians {
-                        let (q, j_g, j_p) = g.act_with_jacobians(&p);
-                        write_dense(&j_g, jg);
-                        write_dense(&j_p, jp);
-                        q
-                    } else {
-                        g.act(&p)
-                    };
-                    q.write(out);
-                    finite_or(out, "point")
-                })
+        let [out, jg, jp] =
+            parallel::fill_arrays(py, batch.unwrap_or(1), [k, wg, wp], |i, [out, jg, jp]| {
+                let (g, p) = (a.get(i), <G::Point as PointIo<T<G>>>::read(rows.row(i)));
+                let q = if jacobians {
+                    let (q, j_g, j_p) = g.act_with_jacobians(&p);
+                    write_dense(&j_g, jg);
+                    write_dense(&j_p, jp);
+                    q
+                } else {
+                    g.act(&p)
+                };
+                q.write(out);
+                finite_or(out, "point")
             })
             .map_err(|f| failed(&Self::operation("act"), "element", batch, f))?;
-        let q = array(py, out, batch, &[k])?;
+        let q = shaped(out, batch, &[k])?;
         if jacobians {
-            let (jg, jp) = (
-                array(py, jg, batch, &[k, d])?,
-                array(py, jp, batch, &[k, k])?,
-            );
+            let (jg, jp) = (shaped(jg, batch, &[k, d])?, shaped(jp, batch, &[k, k])?);
             Ok((q, jg, jp).into_pyobject(py)?.into_any())
         } else {
             Ok(q)
@@ -789,15 +812,12 @@ impl<G: Wrap> Batch<G> {
     ) -> PyResult<Bound<'py, PyAny>> {
         let (x, n) = Floats::<T<G>>::read_finite(x, &[Self::D], "tangent")?;
         let rows = Rows::new(x.slice(), Self::D, n);
-        let [out] = py
-            .detach(|| {
-                parallel::fill(n.unwrap_or(1), [width * width], |i, [out]| {
-                    f(&tangent::<G>(rows.row(i)), out)?;
-                    finite_or(out, "matrix")
-                })
-            })
-            .map_err(|f| failed(&Self::operation(name), "tangent", n, f))?;
-        array(py, out, n, &[width, width])
+        let [out] = parallel::fill_arrays(py, n.unwrap_or(1), [width * width], |i, [out]| {
+            f(&tangent::<G>(rows.row(i)), out)?;
+            finite_or(out, "matrix")
+        })
+        .map_err(|f| failed(&Self::operation(name), "tangent", n, f))?;
+        shaped(out, n, &[width, width])
     }
 
     /// The algebra matrices `hat(x)`.
@@ -834,22 +854,19 @@ impl<G: Wrap> Batch<G> {
         let (floats, n) = Floats::<T<G>>::read_finite(m, &[Self::N, Self::N], "matrix")?;
         let rows = Rows::new(floats.slice(), Self::N * Self::N, n);
         let size = Self::N;
-        let [out] = py
-            .detach(|| {
-                parallel::fill(n.unwrap_or(1), [Self::D], |i, [out]| {
-                    let row = rows.row(i);
-                    let mut m = G::Matrix::zeros(size);
-                    for r in 0..size {
-                        for c in 0..size {
-                            m.set_entry(r, c, row[size * r + c]);
-                        }
-                    }
-                    out.copy_from_slice(G::vee(&m).as_slice());
-                    Ok::<(), String>(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("vee"), "matrix", n, f))?;
-        array(py, out, n, &[Self::D])
+        let [out] = parallel::fill_arrays(py, n.unwrap_or(1), [Self::D], |i, [out]| {
+            let row = rows.row(i);
+            let mut m = G::Matrix::zeros(size);
+            for r in 0..size {
+                for c in 0..size {
+                    m.set_entry(r, c, row[size * r + c]);
+                }
+            }
+            out.copy_from_slice(G::vee(&m).as_slice());
+            Ok::<(), String>(())
+        })
+        .map_err(|f| failed(&Self::operation("vee"), "matrix", n, f))?;
+        shaped(out, n, &[Self::D])
     }
 }
 
@@ -943,17 +960,14 @@ impl<G: Wrap> Batch<G> {
             .iter()
             .map(|p| Rows::new(p.floats.slice(), p.width, p.batch))
             .collect();
-        let [out] = py
-            .detach(|| {
-                parallel::fill(batch.unwrap_or(1), [Self::P], |i, [out]| {
-                    let items: Vec<&[T<G>]> = rows.iter().map(|r| r.row(i)).collect();
-                    let g = f(&items)?;
-                    g.validate().map_err(|e| e.to_string())?;
-                    g.write_parameters(out);
-                    Ok(())
-                })
-            })
-            .map_err(|f| failed(&operation, "element", batch, f))?;
+        let [out] = parallel::fill_arrays(py, batch.unwrap_or(1), [Self::P], |i, [out]| {
+            let items: Vec<&[T<G>]> = rows.iter().map(|r| r.row(i)).collect();
+            let g = f(&items)?;
+            g.validate().map_err(|e| e.to_string())?;
+            g.write_parameters(out);
+            Ok(())
+        })
+        .map_err(|f| failed(&operation, "element", batch, f))?;
         Self::wrap_new(py, out, batch)
     }
 
@@ -964,18 +978,21 @@ impl<G: Wrap> Batch<G> {
         inner: &[usize],
         f: impl Fn(&G, &mut [T<G>]) + Sync,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let elements = self.elements();
-        let [out] = py
-            .detach(|| {
-                parallel::fill(self.len(), [inner.iter().product()], |i, [out]| {
-                    f(&elements.get(i), out);
-                    Ok::<(), String>(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
+        let [out] = parallel::fill_arrays(py, self.len(), [inner.iter().product()], |i, [out]| {
+            f(&elements.get(i), out);
+            Ok::<(), String>(())
+        })
+        .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
         match (self.batch, inner) {
-            (None, []) => Ok(out[0].as_f64().into_pyobject(py)?.into_any()),
-            _ => array(py, out, self.batch, inner),
+            (None, []) => Ok(out
+                .get_owned(0)
+                .unwrap_or_default()
+                .as_f64()
+                .into_pyobject(py)?
+                .into_any()),
+            _ => shaped(out, self.batch, inner),
         }
     }
 
@@ -985,15 +1002,13 @@ impl<G: Wrap> Batch<G> {
         py: Python<'py>,
         f: impl Fn(&G) -> H + Sync,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let elements = self.elements();
-        let [out] = py
-            .detach(|| {
-                parallel::fill(self.len(), [H::PARAMETERS], |i, [out]| {
-                    f(&elements.get(i)).write_parameters(out);
-                    Ok::<(), String>(())
-                })
-            })
-            .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
+        let numbers = self.numbers(py)?;
+        let elements = self.elements(&numbers)?;
+        let [out] = parallel::fill_arrays(py, self.len(), [H::PARAMETERS], |i, [out]| {
+            f(&elements.get(i)).write_parameters(out);
+            Ok::<(), String>(())
+        })
+        .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
         H::wrap(py, Batch::<H>::new(out, self.batch))
     }
 }

@@ -252,11 +252,11 @@ macro_rules! group_class {
                 $crate::groups::class::each!(&self.inner, b => b.get_item(py, index))
             }
 
-            fn __repr__(&self) -> String {
-                $crate::groups::class::each!(&self.inner, b => match b.batch() {
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                $crate::groups::class::each!(&self.inner, b => Ok(match b.batch() {
                     Some(n) => format!("{}(<{n} elements, {}>)", $name, self.dtype()),
-                    None => format!("{}(parameters={:?}, dtype={})", $name, b.parameters_of(0), self.dtype()),
-                })
+                    None => format!("{}(parameters={:?}, dtype={})", $name, b.first_parameters(py)?, self.dtype()),
+                }))
             }
 
             fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
