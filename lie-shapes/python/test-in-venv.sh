@@ -13,8 +13,26 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 python="${PYTHON:-python3}"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# LIE_SHAPES_VENV_DIR: where the fresh environment is made (emptied first;
+# default a temporary folder, removed at the end). CI gives a fixed folder:
+# the interpreter's path is part of pyo3's build configuration, so a new path
+# every run rebuilds the extension.
+if [ -n "${LIE_SHAPES_VENV_DIR:-}" ]; then
+    work="$LIE_SHAPES_VENV_DIR"
+    rm -rf "$work"
+    mkdir -p "$work"
+else
+    work=$(mktemp -d)
+    trap 'rm -rf "$work"' EXIT
+fi
+# maturin builds pyo3 with its own environment (PYO3_BUILD_EXTENSION_MODULE,
+# PYO3_CONFIG_FILE); in the workspace's target folder each alternation with a
+# plain `cargo build` would rebuild pyo3, numpy and the extension, so the
+# wheel gets a target folder of its own beside it.
+workspace_target="${CARGO_TARGET_DIR:-}"
+if [ -n "$workspace_target" ]; then
+    export CARGO_TARGET_DIR="$workspace_target/python-wheel"
+fi
 
 "$python" -m venv "$work/venv"
 "$work/venv/bin/python" -m pip install --quiet --upgrade pip
@@ -23,8 +41,8 @@ wheel=$(ls "$work"/wheels/lie_shapes-*.whl)
 echo "built $(basename "$wheel")"
 "$work/venv/bin/python" -m pip install --quiet "$wheel[test]"
 
-if [ -z "${LIE_BODIES:-}" ] && [ -n "${CARGO_TARGET_DIR:-}" ] && [ -x "$CARGO_TARGET_DIR/release/lie-bodies" ]; then
-    export LIE_BODIES="$CARGO_TARGET_DIR/release/lie-bodies"
+if [ -z "${LIE_BODIES:-}" ] && [ -n "$workspace_target" ] && [ -x "$workspace_target/release/lie-bodies" ]; then
+    export LIE_BODIES="$workspace_target/release/lie-bodies"
 fi
 cd "$work"
 "$work/venv/bin/python" -m pytest "$here/tests" -q -p no:cacheprovider "$@"
