@@ -56,27 +56,20 @@ fn apply_left_jacobian<T: Real>(w: &Vector3<T>, alpha: T, beta: T, v: &Vector3<T
 }
 
 /// `J_l(w)^-1 v = v - w x v / 2 + gamma w x (w x v)`, for `|w| <= pi`, with
-/// `gamma = 1/t^2 - cot(t/2)/(2t)` from the log's own `sin t` and `cos t`,
-/// by its series below `T::JACOBIAN_SERIES_ANGLE`.
+/// `gamma = (1 - h cot h)/(4 h^2) = (s - h c)/(4 h^2 s)` from the log's own
+/// half angle `h = t/2` and multiple `(c, s)` of `(cos h, sin h)` (one
+/// division), by its series below `T::JACOBIAN_SERIES_ANGLE`.
 #[inline]
 fn apply_left_jacobian_inverse<T: Real>(
     w: &Vector3<T>,
-    sine: T,
-    cosine: T,
+    (h, c, s): (T, T, T),
     v: &Vector3<T>,
 ) -> Vector3<T> {
-    let theta2 = w.norm_squared();
-    let gamma = if theta2 < T::JACOBIAN_SERIES_ANGLE * T::JACOBIAN_SERIES_ANGLE {
-        inverse_jacobian_gamma(theta2.sqrt())
+    let theta = h + h;
+    let gamma = if theta < T::JACOBIAN_SERIES_ANGLE {
+        inverse_jacobian_gamma(theta)
     } else {
-        // cot(t/2) = (1 + cos t)/sin t = sin t/(1 - cos t): the form without
-        // cancellation on each side of pi/2.
-        let cot_half = if cosine >= T::zero() {
-            (T::one() + cosine) / sine
-        } else {
-            sine / (T::one() - cosine)
-        };
-        (T::one() - theta2.sqrt() * T::constant(0.5) * cot_half) / theta2
+        (s - h * c) / (theta * theta * s)
     };
     let wv = w.cross(v);
     v - wv * T::constant(0.5) + w.cross(&wv) * gamma
@@ -154,8 +147,9 @@ fn q_block_with<T: Real>(rho: &Vector3<T>, w: &Vector3<T>, alpha: T, c2: T) -> M
 impl<T: Real> RotationGroup<3> for SO3<T> {
     /// `alpha = (1 - cos t)/t^2`, `beta = (t - sin t)/t^3`.
     type ExpCoefficients = (T, T);
-    /// `sin t`, `cos t`.
-    type LogCoefficients = (T, T);
+    /// `t/2`, and `k cos(t/2)`, `k sin(t/2)` for some `k > 0` (a multiple of
+    /// the rotation's quaternion, `SO3::log_with_half_angle`).
+    type LogCoefficients = (T, T, T);
     type Coupling = Matrix3<T>;
     type Unit = UnitQuaternion<T>;
     const NAMED_MOTIONS: &'static [MotionNames] = &[
@@ -188,18 +182,17 @@ impl<T: Real> RotationGroup<3> for SO3<T> {
     }
 
     #[inline(always)]
-    fn log_with_coefficients(&self) -> (Vector3<T>, (T, T)) {
-        let (w, sine, cosine) = self.log_with_sine_cosine();
-        (w, (sine, cosine))
+    fn log_with_coefficients(&self) -> (Vector3<T>, (T, T, T)) {
+        self.log_with_half_angle()
     }
 
     #[inline(always)]
     fn translation_map_inverse(
         w: &Vector3<T>,
-        &(sine, cosine): &(T, T),
+        &half_angle: &(T, T, T),
         v: &Vector3<T>,
     ) -> Vector3<T> {
-        apply_left_jacobian_inverse(w, sine, cosine, v)
+        apply_left_jacobian_inverse(w, half_angle, v)
     }
 
     #[inline(always)]

@@ -298,44 +298,68 @@ impl<T: Real> SO3<T> {
         (rotation, one_minus_cosine / theta2, beta)
     }
 
-    /// The logarithm with `sin(theta)` and `cos(theta)` as read off the matrix
-    /// (the rigid groups' logs reuse them for `J_l^-1`).
+    /// The logarithm with the half angle `h = theta/2` and
+    /// `(c, s) = k (cos h, sin h)`, `k > 0`: the rotation's unit quaternion
+    /// scaled by `k` (the rigid groups' logs take `cot h = c/s` from it for
+    /// `J_l^-1`).
+    ///
+    /// Shepperd's largest pivot: of `1 + tr R = 4 q_w^2` and
+    /// `1 + 2 R_ii - tr R = 4 q_i^2`, the largest (at least 1) picks the row
+    /// of `4 q_p q`, read off `R` without a square root, e.g.
+    /// `4 q_w q = (1 + tr R, R_21 - R_12, R_02 - R_20, R_10 - R_01)`. With
+    /// `c >= 0` (the sign flipped otherwise), `h = atan2(s, c)` by one `atan`
+    /// of a ratio in `[0, 1]` ([`atan_of_ratio`]), and `w = v (2h / s)`, `v`
+    /// the vector part and `s = |v|`; `2h / s = (2/c)(1 - r^2/3 + r^4/5)` with
+    /// `r = s/c = tan h` below `r = SMALL_ANGLE / 2`.
     #[inline]
-    pub(crate) fn log_with_sine_cosine(&self) -> (Vector3<T>, T, T) {
-        let (sine_axis, cosine) = sine_axis_and_cosine(&self.matrix);
-        let sine = sine_axis.norm();
-        if cosine > T::constant(-0.5) {
-            let theta_over_sine = if sine < T::SMALL_ANGLE {
-                // asin(s)/s = 1 + s^2/6 + 3 s^4/40 (here theta < pi/2).
-                let s2 = sine * sine;
-                T::one() + s2 / T::constant(6.0) + s2 * s2 * T::constant(3.0 / 40.0)
-            } else {
-                angle_of(sine, cosine) / sine
-            };
-            return (sine_axis * theta_over_sine, sine, cosine);
-        }
-        let theta = angle_of(sine, cosine);
+    pub(crate) fn log_with_half_angle(&self) -> (Vector3<T>, (T, T, T)) {
         let m = &self.matrix;
-        let diagonal = [m[(0, 0)] - cosine, m[(1, 1)] - cosine, m[(2, 2)] - cosine];
-        let k = if diagonal[0] >= diagonal[1] && diagonal[0] >= diagonal[2] {
-            0
-        } else if diagonal[1] >= diagonal[2] {
-            1
-        } else {
-            2
-        };
-        let half = T::constant(0.5);
-        let mut column = Vector3::new(
-            (m[(0, k)] + m[(k, 0)]) * half,
-            (m[(1, k)] + m[(k, 1)]) * half,
-            (m[(2, k)] + m[(k, 2)]) * half,
+        let one = T::one();
+        let (m00, m11, m22) = (m[(0, 0)], m[(1, 1)], m[(2, 2)]);
+        let trace = m00 + m11 + m22;
+        let skew = Vector3::new(
+            m[(2, 1)] - m[(1, 2)],
+            m[(0, 2)] - m[(2, 0)],
+            m[(1, 0)] - m[(0, 1)],
         );
-        column[k] = diagonal[k];
-        let mut axis = column / column.norm();
-        if axis.dot(&sine_axis) < T::zero() {
-            axis = -axis;
+        let (c, v) = if trace >= m00 && trace >= m11 && trace >= m22 {
+            (one + trace, skew)
+        } else {
+            let (s01, s02, s12) = (
+                m[(0, 1)] + m[(1, 0)],
+                m[(0, 2)] + m[(2, 0)],
+                m[(1, 2)] + m[(2, 1)],
+            );
+            let (c, v) = if m00 >= m11 && m00 >= m22 {
+                (skew[0], Vector3::new(one + m00 - m11 - m22, s01, s02))
+            } else if m11 >= m22 {
+                (skew[1], Vector3::new(s01, one + m11 - m00 - m22, s12))
+            } else {
+                (skew[2], Vector3::new(s02, s12, one + m22 - m00 - m11))
+            };
+            // q and -q are the same rotation: the one with q_w >= 0 has
+            // theta <= pi (at exactly pi, c = 0 keeps the pivot positive).
+            if c < T::zero() { (-c, -v) } else { (c, v) }
+        };
+        let s2 = v.norm_squared();
+        let small = T::SMALL_ANGLE * T::constant(0.5);
+        if s2 < small * small * (c * c) {
+            // 2 atan(r)/(r c), r = s/c below SMALL_ANGLE/2: the first omitted
+            // term, r^6/7, is below 3e-21 (f64) and 3e-15 (f32).
+            let inverse = one / c;
+            let r2 = s2 * (inverse * inverse);
+            let factor =
+                (inverse + inverse) * (one - r2 / T::constant(3.0) + r2 * r2 / T::constant(5.0));
+            let s = s2.sqrt();
+            return (v * factor, (s * factor * T::constant(0.5), c, s));
         }
-        (axis * theta, sine, cosine)
+        let s = s2.sqrt();
+        let half_angle = if c >= s {
+            atan_of_ratio(s, c)
+        } else {
+            T::frac_pi_2() - atan_of_ratio(c, s)
+        };
+        (v * ((half_angle + half_angle) / s), (half_angle, c, s))
     }
 
     /// The rotation as nalgebra's `Rotation3`.
@@ -451,14 +475,13 @@ impl<T: Real> LieGroup for SO3<T> {
         Self::exp_with_coefficients(w).0
     }
 
-    /// `theta = atan2(|s|, c)` from the skew part `s = sin(theta) n` and the
-    /// trace `c = cos(theta)`; the axis from the skew part while
-    /// `cos(theta) > -1/2`, from the symmetric part `(1 - c) n n^T` beyond.
-    /// At exactly `pi` (no skew part) the axis has its largest-magnitude
-    /// coordinate positive.
+    /// By the rotation's quaternion: Shepperd's largest pivot gives a
+    /// multiple `(c, v)` of it without a square root, `theta/2 = atan2(|v|, c)`
+    /// and `w = v (theta / |v|)`. At exactly `pi` the axis has its pivot
+    /// coordinate, the largest in magnitude, positive.
     #[inline]
     fn log(&self) -> Vector3<T> {
-        self.log_with_sine_cosine().0
+        self.log_with_half_angle().0
     }
 
     #[inline]
@@ -591,6 +614,36 @@ pub(crate) fn angle_of<T: Real>(sine: T, cosine: T) -> T {
     } else {
         T::pi() + (sine / cosine).atan()
     }
+}
+
+/// `atan(y / x)` for `0 <= y <= x`, `x > 0`, within about an ulp: fdlibm's
+/// `atan` (`s_atan.c`), its reduction of the ratio to `|t| < 7/16` about 0,
+/// 1/2 or 1 and its degree-11 odd polynomial, with the reduced argument
+/// formed from `y` and `x` directly (`(2y - x)/(2x + y)`, `(y - x)/(y + x)`,
+/// exact numerators by Sterbenz's lemma), so that one division serves the
+/// ratio and the reduction: the batch kernels' `atan_of_ratio` without fused
+/// multiply-adds. About 30 instructions where glibc's `atan` (correctly
+/// rounded, with its rounding-mode save and restore) costs 58 and the ratio's
+/// division. NaN for NaN input.
+#[inline]
+pub(crate) fn atan_of_ratio<T: Real>(y: T, x: T) -> T {
+    use crate::batch::elementary::{ATAN_EVEN, ATAN_HALF, ATAN_ODD, ATAN_ONE};
+    let c = T::constant;
+    let (t, (base_hi, base_lo)) = if y < x * c(7.0 / 16.0) {
+        (y / x, (0.0, 0.0))
+    } else if y < x * c(11.0 / 16.0) {
+        (((y + y) - x) / ((x + x) + y), ATAN_HALF)
+    } else {
+        ((y - x) / (y + x), ATAN_ONE)
+    };
+    let z = t * t;
+    let w = z * z;
+    let horner = |coefficients: &[f64]| {
+        let (last, rest) = coefficients.split_last().expect("coefficients");
+        rest.iter().rev().fold(c(*last), |acc, &k| acc * w + c(k))
+    };
+    let tail = z * horner(&ATAN_EVEN) + w * horner(&ATAN_ODD);
+    c(base_hi) - ((t * tail - c(base_lo)) - t)
 }
 
 /// `R = c I + s [n]x + d n n^T`, written out (for a unit `n` this is

@@ -102,7 +102,7 @@ fn two_sum<S: Arch>(a: F<S>, b: F<S>) -> (F<S>, F<S>) {
 
 // fdlibm s_atan.c: atan(x) ~ x - x^3 (aT0 + aT1 x^2 + ...) on |x| <= 7/16,
 // split into even and odd powers of x^4.
-const ATAN_EVEN: [f64; 6] = [
+pub(crate) const ATAN_EVEN: [f64; 6] = [
     f64::from_bits(0x3FD5_5555_5555_550D),
     f64::from_bits(0x3FC2_4924_9200_83FF),
     f64::from_bits(0x3FB7_45CD_C54C_206E),
@@ -110,7 +110,7 @@ const ATAN_EVEN: [f64; 6] = [
     f64::from_bits(0x3FA9_7B4B_2476_0DEB),
     f64::from_bits(0x3F90_AD3A_E322_DA11),
 ];
-const ATAN_ODD: [f64; 5] = [
+pub(crate) const ATAN_ODD: [f64; 5] = [
     f64::from_bits(0xBFC9_9999_9998_EBC4),
     f64::from_bits(0xBFBC_71C6_FE23_1671),
     f64::from_bits(0xBFB3_B0F2_AF74_9A6D),
@@ -118,11 +118,11 @@ const ATAN_ODD: [f64; 5] = [
     f64::from_bits(0xBFA2_B444_2C6A_6C2F),
 ];
 // atan(1/2) and atan(1) as double-doubles (fdlibm's atanhi/atanlo).
-const ATAN_HALF: (f64, f64) = (
+pub(crate) const ATAN_HALF: (f64, f64) = (
     f64::from_bits(0x3FDD_AC67_0561_BB4F),
     f64::from_bits(0x3C7A_2B7F_222F_65E2),
 );
-const ATAN_ONE: (f64, f64) = (
+pub(crate) const ATAN_ONE: (f64, f64) = (
     f64::from_bits(0x3FE9_21FB_5444_2D18),
     f64::from_bits(0x3C81_A626_3314_5C07),
 );

@@ -43,7 +43,7 @@
 //! ```
 
 mod dispatch;
-mod elementary;
+pub(crate) mod elementary;
 mod groups;
 mod gt;
 mod lanes;

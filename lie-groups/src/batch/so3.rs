@@ -109,84 +109,61 @@ fn rodrigues<S: Arch>(n: [F<S>; 3], s: F<S>, d: F<S>, c: F<S>) -> [F<S>; 9] {
 }
 
 /// The rotation vectors of row-major rotation matrices, valid where every
-/// entry is finite.
+/// entry is finite: the scalar `log_with_half_angle`, Shepperd's largest
+/// pivot as per-lane selects.
 #[inline(always)]
 pub(crate) fn log<S: Arch>(m: [F<S>; 9]) -> Checked<S, 3> {
     let c = |v: f64| m[0].constant(v);
-    let half = c(0.5);
-    let cosine = (m[0] + m[4] + m[8] - c(1.0)) * half;
-    let sine_axis = [
-        (m[7] - m[5]) * half,
-        (m[2] - m[6]) * half,
-        (m[3] - m[1]) * half,
+    let one = c(1.0);
+    let (m00, m11, m22) = (m[0], m[4], m[8]);
+    let trace = m00 + m11 + m22;
+    let skew = [m[7] - m[5], m[2] - m[6], m[3] - m[1]];
+    let (s01, s02, s12) = (m[1] + m[3], m[2] + m[6], m[5] + m[7]);
+    // The pivot: the trace, else the largest diagonal entry.
+    let by_trace = trace.ge(m00) & trace.ge(m11) & trace.ge(m22);
+    let first = m00.ge(m11) & m00.ge(m22);
+    let second = m11.ge(m22);
+    let choose = |t: F<S>, k0: F<S>, k1: F<S>, k2: F<S>| {
+        t.or_where(by_trace, k0.or_where(first, k1.or_where(second, k2)))
+    };
+    let scalar = choose(one + trace, skew[0], skew[1], skew[2]);
+    let vector = [
+        choose(skew[0], one + m00 - m11 - m22, s01, s02),
+        choose(skew[1], s01, one + m11 - m00 - m22, s12),
+        choose(skew[2], s02, s12, one + m22 - m00 - m11),
     ];
-    let sine =
-        (sine_axis[0] * sine_axis[0] + sine_axis[1] * sine_axis[1] + sine_axis[2] * sine_axis[2])
-            .sqrt();
-    let theta = angle_of(sine, cosine);
-    // A non-finite entry makes the trace or the skew part non-finite (inf - inf
-    // is NaN), and so this sum; huge finite entries may too, and merely run
-    // the scalar code.
-    let valid = (cosine.abs() + sine).le(c(f64::MAX));
+    // The scalar part is at least 1 on the trace's pivot, so the flip
+    // happens on the diagonal's only, as in the scalar code.
+    let flip = scalar.lt(c(0.0));
+    let cw = (-scalar).or_where(flip, scalar);
+    let v = vector.map(|x| (-x).or_where(flip, x));
+    let s2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    let s = s2.sqrt();
+    // A non-finite entry makes the quaternion's scalar part or its vector's
+    // norm non-finite (every entry is in one of them, inf - inf is NaN), and
+    // so this sum; huge finite entries may too, and merely run the scalar
+    // code.
+    let valid = (cw.abs() + s).le(c(f64::MAX));
 
-    // Up to 2 pi / 3: the axis from the skew part, w = s (theta / |s|).
-    let s2 = sine * sine;
-    let series = c(1.0) + s2 * c(1.0 / 6.0) + s2 * s2 * c(3.0 / 40.0);
-    let small = sine.lt(c(f64::SMALL_ANGLE));
-    let skew_branch = cosine.gt(c(-0.5));
-    if !(!skew_branch).any() {
-        let theta_over_sine = series.or_where(small, theta / sine);
-        let values = [
-            sine_axis[0] * theta_over_sine,
-            sine_axis[1] * theta_over_sine,
-            sine_axis[2] * theta_over_sine,
-        ];
-        return Checked { valid, values };
+    // h = atan2(s, c) by one atan of a ratio in [0, 1], w = v (2h / s).
+    let lower = cw.ge(s);
+    let a = atan_of_ratio(s.or_where(lower, cw), cw.or_where(lower, s));
+    let h = a.or_where(lower, c(std::f64::consts::FRAC_PI_2) - a);
+    let mut factor = (h + h) / s;
+    // Below r = s/c = SMALL_ANGLE / 2: 2h/s = (2/c)(1 - r^2/3 + r^4/5), only
+    // for a register that has a lane in it. (Multiplying by 1/3 and 1/5
+    // where the scalar code divides changes these terms, below 1e-6 of the
+    // result, by an ulp of theirs.)
+    let small_ratio = f64::SMALL_ANGLE * 0.5;
+    let small = s2.lt(c(small_ratio * small_ratio) * (cw * cw));
+    if small.any() {
+        let inverse = one / cw;
+        let r2 = s2 * (inverse * inverse);
+        let series = (inverse + inverse) * (one - r2 * c(1.0 / 3.0) + r2 * r2 * c(1.0 / 5.0));
+        factor = series.or_where(small, factor);
     }
-
-    // Beyond: the axis from the symmetric part, column k of the largest
-    // diagonal entry of (1 - c) n n^T, w = +-column (theta / |column|). One
-    // division serves both branches (the scalar code divides the column by
-    // its norm, then multiplies by theta: within an ulp of this).
-    let diagonal = [m[0] - cosine, m[4] - cosine, m[8] - cosine];
-    let first = diagonal[0].ge(diagonal[1]) & diagonal[0].ge(diagonal[2]);
-    let second = !first & diagonal[1].ge(diagonal[2]);
-    let (s01, s02, s12) = (
-        (m[1] + m[3]) * half,
-        (m[2] + m[6]) * half,
-        (m[5] + m[7]) * half,
-    );
-    let choose = |k0: F<S>, k1: F<S>, k2: F<S>| k0.or_where(first, k1.or_where(second, k2));
-    let column = [
-        choose(diagonal[0], s01, s02),
-        choose(s01, diagonal[1], s12),
-        choose(s02, s12, diagonal[2]),
-    ];
-    let norm = (column[0] * column[0] + column[1] * column[1] + column[2] * column[2]).sqrt();
-    let along = column[0] * sine_axis[0] + column[1] * sine_axis[1] + column[2] * sine_axis[2];
-    let flip = along.lt(c(0.0));
-    let factor = theta / sine.or_where(skew_branch, norm);
-    let factor = series.or_where(skew_branch & small, factor);
-    let direction =
-        |k: usize| sine_axis[k].or_where(skew_branch, (-column[k]).or_where(flip, column[k]));
-    let values = [
-        direction(0) * factor,
-        direction(1) * factor,
-        direction(2) * factor,
-    ];
-    Checked { valid, values }
-}
-
-/// The scalar `angle_of`: `atan2(sine, cosine)` for `sine >= 0` by one `atan`
-/// of a ratio in `[-1, 1]` per octant.
-#[inline(always)]
-fn angle_of<S: Arch>(sine: F<S>, cosine: F<S>) -> F<S> {
-    let c = |v: f64| sine.constant(v);
-    let first = cosine.ge(sine);
-    let middle = !first & cosine.ge(-sine);
-    let a = atan_of_ratio(cosine.or_where(middle, sine), sine.or_where(middle, cosine));
-    a.or_where(
-        first,
-        (c(std::f64::consts::FRAC_PI_2) - a).or_where(middle, c(std::f64::consts::PI) + a),
-    )
+    Checked {
+        valid,
+        values: [v[0] * factor, v[1] * factor, v[2] * factor],
+    }
 }
