@@ -300,8 +300,8 @@ impl<T: Real> SO3<T> {
 
     /// The logarithm with the half angle `h = theta/2` and
     /// `(c, s) = k (cos h, sin h)`, `k > 0`: the rotation's unit quaternion
-    /// scaled by `k` (the rigid groups' logs take `cot h = c/s` from it for
-    /// `J_l^-1`).
+    /// scaled by `k` (the rigid groups' logs take `J_l^-1`'s coefficient from
+    /// it, `gamma = (1 - h cot h)/(4 h^2)` with `cot h = c/s`).
     ///
     /// Shepperd's largest pivot: of `1 + tr R = 4 q_w^2` and
     /// `1 + 2 R_ii - tr R = 4 q_i^2`, the largest (at least 1) picks the row

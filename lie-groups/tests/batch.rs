@@ -1,8 +1,8 @@
 //! The batch kernels against the scalar closed forms, over the whole input
 //! range and at the hard places: angles near 0, pi/2 multiples and pi, the
-//! 2 pi/3 branch of the SO(3) log, `V` near 1, huge and tiny scales, every
-//! branch threshold plus or minus a few ulps, and inputs past the kernels'
-//! domain (which run the scalar code).
+//! SO(3) log's pivot switch at 2 pi/3 about diagonal axes, `V` near 1, huge
+//! and tiny scales, every branch threshold plus or minus a few ulps, and
+//! inputs past the kernels' domain (which run the scalar code).
 //!
 //! `Backend::Scalar` is the crate's scalar code itself, so each test compares
 //! every SIMD backend this processor has against it.

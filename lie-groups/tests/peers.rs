@@ -191,7 +191,8 @@ fn webots_2155_half_turn_has_the_documented_axis() {
 fn nalgebra_1382_axis_at_pi_is_found_about_every_axis() {
     // nalgebra issue #1382: Rotation3::axis takes the axis from the skew part
     // R - R^T, which vanishes at pi, so it returns None or noise there. Ours
-    // reads it from the symmetric part past 2 pi / 3: exp(log R) = R at and
+    // reads it from the quaternion's largest pivot (a diagonal entry near
+    // pi), where the skew part is not needed: exp(log R) = R at and
     // just below pi about general axes.
     for axis in [
         Vector3::y(),

@@ -50,8 +50,10 @@ impl<T: Real> Sampled for SO3<T> {
         3
     }
     /// Angles at 0, tiny, subnormal, each side of `T::SMALL_ANGLE` and of
-    /// `T::JACOBIAN_SERIES_ANGLE`, each side of the log's branch at `2 pi / 3`,
-    /// and within `1e-6`, `1e-9`, `1e-12` of `pi`, about several axes.
+    /// `T::JACOBIAN_SERIES_ANGLE`, each side of `pi / 2` and `2 pi / 3` (where
+    /// the log's pivot leaves the trace about the coordinate axes and about
+    /// `(-1, 1, -1)`; `pi / 2` is also its half angle's octant), and within
+    /// `1e-6`, `1e-9`, `1e-12` of `pi`, about several axes.
     fn hard_tangents() -> Vec<Vector3<T>> {
         let pi = std::f64::consts::PI;
         let small = T::SMALL_ANGLE.as_f64();
@@ -65,6 +67,8 @@ impl<T: Real> Sampled for SO3<T> {
             small * (1.0 + 1e-6),
             series * (1.0 - 1e-6),
             series * (1.0 + 1e-6),
+            pi / 2.0 - 1e-9,
+            pi / 2.0 + 1e-9,
             2.0 * pi / 3.0 - 1e-9,
             2.0 * pi / 3.0 + 1e-9,
             pi - 1e-6,
