@@ -6,8 +6,12 @@
 //!   triangle of a mesh), [`karcher_mean_of_power_blocks`] for meshes
 //!   produced a block of triangles at a time; [`approximate_mean`], the paper's
 //!   `exp(mean log)`; [`ga_mean`] and [`gs_mean`] in closed form.
+//! - [`karcher_mean_batches`]: the same mean of samples produced batch by
+//!   batch, one pass per iteration.
 //! - [`Pga`]: principal geodesic analysis (PCA in the tangent space at the
-//!   mean, in the metric of the distances), with projection and synthesis.
+//!   mean, in the metric of the distances), with projection and synthesis;
+//!   [`Pga::fit_and_project_sketched`] fits it in memory that does not grow
+//!   with the sample count (a randomized range finder, [`SketchOptions`]).
 //! - [`geodesic_path`], [`pairwise_distances`], [`total_variance`].
 //!
 //! # Example
@@ -29,6 +33,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod batch_mean;
 mod closed_form;
 mod error;
 mod kernels;
@@ -37,9 +42,11 @@ mod paths;
 mod pga;
 mod power_blocks;
 mod samples;
+mod sketch;
 mod split;
 mod tangents;
 
+pub use batch_mean::karcher_mean_batches;
 pub use closed_form::{ga_mean, gs_mean};
 pub use error::StatsError;
 pub use kernels::{
@@ -53,4 +60,5 @@ pub use mean::{
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
 pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};
 pub use power_blocks::karcher_mean_of_power_blocks;
+pub use sketch::SketchOptions;
 pub use tangents::TangentStorage;

@@ -270,7 +270,7 @@ pub fn karcher_mean<G: LieGroupExt + Factored>(
 /// The mean iteration from `start` on checked samples, normalized weights
 /// and checked options (shared by [`karcher_mean`] and each factor of
 /// [`karcher_mean_of_power`], which checks once for all factors).
-fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
+pub(crate) fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
     column: &mut C,
     weights: &[G::Scalar],
     options: &MeanOptions<G>,
@@ -337,7 +337,7 @@ pub(crate) fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {
 /// The options' own errors: a tolerance that is negative or not finite, a
 /// spread margin that is not finite, a given start of another dimension
 /// than the samples' (`dim`) or not a valid element.
-fn check_options<G: LieGroupExt + Factored>(
+pub(crate) fn check_options<G: LieGroupExt + Factored>(
     options: &MeanOptions<G>,
     dim: usize,
 ) -> Result<(), StatsError<G>> {

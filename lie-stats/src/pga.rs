@@ -4,6 +4,7 @@
 use crate::kernels::{Kernels, RelativeLogs, ScalarKernels};
 use crate::mean::{check_given, check_samples};
 use crate::samples::Samples;
+use crate::sketch::{self, SketchOptions, Sketcher};
 use crate::split;
 use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
 use crate::{MeanOptions, StatsError, karcher_mean};
@@ -282,6 +283,140 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
         };
         let (pga, coefficients) = Self::fit_samples(samples, options, true)?;
         Ok((pga, coefficients.unwrap_or_default()))
+    }
+
+    /// A fit of `count` produced samples about a given mean whose memory
+    /// does not grow with the sample count times the dimension: principal
+    /// geodesic analysis by a randomized range finder with a fixed sketch
+    /// (Halko, Martinsson & Tropp 2011, Algorithms 4.3 and 4.4; see
+    /// `docs/math.md` section 14a). With `X` the `d x n` matrix of the
+    /// whitened tangents over `sqrt(n)` and `l = k + sketch.oversampling`
+    /// (at most `min(n, d)`), it holds two `d x l` matrices, one batch of
+    /// samples and their tangents, and the `n x l` coefficients, and reads
+    /// the samples `sketch.power_iterations + 2` times: `Y = X Omega`
+    /// (`Omega`'s row `i` regenerated from `sketch.seed` and `i`), then
+    /// per power iteration `Q = orth(Y)`, `Y = X (X^T Q)`, then
+    /// `B = Q^T X`; the eigen-decomposition `B B^T = U S U^T` gives the
+    /// variances `S`, the directions `Q U` (signed as [`Pga::fit`]'s) and
+    /// every sample's coefficients `sqrt(n) B^T U`, which are
+    /// [`Pga::project`]'s up to rounding. The total variance is summed
+    /// exactly (from the tangents), so the explained-variance ratios have the
+    /// exact denominator; each variance is at most the exact fit's and
+    /// within `2 sqrt(lambda_j) |(I - Q Q^T) X|` of it.
+    ///
+    /// `produce` is asked for the samples once per pass, as
+    /// [`Pga::fit_and_project_batches`] asks (ranges of at most 64, in
+    /// order). `options.components` must be [`ComponentCount::Count`]
+    /// (`options.storage` plays no part: no tangent data is held). The
+    /// result is deterministic for a given thread count; the batch ranges
+    /// only change the rounding of the sums.
+    ///
+    /// # Errors
+    /// `produce`'s own error, passed on; [`StatsError::InvalidOption`]
+    /// (converted into `E`) when `options.mean` is `None` or invalid, or
+    /// `options.components` is not a count of at least one;
+    /// [`StatsError::TooManyComponents`] for more components than
+    /// `min(count, dimension)` or than the sketch finds nonzero variances
+    /// for; [`StatsError::TooFewSamples`] below two samples; a batch of the
+    /// wrong length, or a sample that is invalid or of another dimension
+    /// than the mean, named by its index; [`StatsError::InvalidInput`] for a
+    /// sample whose squared tangent overflows.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::{LieGroup, Rn};
+    /// use lie_stats::{ComponentCount, Pga, PgaOptions, SketchOptions, StatsError};
+    /// use nalgebra::DVector;
+    ///
+    /// // 300 samples of rank 3 in dimension 500.
+    /// let sample = |i: usize| {
+    ///     let t = i as f64;
+    ///     Rn::new(DVector::from_fn(500, |j, _| {
+    ///         let j = j as f64;
+    ///         3.0 * (0.1 * t).sin() * (0.01 * j).cos() + (0.37 * t).cos() * (0.03 * j).sin()
+    ///             + 0.1 * (1.3 * t).sin() * (0.05 * j).cos()
+    ///     }))
+    /// };
+    /// let options = PgaOptions {
+    ///     components: ComponentCount::Count(2),
+    ///     mean: Some(Rn::new(DVector::zeros(500))),
+    ///     ..PgaOptions::default()
+    /// };
+    /// let source = |range: std::ops::Range<usize>| Ok::<_, StatsError<Rn>>(range.map(sample).collect());
+    /// let (exact, _) = Pga::fit_and_project_batches(300, &options, source)?;
+    /// let (sketched, coefficients) =
+    ///     Pga::fit_and_project_sketched(300, &options, &SketchOptions::default(), source)?;
+    /// for (a, b) in sketched.eigenvalues().iter().zip(exact.eigenvalues()) {
+    ///     assert!((a - b).abs() <= 1e-10 * b);
+    /// }
+    /// assert_eq!(sketched.total_variance(), exact.total_variance());
+    /// let projected = sketched.project(&sample(17))?;
+    /// assert!((coefficients[17][0] - projected[0]).abs() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Panics
+    /// Never on valid input; a `produce` that panics unwinds through it.
+    #[allow(clippy::type_complexity)]
+    pub fn fit_and_project_sketched<E: From<StatsError<G>>>(
+        count: usize,
+        options: &PgaOptions<G, K>,
+        sketch: &SketchOptions,
+        mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
+    ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
+        let mut samples = Samples::Batches {
+            count,
+            produce: &mut produce,
+        };
+        let mean = Self::checked_mean(&samples, options)?;
+        let d = mean.dim();
+        let k = match options.components {
+            ComponentCount::Count(k) if k >= 1 => k,
+            other => {
+                return Err(StatsError::InvalidOption(format!(
+                    "a sketched fit needs a count of at least one component, not {other:?}"
+                ))
+                .into());
+            }
+        };
+        let available = count.min(d);
+        if k > available {
+            return Err(StatsError::TooManyComponents {
+                requested: k,
+                available,
+            }
+            .into());
+        }
+        let scale = whitening_scale(&options.metric, &mean);
+        let logs = options.kernels.relative_logs(&mean);
+        let sketcher = Sketcher {
+            logs: &logs,
+            scale: &scale,
+            count,
+            width: k.saturating_add(sketch.oversampling).min(available),
+            seed: sketch.seed,
+        };
+        let found = sketch::sketch(&mut samples, &sketcher, sketch.power_iterations)?;
+        let keep =
+            kept_directions::<G>(&found.values, found.total, count.max(d), options.components)?;
+        let coefficients = (0..count)
+            .map(|i| {
+                (0..keep)
+                    .map(|c| G::Scalar::constant(found.coefficients[(i, c)]))
+                    .collect()
+            })
+            .collect();
+        let pga = Pga {
+            mean,
+            metric: options.metric.clone(),
+            components: unwhitened::<G>(std::slice::from_ref(&found.directions), keep, &scale),
+            eigenvalues: scalars(&found.values[..keep]),
+            total_variance: G::Scalar::constant(found.total),
+            kernels: options.kernels.clone(),
+            batch: BatchCache::default(),
+        };
+        Ok((pga, coefficients))
     }
 
     /// The fit of [`Pga::fit`] and, when `project`, the samples' coefficients.

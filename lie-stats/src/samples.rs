@@ -78,7 +78,7 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> Samples<'_, G, E> {
 
 /// That a produced batch has the samples of `range`, each valid and of
 /// dimension `dim` (errors name the sample's index in the whole).
-fn check_batch<G: LieGroupExt + Factored>(
+pub(crate) fn check_batch<G: LieGroupExt + Factored>(
     batch: &[G],
     range: Range<usize>,
     dim: usize,

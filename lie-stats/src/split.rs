@@ -101,6 +101,32 @@ pub(crate) fn times_into(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef
     });
 }
 
+/// `out += v a` (`v`: `d x m`, `a`: `m x l`), the rows split over the
+/// threads, each piece on one thread in calls of [`PRODUCT_ROWS`] rows:
+/// each entry of `out` gets the same sum whatever the split.
+pub(crate) fn add_times(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+    let mut parts = Vec::new();
+    let mut start = 0;
+    for (_, len) in row_ranges(out.nrows()) {
+        let (piece, rest) = out.split_at_row_mut(len);
+        parts.push((start, piece));
+        start += len;
+        out = rest;
+    }
+    map(parts, |(start, mut piece): (usize, MatMut<'_, f64>)| {
+        for (done, rows) in pieces(piece.nrows(), PRODUCT_ROWS) {
+            matmul(
+                piece.as_mut().subrows_mut(done, rows),
+                Accum::Add,
+                v.subrows(start + done, rows),
+                a,
+                1.0,
+                Par::Seq,
+            );
+        }
+    });
+}
+
 /// Rows of the left factor per product call in [`times_by_rows`].
 const PRODUCT_ROWS: usize = 4096;
 
