@@ -23,7 +23,8 @@ use encoder::vector_matrices;
 use lie_groups::batch::{GtBatch, So3Batch};
 use lie_groups::{Factored, GT, LieGroupExt, Metric, Power, Rn, SO3};
 use lie_stats::{
-    ComponentCount, Kernels, MeanOptions, Pga, PgaOptions, ScalarKernels, TangentStorage,
+    ComponentCount, Kernels, MeanOptions, Pga, PgaOptions, ScalarKernels, SketchOptions,
+    TangentStorage,
 };
 use nalgebra::Matrix3;
 
@@ -147,6 +148,46 @@ pub struct ModelOptions {
     /// How the fit stores the samples' tangent data (f64 by default; f32
     /// halves the fit's memory, see [`TangentStorage`]).
     pub storage: TangentStorage,
+    /// Exact with the tangent data held, or sketched in bounded memory (the
+    /// streamed fits, [`ShapeModel::fit_and_project_meshes`], take either;
+    /// the fits of held encodings are exact).
+    pub route: FitRoute,
+}
+
+/// How a streamed fit reaches its statistics.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::FitRoute;
+/// assert_eq!(FitRoute::default(), FitRoute::Held);
+/// let sketched = FitRoute::Sketched(lie_stats::SketchOptions::default());
+/// assert_eq!(sketched.name(), "sketched");
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FitRoute {
+    /// Every sample's tangent held: the exact PGA (memory: samples times
+    /// dimension). The mean as [`ShapeModel::fit_and_project_meshes`]
+    /// describes.
+    #[default]
+    Held,
+    /// The mean by passes over the samples (one a Karcher iteration, or one
+    /// pass for a Euclidean encoding), then PGA by a randomized range finder
+    /// with a fixed sketch ([`lie_stats::Pga::fit_and_project_sketched`]):
+    /// memory grows with the dimension times the sketch's width, never with
+    /// the sample count (`docs/math.md`, the sketched PGA). The component
+    /// count must be a count.
+    Sketched(SketchOptions),
+}
+
+impl FitRoute {
+    /// `"held"` or `"sketched"`, as reports name the route.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FitRoute::Held => "held",
+            FitRoute::Sketched(_) => "sketched",
+        }
+    }
 }
 
 impl ModelOptions {
@@ -167,6 +208,7 @@ impl ModelOptions {
             metric: Metric::frobenius(),
             mean: MeanOptions::default(),
             storage: TangentStorage::F64,
+            route: FitRoute::Held,
         }
     }
 }
@@ -528,6 +570,18 @@ fn check_encodings(
     let lie = matches!(samples, EncodedMeshes::Lie(_));
     if lie != (options.encoding == Encoding::Lie) {
         return Err(mismatch(options.encoding, samples));
+    }
+    if options.route != FitRoute::Held {
+        // Held encodings are already all in memory: the sketch would only
+        // approximate what the exact fit computes in the same memory.
+        let refusal = "the sketched route is for samples streamed by \
+            ShapeModel::fit_and_project_meshes; held encodings fit exactly (FitRoute::Held)"
+            .to_string();
+        return Err(if lie {
+            lie_stats::StatsError::<Power<GT>>::InvalidOption(refusal).into()
+        } else {
+            lie_stats::StatsError::<Rn>::InvalidOption(refusal).into()
+        });
     }
     Ok(())
 }

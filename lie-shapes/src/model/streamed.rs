@@ -4,14 +4,14 @@
 //! batch rather than every encoding as well.
 
 use super::{
-    EncodedMeshes, Encoding, MeshEncoder, ModelError, ModelOptions, ModelSpace, ModelStatistics,
-    ShapeModel, pga_options,
+    EncodedMeshes, Encoding, FitRoute, MeshEncoder, ModelError, ModelOptions, ModelSpace,
+    ModelStatistics, ShapeModel, pga_options,
 };
 use crate::Mesh;
 use crate::parallel::try_map_indices;
 use lie_groups::batch::Backend;
 use lie_groups::{GT, LieGroup, Power, Rn};
-use lie_stats::{Pga, PgaOptions, StatsError, karcher_mean_of_power_blocks};
+use lie_stats::{Pga, PgaOptions, StatsError, karcher_mean_batches, karcher_mean_of_power_blocks};
 use nalgebra::DVector;
 use std::ops::Range;
 
@@ -37,6 +37,14 @@ impl ShapeModel {
     /// of one's own without a third encoding). The model and coefficients
     /// are [`ShapeModel::fit_and_project`]'s bit for bit (a Euclidean mean is
     /// summed in mesh order both ways).
+    ///
+    /// With [`FitRoute::Sketched`] in `options.route`, nothing grows with
+    /// the mesh count but the coefficients: the Lie mean takes one pass over
+    /// the meshes per Karcher iteration (whole meshes, not blocks of
+    /// triangles of every mesh), and the PGA is the sketched one
+    /// ([`lie_stats::Pga::fit_and_project_sketched`], `power_iterations + 2`
+    /// more passes), which approximates the exact fit within the bound of
+    /// `docs/math.md` (the sketched PGA).
     ///
     /// # Errors
     /// As [`ShapeModel::fit_and_project`]: [`ModelError::EncodingMismatch`]
@@ -88,15 +96,19 @@ impl ShapeModel {
                 StatsError::<Rn>::TooFewSamples { needed: 2, found }.into()
             });
         }
+        let route = options.route;
         let (statistics, coefficients) = if lie {
-            let mean = lie_mean(&encoder, source, options)?;
+            let mean = match route {
+                FitRoute::Held => lie_mean(&encoder, source, options)?,
+                FitRoute::Sketched(_) => lie_mean_by_passes(&encoder, source, options)?,
+            };
             let options = pga_options(options, Some(mean));
-            let (pga, c) = fit_batches(&encoder, source, &options, &mut each_batch)?;
+            let (pga, c) = fit_batches(&encoder, source, &options, route, &mut each_batch)?;
             (ModelStatistics::Lie(pga), c)
         } else {
             let mean = euclidean_mean(&encoder, source, &mut each_batch)?;
             let options = pga_options(options, Some(mean));
-            let (pga, c) = fit_batches(&encoder, source, &options, &mut |_| {})?;
+            let (pga, c) = fit_batches(&encoder, source, &options, route, &mut |_| {})?;
             (ModelStatistics::Euclidean(pga), c)
         };
         Ok((Self::from_parts(encoder, statistics)?, coefficients))
@@ -155,23 +167,50 @@ impl SampleSource for Meshes<'_> {
     }
 }
 
-/// The fit of the source's samples, batch by batch about the given mean,
-/// each batch shown to `each_batch`.
+/// The fit of the source's samples, batch by batch about the given mean, by
+/// `route`; `each_batch` sees the batches of the first pass only.
 #[allow(clippy::type_complexity)]
 fn fit_batches<G: ModelSpace>(
     encoder: &MeshEncoder,
     source: &impl SampleSource,
     options: &PgaOptions<G, G::Kernels>,
+    route: FitRoute,
     each_batch: &mut dyn FnMut(&EncodedMeshes),
 ) -> Result<(Pga<G, G::Kernels>, Vec<Vec<f64>>), ModelError>
 where
     ModelError: From<StatsError<G>>,
 {
-    Pga::fit_and_project_batches(source.len(), options, |range| {
+    let mut passes = 0;
+    let produce = |range: Range<usize>| {
+        // Every pass asks for the samples in order from index 0.
+        passes += usize::from(range.start == 0);
         let encoded = source.batch(encoder, range)?;
-        each_batch(&encoded);
+        if passes == 1 {
+            each_batch(&encoded);
+        }
         G::take(encoded)
-    })
+    };
+    match route {
+        FitRoute::Held => Pga::fit_and_project_batches(source.len(), options, produce),
+        FitRoute::Sketched(sketch) => {
+            Pga::fit_and_project_sketched(source.len(), options, &sketch, produce)
+        }
+    }
+}
+
+/// The Karcher mean of the source's Lie samples by passes over whole
+/// samples (one an iteration): what a population too large for
+/// [`lie_mean`]'s blocks of every sample takes.
+fn lie_mean_by_passes(
+    encoder: &MeshEncoder,
+    source: &impl SampleSource,
+    options: &ModelOptions,
+) -> Result<Power<GT>, ModelError> {
+    let mean_options = super::lie_mean_options(options);
+    let result = karcher_mean_batches(source.len(), None, &mean_options, |range| {
+        Power::<GT>::take(source.batch(encoder, range)?)
+    })?;
+    Ok(result.mean)
 }
 
 /// The Karcher mean of the source's Lie samples, a block of triangles of

@@ -1,0 +1,119 @@
+//! The shape model's sketched route (`FitRoute::Sketched`): the mean by
+//! passes and the randomized range finder, against the held route on the
+//! same meshes.
+
+mod common;
+
+use common::{octahedron, octahedron_family};
+use lie_shapes::{EncodedMeshes, Encoding, FitRoute, MeshEncoder, ModelOptions, ShapeModel};
+use lie_stats::{ComponentCount, SketchOptions};
+
+const EPS: f64 = f64::EPSILON;
+
+/// The model, the coefficients and how many meshes `each_batch` saw.
+fn fit(
+    encoding: Encoding,
+    meshes: &[lie_shapes::Mesh],
+    route: FitRoute,
+) -> (ShapeModel, Vec<Vec<f64>>, usize) {
+    let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
+    let options = ModelOptions {
+        route,
+        ..ModelOptions::new(encoding, ComponentCount::Count(4))
+    };
+    let mut seen = 0;
+    let (model, coefficients) =
+        ShapeModel::fit_and_project_meshes(encoder, meshes, &options, |b| seen += b.len()).unwrap();
+    (model, coefficients, seen)
+}
+
+/// This family has numerical rank 6 (the held fit refuses a seventh
+/// direction), below the sketch's width `l = 4 + 10`: the sketch's range
+/// holds every sample, so the sketched fit is the exact one up to rounding.
+/// Bound, per eigenvalue (Weyl: `|d lambda| <= |dC|_2`): each route's
+/// covariance, or `B B^T` with `Q` orthonormalized, rounds its dot products
+/// of length `d` and its factorizations of size `n` and `l` to
+/// `(d + n + l) eps lambda_1`; two routes, twice that. The Lie mean comes
+/// from two iterations (blocks of triangles, whole meshes) that each stop
+/// within `tau` (1e-10) of the fixed point (their updates contract by less
+/// than 1/2 here), so the means differ by `2 tau`, which moves each
+/// sample's log by at most twice that and an eigenvalue by
+/// `2 |X| |dX| <= 8 tau sqrt(lambda_1)`. The coefficients of the two
+/// widest-gapped directions agree up to their signs within Davis-Kahan's
+/// `|dC| / gap` times the largest sample's length `sqrt(n lambda_total)`.
+#[test]
+fn a_sketch_wider_than_the_rank_is_the_exact_fit() {
+    let meshes = octahedron_family(20);
+    let (n, l) = (meshes.len() as f64, 14.0);
+    let sketched = FitRoute::Sketched(SketchOptions::default());
+    for encoding in [Encoding::SumnerPopovic, Encoding::Lie] {
+        let (held, held_c, _) = fit(encoding, &meshes, FitRoute::Held);
+        let (sketch, sketch_c, seen) = fit(encoding, &meshes, sketched);
+        assert_eq!(seen, meshes.len(), "each_batch sees every mesh once");
+        let d = encoding.tangent_dimension(8) as f64;
+        let lambda = held.eigenvalues();
+        let mean_term = if encoding == Encoding::Lie {
+            8.0 * 1e-10 * lambda[0].sqrt()
+        } else {
+            0.0
+        };
+        let bound = 2.0 * (d + n + l) * EPS * lambda[0] + mean_term;
+        for (a, b) in sketch.eigenvalues().iter().zip(&lambda) {
+            assert!(
+                (a - b).abs() <= bound,
+                "{encoding:?}: eigenvalue {a:e} against {b:e}, bound {bound:e}"
+            );
+        }
+        assert_eq!(
+            sketch.total_variance().to_bits() == held.total_variance().to_bits(),
+            encoding != Encoding::Lie
+        );
+        assert!((sketch.total_variance() - held.total_variance()).abs() <= bound);
+        let longest = (n * held.total_variance()).sqrt();
+        for k in 0..2 {
+            let gap = (lambda[k] - lambda[k + 1]).min(if k == 0 {
+                f64::INFINITY
+            } else {
+                lambda[k - 1] - lambda[k]
+            });
+            let dot: f64 = held_c.iter().zip(&sketch_c).map(|(a, b)| a[k] * b[k]).sum();
+            let sign = dot.signum();
+            let tolerance = (bound / gap + 16.0 * EPS) * longest;
+            for (a, b) in held_c.iter().zip(&sketch_c) {
+                assert!(
+                    (a[k] - sign * b[k]).abs() <= tolerance,
+                    "{encoding:?}: coefficient {k}: {} against {}, bound {tolerance:e}",
+                    a[k],
+                    b[k]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
+    let meshes = octahedron_family(6);
+    for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+        let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
+        let samples: EncodedMeshes = encoder.encode_all(&meshes).unwrap();
+        let options = ModelOptions {
+            route: FitRoute::Sketched(SketchOptions::default()),
+            ..ModelOptions::new(encoding, ComponentCount::Count(2))
+        };
+        let refused = ShapeModel::fit_encoded(encoder.clone(), &samples, &options).unwrap_err();
+        assert!(
+            refused
+                .to_string()
+                .contains("sketched route is for samples streamed"),
+            "{refused}"
+        );
+        let all = ModelOptions {
+            components: ComponentCount::All,
+            ..options
+        };
+        let refused =
+            ShapeModel::fit_and_project_meshes(encoder, &meshes, &all, |_| {}).unwrap_err();
+        assert!(refused.to_string().contains("needs a count"), "{refused}");
+    }
+}
