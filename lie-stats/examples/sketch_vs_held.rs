@@ -82,16 +82,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mean: Some(Rn::new(DVector::zeros(d))),
         ..PgaOptions::default()
     };
-    let source = |range| Ok::<_, StatsError<Rn>>(population.samples(range));
+    // The time spent in the source, so that the fits' own time can be told apart.
+    let in_source = std::cell::Cell::new(0.0);
+    let source = |range| {
+        let start = Instant::now();
+        let batch = population.samples(range);
+        in_source.set(in_source.get() + start.elapsed().as_secs_f64());
+        Ok::<_, StatsError<Rn>>(batch)
+    };
     let held = || -> Result<(Fitted, f64), StatsError<Rn>> {
         let start = Instant::now();
+        in_source.set(0.0);
         let fitted = Pga::fit_and_project_batches(n, &options, source)?;
-        Ok((fitted, start.elapsed().as_secs_f64()))
+        let time = start.elapsed().as_secs_f64();
+        println!(
+            "held: {time:.2} s, {:.2} s of it in the source",
+            in_source.get()
+        );
+        Ok((fitted, time - in_source.get()))
     };
     let sketched = || -> Result<(Fitted, f64), StatsError<Rn>> {
         let start = Instant::now();
+        in_source.set(0.0);
         let fitted = Pga::fit_and_project_sketched(n, &options, &sketch, source)?;
-        Ok((fitted, start.elapsed().as_secs_f64()))
+        let time = start.elapsed().as_secs_f64();
+        println!(
+            "sketched: {time:.2} s, {:.2} s of it in the source",
+            in_source.get()
+        );
+        Ok((fitted, time - in_source.get()))
     };
     println!(
         "n {n} d {d} r {r} k {k} q {} p {} decay {decay}",
@@ -110,13 +129,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 start.elapsed().as_secs_f64()
             );
         }
-        "held" => println!("held {:.2} s", held()?.1),
-        "sketched" => println!("sketched {:.2} s", sketched()?.1),
+        "held" => println!("held, without the source: {:.2} s", held()?.1),
+        "sketched" => println!("sketched, without the source: {:.2} s", sketched()?.1),
         _ => {
             let ((exact, exact_coefficients), held_time) = held()?;
             let ((found, coefficients), sketched_time) = sketched()?;
             println!(
-                "held {held_time:.2} s, sketched {sketched_time:.2} s, ratio {:.2}",
+                "without the source: held {held_time:.2} s, sketched {sketched_time:.2} s, ratio {:.2}",
                 sketched_time / held_time
             );
             let mut worst: f64 = 0.0;

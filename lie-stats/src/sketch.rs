@@ -12,7 +12,7 @@ use crate::StatsError;
 use crate::kernels::RelativeLogs;
 use crate::samples::Samples;
 use crate::split;
-use faer::{Mat, MatMut, MatRef};
+use faer::{Mat, MatMut, MatRef, Par};
 use lie_groups::{Factored, LieGroupExt};
 
 /// The options of the sketched fit
@@ -124,86 +124,89 @@ pub(crate) struct Sketcher<'a, L> {
 }
 
 impl<L> Sketcher<'_, L> {
-    /// The whitened columns `x_i` of a chunk (`d x m`, column-major, made in
-    /// parallel), with their squared norms.
-    fn columns<G: LieGroupExt + Factored>(&self, chunk: &[G]) -> (Vec<f64>, Vec<f64>)
+    /// The whitened columns `x_i` of a chunk written into `x` (`d x m`,
+    /// column-major, made in parallel; the buffer is kept from batch to
+    /// batch, so that its pages are not mapped anew for each), with their
+    /// squared norms.
+    fn columns<G: LieGroupExt + Factored>(&self, chunk: &[G], x: &mut Vec<f64>) -> Vec<f64>
     where
         L: RelativeLogs<G>,
     {
         let d = self.scale.len();
         let root_n = (self.count as f64).sqrt();
-        let mut x = vec![0.0; d * chunk.len()];
+        x.resize(d * chunk.len(), 0.0);
         let jobs: Vec<(&G, &mut [f64])> = chunk.iter().zip(x.chunks_mut(d.max(1))).collect();
-        let squares = split::map(jobs, |(sample, column)| {
+        split::map(jobs, |(sample, column)| {
             self.logs.write(sample, column);
             for (c, s) in column.iter_mut().zip(self.scale) {
                 *c = s * *c / root_n;
             }
             column.iter().map(|c| c * c).sum::<f64>()
-        });
-        (x, squares)
+        })
     }
 
     /// Adds the terms of the samples `first..first + chunk.len()` to
     /// `sums`: `x_i z_i^T` with `z_i` row `i` of `Omega` (no `basis`) or
-    /// `Q^T x_i`, and `|x_i|^2`; with `basis`, also returns the rows `z_i`
-    /// (`m x l`). The squares are added in sample order, and the first
-    /// sample whose square makes the sum overflow is named.
+    /// `Q^T x_i`, and `|x_i|^2`, and returns the rows `z_i` (`m x l`); `x`
+    /// is the buffer of the chunk's tangents. The squares are added in
+    /// sample order, and the first sample whose square makes the sum
+    /// overflow is named.
     pub(crate) fn accumulate<G: LieGroupExt + Factored>(
         &self,
         sums: &mut PassSums,
-        first: usize,
-        chunk: &[G],
+        (first, chunk): (usize, &[G]),
         basis: Option<MatRef<'_, f64>>,
+        x: &mut Vec<f64>,
     ) -> Result<Mat<f64>, StatsError<G>>
     where
         L: RelativeLogs<G>,
     {
-        let (x, z) = self.coordinates(first, chunk, basis, &mut sums.squares)?;
-        let x = MatRef::from_column_major_slice(&x, self.scale.len(), chunk.len());
+        let z = self.coordinates(first, chunk, basis, &mut sums.squares, x)?;
+        let x = MatRef::from_column_major_slice(x, self.scale.len(), chunk.len());
         split::add_times(sums.product.as_mut(), x, z.as_ref());
         Ok(z)
     }
 
-    /// The chunk's whitened columns and rows `z_i` (as [`Sketcher::accumulate`]),
-    /// the squares added to `squares` in order.
-    #[allow(clippy::type_complexity)]
+    /// The chunk's whitened columns (into `x`) and rows `z_i` (as
+    /// [`Sketcher::accumulate`]), the squares added to `squares` in order.
     fn coordinates<G: LieGroupExt + Factored>(
         &self,
         first: usize,
         chunk: &[G],
         basis: Option<MatRef<'_, f64>>,
         squares: &mut f64,
-    ) -> Result<(Vec<f64>, Mat<f64>), StatsError<G>>
+        x: &mut Vec<f64>,
+    ) -> Result<Mat<f64>, StatsError<G>>
     where
         L: RelativeLogs<G>,
     {
-        let (x, norms) = self.columns(chunk);
+        let norms = self.columns(chunk, x);
         add_squares(squares, first, &norms)?;
-        let columns = MatRef::from_column_major_slice(&x, self.scale.len(), chunk.len());
+        let columns = MatRef::from_column_major_slice(x, self.scale.len(), chunk.len());
         let z = match basis {
             None => Mat::from_fn(chunk.len(), self.width, |r, j| {
                 gaussian(self.seed, first + r, j)
             }),
             Some(q) => split::transpose_times(columns, q),
         };
-        Ok((x, z))
+        Ok(z)
     }
 
     /// The final pass's rows `z_i = Q^T x_i` of a chunk, written into
-    /// `rows` (the chunk's rows of `B^T`), the squares added to `squares`.
+    /// `rows` (the chunk's rows of `B^T`), the squares added to `squares`;
+    /// `x` is the buffer of the chunk's tangents.
     pub(crate) fn project<G: LieGroupExt + Factored>(
         &self,
         mut rows: MatMut<'_, f64>,
-        first: usize,
-        chunk: &[G],
+        (first, chunk): (usize, &[G]),
         basis: MatRef<'_, f64>,
         squares: &mut f64,
+        x: &mut Vec<f64>,
     ) -> Result<(), StatsError<G>>
     where
         L: RelativeLogs<G>,
     {
-        let (_, z) = self.coordinates(first, chunk, Some(basis), squares)?;
+        let z = self.coordinates(first, chunk, Some(basis), squares, x)?;
         rows.copy_from(&z);
         Ok(())
     }
@@ -254,27 +257,68 @@ where
 {
     let (d, l, n) = (sketcher.scale.len(), sketcher.width, sketcher.count);
     let mut basis: Option<Mat<f64>> = None;
+    let mut x = Vec::new();
     for _ in 0..=power_iterations {
         let mut sums = PassSums::zeros(d, l);
         samples.visit(false, d, |first, chunk| {
             let q = basis.as_ref().map(Mat::as_ref);
-            sketcher.accumulate(&mut sums, first, chunk, q)?;
+            sketcher.accumulate(&mut sums, (first, chunk), q, &mut x)?;
             Ok(())
         })?;
-        // Householder QR: `Q` is orthonormal to rounding even where `Y` is
-        // rank-deficient (a population of rank below `l`).
         drop(basis.take());
-        basis = Some(sums.product.qr().compute_thin_Q());
+        basis = Some(orthonormal(sums.product));
     }
     let q = basis.unwrap_or_else(|| Mat::zeros(d, l));
     let mut bt = Mat::<f64>::zeros(n, l);
     let mut total = 0.0;
     samples.visit(false, d, |first, chunk| {
         let rows = bt.as_mut().subrows_mut(first, chunk.len());
-        sketcher.project(rows, first, chunk, q.as_ref(), &mut total)?;
+        sketcher.project(rows, (first, chunk), q.as_ref(), &mut total, &mut x)?;
         Ok(())
     })?;
     Ok(decompose(q, bt, total)?)
+}
+
+/// `Q` of the thin QR factorization of `y` (`d x l`, `d >= l`), by
+/// Householder reflections (orthonormal to rounding even where `y` is
+/// rank-deficient: a population of rank below `l`), factored in place on
+/// this thread: faer's parallel factorization of a tall, thin matrix spent
+/// most of its time at barriers (0.7 s for `160,536 x 60` on 2 busy cores).
+fn orthonormal(mut y: Mat<f64>) -> Mat<f64> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::householder;
+    use faer::linalg::qr::no_pivoting::factor;
+    let (m, n) = y.shape();
+    let size = m.min(n);
+    let block = factor::recommended_block_size::<f64>(m, n);
+    let mut coefficients = Mat::<f64>::zeros(block, size);
+    let scratch = factor::qr_in_place_scratch::<f64>(m, n, block, Par::Seq, Default::default());
+    factor::qr_in_place(
+        y.as_mut(),
+        coefficients.as_mut(),
+        Par::Seq,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+        Default::default(),
+    );
+    // The Householder basis: unit lower trapezoidal (as faer's own `Qr`).
+    for j in 0..size {
+        let column = y.col_as_slice_mut(j);
+        column[..j].fill(0.0);
+        column[j] = 1.0;
+    }
+    let mut q = Mat::<f64>::identity(m, size);
+    let scratch = householder::apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(
+        m, block, size,
+    );
+    householder::apply_block_householder_sequence_on_the_left_in_place_with_conj(
+        y.as_ref(),
+        coefficients.as_ref(),
+        faer::Conj::No,
+        q.as_mut(),
+        Par::Seq,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+    );
+    q
 }
 
 /// The variances and directions of `X X^T ~ Q B B^T Q^T` from `Q` and
@@ -375,8 +419,9 @@ mod tests {
             let mut total = PassSums::zeros(9, 4);
             for range in ranges {
                 let mut part = PassSums::zeros(9, 4);
+                let chunk = (range.start, &samples[range.clone()]);
                 sketcher
-                    .accumulate(&mut part, range.start, &samples[range.clone()], None)
+                    .accumulate(&mut part, chunk, None, &mut Vec::new())
                     .unwrap();
                 total.merge(&part);
             }
