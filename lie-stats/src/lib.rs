@@ -11,7 +11,8 @@
 //! - [`Pga`]: principal geodesic analysis (PCA in the tangent space at the
 //!   mean, in the metric of the distances), with projection and synthesis;
 //!   [`Pga::fit_and_project_sketched`] fits it in memory that does not grow
-//!   with the sample count (a randomized range finder, [`SketchOptions`]).
+//!   with the sample count (a randomized range finder, [`SketchOptions`];
+//!   [`RangeFinder`] pass by pass, on sums merged from partitions).
 //! - [`geodesic_path`], [`pairwise_distances`], [`total_variance`].
 //!
 //! # Example
@@ -60,5 +61,5 @@ pub use mean::{
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
 pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};
 pub use power_blocks::karcher_mean_of_power_blocks;
-pub use sketch::SketchOptions;
+pub use sketch::{RangeFinder, SketchOptions, SketchSums};
 pub use tangents::TangentStorage;

@@ -4,7 +4,7 @@
 use crate::kernels::{Kernels, RelativeLogs, ScalarKernels};
 use crate::mean::{check_given, check_samples};
 use crate::samples::Samples;
-use crate::sketch::{self, SketchOptions, Sketcher};
+use crate::sketch::{RangeFinder, SketchOptions, Sketched};
 use crate::split;
 use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
 use crate::{MeanOptions, StatsError, karcher_mean};
@@ -308,8 +308,9 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// [`Pga::fit_and_project_batches`] asks (ranges of at most 64, in
     /// order). `options.components` must be [`ComponentCount::Count`]
     /// (`options.storage` plays no part: no tangent data is held). The
-    /// result is deterministic for a given thread count; the batch ranges
-    /// only change the rounding of the sums.
+    /// result is deterministic for a given thread count. [`RangeFinder`]
+    /// runs the same fit pass by pass, on sums a caller may compute per
+    /// partition of the samples and merge.
     ///
     /// # Errors
     /// `produce`'s own error, passed on; [`StatsError::InvalidOption`]
@@ -365,39 +366,35 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
         sketch: &SketchOptions,
         mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
     ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
+        let mut finder = RangeFinder::new(count, options, sketch)?;
+        let d = finder_dim(options);
         let mut samples = Samples::Batches {
             count,
             produce: &mut produce,
         };
-        let mean = Self::checked_mean(&samples, options)?;
-        let d = mean.dim();
-        let k = match options.components {
-            ComponentCount::Count(k) if k >= 1 => k,
-            other => {
-                return Err(StatsError::InvalidOption(format!(
-                    "a sketched fit needs a count of at least one component, not {other:?}"
-                ))
-                .into());
+        loop {
+            let mut sums = finder.sums();
+            samples.visit(false, d, |first, chunk| {
+                finder.add_checked(&mut sums, first, chunk)?;
+                Ok(())
+            })?;
+            if finder.is_final_pass() {
+                return Ok(finder.finish(sums)?);
             }
-        };
-        let available = count.min(d);
-        if k > available {
-            return Err(StatsError::TooManyComponents {
-                requested: k,
-                available,
-            }
-            .into());
+            finder.end_pass(sums)?;
         }
-        let scale = whitening_scale(&options.metric, &mean);
-        let logs = options.kernels.relative_logs(&mean);
-        let sketcher = Sketcher {
-            logs: &logs,
-            scale: &scale,
-            count,
-            width: k.saturating_add(sketch.oversampling).min(available),
-            seed: sketch.seed,
-        };
-        let found = sketch::sketch(&mut samples, &sketcher, sketch.power_iterations)?;
+    }
+
+    /// The analysis of a sketched fit's decomposition `found` (whitened by
+    /// `scale`), and every sample's coefficients.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn from_sketched(
+        options: &PgaOptions<G, K>,
+        mean: G,
+        scale: &[f64],
+        found: Sketched,
+    ) -> Result<(Self, Vec<Vec<G::Scalar>>), StatsError<G>> {
+        let (d, count) = (mean.dim(), found.coefficients.nrows());
         let keep =
             kept_directions::<G>(&found.values, found.total, count.max(d), options.components)?;
         let coefficients = (0..count)
@@ -410,7 +407,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
         let pga = Pga {
             mean,
             metric: options.metric.clone(),
-            components: unwhitened::<G>(std::slice::from_ref(&found.directions), keep, &scale),
+            components: unwhitened::<G>(std::slice::from_ref(&found.directions), keep, scale),
             eigenvalues: scalars(&found.values[..keep]),
             total_variance: G::Scalar::constant(found.total),
             kernels: options.kernels.clone(),
@@ -1319,10 +1316,18 @@ fn unwhitened<G: LieGroupExt + Factored>(
 
 /// Per coordinate at `mean`, the square root of the metric's weight: the
 /// factor that whitens a tangent (makes the metric the Euclidean one).
-fn whitening_scale<G: LieGroupExt + Factored>(metric: &Metric<G::Scalar>, mean: &G) -> Vec<f64> {
+pub(crate) fn whitening_scale<G: LieGroupExt + Factored>(
+    metric: &Metric<G::Scalar>,
+    mean: &G,
+) -> Vec<f64> {
     (0..mean.dim())
         .map(|j| metric.weight(mean, j).as_f64().sqrt())
         .collect()
+}
+
+/// The dimension of the given mean (checked by [`RangeFinder::new`]).
+fn finder_dim<G: LieGroupExt + Factored, K>(options: &PgaOptions<G, K>) -> usize {
+    options.mean.as_ref().map_or(0, |mean| mean.dim())
 }
 
 /// The numbers in the group's scalar type.

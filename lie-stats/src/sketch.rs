@@ -5,13 +5,16 @@
 //! with the dimension times the sample count (`docs/math.md` section 14a).
 //!
 //! Every pass over the samples is a sum over samples of a per-sample term
-//! ([`PassSums`]): partial sums of disjoint ranges of samples merge by
-//! addition, so that partitions of the samples can be summed apart.
+//! ([`SketchSums`]): partial sums of disjoint ranges of samples merge by
+//! addition, so that partitions of the samples can be summed apart
+//! ([`RangeFinder`]).
 
-use crate::StatsError;
-use crate::kernels::RelativeLogs;
-use crate::samples::Samples;
+use crate::kernels::{Kernels, RelativeLogs};
+use crate::mean::check_given;
+use crate::pga::whitening_scale;
+use crate::samples::check_batch;
 use crate::split;
+use crate::{ComponentCount, Pga, PgaOptions, ScalarKernels, StatsError};
 use faer::{Mat, MatMut, MatRef, Par};
 use lie_groups::{Factored, LieGroupExt};
 
@@ -75,39 +78,6 @@ pub(crate) fn gaussian(seed: u64, i: usize, j: usize) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-/// What one range-finding pass sums over its samples: `Y = sum_i x_i z_i^T`
-/// (`d x l`), with `x_i` sample `i`'s whitened tangent over `sqrt(n)` and
-/// `z_i` row `i` of `Omega` (first pass) or `Q^T x_i` (power iterations),
-/// and `sum_i |x_i|^2`. The sums of disjoint ranges merge by addition.
-pub(crate) struct PassSums {
-    /// `sum_i x_i z_i^T`.
-    pub(crate) product: Mat<f64>,
-    /// `sum_i |x_i|^2`.
-    pub(crate) squares: f64,
-}
-
-impl PassSums {
-    /// The sums of no samples.
-    pub(crate) fn zeros(rows: usize, width: usize) -> Self {
-        PassSums {
-            product: Mat::zeros(rows, width),
-            squares: 0.0,
-        }
-    }
-
-    /// Adds another range's sums in.
-    #[cfg_attr(not(test), allow(dead_code))]
-    pub(crate) fn merge(&mut self, other: &PassSums) {
-        for j in 0..self.product.ncols() {
-            let sum = self.product.col_as_slice_mut(j);
-            for (s, o) in sum.iter_mut().zip(other.product.col_as_slice(j)) {
-                *s += o;
-            }
-        }
-        self.squares += other.squares;
-    }
-}
-
 /// The per-sample terms of the sketch's passes: the whitened tangents
 /// `x_i = W log(mu^-1 p_i) / sqrt(n)` and the products with them.
 pub(crate) struct Sketcher<'a, L> {
@@ -146,14 +116,14 @@ impl<L> Sketcher<'_, L> {
     }
 
     /// Adds the terms of the samples `first..first + chunk.len()` to
-    /// `sums`: `x_i z_i^T` with `z_i` row `i` of `Omega` (no `basis`) or
+    /// the sums `(Y, squares)`: `x_i z_i^T` with `z_i` row `i` of `Omega` (no `basis`) or
     /// `Q^T x_i`, and `|x_i|^2`, and returns the rows `z_i` (`m x l`); `x`
     /// is the buffer of the chunk's tangents. The squares are added in
     /// sample order, and the first sample whose square makes the sum
     /// overflow is named.
     pub(crate) fn accumulate<G: LieGroupExt + Factored>(
         &self,
-        sums: &mut PassSums,
+        (product, squares): (MatMut<'_, f64>, &mut f64),
         (first, chunk): (usize, &[G]),
         basis: Option<MatRef<'_, f64>>,
         x: &mut Vec<f64>,
@@ -161,9 +131,9 @@ impl<L> Sketcher<'_, L> {
     where
         L: RelativeLogs<G>,
     {
-        let z = self.coordinates(first, chunk, basis, &mut sums.squares, x)?;
+        let z = self.coordinates(first, chunk, basis, squares, x)?;
         let x = MatRef::from_column_major_slice(x, self.scale.len(), chunk.len());
-        split::add_times(sums.product.as_mut(), x, z.as_ref());
+        split::add_times(product, x, z.as_ref());
         Ok(z)
     }
 
@@ -240,43 +210,6 @@ pub(crate) struct Sketched {
     pub(crate) directions: Mat<f64>,
     pub(crate) coefficients: Mat<f64>,
     pub(crate) total: f64,
-}
-
-/// The range finder over the samples: `Q = orth(X Omega)`, then
-/// `power_iterations` times `Q = orth(X X^T Q)`, then `B^T = X^T Q`, one
-/// pass each, and the eigen-decomposition of `B B^T`.
-pub(crate) fn sketch<G, L, E>(
-    samples: &mut Samples<'_, G, E>,
-    sketcher: &Sketcher<'_, L>,
-    power_iterations: usize,
-) -> Result<Sketched, E>
-where
-    G: LieGroupExt + Factored,
-    L: RelativeLogs<G>,
-    E: From<StatsError<G>>,
-{
-    let (d, l, n) = (sketcher.scale.len(), sketcher.width, sketcher.count);
-    let mut basis: Option<Mat<f64>> = None;
-    let mut x = Vec::new();
-    for _ in 0..=power_iterations {
-        let mut sums = PassSums::zeros(d, l);
-        samples.visit(false, d, |first, chunk| {
-            let q = basis.as_ref().map(Mat::as_ref);
-            sketcher.accumulate(&mut sums, (first, chunk), q, &mut x)?;
-            Ok(())
-        })?;
-        drop(basis.take());
-        basis = Some(orthonormal(sums.product));
-    }
-    let q = basis.unwrap_or_else(|| Mat::zeros(d, l));
-    let mut bt = Mat::<f64>::zeros(n, l);
-    let mut total = 0.0;
-    samples.visit(false, d, |first, chunk| {
-        let rows = bt.as_mut().subrows_mut(first, chunk.len());
-        sketcher.project(rows, (first, chunk), q.as_ref(), &mut total, &mut x)?;
-        Ok(())
-    })?;
-    Ok(decompose(q, bt, total)?)
 }
 
 /// `Q` of the thin QR factorization of `y` (`d x l`, `d >= l`), by
@@ -367,6 +300,372 @@ fn decompose<G: std::fmt::Debug>(
     })
 }
 
+/// One pass's sums over a range of samples (see [`RangeFinder`]): for the
+/// range-finding passes `Y = sum_i x_i z_i^T` (`d x l`) with `z_i` row `i`
+/// of `Omega` (first pass) or `Q^T x_i` (power iterations); for the final
+/// pass the rows `z_i = Q^T x_i` of `B^T`; in every pass `sum_i |x_i|^2`.
+/// The sums of disjoint ranges of samples [`SketchSums::merge`] into the
+/// sums over their union.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::Rn;
+/// use lie_stats::{ComponentCount, PgaOptions, RangeFinder, SketchOptions};
+/// use nalgebra::DVector;
+/// let samples: Vec<Rn> = (0..10).map(|i| Rn::new(DVector::from_fn(4, |j, _| (i * j % 3) as f64))).collect();
+/// let options = PgaOptions { components: ComponentCount::Count(1), mean: Some(Rn::new(DVector::zeros(4))), ..PgaOptions::default() };
+/// let mut finder = RangeFinder::new(10, &options, &SketchOptions::default())?;
+/// let mut sums = finder.sums();
+/// finder.add(&mut sums, 0, &samples[..4])?;
+/// let mut rest = finder.sums();
+/// finder.add(&mut rest, 4, &samples[4..])?;
+/// sums.merge(rest);
+/// assert_eq!(sums.samples(), 10);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct SketchSums {
+    pass: usize,
+    product: Mat<f64>,
+    rows: Vec<(usize, Mat<f64>)>,
+    squares: f64,
+    samples: usize,
+}
+
+impl SketchSums {
+    /// How many samples these sums are over.
+    ///
+    /// # Example
+    ///
+    /// See [`SketchSums`].
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Adds the sums of another, disjoint range of samples of the same pass.
+    ///
+    /// # Panics
+    /// When `other` belongs to another pass, or the two are of different
+    /// sizes (sums of two different fits).
+    ///
+    /// # Example
+    ///
+    /// See [`SketchSums`].
+    pub fn merge(&mut self, other: SketchSums) {
+        assert_eq!(self.pass, other.pass, "sums of different passes");
+        assert_eq!(
+            self.product.shape(),
+            other.product.shape(),
+            "sums of different fits"
+        );
+        for j in 0..self.product.ncols() {
+            let sum = self.product.col_as_slice_mut(j);
+            for (s, o) in sum.iter_mut().zip(other.product.col_as_slice(j)) {
+                *s += o;
+            }
+        }
+        self.rows.extend(other.rows);
+        self.squares += other.squares;
+        self.samples += other.samples;
+    }
+}
+
+/// The sketched fit of [`Pga::fit_and_project_sketched`] pass by pass, for
+/// a caller that sums each pass over partitions of the samples apart (in
+/// other processes, say) and merges the partial sums: [`RangeFinder::sums`]
+/// and [`RangeFinder::add`] make a partition's [`SketchSums`],
+/// [`SketchSums::merge`] adds them, [`RangeFinder::end_pass`] takes the
+/// merged sums of a range-finding pass (`power_iterations + 1` of them),
+/// and [`RangeFinder::finish`] those of the final pass. The result is
+/// `fit_and_project_sketched`'s up to the rounding of the order in which
+/// the partial sums were added (`docs/math.md` section 14a).
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::Rn;
+/// use lie_stats::{ComponentCount, Pga, PgaOptions, RangeFinder, SketchOptions, StatsError};
+/// use nalgebra::DVector;
+///
+/// let sample = |i: usize| Rn::new(DVector::from_fn(40, |j, _| ((i * 7 + j * j) % 13) as f64));
+/// let samples: Vec<Rn> = (0..100).map(sample).collect();
+/// let options = PgaOptions {
+///     components: ComponentCount::Count(3),
+///     mean: Some(Rn::new(DVector::from_element(40, 6.0))),
+///     ..PgaOptions::default()
+/// };
+/// let sketch = SketchOptions::default();
+/// let mut finder = RangeFinder::new(100, &options, &sketch)?;
+/// // Each pass summed over two partitions, merged.
+/// let sums = |finder: &mut RangeFinder<Rn>| -> Result<_, StatsError<Rn>> {
+///     let (mut left, mut right) = (finder.sums(), finder.sums());
+///     finder.add(&mut right, 30, &samples[30..])?;
+///     finder.add(&mut left, 0, &samples[..30])?;
+///     left.merge(right);
+///     Ok(left)
+/// };
+/// while !finder.is_final_pass() {
+///     let merged = sums(&mut finder)?;
+///     finder.end_pass(merged)?;
+/// }
+/// let merged = sums(&mut finder)?;
+/// let (pga, coefficients) = finder.finish(merged)?;
+/// let (whole, _) = Pga::fit_and_project_sketched(100, &options, &sketch, |range| {
+///     Ok::<_, StatsError<Rn>>(samples[range].to_vec())
+/// })?;
+/// for (a, b) in pga.eigenvalues().iter().zip(whole.eigenvalues()) {
+///     assert!((a - b).abs() <= 1e-12 * b);
+/// }
+/// assert_eq!(coefficients.len(), 100);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct RangeFinder<G: LieGroupExt + Factored, K: Kernels<G> = ScalarKernels> {
+    options: PgaOptions<G, K>,
+    mean: G,
+    scale: Vec<f64>,
+    logs: K::RelativeLogs,
+    count: usize,
+    width: usize,
+    seed: u64,
+    passes: usize,
+    pass: usize,
+    basis: Option<Mat<f64>>,
+    buffer: Vec<f64>,
+}
+
+impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
+    /// A sketched fit of `count` samples about `options.mean` (see
+    /// [`Pga::fit_and_project_sketched`]), before its first pass.
+    ///
+    /// # Errors
+    /// [`StatsError::TooFewSamples`] below two samples;
+    /// [`StatsError::InvalidOption`] when `options.mean` is `None` or not
+    /// valid, or `options.components` is not a count of at least one;
+    /// [`StatsError::TooManyComponents`] beyond `min(count, dimension)`.
+    ///
+    /// # Example
+    ///
+    /// See [`RangeFinder`].
+    pub fn new(
+        count: usize,
+        options: &PgaOptions<G, K>,
+        sketch: &SketchOptions,
+    ) -> Result<Self, StatsError<G>> {
+        if count < 2 {
+            return Err(StatsError::TooFewSamples {
+                needed: 2,
+                found: count,
+            });
+        }
+        let Some(mean) = options.mean.clone() else {
+            return Err(StatsError::InvalidOption(
+                "a fit of produced samples needs the mean given (options.mean)".to_string(),
+            ));
+        };
+        check_given(&mean, mean.dim(), "mean")?;
+        let k = match options.components {
+            ComponentCount::Count(k) if k >= 1 => k,
+            other => {
+                return Err(StatsError::InvalidOption(format!(
+                    "a sketched fit needs a count of at least one component, not {other:?}"
+                )));
+            }
+        };
+        let available = count.min(mean.dim());
+        if k > available {
+            return Err(StatsError::TooManyComponents {
+                requested: k,
+                available,
+            });
+        }
+        Ok(RangeFinder {
+            scale: whitening_scale(&options.metric, &mean),
+            logs: options.kernels.relative_logs(&mean),
+            options: options.clone(),
+            mean,
+            count,
+            width: k.saturating_add(sketch.oversampling).min(available),
+            seed: sketch.seed,
+            passes: sketch.power_iterations.saturating_add(2),
+            pass: 0,
+            basis: None,
+            buffer: Vec::new(),
+        })
+    }
+
+    /// Whether the pass under way is the final one (`B = Q^T X`), whose
+    /// merged sums go to [`RangeFinder::finish`] rather than
+    /// [`RangeFinder::end_pass`].
+    ///
+    /// # Example
+    ///
+    /// See [`RangeFinder`].
+    pub fn is_final_pass(&self) -> bool {
+        self.pass + 1 == self.passes
+    }
+
+    /// The sums of no samples, for the pass under way.
+    ///
+    /// # Example
+    ///
+    /// See [`SketchSums`].
+    pub fn sums(&self) -> SketchSums {
+        let (d, l) = match self.is_final_pass() {
+            true => (0, 0),
+            false => (self.scale.len(), self.width),
+        };
+        SketchSums {
+            pass: self.pass,
+            product: Mat::zeros(d, l),
+            rows: Vec::new(),
+            squares: 0.0,
+            samples: 0,
+        }
+    }
+
+    /// Adds the terms of the pass under way of the samples
+    /// `first..first + samples.len()` to `sums`.
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] when the range is beyond the count or
+    /// `sums` are of another pass, or a sample's squared tangent overflows;
+    /// [`StatsError::InvalidSample`] and [`StatsError::DimensionMismatch`]
+    /// naming the sample by its index in the whole.
+    ///
+    /// # Example
+    ///
+    /// See [`SketchSums`].
+    pub fn add(
+        &mut self,
+        sums: &mut SketchSums,
+        first: usize,
+        samples: &[G],
+    ) -> Result<(), StatsError<G>> {
+        if first.saturating_add(samples.len()) > self.count || sums.pass != self.pass {
+            return Err(StatsError::InvalidInput(format!(
+                "samples {first}..{} of {} (pass {} of sums of pass {})",
+                first + samples.len(),
+                self.count,
+                self.pass,
+                sums.pass
+            )));
+        }
+        if samples.is_empty() {
+            return Ok(());
+        }
+        check_batch(samples, first..first + samples.len(), self.scale.len())?;
+        self.add_checked(sums, first, samples)
+    }
+
+    /// [`RangeFinder::add`] of samples already checked.
+    pub(crate) fn add_checked(
+        &mut self,
+        sums: &mut SketchSums,
+        first: usize,
+        samples: &[G],
+    ) -> Result<(), StatsError<G>> {
+        let sketcher = Sketcher {
+            logs: &self.logs,
+            scale: &self.scale,
+            count: self.count,
+            width: self.width,
+            seed: self.seed,
+        };
+        let basis = self.basis.as_ref().map(Mat::as_ref);
+        let chunk = (first, samples);
+        if let (true, Some(q)) = (self.is_final_pass(), basis) {
+            let mut rows = Mat::zeros(samples.len(), self.width);
+            sketcher.project(rows.as_mut(), chunk, q, &mut sums.squares, &mut self.buffer)?;
+            sums.rows.push((first, rows));
+        } else {
+            let sum = (sums.product.as_mut(), &mut sums.squares);
+            sketcher.accumulate(sum, chunk, basis, &mut self.buffer)?;
+        }
+        sums.samples += samples.len();
+        Ok(())
+    }
+
+    /// Ends a range-finding pass with its merged sums: `Q = orth(Y)`.
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] when the sums are not over every sample
+    /// once (by their count), are of another pass, or this is the final pass.
+    ///
+    /// # Example
+    ///
+    /// See [`RangeFinder`].
+    pub fn end_pass(&mut self, sums: SketchSums) -> Result<(), StatsError<G>> {
+        self.check_sums(&sums, false)?;
+        self.buffer = Vec::new();
+        drop(self.basis.take());
+        self.basis = Some(orthonormal(sums.product));
+        self.pass += 1;
+        Ok(())
+    }
+
+    /// That `sums` are of the pass under way, over `count` samples, with a
+    /// finite sum of squares, and that the pass is `last` or not.
+    fn check_sums(&self, sums: &SketchSums, last: bool) -> Result<(), StatsError<G>> {
+        let invalid = |m: String| Err(StatsError::InvalidInput(m));
+        if self.is_final_pass() != last {
+            return invalid(format!(
+                "pass {} of {}: the final pass ends with `finish`, the others with `end_pass`",
+                self.pass + 1,
+                self.passes
+            ));
+        }
+        if sums.pass != self.pass || sums.samples != self.count {
+            return invalid(format!(
+                "sums of pass {} over {} samples, for pass {} over {}",
+                sums.pass, sums.samples, self.pass, self.count
+            ));
+        }
+        if !sums.squares.is_finite() {
+            return invalid("the samples' squared tangents overflow".to_string());
+        }
+        Ok(())
+    }
+
+    /// The fit from the final pass's merged sums: the analysis and every
+    /// sample's coefficients (see [`Pga::fit_and_project_sketched`]).
+    ///
+    /// # Errors
+    /// [`StatsError::InvalidInput`] when the sums are not over every sample
+    /// exactly once, are of another pass, or this is not the final pass;
+    /// [`StatsError::TooManyComponents`] for more components than the
+    /// sketch finds nonzero variances for; [`StatsError::Eigendecomposition`].
+    ///
+    /// # Example
+    ///
+    /// See [`RangeFinder`].
+    #[allow(clippy::type_complexity)]
+    pub fn finish(
+        self,
+        mut sums: SketchSums,
+    ) -> Result<(Pga<G, K>, Vec<Vec<G::Scalar>>), StatsError<G>> {
+        self.check_sums(&sums, true)?;
+        sums.rows.sort_by_key(|(first, _)| *first);
+        let mut bt = Mat::<f64>::zeros(self.count, self.width);
+        let mut next = 0;
+        for (first, rows) in &sums.rows {
+            if *first != next {
+                return Err(StatsError::InvalidInput(format!(
+                    "the final sums miss or repeat samples from index {next}"
+                )));
+            }
+            bt.as_mut().subrows_mut(next, rows.nrows()).copy_from(rows);
+            next += rows.nrows();
+        }
+        drop(sums.rows);
+        let q = self
+            .basis
+            .unwrap_or_else(|| Mat::zeros(self.scale.len(), self.width));
+        let found = decompose(q, bt, sums.squares)?;
+        Pga::from_sketched(&self.options, self.mean, &self.scale, found)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -389,54 +688,5 @@ mod tests {
         assert_eq!(gaussian(7, 12, 3), gaussian(7, 12, 3));
         assert_ne!(gaussian(7, 12, 3), gaussian(8, 12, 3));
         assert_ne!(gaussian(7, 12, 3), gaussian(7, 13, 3));
-    }
-
-    /// Partial sums of two ranges merged equal the sums over both: the
-    /// same terms, added in another order, so within `n eps` of the sum of
-    /// the terms' magnitudes.
-    #[test]
-    fn pass_sums_merge() {
-        use lie_groups::Rn;
-        use nalgebra::DVector;
-        let samples: Vec<Rn> = (0..100)
-            .map(|i| {
-                Rn::new(DVector::from_fn(9, |j, _| {
-                    ((i * 7 + j * 3) % 11) as f64 - 5.0
-                }))
-            })
-            .collect();
-        let logs =
-            crate::Kernels::<Rn>::relative_logs(&crate::ScalarKernels, &Rn::new(DVector::zeros(9)));
-        let scale = vec![1.0; 9];
-        let sketcher = Sketcher {
-            logs: &logs,
-            scale: &scale,
-            count: 100,
-            width: 4,
-            seed: 3,
-        };
-        let sum_of = |ranges: &[std::ops::Range<usize>]| {
-            let mut total = PassSums::zeros(9, 4);
-            for range in ranges {
-                let mut part = PassSums::zeros(9, 4);
-                let chunk = (range.start, &samples[range.clone()]);
-                sketcher
-                    .accumulate(&mut part, chunk, None, &mut Vec::new())
-                    .unwrap();
-                total.merge(&part);
-            }
-            total
-        };
-        let whole = sum_of(&[0..64, 64..100]);
-        let split = sum_of(&[0..30, 30..31, 31..100]);
-        // |x_ij| <= 0.5, |omega| < 6: the terms' magnitudes sum to below 300.
-        let bound = 100.0 * f64::EPSILON * 300.0;
-        for j in 0..4 {
-            for i in 0..9 {
-                let (a, b) = (whole.product[(i, j)], split.product[(i, j)]);
-                assert!((a - b).abs() <= bound, "{a} {b}");
-            }
-        }
-        assert!((whole.squares - split.squares).abs() <= 100.0 * f64::EPSILON * whole.squares);
     }
 }

@@ -7,8 +7,8 @@
 use lie_groups::testing::SplitMix64;
 use lie_groups::{LieGroup, LieGroupExt, Metric, Power, Rn, SO3};
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, SketchOptions, StatsError,
-    karcher_mean, karcher_mean_batches,
+    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, RangeFinder, SketchOptions,
+    StatsError, karcher_mean, karcher_mean_batches,
 };
 use nalgebra::DVector;
 use proptest::prelude::*;
@@ -480,4 +480,118 @@ fn a_streamed_mean_reports_bad_samples_and_sources() {
             Ok(Vec::new())
         });
     assert_eq!(empty.unwrap_err(), StatsError::Empty);
+}
+
+/// The sketched fit pass by pass, each pass summed over `partitions` (in
+/// the order given) and merged.
+fn partitioned(
+    samples: &[Rn],
+    options: &PgaOptions<Rn>,
+    sketch: &SketchOptions,
+    partitions: &[Range<usize>],
+) -> Fitted<Rn> {
+    let mut finder = RangeFinder::new(samples.len(), options, sketch).unwrap();
+    loop {
+        let mut merged = finder.sums();
+        for range in partitions {
+            let mut part = finder.sums();
+            for first in range.clone().step_by(40) {
+                let end = (first + 40).min(range.end);
+                finder.add(&mut part, first, &samples[first..end]).unwrap();
+            }
+            merged.merge(part);
+        }
+        if finder.is_final_pass() {
+            return finder.finish(merged).unwrap();
+        }
+        finder.end_pass(merged).unwrap();
+    }
+}
+
+/// Partitions at the batch boundaries (64), merged in order, add the same
+/// products in the same order as the whole fit: the same variances,
+/// directions and coefficients, bit for bit; the total variance's squares
+/// are summed per partition, so it moves by reordering only (`gamma_n T`).
+/// Partitions elsewhere (one of one sample, merged out of order) reorder
+/// the sums of `Y`, entries relatively within `gamma_n`; through the QR that
+/// is amplified by at most `Y`'s condition, `(sigma_1 / sigma_l)^(2q+1)`
+/// times `Omega`'s (below 40 here), so the variances agree to `1e-9`.
+#[test]
+fn partitions_merge_into_the_whole_fit() {
+    let variances: Vec<f64> = (0..30).map(|j| 0.85f64.powi(j)).collect();
+    let samples = population(150, 60, &variances, 21);
+    let options = PgaOptions {
+        components: ComponentCount::Count(3),
+        mean: Some(Rn::new(DVector::from_element(60, 0.1))),
+        ..PgaOptions::default()
+    };
+    let sketch = SketchOptions {
+        oversampling: 5,
+        power_iterations: 1,
+        ..SketchOptions::default()
+    };
+    let (whole, coefficients) = sketched(&samples, &options, &sketch).unwrap();
+    // Rounded as the whole fit is: `add` in batches of 40 is not 64, so
+    // these partitions use batches of 64 within them.
+    let mut finder = RangeFinder::new(150, &options, &sketch).unwrap();
+    let aligned = loop {
+        let mut merged = finder.sums();
+        for range in [0..64, 64..128, 128..150] {
+            let mut part = finder.sums();
+            finder.add(&mut part, range.start, &samples[range]).unwrap();
+            merged.merge(part);
+        }
+        if finder.is_final_pass() {
+            break finder.finish(merged).unwrap();
+        }
+        finder.end_pass(merged).unwrap();
+    };
+    assert_eq!(aligned.0.eigenvalues(), whole.eigenvalues());
+    assert_eq!(aligned.0.components(), whole.components());
+    assert_eq!(aligned.1, coefficients);
+    let total = whole.total_variance();
+    assert!((aligned.0.total_variance() - total).abs() <= gamma(150) * total);
+    for partitions in [vec![0..30, 30..31, 31..150], vec![100..150, 0..100]] {
+        let (pga, found) = partitioned(&samples, &options, &sketch, &partitions);
+        for (a, b) in pga.eigenvalues().iter().zip(whole.eigenvalues()) {
+            assert!((a - b).abs() <= 1e-9 * b, "{partitions:?}: {a} {b}");
+        }
+        for (a, b) in found.iter().flatten().zip(coefficients.iter().flatten()) {
+            assert!(
+                (a - b).abs() <= 1e-9 * total.sqrt() * 150f64.sqrt(),
+                "{a} {b}"
+            );
+        }
+    }
+}
+
+/// The pass-by-pass fit refuses sums that are not one pass's over every
+/// sample once, and samples beyond the count.
+#[test]
+fn a_range_finder_refuses_incomplete_or_foreign_sums() {
+    let samples = population(100, 10, &[1.0, 0.5], 2);
+    let options = PgaOptions {
+        components: ComponentCount::Count(1),
+        mean: Some(Rn::new(DVector::zeros(10))),
+        ..PgaOptions::default()
+    };
+    let mut finder = RangeFinder::new(100, &options, &SketchOptions::default()).unwrap();
+    let mut part = finder.sums();
+    finder.add(&mut part, 0, &samples[..60]).unwrap();
+    let error = finder.end_pass(part.clone()).unwrap_err();
+    assert!(error.to_string().contains("over 60 samples"), "{error}");
+    assert!(finder.add(&mut part, 60, &samples[..60]).is_err());
+    let mut bad = samples[70..80].to_vec();
+    bad[3] = Rn::new(DVector::from_element(10, f64::INFINITY));
+    let error = finder.add(&mut part, 70, &bad).unwrap_err();
+    assert!(
+        matches!(error, StatsError::InvalidSample { index: 73, .. }),
+        "{error:?}"
+    );
+    finder.add(&mut part, 60, &samples[60..]).unwrap();
+    let stale = finder.sums();
+    finder.end_pass(part).unwrap();
+    let mut wrong = stale;
+    assert!(finder.add(&mut wrong, 0, &samples[..1]).is_err());
+    assert!(!finder.is_final_pass());
 }
