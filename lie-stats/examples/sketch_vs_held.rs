@@ -138,49 +138,61 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 "without the source: held {held_time:.2} s, sketched {sketched_time:.2} s, ratio {:.2}",
                 sketched_time / held_time
             );
-            let mut worst: f64 = 0.0;
-            for (j, (a, b)) in found
-                .eigenvalues()
-                .iter()
-                .zip(exact.eigenvalues())
-                .enumerate()
-            {
-                let error = (a - b).abs() / b;
-                worst = worst.max(error);
-                if j < 5 || (j + 1) % 10 == 0 {
-                    println!(
-                        "variance {:>3}: exact {b:.6e} sketched {a:.6e} relative error {error:.2e}",
-                        j + 1
-                    );
-                }
-            }
-            println!("worst relative variance error over k <= {k}: {worst:.3e}");
-            let ratio = |p: &Pga<Rn>| p.explained_variance_ratios().iter().sum::<f64>();
-            println!(
-                "explained variance, k = {k}: exact {:.6} sketched {:.6}",
-                ratio(&exact),
-                ratio(&found)
-            );
-            // Coefficients' relative error, per direction, over all samples.
-            let mut coefficient_error: f64 = 0.0;
-            for c in 0..k.min(10) {
-                // The directions' signs are fixed alike unless their
-                // largest coordinates differ: aligned first.
-                let dot: f64 = coefficients
-                    .iter()
-                    .zip(&exact_coefficients)
-                    .map(|(a, b)| a[c] * b[c])
-                    .sum();
-                let sign = if dot < 0.0 { -1.0 } else { 1.0 };
-                let (mut diff, mut norm) = (0.0, 0.0);
-                for (a, b) in coefficients.iter().zip(&exact_coefficients) {
-                    diff += (sign * a[c] - b[c]).powi(2);
-                    norm += b[c].powi(2);
-                }
-                coefficient_error = coefficient_error.max((diff / norm).sqrt());
-            }
-            println!("worst relative coefficient error, directions 1..10: {coefficient_error:.3e}");
+            report(&exact, &exact_coefficients, &found, &coefficients, k);
         }
     }
     Ok(())
+}
+
+/// The sketched fit's variances, explained variance and coefficients
+/// against the exact fit's.
+fn report(
+    exact: &Pga<Rn>,
+    exact_coefficients: &[Vec<f64>],
+    found: &Pga<Rn>,
+    coefficients: &[Vec<f64>],
+    k: usize,
+) {
+    let mut worst: f64 = 0.0;
+    for (j, (a, b)) in found
+        .eigenvalues()
+        .iter()
+        .zip(exact.eigenvalues())
+        .enumerate()
+    {
+        let error = (a - b).abs() / b;
+        worst = worst.max(error);
+        if j < 5 || (j + 1) % 10 == 0 {
+            println!(
+                "variance {:>3}: exact {b:.6e} sketched {a:.6e} relative error {error:.2e}",
+                j + 1
+            );
+        }
+    }
+    println!("worst relative variance error over k <= {k}: {worst:.3e}");
+    let ratio = |p: &Pga<Rn>| p.explained_variance_ratios().iter().sum::<f64>();
+    println!(
+        "explained variance, k = {k}: exact {:.6} sketched {:.6}",
+        ratio(exact),
+        ratio(found)
+    );
+    // Coefficients' relative error, per direction, over all samples.
+    let mut coefficient_error: f64 = 0.0;
+    for c in 0..k.min(10) {
+        // The directions' signs are fixed alike unless their
+        // largest coordinates differ: aligned first.
+        let dot: f64 = coefficients
+            .iter()
+            .zip(exact_coefficients)
+            .map(|(a, b)| a[c] * b[c])
+            .sum();
+        let sign = if dot < 0.0 { -1.0 } else { 1.0 };
+        let (mut diff, mut norm) = (0.0, 0.0);
+        for (a, b) in coefficients.iter().zip(exact_coefficients) {
+            diff += (sign * a[c] - b[c]).powi(2);
+            norm += b[c].powi(2);
+        }
+        coefficient_error = coefficient_error.max((diff / norm).sqrt());
+    }
+    println!("worst relative coefficient error, directions 1..10: {coefficient_error:.3e}");
 }
