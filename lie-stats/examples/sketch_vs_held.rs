@@ -82,16 +82,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         mean: Some(Rn::new(DVector::zeros(d))),
         ..PgaOptions::default()
     };
-    let source = |range| Ok::<_, StatsError<Rn>>(population.samples(range));
+    // The time spent in the source, so that the fits' own time can be told apart.
+    let in_source = std::cell::Cell::new(0.0);
+    let source = |range| {
+        let start = Instant::now();
+        let batch = population.samples(range);
+        in_source.set(in_source.get() + start.elapsed().as_secs_f64());
+        Ok::<_, StatsError<Rn>>(batch)
+    };
     let held = || -> Result<(Fitted, f64), StatsError<Rn>> {
         let start = Instant::now();
+        in_source.set(0.0);
         let fitted = Pga::fit_and_project_batches(n, &options, source)?;
-        Ok((fitted, start.elapsed().as_secs_f64()))
+        let time = start.elapsed().as_secs_f64();
+        println!(
+            "held: {time:.2} s, {:.2} s of it in the source",
+            in_source.get()
+        );
+        Ok((fitted, time - in_source.get()))
     };
     let sketched = || -> Result<(Fitted, f64), StatsError<Rn>> {
         let start = Instant::now();
+        in_source.set(0.0);
         let fitted = Pga::fit_and_project_sketched(n, &options, &sketch, source)?;
-        Ok((fitted, start.elapsed().as_secs_f64()))
+        let time = start.elapsed().as_secs_f64();
+        println!(
+            "sketched: {time:.2} s, {:.2} s of it in the source",
+            in_source.get()
+        );
+        Ok((fitted, time - in_source.get()))
     };
     println!(
         "n {n} d {d} r {r} k {k} q {} p {} decay {decay}",
@@ -110,58 +129,70 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 start.elapsed().as_secs_f64()
             );
         }
-        "held" => println!("held {:.2} s", held()?.1),
-        "sketched" => println!("sketched {:.2} s", sketched()?.1),
+        "held" => println!("held, without the source: {:.2} s", held()?.1),
+        "sketched" => println!("sketched, without the source: {:.2} s", sketched()?.1),
         _ => {
             let ((exact, exact_coefficients), held_time) = held()?;
             let ((found, coefficients), sketched_time) = sketched()?;
             println!(
-                "held {held_time:.2} s, sketched {sketched_time:.2} s, ratio {:.2}",
+                "without the source: held {held_time:.2} s, sketched {sketched_time:.2} s, ratio {:.2}",
                 sketched_time / held_time
             );
-            let mut worst: f64 = 0.0;
-            for (j, (a, b)) in found
-                .eigenvalues()
-                .iter()
-                .zip(exact.eigenvalues())
-                .enumerate()
-            {
-                let error = (a - b).abs() / b;
-                worst = worst.max(error);
-                if j < 5 || (j + 1) % 10 == 0 {
-                    println!(
-                        "variance {:>3}: exact {b:.6e} sketched {a:.6e} relative error {error:.2e}",
-                        j + 1
-                    );
-                }
-            }
-            println!("worst relative variance error over k <= {k}: {worst:.3e}");
-            let ratio = |p: &Pga<Rn>| p.explained_variance_ratios().iter().sum::<f64>();
-            println!(
-                "explained variance, k = {k}: exact {:.6} sketched {:.6}",
-                ratio(&exact),
-                ratio(&found)
-            );
-            // Coefficients' relative error, per direction, over all samples.
-            let mut coefficient_error: f64 = 0.0;
-            for c in 0..k.min(10) {
-                // The directions' signs are fixed alike unless their
-                // largest coordinates differ: aligned first.
-                let dot: f64 = coefficients
-                    .iter()
-                    .zip(&exact_coefficients)
-                    .map(|(a, b)| a[c] * b[c])
-                    .sum();
-                let sign = if dot < 0.0 { -1.0 } else { 1.0 };
-                let (mut diff, mut norm) = (0.0, 0.0);
-                for (a, b) in coefficients.iter().zip(&exact_coefficients) {
-                    diff += (sign * a[c] - b[c]).powi(2);
-                    norm += b[c].powi(2);
-                }
-                coefficient_error = coefficient_error.max((diff / norm).sqrt());
-            }
-            println!("worst relative coefficient error, directions 1..10: {coefficient_error:.3e}");
+            report(&exact, &exact_coefficients, &found, &coefficients, k);
         }
     }
     Ok(())
+}
+
+/// The sketched fit's variances, explained variance and coefficients
+/// against the exact fit's.
+fn report(
+    exact: &Pga<Rn>,
+    exact_coefficients: &[Vec<f64>],
+    found: &Pga<Rn>,
+    coefficients: &[Vec<f64>],
+    k: usize,
+) {
+    let mut worst: f64 = 0.0;
+    for (j, (a, b)) in found
+        .eigenvalues()
+        .iter()
+        .zip(exact.eigenvalues())
+        .enumerate()
+    {
+        let error = (a - b).abs() / b;
+        worst = worst.max(error);
+        if j < 5 || (j + 1) % 10 == 0 {
+            println!(
+                "variance {:>3}: exact {b:.6e} sketched {a:.6e} relative error {error:.2e}",
+                j + 1
+            );
+        }
+    }
+    println!("worst relative variance error over k <= {k}: {worst:.3e}");
+    let ratio = |p: &Pga<Rn>| p.explained_variance_ratios().iter().sum::<f64>();
+    println!(
+        "explained variance, k = {k}: exact {:.6} sketched {:.6}",
+        ratio(exact),
+        ratio(found)
+    );
+    // Coefficients' relative error, per direction, over all samples.
+    let mut coefficient_error: f64 = 0.0;
+    for c in 0..k.min(10) {
+        // The directions' signs are fixed alike unless their
+        // largest coordinates differ: aligned first.
+        let dot: f64 = coefficients
+            .iter()
+            .zip(exact_coefficients)
+            .map(|(a, b)| a[c] * b[c])
+            .sum();
+        let sign = if dot < 0.0 { -1.0 } else { 1.0 };
+        let (mut diff, mut norm) = (0.0, 0.0);
+        for (a, b) in coefficients.iter().zip(exact_coefficients) {
+            diff += (sign * a[c] - b[c]).powi(2);
+            norm += b[c].powi(2);
+        }
+        coefficient_error = coefficient_error.max((diff / norm).sqrt());
+    }
+    println!("worst relative coefficient error, directions 1..10: {coefficient_error:.3e}");
 }
