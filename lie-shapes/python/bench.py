@@ -82,7 +82,7 @@ def se3_against_rust(rounds, n=1_000_000):
     for label, threshold in [("one thread", 2**62), ("default threshold", ls.DEFAULT_PARALLEL_THRESHOLD)]:
         ls.set_parallel_threshold(threshold)
         times = {"exp": [], "log": [], "compose": []}
-        rust = [float("inf")] * 3
+        rust = [float("inf")] * 6
         for _ in range(rounds):
             # Alternated: the Rust loops, then each binding.
             rust = [min(r, t) for r, t in zip(rust, ls._native._rust_se3_loop_seconds(x, y, 1))]
@@ -90,10 +90,11 @@ def se3_against_rust(rounds, n=1_000_000):
                 start = time.perf_counter()
                 f()
                 times[name].append(time.perf_counter() - start)
-        for (name, values), r in zip(times.items(), rust):
-            ours = min(values)
-            print(f"SE(3) {name}, {n:,}, {label}: lie_shapes {ours * 1e9 / n:.1f} ns/element, Rust loop "
-                  f"{r * 1e9 / n:.1f} ns/element, ratio {ours / r:.2f} (target <= 1.5)")
+        for k, (name, values) in enumerate(times.items()):
+            ours, in_place, collected = min(values), rust[k], rust[k + 3]
+            print(f"SE(3) {name}, {n:,}, {label}: lie_shapes {ours * 1e9 / n:.1f} ns/element; Rust loop "
+                  f"into a reused buffer {in_place * 1e9 / n:.1f} ns (ratio {ours / in_place:.2f}), collecting "
+                  f"{collected * 1e9 / n:.1f} ns (ratio {ours / collected:.2f}) (target <= 1.5)")
     ls.set_parallel_threshold(ls.DEFAULT_PARALLEL_THRESHOLD)
     x1, y1 = x[0].copy(), y[0].copy()
     g, h = ls.SE3.exp(x1), ls.SE3.exp(y1)

@@ -13,14 +13,15 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 python="${PYTHON:-python3}"
-# LIE_SHAPES_VENV_DIR: where the fresh environment is made (emptied first;
-# default a temporary folder, removed at the end). CI gives a fixed folder:
+# LIE_SHAPES_VENV_DIR: where the fresh environment is made (its venv/ and
+# wheels/ removed first; default a temporary folder, removed at the end). CI gives a fixed folder:
 # the interpreter's path is part of pyo3's build configuration, so a new path
 # every run rebuilds the extension.
 if [ -n "${LIE_SHAPES_VENV_DIR:-}" ]; then
-    work="$LIE_SHAPES_VENV_DIR"
-    rm -rf "$work"
-    mkdir -p "$work"
+    mkdir -p "$LIE_SHAPES_VENV_DIR"
+    work=$(cd "$LIE_SHAPES_VENV_DIR" && pwd)
+    # Only what this script makes there is removed, never the folder itself.
+    rm -rf "$work/venv" "$work/wheels"
 else
     work=$(mktemp -d)
     trap 'rm -rf "$work"' EXIT
@@ -31,6 +32,8 @@ fi
 # wheel gets a target folder of its own beside it.
 workspace_target="${CARGO_TARGET_DIR:-}"
 if [ -n "$workspace_target" ]; then
+    mkdir -p "$workspace_target"
+    workspace_target=$(cd "$workspace_target" && pwd)
     export CARGO_TARGET_DIR="$workspace_target/python-wheel"
 fi
 

@@ -28,7 +28,7 @@ fn fit(
 }
 
 /// This family has numerical rank 6 (the held fit refuses a seventh
-/// direction), below the sketch's width `l = 4 + 10`: the sketch's range
+/// direction), below the sketch's width `l = min(4 + p, n)`: the sketch's range
 /// holds every sample, so the sketched fit is the exact one up to rounding.
 /// Bound, per eigenvalue (Weyl: `|d lambda| <= |dC|_2`): each route's
 /// covariance, or `B B^T` with `Q` orthonormalized, rounds its dot products
@@ -44,7 +44,8 @@ fn fit(
 #[test]
 fn a_sketch_wider_than_the_rank_is_the_exact_fit() {
     let meshes = octahedron_family(20);
-    let (n, l) = (meshes.len() as f64, 14.0);
+    let n = meshes.len() as f64;
+    let l = (4 + SketchOptions::default().oversampling).min(meshes.len()) as f64;
     let sketched = FitRoute::Sketched(SketchOptions::default());
     for encoding in [Encoding::SumnerPopovic, Encoding::Lie] {
         let (held, held_c, _) = fit(encoding, &meshes, FitRoute::Held);
@@ -116,4 +117,42 @@ fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
             ShapeModel::fit_and_project_meshes(encoder, &meshes, &all, |_| {}).unwrap_err();
         assert!(refused.to_string().contains("needs a count"), "{refused}");
     }
+}
+
+/// `each_batch` sees every mesh once on every route: the held fit's dual
+/// (dimension above the mesh count) and primal (below it, which reads the
+/// meshes twice) routes and the sketched one (q + 2 passes after the mean).
+#[test]
+fn each_batch_sees_every_mesh_once_on_every_route() {
+    let sketched = FitRoute::Sketched(SketchOptions::default());
+    // 8 triangles: dimension 48 (Lie) and 72 (Sumner-Popovic).
+    for count in [20, 80] {
+        let meshes = octahedron_family(count);
+        for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+            for route in [FitRoute::Held, sketched] {
+                let (_, coefficients, seen) = fit(encoding, &meshes, route);
+                assert_eq!(
+                    (seen, coefficients.len()),
+                    (count, count),
+                    "{encoding:?} {route:?}"
+                );
+            }
+        }
+    }
+}
+
+/// A sketched model's directions are orthonormal to rounding (a Householder
+/// basis), so its file reads back as any other.
+#[test]
+fn a_sketched_model_saves_and_loads_bit_for_bit() {
+    let meshes = octahedron_family(20);
+    let (model, _, _) = fit(
+        Encoding::Lie,
+        &meshes,
+        FitRoute::Sketched(SketchOptions::default()),
+    );
+    let bytes = model.to_bytes();
+    let back = ShapeModel::from_bytes(&bytes).unwrap();
+    assert_eq!(back.to_bytes(), bytes);
+    assert_eq!(back.eigenvalues(), model.eigenvalues());
 }

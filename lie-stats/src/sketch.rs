@@ -29,11 +29,13 @@ use lie_groups::{Factored, LieGroupExt};
 /// ```
 /// use lie_stats::SketchOptions;
 /// let options = SketchOptions { power_iterations: 3, ..SketchOptions::default() };
-/// assert_eq!((options.oversampling, options.power_iterations), (10, 3));
+/// assert_eq!((options.oversampling, options.power_iterations), (30, 3));
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SketchOptions {
-    /// Columns of the sketch beyond the directions requested (default 10).
+    /// Columns of the sketch beyond the directions requested (default 30:
+    /// with 10, the last fifth of 50 requested variances of a `1 / j^2`
+    /// spectrum came out up to 6.6 % low; with 30, within 0.6 %).
     pub oversampling: usize,
     /// Power iterations `q` (default 2): each one more pass over the
     /// samples, and the range error's exponent `1 / (2q + 1)`.
@@ -45,7 +47,7 @@ pub struct SketchOptions {
 impl Default for SketchOptions {
     fn default() -> Self {
         SketchOptions {
-            oversampling: 10,
+            oversampling: 30,
             power_iterations: 2,
             seed: 0x5EED_0F5C_E7C4,
         }
@@ -268,6 +270,11 @@ fn decompose<G: std::fmt::Debug>(
         .map_err(|_| StatsError::Eigendecomposition)?;
     let (s, u) = (eigen.S().column_vector(), eigen.U());
     // faer sorts increasing: reverse into decreasing order.
+    // Rounding can leave a zero eigenvalue slightly negative; a NaN (which
+    // finite samples cannot give) is refused rather than clamped away.
+    if (0..l).any(|k| !s[k].is_finite()) {
+        return Err(StatsError::Eigendecomposition);
+    }
     let values = (0..l).rev().map(|k| s[k].max(0.0)).collect();
     let u = Mat::from_fn(l, l, |i, k| u[(i, l - 1 - k)]);
     let mut directions = Mat::<f64>::zeros(d, l);
@@ -326,7 +333,15 @@ fn decompose<G: std::fmt::Debug>(
 /// ```
 #[derive(Clone, Debug)]
 pub struct SketchSums {
+    /// The fit's sample count, dimension, width and seed: sums of another
+    /// fit are refused, never added.
+    fit: (usize, usize, usize, u64),
     pass: usize,
+    /// The ranges of samples summed, `(first, len)`: each sample must be
+    /// summed once per pass.
+    covered: Vec<(usize, usize)>,
+    /// Why a merge was refused (reported by `end_pass` or `finish`).
+    refused: Option<String>,
     product: Mat<f64>,
     rows: Vec<(usize, Mat<f64>)>,
     squares: f64,
@@ -344,21 +359,31 @@ impl SketchSums {
     }
 
     /// Adds the sums of another, disjoint range of samples of the same pass.
+    /// Sums of another pass or another fit are not added: the refusal is
+    /// kept and reported as an error by [`RangeFinder::end_pass`] or
+    /// [`RangeFinder::finish`] (as are ranges summed twice or missed), so a
+    /// stale partial result is an error there, never a wrong fit.
     ///
     /// # Panics
-    /// When `other` belongs to another pass, or the two are of different
-    /// sizes (sums of two different fits).
+    /// Never.
     ///
     /// # Example
     ///
     /// See [`SketchSums`].
     pub fn merge(&mut self, other: SketchSums) {
-        assert_eq!(self.pass, other.pass, "sums of different passes");
-        assert_eq!(
-            self.product.shape(),
-            other.product.shape(),
-            "sums of different fits"
-        );
+        if self.refused.is_none() {
+            self.refused = other.refused;
+        }
+        if (self.fit, self.pass) != (other.fit, other.pass) {
+            self.refused.get_or_insert_with(|| {
+                format!(
+                    "sums of pass {} of a fit of {:?} (samples, dimension, width, seed) merged into sums of pass {} of {:?}",
+                    other.pass, other.fit, self.pass, self.fit
+                )
+            });
+            return;
+        }
+        self.covered.extend(other.covered);
         for j in 0..self.product.ncols() {
             let sum = self.product.col_as_slice_mut(j);
             for (s, o) in sum.iter_mut().zip(other.product.col_as_slice(j)) {
@@ -516,7 +541,10 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
             false => (self.scale.len(), self.width),
         };
         SketchSums {
+            fit: self.fingerprint(),
             pass: self.pass,
+            covered: Vec::new(),
+            refused: None,
             product: Mat::zeros(d, l),
             rows: Vec::new(),
             squares: 0.0,
@@ -542,7 +570,10 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         first: usize,
         samples: &[G],
     ) -> Result<(), StatsError<G>> {
-        if first.saturating_add(samples.len()) > self.count || sums.pass != self.pass {
+        if first.saturating_add(samples.len()) > self.count
+            || sums.pass != self.pass
+            || sums.fit != self.fingerprint()
+        {
             return Err(StatsError::InvalidInput(format!(
                 "samples {first}..{} of {} (pass {} of sums of pass {})",
                 first + samples.len(),
@@ -583,7 +614,14 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
             sketcher.accumulate(sum, chunk, basis, &mut self.buffer)?;
         }
         sums.samples += samples.len();
+        sums.covered.push((first, samples.len()));
         Ok(())
+    }
+
+    /// What identifies this fit's sums: its sample count, dimension, width
+    /// and seed.
+    fn fingerprint(&self) -> (usize, usize, usize, u64) {
+        (self.count, self.scale.len(), self.width, self.seed)
     }
 
     /// Ends a range-finding pass with its merged sums: `Q = orth(Y)`.
@@ -615,11 +653,31 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
                 self.passes
             ));
         }
-        if sums.pass != self.pass || sums.samples != self.count {
+        if let Some(refused) = &sums.refused {
+            return invalid(refused.clone());
+        }
+        if sums.fit != self.fingerprint() || sums.pass != self.pass || sums.samples != self.count {
             return invalid(format!(
-                "sums of pass {} over {} samples, for pass {} over {}",
-                sums.pass, sums.samples, self.pass, self.count
+                "sums of pass {} over {} samples of a fit of {:?}, for pass {} over {} of {:?} (samples, dimension, width, seed)",
+                sums.pass,
+                sums.samples,
+                sums.fit,
+                self.pass,
+                self.count,
+                self.fingerprint()
             ));
+        }
+        let mut covered = sums.covered.clone();
+        covered.sort_unstable();
+        let mut next = 0;
+        for (first, len) in covered {
+            if first != next {
+                return invalid(format!(
+                    "the sums of pass {} miss or repeat samples from index {next}",
+                    self.pass + 1
+                ));
+            }
+            next += len;
         }
         if !sums.squares.is_finite() {
             return invalid("the samples' squared tangents overflow".to_string());

@@ -595,3 +595,63 @@ fn a_range_finder_refuses_incomplete_or_foreign_sums() {
     assert!(finder.add(&mut wrong, 0, &samples[..1]).is_err());
     assert!(!finder.is_final_pass());
 }
+
+/// Partial sums that do not make up one pass of this fit are refused when
+/// the pass ends (never a wrong fit, never a panic): a partition summed
+/// twice with another missed, a stale partition of the previous pass, and
+/// sums of another fit (another width).
+#[test]
+fn stale_overlapping_and_foreign_sums_are_refused() {
+    let variances: Vec<f64> = (0..20).map(|j| 0.8f64.powi(j)).collect();
+    let samples = population(100, 40, &variances, 5);
+    let options = PgaOptions {
+        components: ComponentCount::Count(3),
+        mean: Some(Rn::new(DVector::zeros(40))),
+        ..PgaOptions::default()
+    };
+    let sketch = SketchOptions::default();
+    let sums_of = |finder: &mut RangeFinder<Rn>, range: Range<usize>| {
+        let mut part = finder.sums();
+        finder.add(&mut part, range.start, &samples[range]).unwrap();
+        part
+    };
+    // 0..50 twice, 50..100 missed: the right count, the wrong samples.
+    let mut finder = RangeFinder::new(100, &options, &sketch).unwrap();
+    let mut merged = sums_of(&mut finder, 0..50);
+    merged.merge(sums_of(&mut finder, 0..50));
+    let refused = finder.end_pass(merged).unwrap_err();
+    assert!(
+        refused
+            .to_string()
+            .contains("miss or repeat samples from index 50"),
+        "{refused}"
+    );
+    // A partition of the first pass merged into the second's sums.
+    let mut finder = RangeFinder::new(100, &options, &sketch).unwrap();
+    let stale = sums_of(&mut finder, 50..100);
+    let mut merged = sums_of(&mut finder, 0..50);
+    merged.merge(sums_of(&mut finder, 50..100));
+    finder.end_pass(merged).unwrap();
+    let mut merged = sums_of(&mut finder, 0..50);
+    merged.merge(stale);
+    let refused = finder.end_pass(merged).unwrap_err();
+    assert!(refused.to_string().contains("sums of pass 0"), "{refused}");
+    // Sums of a fit of another width, merged or added to.
+    let wide = SketchOptions {
+        oversampling: 12,
+        ..sketch
+    };
+    let mut other = RangeFinder::new(100, &options, &wide).unwrap();
+    let mut finder = RangeFinder::new(100, &options, &sketch).unwrap();
+    let mut merged = sums_of(&mut finder, 0..50);
+    merged.merge(sums_of(&mut other, 50..100));
+    assert!(
+        finder
+            .end_pass(merged)
+            .unwrap_err()
+            .to_string()
+            .contains("merged into")
+    );
+    let mut foreign = other.sums();
+    assert!(finder.add(&mut foreign, 0, &samples[..10]).is_err());
+}

@@ -3,8 +3,8 @@
 
 use lie_groups::Real;
 use numpy::{
-    Element, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
-    PyUntypedArray, PyUntypedArrayMethods,
+    Element, PyArray1, PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArray1,
+    PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -274,6 +274,41 @@ pub(crate) fn array<'py, T: Float>(
     inner: &[usize],
 ) -> PyResult<Bound<'py, PyAny>> {
     shaped(PyArray1::from_vec(py, data), batch, inner)
+}
+
+/// Outputs of at most this many numbers are Rust vectors (handed to numpy
+/// without a copy when returned): below it, numpy's allocation and
+/// rust-numpy's borrow check cost more than the numbers (together they
+/// doubled a single-element compose).
+pub(crate) const SMALL: usize = 1024;
+
+/// Numbers for reading: a slice of a Rust vector, or a numpy array borrowed
+/// through rust-numpy's borrow check.
+pub(crate) enum Numbers<'a, 'py, T: Element> {
+    /// A Rust vector's numbers.
+    Slice(&'a [T]),
+    /// A numpy array, borrowed for reading.
+    Borrowed(PyReadonlyArray1<'py, T>),
+}
+
+impl<'a, 'py, T: Float> Numbers<'a, 'py, T> {
+    /// The numbers of `array`, borrowed (`what` names it in errors).
+    pub(crate) fn of(array: &Bound<'py, PyArray1<T>>, what: &str) -> PyResult<Self> {
+        let borrowed = array.try_readonly().map_err(|e| {
+            PyValueError::new_err(format!(
+                "{what}: the numbers are being written elsewhere ({e})"
+            ))
+        })?;
+        Ok(Numbers::Borrowed(borrowed))
+    }
+
+    /// The numbers, in order.
+    pub(crate) fn as_slice(&self) -> PyResult<&[T]> {
+        match self {
+            Numbers::Slice(numbers) => Ok(numbers),
+            Numbers::Borrowed(array) => Ok(array.as_slice()?),
+        }
+    }
 }
 
 /// The flat array `data` shaped `(n, *inner)`, or `inner` for a single

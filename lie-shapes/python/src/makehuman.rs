@@ -121,7 +121,7 @@ impl PyRig {
         })?;
         let rotations = rotations
             .iter()
-            .map(|r| Ok(<SO3<f64> as Wrap>::wrap(py, Batch::from_elements(py, r, false))?.unbind()))
+            .map(|r| Ok(<SO3<f64> as Wrap>::wrap(py, Batch::from_elements(r, false))?.unbind()))
             .collect::<PyResult<Vec<_>>>()?;
         Ok((meshes.into_iter().map(PyMesh::new).collect(), rotations))
     }

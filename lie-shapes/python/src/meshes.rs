@@ -134,7 +134,7 @@ pub(crate) fn gt_batch<'py>(
     py: Python<'py>,
     deformation: &Power<GT>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    <GT<f64> as Wrap>::wrap(py, Batch::from_elements(py, deformation.factors(), false))
+    <GT<f64> as Wrap>::wrap(py, Batch::from_elements(deformation.factors(), false))
 }
 
 /// Rotation matrices `(F, 3, 3)` as nalgebra matrices.

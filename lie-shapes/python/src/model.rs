@@ -395,7 +395,7 @@ impl PyPartLabels {
         let rotations = py
             .detach(|| TrianglePose::new(&parts, &pose, blend))
             .map_err(errors::factoring)?;
-        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(py, rotations.rotations(), false))
+        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(rotations.rotations(), false))
     }
 
     /// Each part's rotation taking the template's vertices of the part onto
@@ -416,7 +416,7 @@ impl PyPartLabels {
         let pose = py
             .detach(|| estimate_pose(&template, &posed, &parts))
             .map_err(errors::factoring)?;
-        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(py, pose.rotations(), false))
+        <SO3<f64> as Wrap>::wrap(py, Batch::from_elements(pose.rotations(), false))
     }
 }
 

@@ -1,6 +1,7 @@
 //! Batches filled element by element, on rayon's pool above a size threshold.
 
-use numpy::{Element, PyArray1, PyArrayMethods};
+use crate::arrays::Float;
+use numpy::{Element, PyArray1, PyArrayMethods, PyReadwriteArray1};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -44,10 +45,50 @@ where
     Ok(buffers)
 }
 
-/// `K` numpy arrays (flat) of `len` elements of `widths[k]` numbers each,
-/// filled as [`fill_into`] fills them, with the GIL released. numpy
-/// allocates them, so large outputs get its huge-page hint (a fresh `Vec`
-/// of 72 MB costs 18,000 page faults, numpy's 36).
+/// A filled output: a Rust vector when small ([`crate::arrays::SMALL`]),
+/// else an array numpy allocated.
+pub(crate) enum Output<'py, T: Element> {
+    /// A small output.
+    Small(Vec<T>),
+    /// A large output, allocated by numpy.
+    Large(Bound<'py, PyArray1<T>>),
+}
+
+impl<'py, T: Float> Output<'py, T> {
+    /// The output as a numpy array (a small one handed over without a copy).
+    pub(crate) fn into_array(self, py: Python<'py>) -> Bound<'py, PyArray1<T>> {
+        match self {
+            Output::Small(numbers) => PyArray1::from_vec(py, numbers),
+            Output::Large(array) => array,
+        }
+    }
+
+    /// The output shaped `(n, *inner)`, or `inner` for a single item.
+    ///
+    /// # Errors
+    /// numpy's, if the shape does not hold the numbers (never here).
+    pub(crate) fn shaped(
+        self,
+        py: Python<'py>,
+        batch: Option<usize>,
+        inner: &[usize],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        crate::arrays::shaped(self.into_array(py), batch, inner)
+    }
+
+    /// The first number (0 for an empty output).
+    pub(crate) fn first(&self) -> T {
+        match self {
+            Output::Small(numbers) => numbers.first().copied().unwrap_or_default(),
+            Output::Large(array) => array.get_owned(0).unwrap_or_default(),
+        }
+    }
+}
+
+/// `K` outputs of `len` elements of `widths[k]` numbers each, filled as
+/// [`fill_into`] fills them, with the GIL released. Large ones are arrays
+/// numpy allocates, so that they get its huge-page hint (a fresh `Vec` of
+/// 72 MB costs 18,000 page faults, numpy's 36).
 ///
 /// # Errors
 /// The first element whose `fill` fails, in index order, with its error.
@@ -56,24 +97,36 @@ pub(crate) fn fill_arrays<'py, T, E, F, const K: usize>(
     len: usize,
     widths: [usize; K],
     fill: F,
-) -> Result<[Bound<'py, PyArray1<T>>; K], (usize, E)>
+) -> Result<[Output<'py, T>; K], (usize, E)>
 where
-    T: Element + Copy + Send + Sync,
+    T: Float + Send + Sync,
     E: Send,
     F: Fn(usize, [&mut [T]; K]) -> Result<(), E> + Sync,
 {
-    let arrays: [Bound<'py, PyArray1<T>>; K] =
-        std::array::from_fn(|k| PyArray1::zeros(py, len * widths[k], false));
+    let fill = &fill;
+    if widths.iter().sum::<usize>() * len <= crate::arrays::SMALL {
+        let buffers = py.detach(move || self::fill(len, widths, fill))?;
+        return Ok(buffers.map(Output::Small));
+    }
+    // Unused outputs (no Jacobians asked for) are empty vectors, not arrays.
+    let outputs: [Output<'py, T>; K] = std::array::from_fn(|k| match widths[k] {
+        0 => Output::Small(Vec::new()),
+        w => Output::Large(PyArray1::zeros(py, len * w, false)),
+    });
     {
         // Fresh arrays: never borrowed elsewhere, always contiguous.
-        let mut guards = arrays.each_ref().map(|a| a.readwrite());
-        let slices = guards
-            .each_mut()
-            .map(|g| g.as_slice_mut().unwrap_or_default());
-        let fill = &fill;
+        let mut guards: [Option<PyReadwriteArray1<'py, T>>; K] =
+            outputs.each_ref().map(|output| match output {
+                Output::Large(array) => Some(array.readwrite()),
+                Output::Small(_) => None,
+            });
+        let slices = guards.each_mut().map(|guard| match guard {
+            Some(guard) => guard.as_slice_mut().unwrap_or_default(),
+            None => &mut [],
+        });
         py.detach(move || fill_into(len, widths, slices, fill))?;
     }
-    Ok(arrays)
+    Ok(outputs)
 }
 
 /// Fills `buffers` (`len` elements of `widths[k]` numbers each) by

@@ -44,7 +44,7 @@ macro_rules! with_batch {
 /// that carries the last estimate).
 fn stats_error<G: Wrap>(py: Python<'_>, error: StatsError<G>) -> PyErr {
     stats_error_with(py, error, |g| {
-        Batch::<G>::from_elements(py, std::slice::from_ref(&g), true)
+        Batch::<G>::from_elements(std::slice::from_ref(&g), true)
     })
 }
 
@@ -177,7 +177,7 @@ fn mean_of<'py, G: Wrap>(
         let result = py
             .detach(|| karcher_mean(&elements, weights.as_deref(), &options_one))
             .map_err(|e| stats_error(py, e))?;
-        let mean = G::wrap(py, Batch::from_elements(py, &[result.mean], true))?;
+        let mean = G::wrap(py, Batch::from_elements(&[result.mean], true))?;
         return report(py, mean, &result);
     };
     let elements = samples.elements_vec(py)?;
@@ -211,10 +211,10 @@ fn mean_of<'py, G: Wrap>(
         .detach(|| karcher_mean_of_power(&power, weights.as_deref(), &options, &ScalarKernels))
         .map_err(|e| {
             stats_error_with(py, e, |g: Power<G>| {
-                Batch::<G>::from_elements(py, g.factors(), false)
+                Batch::<G>::from_elements(g.factors(), false)
             })
         })?;
-    let mean = G::wrap(py, Batch::from_elements(py, result.mean.factors(), false))?;
+    let mean = G::wrap(py, Batch::from_elements(result.mean.factors(), false))?;
     report(py, mean, &result)
 }
 
@@ -307,7 +307,7 @@ impl<G: Wrap> AnyPga for Fitted<G> {
     fn mean<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         G::wrap(
             py,
-            Batch::from_elements(py, std::slice::from_ref(self.0.mean()), true),
+            Batch::from_elements(std::slice::from_ref(self.0.mean()), true),
         )
     }
     fn components<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -364,7 +364,7 @@ impl<G: Wrap> AnyPga for Fitted<G> {
         let elements = py
             .detach(|| self.0.batch().synthesize(&lists))
             .map_err(|e| stats_error(py, e))?;
-        G::wrap(py, Batch::from_elements(py, &elements, batch.is_none()))
+        G::wrap(py, Batch::from_elements(&elements, batch.is_none()))
     }
     fn group(&self) -> &'static str {
         G::NAME

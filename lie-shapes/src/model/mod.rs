@@ -364,6 +364,10 @@ impl ShapeModel {
         options: &ModelOptions,
     ) -> Result<Self, ModelError> {
         let encoder = MeshEncoder::new(template, options.encoding)?;
+        if options.route != FitRoute::Held {
+            // Refused before every mesh is encoded.
+            check_encodings(&encoder, &encoder.encode_all(&meshes[..0])?, options)?;
+        }
         let samples = encoder.encode_all(meshes)?;
         Self::fit_encoded(encoder, &samples, options)
     }

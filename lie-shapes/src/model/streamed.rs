@@ -97,6 +97,7 @@ impl ShapeModel {
             });
         }
         let route = options.route;
+        check_sketched_components(options, lie)?;
         let (statistics, coefficients) = if lie {
             let mean = match route {
                 FitRoute::Held => lie_mean(&encoder, source, options)?,
@@ -194,6 +195,25 @@ where
         FitRoute::Held => Pga::fit_and_project_batches(source.len(), options, produce),
         FitRoute::Sketched(sketch) => {
             Pga::fit_and_project_sketched(source.len(), options, &sketch, produce)
+        }
+    }
+}
+
+/// That a sketched fit asks for a count of components (checked before the
+/// mean's passes, which would otherwise all run first).
+fn check_sketched_components(options: &ModelOptions, lie: bool) -> Result<(), ModelError> {
+    match (options.route, options.components) {
+        (FitRoute::Held, _) | (FitRoute::Sketched(_), lie_stats::ComponentCount::Count(1..)) => {
+            Ok(())
+        }
+        (FitRoute::Sketched(_), other) => {
+            let refusal =
+                format!("a sketched fit needs a count of at least one component, not {other:?}");
+            Err(if lie {
+                StatsError::<Power<GT>>::InvalidOption(refusal).into()
+            } else {
+                StatsError::<Rn>::InvalidOption(refusal).into()
+            })
         }
     }
 }

@@ -3,11 +3,12 @@
 //! here.
 
 use super::kinds::{Group, PointIo};
-use crate::arrays::{Float, Floats, Rows, broadcast, shaped};
+use crate::arrays::{Float, Floats, Numbers, Rows, broadcast, shaped};
 use crate::parallel;
+use crate::parallel::Output;
 use lie_groups::prelude::*;
 use lie_groups::{DenseMatrix, Metric, Real, SquareMatrix, TangentVector};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use numpy::{Element, PyArray1};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyInt;
@@ -19,7 +20,7 @@ use std::sync::Arc;
 /// allocates it, with its huge-page hint for large batches, so that filling
 /// it does not fault on every 4 KiB page).
 pub(crate) struct Batch<G: Group> {
-    parameters: Arc<Py<PyArray1<G::Scalar>>>,
+    parameters: Arc<Storage<G::Scalar>>,
     /// `None` for a single element, `Some(n)` for a batch of `n`.
     batch: Option<usize>,
 }
@@ -31,6 +32,13 @@ impl<G: Group> Clone for Batch<G> {
             batch: self.batch,
         }
     }
+}
+
+/// A batch's numbers: a Rust vector (small batches, and those gathered from
+/// others), or an array numpy allocated (large computed batches).
+enum Storage<T: Element> {
+    Vec(Vec<T>),
+    Numpy(Py<PyArray1<T>>),
 }
 
 /// Converting batches to and from their Python class (implemented by the
@@ -120,42 +128,44 @@ impl<G: Wrap> Batch<G> {
     const P: usize = G::PARAMETERS;
 
     /// A batch of these numbers (`P` per element), unchecked.
-    fn new(parameters: Bound<'_, PyArray1<T<G>>>, batch: Option<usize>) -> Self {
+    fn new(parameters: Output<'_, T<G>>, batch: Option<usize>) -> Self {
+        let storage = match parameters {
+            Output::Small(numbers) => Storage::Vec(numbers),
+            Output::Large(array) => Storage::Numpy(array.unbind()),
+        };
         Batch {
-            parameters: Arc::new(parameters.unbind()),
+            parameters: Arc::new(storage),
             batch,
         }
     }
 
     /// A batch of these numbers (`P` per element), unchecked.
-    fn from_vec(py: Python<'_>, parameters: Vec<T<G>>, batch: Option<usize>) -> Self {
-        Self::new(PyArray1::from_vec(py, parameters), batch)
+    fn from_vec(parameters: Vec<T<G>>, batch: Option<usize>) -> Self {
+        Batch {
+            parameters: Arc::new(Storage::Vec(parameters)),
+            batch,
+        }
     }
 
     fn wrap_new<'py>(
         py: Python<'py>,
-        parameters: Bound<'py, PyArray1<T<G>>>,
+        parameters: Output<'py, T<G>>,
         batch: Option<usize>,
     ) -> PyResult<Bound<'py, PyAny>> {
         G::wrap(py, Self::new(parameters, batch))
     }
 
-    /// The stored numbers, borrowed for reading.
-    fn numbers<'py>(&self, py: Python<'py>) -> PyResult<PyReadonlyArray1<'py, T<G>>> {
-        self.parameters.bind(py).try_readonly().map_err(|e| {
-            PyValueError::new_err(format!(
-                "{}: the elements' numbers are being written elsewhere ({e})",
-                G::NAME
-            ))
-        })
+    /// The stored numbers, for reading.
+    fn numbers<'a, 'py>(&'a self, py: Python<'py>) -> PyResult<Numbers<'a, 'py, T<G>>> {
+        match &*self.parameters {
+            Storage::Vec(numbers) => Ok(Numbers::Slice(numbers)),
+            Storage::Numpy(array) => Numbers::of(array.bind(py), G::NAME),
+        }
     }
 
     /// The elements whose numbers `numbers` holds (this batch's).
-    fn elements<'a>(&self, numbers: &'a PyReadonlyArray1<'_, T<G>>) -> PyResult<Elements<'a, G>> {
-        let slice = numbers
-            .as_slice()
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", G::NAME)))?;
-        Ok(Elements::new(slice, self.batch))
+    fn elements<'a>(&self, numbers: &'a Numbers<'_, '_, T<G>>) -> PyResult<Elements<'a, G>> {
+        Ok(Elements::new(numbers.as_slice()?, self.batch))
     }
 
     /// `None` for a single element, else the number of elements.
@@ -182,13 +192,13 @@ impl<G: Wrap> Batch<G> {
     }
 
     /// A batch of these elements (`single`: one element, not a batch of one).
-    pub(crate) fn from_elements(py: Python<'_>, elements: &[G], single: bool) -> Self {
+    pub(crate) fn from_elements(elements: &[G], single: bool) -> Self {
         let mut parameters = vec![T::<G>::default(); elements.len() * Self::P];
         for (g, out) in elements.iter().zip(parameters.chunks_exact_mut(Self::P)) {
             g.write_parameters(out);
         }
         let batch = if single { None } else { Some(elements.len()) };
-        Self::from_vec(py, parameters, batch)
+        Self::from_vec(parameters, batch)
     }
 
     fn operation(name: &str) -> String {
@@ -228,7 +238,7 @@ impl<G: Wrap> Batch<G> {
         .map_err(|f| failed(&Self::operation("exp"), "tangent", n, f))?;
         let g = Self::wrap_new(py, parameters, n)?;
         if jacobian {
-            Ok((g, shaped(jacobians, n, &[d, d])?)
+            Ok((g, jacobians.shaped(py, n, &[d, d])?)
                 .into_pyobject(py)?
                 .into_any())
         } else {
@@ -292,7 +302,7 @@ impl<G: Wrap> Batch<G> {
             parameters.extend_from_slice(b.numbers(py)?.as_slice()?);
         }
         let n = parameters.len() / Self::P;
-        G::wrap(py, Self::from_vec(py, parameters, Some(n)))
+        G::wrap(py, Self::from_vec(parameters, Some(n)))
     }
 
     /// A copy in scalar type `H` (the same group): the same numbers for the
@@ -321,7 +331,7 @@ impl<G: Wrap> Batch<G> {
             })?;
             element.write_parameters(row);
         }
-        H::wrap(py, Batch::<H>::from_vec(py, converted, self.batch))
+        H::wrap(py, Batch::<H>::from_vec(converted, self.batch))
     }
 
     /// The numbers of the first element.
@@ -340,14 +350,18 @@ impl<G: Wrap> Batch<G> {
     /// The matrices, `(N, n, n)` or `(n, n)`.
     pub(crate) fn matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let numbers = self.numbers(py)?;
-        let elements = self.elements(&numbers)?;
         let n = Self::N;
+        if G::PARAMETERS_ARE_MATRIX {
+            let copy = PyArray1::from_slice(py, numbers.as_slice()?);
+            return shaped(copy, self.batch, &[n, n]);
+        }
+        let elements = self.elements(&numbers)?;
         let [out] = parallel::fill_arrays(py, self.len(), [n * n], |i, [out]| {
             write_square(&elements.get(i).matrix(), out);
             Ok::<(), String>(())
         })
         .map_err(|f| failed(&Self::operation("matrix"), "element", self.batch, f))?;
-        shaped(out, self.batch, &[n, n])
+        out.shaped(py, self.batch, &[n, n])
     }
 
     /// Element `index` (an integer) or a batch of the selected elements
@@ -376,7 +390,7 @@ impl<G: Wrap> Batch<G> {
             }
             let k = position as usize;
             let one = self.numbers(py)?.as_slice()?[k * p..(k + 1) * p].to_vec();
-            return G::wrap(py, Self::from_vec(py, one, None));
+            return G::wrap(py, Self::from_vec(one, None));
         }
         let numpy = py.import("numpy")?;
         let positions = numpy.getattr("arange")?.call1((len,))?.get_item(index)?;
@@ -393,7 +407,7 @@ impl<G: Wrap> Batch<G> {
             let k = k as usize;
             parameters.extend_from_slice(&numbers[k * p..(k + 1) * p]);
         }
-        G::wrap(py, Self::from_vec(py, parameters, Some(positions.len())))
+        G::wrap(py, Self::from_vec(parameters, Some(positions.len())))
     }
 
     // Maps of one batch.
@@ -421,9 +435,9 @@ impl<G: Wrap> Batch<G> {
             },
         )
         .map_err(|f| failed(&Self::operation("log"), "element", self.batch, f))?;
-        let x = shaped(x, self.batch, &[d])?;
+        let x = x.shaped(py, self.batch, &[d])?;
         if jacobian {
-            Ok((x, shaped(j, self.batch, &[d, d])?)
+            Ok((x, j.shaped(py, self.batch, &[d, d])?)
                 .into_pyobject(py)?
                 .into_any())
         } else {
@@ -472,7 +486,7 @@ impl<G: Wrap> Batch<G> {
             finite_or(out, "adjoint")
         })
         .map_err(|f| failed(&Self::operation("adjoint"), "element", self.batch, f))?;
-        shaped(out, self.batch, &[d, d])
+        out.shaped(py, self.batch, &[d, d])
     }
 
     /// The elements as a Python object, with the given Jacobians after it
@@ -480,14 +494,14 @@ impl<G: Wrap> Batch<G> {
     fn with_jacobians<'py>(
         &self,
         py: Python<'py>,
-        parameters: Bound<'py, PyArray1<T<G>>>,
+        parameters: Output<'py, T<G>>,
         batch: Option<usize>,
-        jacobians: Option<Bound<'py, PyArray1<T<G>>>>,
+        jacobians: Option<Output<'py, T<G>>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let g = Self::wrap_new(py, parameters, batch)?;
         match jacobians {
             None => Ok(g),
-            Some(j) => Ok((g, shaped(j, batch, &[Self::D, Self::D])?)
+            Some(j) => Ok((g, j.shaped(py, batch, &[Self::D, Self::D])?)
                 .into_pyobject(py)?
                 .into_any()),
         }
@@ -529,7 +543,10 @@ impl<G: Wrap> Batch<G> {
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
         if jacobians {
-            let (ja, jb) = (shaped(ja, batch, &[d, d])?, shaped(jb, batch, &[d, d])?);
+            let (ja, jb) = (
+                ja.shaped(py, batch, &[d, d])?,
+                jb.shaped(py, batch, &[d, d])?,
+            );
             Ok((g, ja, jb).into_pyobject(py)?.into_any())
         } else {
             Ok(g)
@@ -604,7 +621,10 @@ impl<G: Wrap> Batch<G> {
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
         if jacobians {
-            let (ja, jx) = (shaped(ja, batch, &[d, d])?, shaped(jx, batch, &[d, d])?);
+            let (ja, jx) = (
+                ja.shaped(py, batch, &[d, d])?,
+                jx.shaped(py, batch, &[d, d])?,
+            );
             Ok((g, ja, jx).into_pyobject(py)?.into_any())
         } else {
             Ok(g)
@@ -668,9 +688,12 @@ impl<G: Wrap> Batch<G> {
             },
         )
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
-        let x = shaped(out, batch, &[d])?;
+        let x = out.shaped(py, batch, &[d])?;
         if jacobians {
-            let (ja, jb) = (shaped(ja, batch, &[d, d])?, shaped(jb, batch, &[d, d])?);
+            let (ja, jb) = (
+                ja.shaped(py, batch, &[d, d])?,
+                jb.shaped(py, batch, &[d, d])?,
+            );
             Ok((x, ja, jb).into_pyobject(py)?.into_any())
         } else {
             Ok(x)
@@ -751,13 +774,8 @@ impl<G: Wrap> Batch<G> {
         })
         .map_err(|f| failed(&Self::operation("distance"), "element", batch, f))?;
         match batch {
-            Some(_) => shaped(out, batch, &[]),
-            None => Ok(out
-                .get_owned(0)
-                .unwrap_or_default()
-                .as_f64()
-                .into_pyobject(py)?
-                .into_any()),
+            Some(_) => out.shaped(py, batch, &[]),
+            None => Ok(out.first().as_f64().into_pyobject(py)?.into_any()),
         }
     }
 
@@ -791,9 +809,12 @@ impl<G: Wrap> Batch<G> {
                 finite_or(out, "point")
             })
             .map_err(|f| failed(&Self::operation("act"), "element", batch, f))?;
-        let q = shaped(out, batch, &[k])?;
+        let q = out.shaped(py, batch, &[k])?;
         if jacobians {
-            let (jg, jp) = (shaped(jg, batch, &[k, d])?, shaped(jp, batch, &[k, k])?);
+            let (jg, jp) = (
+                jg.shaped(py, batch, &[k, d])?,
+                jp.shaped(py, batch, &[k, k])?,
+            );
             Ok((q, jg, jp).into_pyobject(py)?.into_any())
         } else {
             Ok(q)
@@ -817,7 +838,7 @@ impl<G: Wrap> Batch<G> {
             finite_or(out, "matrix")
         })
         .map_err(|f| failed(&Self::operation(name), "tangent", n, f))?;
-        shaped(out, n, &[width, width])
+        out.shaped(py, n, &[width, width])
     }
 
     /// The algebra matrices `hat(x)`.
@@ -866,7 +887,7 @@ impl<G: Wrap> Batch<G> {
             Ok::<(), String>(())
         })
         .map_err(|f| failed(&Self::operation("vee"), "matrix", n, f))?;
-        shaped(out, n, &[Self::D])
+        out.shaped(py, n, &[Self::D])
     }
 }
 
@@ -986,13 +1007,8 @@ impl<G: Wrap> Batch<G> {
         })
         .map_err(|f| failed(&Self::operation("map"), "element", self.batch, f))?;
         match (self.batch, inner) {
-            (None, []) => Ok(out
-                .get_owned(0)
-                .unwrap_or_default()
-                .as_f64()
-                .into_pyobject(py)?
-                .into_any()),
-            _ => shaped(out, self.batch, inner),
+            (None, []) => Ok(out.first().as_f64().into_pyobject(py)?.into_any()),
+            _ => out.shaped(py, self.batch, inner),
         }
     }
 

@@ -19,6 +19,9 @@ pub(crate) trait Group:
     const NAME: &'static str;
     /// How many numbers store one element.
     const PARAMETERS: usize;
+    /// Whether those numbers are the element's matrix, row-major (then
+    /// `matrix()` is a copy of them).
+    const PARAMETERS_ARE_MATRIX: bool = false;
     /// The element stored as `p`, unchecked (the caller validates).
     fn from_parameters(p: &[Self::Scalar]) -> Self;
     /// Writes the element's numbers into `out` (`PARAMETERS` of them).
@@ -164,6 +167,7 @@ fn lie(e: LieError) -> String {
 impl<T: Float> Group for SO3<T> {
     const NAME: &'static str = "SO3";
     const PARAMETERS: usize = 9;
+    const PARAMETERS_ARE_MATRIX: bool = true;
     fn from_parameters(p: &[T]) -> Self {
         rotation_from_rows(p)
     }
@@ -349,6 +353,7 @@ impl<T: Float> Group for GA<T> {
 impl<T: Float> Group for GS<T> {
     const NAME: &'static str = "GS";
     const PARAMETERS: usize = 1;
+    const PARAMETERS_ARE_MATRIX: bool = true;
     fn from_parameters(p: &[T]) -> Self {
         GS::new_unchecked(p[0])
     }
