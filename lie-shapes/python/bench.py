@@ -163,9 +163,18 @@ def model_fit(rounds):
         return
     bodies = assets.population(986, seed=1)[:493]
     template = assets.base
-    times = best_of(rounds, lambda: ls.ShapeModel.fit(template, bodies, encoding="lie", components=100))
-    print(f"ShapeModel.fit, Lie, 100 components, 493 bodies: {times[0]:.2f} s (compare with the fit stage "
+    models = {}
+
+    def fit(route):
+        models[route] = ls.ShapeModel.fit(template, bodies, encoding="lie", components=100, route=route)
+
+    held, sketched = best_of(rounds, lambda: fit("held"), lambda: fit("sketched"))
+    print(f"ShapeModel.fit, Lie, 100 components, 493 bodies: {held:.2f} s (compare with the fit stage "
           "of lie-bodies reproduce's timing report)")
+    exact, approximate = models["held"].eigenvalues[:50], models["sketched"].eigenvalues[:50]
+    worst = np.max(np.abs(approximate - exact) / exact)
+    print(f"  the sketched route (mean by passes, p = 30, q = 2): {sketched:.2f} s, {sketched / held:.2f}x the "
+          f"held fit (target <= 1.5x); variances 1 to 50 within {worst:.1e} relative of the held fit's")
 
 
 def main():

@@ -8,13 +8,14 @@ use crate::groups::batch::{Batch, Wrap};
 use crate::meshes::{PyMesh, gt_batch, mesh_list, power};
 use lie_groups::SO3;
 use lie_shapes::{
-    Blend, DeformationTemplate, Encoding, FactoredModel, MeshEncoder, ModelOptions, PartLabels,
-    Pose, Reconstructor, ShapeModel, TrianglePose, estimate_pose, repose, repose_mesh, unpose,
+    Blend, DeformationTemplate, Encoding, FactoredModel, FitRoute, MeshEncoder, ModelOptions,
+    PartLabels, Pose, Reconstructor, ShapeModel, TrianglePose, estimate_pose, repose, repose_mesh,
+    unpose,
 };
-use lie_stats::ComponentCount;
+use lie_stats::{ComponentCount, SketchOptions};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyBytes;
+use pyo3::types::{PyBytes, PyDict};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -75,8 +76,13 @@ impl PyShapeModel {
         meshes: &Bound<'_, PyAny>,
         encoding: &str,
         components: Option<&Bound<'_, PyAny>>,
+        route: &str,
+        sketch: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<(Self, Vec<Vec<f64>>)> {
-        let options = ModelOptions::new(self::encoding(encoding)?, self::components(components)?);
+        let options = ModelOptions {
+            route: fit_route(route, sketch)?,
+            ..ModelOptions::new(self::encoding(encoding)?, self::components(components)?)
+        };
         let meshes = mesh_list(meshes)?;
         let template = Arc::clone(&template.mesh);
         let (model, coefficients) = py
@@ -110,32 +116,40 @@ impl PyShapeModel {
     /// "lie" (default), "sumner-popovic", "regularized" or "lie-matrices";
     /// components None (all with nonzero variance), a count, or a variance
     /// fraction). The meshes are encoded a batch at a time (the streamed fit
-    /// of `lie-bodies reproduce`), never all held encoded.
+    /// of `lie-bodies reproduce`), never all held encoded. route "held"
+    /// (default, exact) or "sketched" (the mean by passes, then a randomized
+    /// range finder: memory independent of the mesh count; components must
+    /// be a count; sketch: {"oversampling": 30, "power_iterations": 2,
+    /// "seed": int}, each optional).
     #[staticmethod]
-    #[pyo3(signature = (template, meshes, encoding = "lie", components = None))]
+    #[pyo3(signature = (template, meshes, encoding = "lie", components = None, route = "held", sketch = None))]
     fn fit(
         py: Python<'_>,
         template: PyRef<'_, PyMesh>,
         meshes: &Bound<'_, PyAny>,
         encoding: &str,
         components: Option<&Bound<'_, PyAny>>,
+        route: &str,
+        sketch: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        Ok(Self::fit_streamed(py, &template, meshes, encoding, components)?.0)
+        Ok(Self::fit_streamed(py, &template, meshes, encoding, components, route, sketch)?.0)
     }
 
     /// fit() with the training meshes' coefficients, (M, k), from the same
     /// pass.
     #[staticmethod]
-    #[pyo3(signature = (template, meshes, encoding = "lie", components = None))]
+    #[pyo3(signature = (template, meshes, encoding = "lie", components = None, route = "held", sketch = None))]
     fn fit_and_project<'py>(
         py: Python<'py>,
         template: PyRef<'py, PyMesh>,
         meshes: &Bound<'py, PyAny>,
         encoding: &str,
         components: Option<&Bound<'py, PyAny>>,
+        route: &str,
+        sketch: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<(Self, Bound<'py, PyAny>)> {
         let (model, coefficients) =
-            Self::fit_streamed(py, &template, meshes, encoding, components)?;
+            Self::fit_streamed(py, &template, meshes, encoding, components, route, sketch)?;
         let (m, k) = (coefficients.len(), model.model.component_count());
         let flat = coefficients.into_iter().flatten().collect();
         Ok((model, array(py, flat, Some(m), &[k])?))
@@ -304,6 +318,36 @@ impl PyShapeModel {
             self.model.component_count(),
             self.model.template().triangle_count()
         )
+    }
+}
+
+/// The fit route named by `route`, with the sketch's options from `sketch`.
+fn fit_route(route: &str, sketch: Option<&Bound<'_, PyDict>>) -> PyResult<FitRoute> {
+    let mut options = SketchOptions::default();
+    if let Some(sketch) = sketch {
+        for (key, value) in sketch.iter() {
+            let key: String = key.extract()?;
+            match key.as_str() {
+                "oversampling" => options.oversampling = value.extract()?,
+                "power_iterations" => options.power_iterations = value.extract()?,
+                "seed" => options.seed = value.extract()?,
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "sketch: unknown option '{other}' (oversampling, power_iterations, seed)"
+                    )));
+                }
+            }
+        }
+    }
+    match (route, sketch) {
+        ("sketched", _) => Ok(FitRoute::Sketched(options)),
+        ("held", None) => Ok(FitRoute::Held),
+        ("held", Some(_)) => Err(PyValueError::new_err(
+            "sketch options are for route='sketched'",
+        )),
+        (other, _) => Err(PyValueError::new_err(format!(
+            "route '{other}': use 'held' or 'sketched'"
+        ))),
     }
 }
 

@@ -141,6 +141,42 @@ def test_shape_models(tmp_path, encoding):
     assert np.allclose(coefficients, a, rtol=1e-12, atol=1e-14)
 
 
+@pytest.mark.parametrize("encoding", ["lie", "sumner-popovic"])
+def test_sketched_fits_equal_held_ones_on_a_low_rank_family(encoding):
+    # 8 meshes span at most 7 directions about their mean, fewer than the
+    # sketch's width min(3 + 30, 8): the sketch holds every sample, so the
+    # sketched fit is the exact one up to rounding. The bound is the Rust
+    # test's (tests/model_sketched.rs): 2 (d + n + l) eps lambda_1, plus the
+    # Lie mean's 8 tau sqrt(lambda_1) (its two iterations stop within
+    # tau = 1e-10 of one fixed point).
+    template = grid()
+    meshes = [warped(template, *RNG.uniform(-1, 1, 3)) for _ in range(8)]
+    held, held_c = ls.ShapeModel.fit_and_project(template, meshes, encoding=encoding, components=3)
+    sketched, sketched_c = ls.ShapeModel.fit_and_project(
+        template, meshes, encoding=encoding, components=3, route="sketched", sketch={"power_iterations": 1}
+    )
+    lam = held.eigenvalues
+    d = (6 if encoding == "lie" else 9) * template.triangle_count
+    bound = 2 * (d + 8 + 8) * np.finfo(float).eps * lam[0] + (8e-10 * np.sqrt(lam[0]) if encoding == "lie" else 0)
+    assert np.all(np.abs(sketched.eigenvalues - lam) <= bound)
+    # Coefficients agree up to each direction's sign.
+    signs = np.sign(np.sum(held_c * sketched_c, axis=0))
+    assert np.allclose(sketched_c * signs, held_c, rtol=0, atol=1e-6 * np.abs(held_c).max())
+
+
+def test_fit_routes_and_sketch_options_are_checked():
+    template = grid()
+    meshes = [warped(template, k) for k in (0.1, 0.4, 0.9)]
+    with pytest.raises(ValueError, match="route 'streamed'"):
+        ls.ShapeModel.fit(template, meshes, components=1, route="streamed")
+    with pytest.raises(ValueError, match="for route='sketched'"):
+        ls.ShapeModel.fit(template, meshes, components=1, sketch={"oversampling": 5})
+    with pytest.raises(ValueError, match="unknown option 'width'"):
+        ls.ShapeModel.fit(template, meshes, components=1, route="sketched", sketch={"width": 5})
+    with pytest.raises(ValueError, match="needs a count"):
+        ls.ShapeModel.fit(template, meshes, components=None, route="sketched")
+
+
 def test_unpose_repose_and_kabsch():
     template = grid()
     labels = [0 if t < 25 else 1 for t in range(template.triangle_count)]

@@ -15,10 +15,11 @@ use pyo3::types::PyInt;
 use std::sync::Arc;
 
 /// `N` elements of `G` (or a single one), stored as `G::PARAMETERS` numbers
-/// each in a flat numpy array. Immutable: operations make new batches, clones
-/// share the numbers, and the array is never handed out writable (numpy
-/// allocates it, with its huge-page hint for large batches, so that filling
-/// it does not fault on every 4 KiB page).
+/// each, in one flat buffer: an array numpy allocated for large computed
+/// batches (with its huge-page hint, so that filling it does not fault on
+/// every 4 KiB page), a Rust vector for small ones and for batches gathered
+/// from others. Immutable: operations make new batches, clones share the
+/// numbers, and the buffer is never handed out (`parameters()` copies it).
 pub(crate) struct Batch<G: Group> {
     parameters: Arc<Storage<G::Scalar>>,
     /// `None` for a single element, `Some(n)` for a batch of `n`.
@@ -352,8 +353,15 @@ impl<G: Wrap> Batch<G> {
         let numbers = self.numbers(py)?;
         let n = Self::N;
         if G::PARAMETERS_ARE_MATRIX {
-            let copy = PyArray1::from_slice(py, numbers.as_slice()?);
-            return shaped(copy, self.batch, &[n, n]);
+            // A copy, element by element on the pool (one thread's memcpy
+            // of 1,000,000 rotations takes 6 ms; two take 4).
+            let stored = numbers.as_slice()?;
+            let [out] = parallel::fill_arrays(py, self.len(), [n * n], |i, [out]| {
+                out.copy_from_slice(&stored[i * n * n..(i + 1) * n * n]);
+                Ok::<(), String>(())
+            })
+            .map_err(|f| failed(&Self::operation("matrix"), "element", self.batch, f))?;
+            return out.shaped(py, self.batch, &[n, n]);
         }
         let elements = self.elements(&numbers)?;
         let [out] = parallel::fill_arrays(py, self.len(), [n * n], |i, [out]| {
