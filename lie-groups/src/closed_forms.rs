@@ -18,7 +18,7 @@ use crate::{LieError, LieGroup, Real, SquareMatrix};
 /// | `exp_with_jacobian` | `exp(x)` and `J_r(x)` apart | one evaluation of the shared sines (SO(3), SE(3), G_A) |
 /// | `compose_log` | `log(a b)` through the product | factor by factor, without the product (powers) |
 /// | `try_exp` | finite check, `exp`, `validate` | the length checked and the failing factor named (powers) |
-/// | `validate_computed` | `validate` | the range checks only (SO(3) skips orthogonality) |
+/// | `validate_computed` | `validate` | the range checks only (SO(3), and every group holding it, skips orthogonality) |
 ///
 /// # Laws
 ///
@@ -135,7 +135,8 @@ pub trait ClosedForms: LieGroup {
     /// by construction (up to rounding), so that only the floating-point
     /// range can fail: non-finite entries, and a `V` or scale that
     /// underflowed to 0. By default all of `validate`; SO(3) (and every
-    /// product and power holding it) skips the orthogonality test.
+    /// product, power, rigid motion and similarity holding it) skips the
+    /// orthogonality test.
     ///
     /// # Example
     ///

@@ -666,6 +666,16 @@ impl<R: RotationGroup<N>, const N: usize, const K: usize, const D: usize, const 
 
     fn validate(&self) -> Result<(), LieError> {
         self.rotation.validate()?;
+        self.check_columns()
+    }
+}
+
+impl<R: RotationGroup<N>, const N: usize, const K: usize, const D: usize, const M: usize>
+    Rigid<R, N, K, D, M>
+{
+    /// That every column's coordinates are finite (errors name the
+    /// coordinate).
+    fn check_columns(&self) -> Result<(), LieError> {
         let names = motion_names::<R, N>(K);
         for (c, what) in self.columns.iter().zip(names.coordinates) {
             for &coordinate in c.iter() {
@@ -679,6 +689,14 @@ impl<R: RotationGroup<N>, const N: usize, const K: usize, const D: usize, const 
 impl<R: RotationGroup<N>, const N: usize, const K: usize, const D: usize, const M: usize>
     ClosedForms for Rigid<R, N, K, D, M>
 {
+    /// The rotation's own check of a computed element (SO(3)'s skips the
+    /// orthogonality test, which was a third of a batched compose) and the
+    /// columns' finiteness.
+    fn validate_computed(&self) -> Result<(), LieError> {
+        self.rotation.validate_computed()?;
+        self.check_columns()
+    }
+
     /// `exp(x)` and `J_r(x)` from one evaluation of the rotation's sines.
     fn exp_with_jacobian(x: &Self::Tangent) -> (Self, Self::Jacobian) {
         let (w, rhos) = Self::split(x);

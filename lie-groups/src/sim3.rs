@@ -433,7 +433,17 @@ impl<T: Real> LieGroup for Sim3<T> {
     }
 }
 
-impl<T: Real> ClosedForms for Sim3<T> {}
+impl<T: Real> ClosedForms for Sim3<T> {
+    /// The rotation's finiteness (no orthogonality test, as SO(3)'s), the
+    /// translation's, and a scale that is still positive and finite.
+    fn validate_computed(&self) -> Result<(), LieError> {
+        self.rotation.validate_computed()?;
+        for &c in self.translation.iter() {
+            check_finite("Sim(3) translation coordinate", c)?;
+        }
+        check_positive("Sim(3) scale", self.scale)
+    }
+}
 
 impl<T: Real> FrobeniusMetric for Sim3<T> {
     #[inline]

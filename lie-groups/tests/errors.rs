@@ -1,7 +1,7 @@
 //! Bad input gives typed errors that name what was wrong, never a panic or NaN.
 
 use lie_groups::{
-    ClosedForms, FixedLieGroup, GA, GS, GT, LieError, LieGroup, LieGroupExt, Power, SO3,
+    ClosedForms, FixedLieGroup, GA, GS, GT, LieError, LieGroup, LieGroupExt, Power, SE3, SO3, Sim3,
 };
 use nalgebra::{DVector, Matrix3, Vector1, Vector2, Vector3, Vector6};
 
@@ -233,4 +233,38 @@ fn from_axis_angle_rejects_bad_axes() {
     let huge = SO3::from_axis_angle(&Vector3::new(1e300, 1e300, 0.0), 0.5).unwrap();
     approx::assert_relative_eq!(huge.angle(), 0.5, epsilon = 1e-15);
     let _ = Vector6::<f64>::zeros();
+}
+
+/// The rigid motions and Sim(3) check a computed element as SO(3) does: a
+/// finite rotation that rounding left slightly skewed passes, anything out
+/// of the floating-point range (or a scale that underflowed) is named.
+#[test]
+fn computed_rigid_motions_and_similarities_are_checked_for_range_only() {
+    let skewed = SO3::from_matrix_unchecked(Matrix3::identity() * 2.0);
+    let pose = SE3::new_unchecked(skewed, Vector3::new(1.0, 2.0, 3.0));
+    assert!(pose.validate().is_err());
+    assert!(pose.validate_computed().is_ok());
+    let far = SE3::new_unchecked(SO3::identity(), Vector3::new(0.0, f64::INFINITY, 0.0));
+    assert_eq!(far.validate_computed(), far.validate());
+    assert!(far.validate_computed().is_err());
+    let similar = Sim3::new_unchecked(skewed, Vector3::zeros(), 2.0);
+    assert!(similar.validate().is_err());
+    assert!(similar.validate_computed().is_ok());
+    for (translation, scale) in [
+        (Vector3::new(f64::NAN, 0.0, 0.0), 1.0),
+        (Vector3::zeros(), 0.0),
+    ] {
+        let bad = Sim3::new_unchecked(SO3::identity(), translation, scale);
+        // The same error (compared as text: NaN is not equal to itself).
+        let (computed, full) = (
+            bad.validate_computed().unwrap_err(),
+            bad.validate().unwrap_err(),
+        );
+        assert_eq!(computed.to_string(), full.to_string());
+    }
+    let rotten = SE3::new_unchecked(
+        SO3::from_matrix_unchecked(Matrix3::identity() * f64::NAN),
+        Vector3::zeros(),
+    );
+    assert!(rotten.validate_computed().is_err());
 }
