@@ -156,3 +156,73 @@ fn a_sketched_model_saves_and_loads_bit_for_bit() {
     assert_eq!(back.to_bytes(), bytes);
     assert_eq!(back.eigenvalues(), model.eigenvalues());
 }
+
+/// Meshes read from files on every pass fit as the same meshes held, bit
+/// for bit, on both routes; a file that cannot be read or encoded is named.
+#[test]
+fn mesh_files_read_on_every_pass_fit_as_the_meshes_held() {
+    let folder = std::env::temp_dir().join(format!("lie-shapes-files-test-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).unwrap();
+    let mut paths = Vec::new();
+    let mut meshes = Vec::new();
+    for (k, mesh) in octahedron_family(12).iter().enumerate() {
+        let path = folder.join(format!(
+            "body{k:02}.{}",
+            if k % 2 == 0 { "obj" } else { "ply" }
+        ));
+        lie_shapes::io::write_mesh(&path, mesh).unwrap();
+        meshes.push(lie_shapes::io::read_mesh(&path).unwrap());
+        paths.push(path);
+    }
+    for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+        for route in [FitRoute::Held, FitRoute::Sketched(SketchOptions::default())] {
+            let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
+            let options = ModelOptions {
+                route,
+                ..ModelOptions::new(encoding, ComponentCount::Count(3))
+            };
+            let files =
+                ShapeModel::fit_and_project_files(encoder.clone(), &paths, &options).unwrap();
+            let held =
+                ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |_| {}).unwrap();
+            assert_eq!(
+                files.0.to_bytes(),
+                held.0.to_bytes(),
+                "{encoding:?} {route:?}"
+            );
+            assert_eq!(files.1, held.1);
+        }
+    }
+    let encoder = MeshEncoder::new(&octahedron(1.0), Encoding::Lie).unwrap();
+    let options = ModelOptions::new(Encoding::Lie, ComponentCount::Count(3));
+    let mut missing = paths.clone();
+    missing[5] = folder.join("nowhere.obj");
+    let error = ShapeModel::fit_and_project_files(encoder.clone(), &missing, &options).unwrap_err();
+    assert!(error.to_string().contains("nowhere.obj"), "{error}");
+    // A mesh whose triangle 0 collapsed to a point cannot be encoded.
+    let mut vertices = meshes[7].vertices().to_vec();
+    let [a, b, c] = meshes[7].triangles()[0].map(|i| i as usize);
+    (vertices[b], vertices[c]) = (vertices[a], vertices[a]);
+    let collapsed = folder.join("collapsed.obj");
+    lie_shapes::io::write_mesh(&collapsed, &meshes[7].with_vertices(vertices).unwrap()).unwrap();
+    let mut bad = paths.clone();
+    bad[7] = collapsed;
+    // The held route finds it in the mean's blocks of triangles, the
+    // sketched one in a whole batch of meshes: both name the file.
+    let sketched = ModelOptions {
+        route: FitRoute::Sketched(SketchOptions::default()),
+        ..options.clone()
+    };
+    for options in [options, sketched] {
+        let error = ShapeModel::fit_and_project_files(encoder.clone(), &bad, &options).unwrap_err();
+        assert!(
+            matches!(&error, lie_shapes::ModelError::MeshFile { mesh: 7, path, .. } if path.ends_with("collapsed.obj")),
+            "{error}"
+        );
+        assert!(
+            error.to_string().contains("collapsed.obj (mesh 7)"),
+            "{error}"
+        );
+    }
+    std::fs::remove_dir_all(&folder).unwrap();
+}

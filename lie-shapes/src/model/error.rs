@@ -29,6 +29,17 @@ pub enum ModelError {
         #[source]
         source: DeformationError,
     },
+    /// The mesh file at `mesh` of the files given cannot be encoded.
+    #[error("{} (mesh {mesh}): {source}", path.display())]
+    MeshFile {
+        /// The file's index in the list given.
+        mesh: usize,
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        #[source]
+        source: DeformationError,
+    },
     /// The one mesh given cannot be encoded.
     #[error("{0}")]
     Encode(#[source] DeformationError),

@@ -139,6 +139,118 @@ pub(crate) trait SampleSource: Sync {
     ) -> Result<EncodedMeshes, ModelError>;
 }
 
+/// # Fitting on mesh files read as the fit goes
+impl ShapeModel {
+    /// [`ShapeModel::fit_and_project_meshes`] of the meshes in `paths`
+    /// (OBJ or PLY, each of the template's topology), read in this order on
+    /// every pass and never all held: with [`FitRoute::Sketched`], what the
+    /// fit holds does not grow with the number of files. The model and
+    /// coefficients are those of [`ShapeModel::fit_and_project_meshes`] of
+    /// the same meshes read into memory, bit for bit.
+    ///
+    /// # Errors
+    /// [`ModelError::Mesh`] for a file that cannot be read or parsed (its
+    /// error names the file and line), [`ModelError::MeshFile`] for one that
+    /// cannot be encoded (naming the file), and otherwise as
+    /// [`ShapeModel::fit_and_project_meshes`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
+    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
+    /// let folder = std::env::temp_dir().join(format!("lie-shapes-doc-files-{}", std::process::id()));
+    /// std::fs::create_dir_all(&folder)?;
+    /// let mut paths = Vec::new();
+    /// let mut meshes = Vec::new();
+    /// for k in 1..5 {
+    ///     let v = vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x() * k as f64, nalgebra::Vector3::new(0.1 * (k * k) as f64, 1.0, 0.0)];
+    ///     let mesh = template.with_vertices(v)?;
+    ///     let path = folder.join(format!("body{k}.obj"));
+    ///     lie_shapes::io::write_mesh(&path, &mesh)?;
+    ///     meshes.push(lie_shapes::io::read_mesh(&path)?); // as the fit reads it
+    ///     paths.push(path);
+    /// }
+    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
+    /// let options = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::Count(1));
+    /// let from_files = ShapeModel::fit_and_project_files(encoder.clone(), &paths, &options)?;
+    /// let held = ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |_| {})?;
+    /// assert_eq!(from_files.0.to_bytes(), held.0.to_bytes());
+    /// assert_eq!(from_files.1, held.1);
+    /// std::fs::remove_dir_all(&folder)?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fit_and_project_files(
+        encoder: MeshEncoder,
+        paths: &[std::path::PathBuf],
+        options: &ModelOptions,
+    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
+        Self::fit_and_project_source(encoder, &Files(paths), options, |_| {})
+    }
+}
+
+/// Mesh files, read on every pass (never held), encoded against the
+/// encoder's template.
+pub(crate) struct Files<'a>(pub(crate) &'a [std::path::PathBuf]);
+
+impl Files<'_> {
+    /// File `index`'s mesh.
+    fn read(&self, index: usize) -> Result<Mesh, ModelError> {
+        Ok(crate::io::read_mesh(&self.0[index])?)
+    }
+
+    /// An encoding error of file `mesh`, naming it.
+    fn named(&self, error: ModelError) -> ModelError {
+        match error {
+            ModelError::Deformation { mesh, source } => ModelError::MeshFile {
+                mesh,
+                path: self.0[mesh].clone(),
+                source,
+            },
+            other => other,
+        }
+    }
+}
+
+impl SampleSource for Files<'_> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    fn triangles(
+        &self,
+        encoder: &MeshEncoder,
+        mesh: usize,
+        triangles: Range<usize>,
+    ) -> Result<Vec<GT>, ModelError> {
+        Meshes(std::slice::from_ref(&self.read(mesh)?))
+            .triangles(encoder, 0, triangles)
+            .map_err(|e| self.named(reindexed(e, mesh)))
+    }
+
+    fn batch(
+        &self,
+        encoder: &MeshEncoder,
+        range: Range<usize>,
+    ) -> Result<EncodedMeshes, ModelError> {
+        let meshes = try_map_indices(range.len(), |k| self.read(range.start + k))?;
+        encoder
+            .encode_from(&meshes, range.start)
+            .map_err(|e| self.named(e))
+    }
+}
+
+/// A one-mesh source's error as that of mesh `index`.
+fn reindexed(error: ModelError, index: usize) -> ModelError {
+    match error {
+        ModelError::Deformation { source, .. } => ModelError::Deformation {
+            mesh: index,
+            source,
+        },
+        other => other,
+    }
+}
+
 /// Meshes, encoded against the encoder's template.
 pub(crate) struct Meshes<'a>(pub(crate) &'a [Mesh]);
 
