@@ -162,7 +162,7 @@ pub struct ModelOptions {
 /// use lie_shapes::FitRoute;
 /// assert_eq!(FitRoute::default(), FitRoute::Held);
 /// let sketched = FitRoute::Sketched(lie_stats::SketchOptions::default());
-/// assert_eq!(sketched.name(), "sketched");
+/// assert_ne!(sketched, FitRoute::Held);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FitRoute {
@@ -178,16 +178,6 @@ pub enum FitRoute {
     /// the sample count (`docs/math.md`, the sketched PGA). The component
     /// count must be a count.
     Sketched(SketchOptions),
-}
-
-impl FitRoute {
-    /// `"held"` or `"sketched"`, as reports name the route.
-    pub fn name(&self) -> &'static str {
-        match self {
-            FitRoute::Held => "held",
-            FitRoute::Sketched(_) => "sketched",
-        }
-    }
 }
 
 impl ModelOptions {
@@ -364,10 +354,8 @@ impl ShapeModel {
         options: &ModelOptions,
     ) -> Result<Self, ModelError> {
         let encoder = MeshEncoder::new(template, options.encoding)?;
-        if options.route != FitRoute::Held {
-            // Refused before every mesh is encoded.
-            check_encodings(&encoder, &encoder.encode_all(&meshes[..0])?, options)?;
-        }
+        // Refused before every mesh is encoded.
+        check_held_route(options)?;
         let samples = encoder.encode_all(meshes)?;
         Self::fit_encoded(encoder, &samples, options)
     }
@@ -575,19 +563,31 @@ fn check_encodings(
     if lie != (options.encoding == Encoding::Lie) {
         return Err(mismatch(options.encoding, samples));
     }
-    if options.route != FitRoute::Held {
-        // Held encodings are already all in memory: the sketch would only
-        // approximate what the exact fit computes in the same memory.
-        let refusal = "the sketched route is for samples streamed by \
-            ShapeModel::fit_and_project_meshes; held encodings fit exactly (FitRoute::Held)"
-            .to_string();
-        return Err(if lie {
-            lie_stats::StatsError::<Power<GT>>::InvalidOption(refusal).into()
-        } else {
-            lie_stats::StatsError::<Rn>::InvalidOption(refusal).into()
-        });
+    check_held_route(options)
+}
+
+/// That a fit of held encodings is asked for the held route: they are
+/// already all in memory, where the sketch would only approximate what the
+/// exact fit computes.
+fn check_held_route(options: &ModelOptions) -> Result<(), ModelError> {
+    match options.route {
+        FitRoute::Held => Ok(()),
+        FitRoute::Sketched(_) => Err(invalid_option(
+            options.encoding,
+            "the sketched route is for samples streamed by \
+             ShapeModel::fit_and_project_meshes; held encodings fit exactly (FitRoute::Held)"
+                .to_string(),
+        )),
     }
-    Ok(())
+}
+
+/// The statistics' [`lie_stats::StatsError::InvalidOption`] in the space
+/// of `encoding`.
+fn invalid_option(encoding: Encoding, message: String) -> ModelError {
+    match encoding {
+        Encoding::Lie => lie_stats::StatsError::<Power<GT>>::InvalidOption(message).into(),
+        _ => lie_stats::StatsError::<Rn>::InvalidOption(message).into(),
+    }
 }
 
 /// That the encoder is of `options.encoding`.

@@ -97,7 +97,7 @@ impl ShapeModel {
             });
         }
         let route = options.route;
-        check_sketched_components(options, lie)?;
+        check_sketched_components(options)?;
         let (statistics, coefficients) = if lie {
             let mean = match route {
                 FitRoute::Held => lie_mean(&encoder, source, options)?,
@@ -200,14 +200,11 @@ impl Files<'_> {
     }
 
     /// An encoding error of file `mesh`, naming it.
-    fn named(&self, error: ModelError) -> ModelError {
-        match error {
-            ModelError::Deformation { mesh, source } => ModelError::MeshFile {
-                mesh,
-                path: self.0[mesh].clone(),
-                source,
-            },
-            other => other,
+    fn named(&self, mesh: usize, source: crate::DeformationError) -> ModelError {
+        ModelError::MeshFile {
+            mesh,
+            path: self.0[mesh].clone(),
+            source,
         }
     }
 }
@@ -223,9 +220,10 @@ impl SampleSource for Files<'_> {
         mesh: usize,
         triangles: Range<usize>,
     ) -> Result<Vec<GT>, ModelError> {
-        Meshes(std::slice::from_ref(&self.read(mesh)?))
-            .triangles(encoder, 0, triangles)
-            .map_err(|e| self.named(reindexed(e, mesh)))
+        encoder
+            .deformation()
+            .encode_triangles(Backend::best(), &self.read(mesh)?, triangles)
+            .map_err(|source| self.named(mesh, source))
     }
 
     fn batch(
@@ -236,18 +234,10 @@ impl SampleSource for Files<'_> {
         let meshes = try_map_indices(range.len(), |k| self.read(range.start + k))?;
         encoder
             .encode_from(&meshes, range.start)
-            .map_err(|e| self.named(e))
-    }
-}
-
-/// A one-mesh source's error as that of mesh `index`.
-fn reindexed(error: ModelError, index: usize) -> ModelError {
-    match error {
-        ModelError::Deformation { source, .. } => ModelError::Deformation {
-            mesh: index,
-            source,
-        },
-        other => other,
+            .map_err(|error| match error {
+                ModelError::Deformation { mesh, source } => self.named(mesh, source),
+                other => other,
+            })
     }
 }
 
@@ -313,20 +303,15 @@ where
 
 /// That a sketched fit asks for a count of components (checked before the
 /// mean's passes, which would otherwise all run first).
-fn check_sketched_components(options: &ModelOptions, lie: bool) -> Result<(), ModelError> {
+fn check_sketched_components(options: &ModelOptions) -> Result<(), ModelError> {
     match (options.route, options.components) {
         (FitRoute::Held, _) | (FitRoute::Sketched(_), lie_stats::ComponentCount::Count(1..)) => {
             Ok(())
         }
-        (FitRoute::Sketched(_), other) => {
-            let refusal =
-                format!("a sketched fit needs a count of at least one component, not {other:?}");
-            Err(if lie {
-                StatsError::<Power<GT>>::InvalidOption(refusal).into()
-            } else {
-                StatsError::<Rn>::InvalidOption(refusal).into()
-            })
-        }
+        (FitRoute::Sketched(_), other) => Err(super::invalid_option(
+            options.encoding,
+            format!("a sketched fit needs a count of at least one component, not {other:?}"),
+        )),
     }
 }
 
