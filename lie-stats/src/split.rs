@@ -86,25 +86,20 @@ pub(crate) fn transpose_times(x: MatRef<'_, f64>, v: MatRef<'_, f64>) -> Mat<f64
 }
 
 /// `out = v a` (`v`: `d x k`, `a`: `k x n`), the rows split over the threads.
-pub(crate) fn times_into(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
-    let mut pieces = Vec::new();
-    let mut start = 0;
-    for (_, len) in row_ranges(out.nrows()) {
-        let (piece, rest) = out.split_at_row_mut(len);
-        pieces.push((start, piece));
-        start += len;
-        out = rest;
-    }
-    map(pieces, |(start, piece): (usize, MatMut<'_, f64>)| {
-        let rows = piece.nrows();
-        times_by_rows(piece, v.subrows(start, rows), a);
-    });
+pub(crate) fn times_into(out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+    split_product(out, v, a, Accum::Replace);
 }
 
 /// `out += v a` (`v`: `d x m`, `a`: `m x l`), the rows split over the
 /// threads, each piece on one thread in calls of [`PRODUCT_ROWS`] rows:
 /// each entry of `out` gets the same sum whatever the split.
-pub(crate) fn add_times(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+pub(crate) fn add_times(out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+    split_product(out, v, a, Accum::Add);
+}
+
+/// `out = v a` or `out += v a` (by `accum`), `out`'s rows split over the
+/// threads, each piece by [`product_by_rows`].
+fn split_product(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>, accum: Accum) {
     let mut parts = Vec::new();
     let mut start = 0;
     for (_, len) in row_ranges(out.nrows()) {
@@ -113,17 +108,9 @@ pub(crate) fn add_times(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<
         start += len;
         out = rest;
     }
-    map(parts, |(start, mut piece): (usize, MatMut<'_, f64>)| {
-        for (done, rows) in pieces(piece.nrows(), PRODUCT_ROWS) {
-            matmul(
-                piece.as_mut().subrows_mut(done, rows),
-                Accum::Add,
-                v.subrows(start + done, rows),
-                a,
-                1.0,
-                Par::Seq,
-            );
-        }
+    map(parts, |(start, piece): (usize, MatMut<'_, f64>)| {
+        let rows = piece.nrows();
+        product_by_rows(piece, v.subrows(start, rows), a, accum);
     });
 }
 
@@ -137,11 +124,17 @@ const PRODUCT_ROWS: usize = 4096;
 /// mesh's 240,000 rows would leave about 100 MB of that buffer resident on
 /// every thread, for good. In pieces the buffer stays small, and each output
 /// row is the same sum, so the result is the same.
-pub(crate) fn times_by_rows(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+pub(crate) fn times_by_rows(out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>) {
+    product_by_rows(out, v, a, Accum::Replace);
+}
+
+/// `out = v a` or `out += v a` (by `accum`) on this thread, [`PRODUCT_ROWS`]
+/// rows at a time (see [`times_by_rows`]).
+fn product_by_rows(mut out: MatMut<'_, f64>, v: MatRef<'_, f64>, a: MatRef<'_, f64>, accum: Accum) {
     for (start, rows) in pieces(out.nrows(), PRODUCT_ROWS) {
         matmul(
             out.as_mut().subrows_mut(start, rows),
-            Accum::Replace,
+            accum,
             v.subrows(start, rows),
             a,
             1.0,
