@@ -11,7 +11,7 @@ use lie_groups::{DenseMatrix, Metric, Real, SquareMatrix, TangentVector};
 use numpy::{Element, PyArray1};
 use pyo3::exceptions::{PyIndexError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyInt;
+use pyo3::types::{PyInt, PyTuple};
 use std::sync::Arc;
 
 /// `N` elements of `G` (or a single one), stored as `G::PARAMETERS` numbers
@@ -101,6 +101,25 @@ fn failed(operation: &str, noun: &str, batch: Option<usize>, (index, message): F
     }
 }
 
+/// `value`, or, when `asked`, the tuple of `value` and the Jacobians, each
+/// shaped `(n, *shape)` (or `shape` for a single element).
+fn with_jacobians<'py, S: Float, const K: usize>(
+    py: Python<'py>,
+    value: Bound<'py, PyAny>,
+    batch: Option<usize>,
+    asked: bool,
+    jacobians: [(Output<'py, S>, &[usize]); K],
+) -> PyResult<Bound<'py, PyAny>> {
+    if !asked {
+        return Ok(value);
+    }
+    let mut items = vec![value];
+    for (jacobian, shape) in jacobians {
+        items.push(jacobian.shaped(py, batch, shape)?);
+    }
+    Ok(PyTuple::new(py, items)?.into_any())
+}
+
 /// Elements read with broadcasting.
 #[derive(Clone, Copy)]
 struct Elements<'a, G: Group> {
@@ -142,10 +161,7 @@ impl<G: Wrap> Batch<G> {
 
     /// A batch of these numbers (`P` per element), unchecked.
     fn from_vec(parameters: Vec<T<G>>, batch: Option<usize>) -> Self {
-        Batch {
-            parameters: Arc::new(Storage::Vec(parameters)),
-            batch,
-        }
+        Self::new(Output::Small(parameters), batch)
     }
 
     fn wrap_new<'py>(
@@ -238,13 +254,7 @@ impl<G: Wrap> Batch<G> {
         )
         .map_err(|f| failed(&Self::operation("exp"), "tangent", n, f))?;
         let g = Self::wrap_new(py, parameters, n)?;
-        if jacobian {
-            Ok((g, jacobians.shaped(py, n, &[d, d])?)
-                .into_pyobject(py)?
-                .into_any())
-        } else {
-            Ok(g)
-        }
+        with_jacobians(py, g, n, jacobian, [(jacobians, &[d, d])])
     }
 
     /// The elements with these matrices `(N, n, n)` or `(n, n)`, checked.
@@ -444,13 +454,7 @@ impl<G: Wrap> Batch<G> {
         )
         .map_err(|f| failed(&Self::operation("log"), "element", self.batch, f))?;
         let x = x.shaped(py, self.batch, &[d])?;
-        if jacobian {
-            Ok((x, j.shaped(py, self.batch, &[d, d])?)
-                .into_pyobject(py)?
-                .into_any())
-        } else {
-            Ok(x)
-        }
+        with_jacobians(py, x, self.batch, jacobian, [(j, &[d, d])])
     }
 
     /// `g^-1`, optionally with its Jacobian `-Ad(g)`.
@@ -481,7 +485,8 @@ impl<G: Wrap> Batch<G> {
             },
         )
         .map_err(|f| failed(&Self::operation("inverse"), "element", self.batch, f))?;
-        self.with_jacobians(py, out, self.batch, jacobian.then_some(j))
+        let g = Self::wrap_new(py, out, self.batch)?;
+        with_jacobians(py, g, self.batch, jacobian, [(j, &[d, d])])
     }
 
     /// The adjoint matrices `Ad(g)`, `(N, d, d)`.
@@ -495,24 +500,6 @@ impl<G: Wrap> Batch<G> {
         })
         .map_err(|f| failed(&Self::operation("adjoint"), "element", self.batch, f))?;
         out.shaped(py, self.batch, &[d, d])
-    }
-
-    /// The elements as a Python object, with the given Jacobians after it
-    /// (a tuple) when there are any.
-    fn with_jacobians<'py>(
-        &self,
-        py: Python<'py>,
-        parameters: Output<'py, T<G>>,
-        batch: Option<usize>,
-        jacobians: Option<Output<'py, T<G>>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let g = Self::wrap_new(py, parameters, batch)?;
-        match jacobians {
-            None => Ok(g),
-            Some(j) => Ok((g, j.shaped(py, batch, &[Self::D, Self::D])?)
-                .into_pyobject(py)?
-                .into_any()),
-        }
     }
 
     // Operations of two batches.
@@ -550,15 +537,7 @@ impl<G: Wrap> Batch<G> {
         )
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
-        if jacobians {
-            let (ja, jb) = (
-                ja.shaped(py, batch, &[d, d])?,
-                jb.shaped(py, batch, &[d, d])?,
-            );
-            Ok((g, ja, jb).into_pyobject(py)?.into_any())
-        } else {
-            Ok(g)
-        }
+        with_jacobians(py, g, batch, jacobians, [(ja, &[d, d]), (jb, &[d, d])])
     }
 
     /// `self other`, optionally with `(J_self, J_other)`.
@@ -628,15 +607,7 @@ impl<G: Wrap> Batch<G> {
         )
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
-        if jacobians {
-            let (ja, jx) = (
-                ja.shaped(py, batch, &[d, d])?,
-                jx.shaped(py, batch, &[d, d])?,
-            );
-            Ok((g, ja, jx).into_pyobject(py)?.into_any())
-        } else {
-            Ok(g)
-        }
+        with_jacobians(py, g, batch, jacobians, [(ja, &[d, d]), (jx, &[d, d])])
     }
 
     /// `self exp(x)`, optionally with `(J_self, J_x)`.
@@ -697,15 +668,7 @@ impl<G: Wrap> Batch<G> {
         )
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let x = out.shaped(py, batch, &[d])?;
-        if jacobians {
-            let (ja, jb) = (
-                ja.shaped(py, batch, &[d, d])?,
-                jb.shaped(py, batch, &[d, d])?,
-            );
-            Ok((x, ja, jb).into_pyobject(py)?.into_any())
-        } else {
-            Ok(x)
-        }
+        with_jacobians(py, x, batch, jacobians, [(ja, &[d, d]), (jb, &[d, d])])
     }
 
     /// `self (-) other = log(other^-1 self)`, optionally with `(J_self, J_other)`.
@@ -818,15 +781,7 @@ impl<G: Wrap> Batch<G> {
             })
             .map_err(|f| failed(&Self::operation("act"), "element", batch, f))?;
         let q = out.shaped(py, batch, &[k])?;
-        if jacobians {
-            let (jg, jp) = (
-                jg.shaped(py, batch, &[k, d])?,
-                jp.shaped(py, batch, &[k, k])?,
-            );
-            Ok((q, jg, jp).into_pyobject(py)?.into_any())
-        } else {
-            Ok(q)
-        }
+        with_jacobians(py, q, batch, jacobians, [(jg, &[k, d]), (jp, &[k, k])])
     }
 
     // Maps of tangents (static).
