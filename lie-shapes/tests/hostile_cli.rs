@@ -378,6 +378,10 @@ const REFUSALS: &[Refusal] = &[
         &["expected a whole number >= 1, found '0'"],
     ),
     usage("fit meshes --components -3 -o x.lsm", &["found '-3'"]),
+    usage(
+        "experiment meshes --route fast",
+        &["route `fast`: expected auto, held or streamed"],
+    ),
     usage("fit meshes --components -inf -o x.lsm", &["found '-inf'"]),
     usage("fit meshes --components 1.5 -o x.lsm", &["found '1.5'"]),
     usage(
@@ -828,7 +832,7 @@ const REFUSALS: &[Refusal] = &[
     failed(
         "reproduce --data assets --bodies 3000000 --out new",
         &[
-            "--bodies 3000000: the bodies, their encodings and the models would need",
+            "--bodies 3000000: the streamed route would need",
             "of memory",
         ],
     ),

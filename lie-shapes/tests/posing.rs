@@ -5,9 +5,9 @@
 mod common;
 
 use lie_shapes::app::makehuman::{
-    Assets, JOINT_LIMITS, MakeHumanError, Pose, Rig, RigError, RigFiles, parse_pose_table,
-    posed_population, read_parameters, read_pose_table, sample_parameters, sample_poses,
-    write_pose_table,
+    Assets, GeneratedBodies, JOINT_LIMITS, MakeHumanError, Pose, Rig, RigError, RigFiles,
+    parse_pose_table, posed_population, read_parameters, read_pose_table, sample_parameters,
+    sample_poses, write_pose_table,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -394,4 +394,40 @@ fn out_of_range_spreads_are_refused() {
     for spread in [-0.1, 1.5, f64::NAN] {
         assert!(sample_poses(1, 0, spread).is_err(), "{spread}");
     }
+}
+
+#[test]
+fn generated_bodies_are_the_population_s_own_whatever_its_size_and_order() {
+    let Some(data) = common::makehuman_dir() else {
+        return;
+    };
+    let small = GeneratedBodies::sample(&data, 4, 9, Some(0.5)).unwrap();
+    let large = GeneratedBodies::sample(&data, 7, 9, Some(0.5)).unwrap();
+    let assets = small.assets();
+    let rig = Rig::load(&data).unwrap();
+    let parameters = sample_parameters(4, 9, &assets.measure_names());
+    let poses = sample_poses(4, 9, 0.5).unwrap();
+    let posed = posed_population(assets, &rig, &parameters, &poses).unwrap();
+    // Bit for bit the held population's, made in reverse order, and body i
+    // of 4 is body i of 7 (it depends on the seed and i only).
+    for i in (0..4).rev() {
+        assert_eq!(small.body(i).unwrap(), posed[i], "body {i}");
+        assert_eq!(large.body(i).unwrap(), posed[i], "body {i}");
+    }
+    assert_eq!(small.bodies(1..3).unwrap(), posed[1..3]);
+    let rest = GeneratedBodies::sample(&data, 4, 9, None).unwrap();
+    assert_eq!(
+        rest.body(2).unwrap(),
+        assets.body(&parameters[2], 2).unwrap()
+    );
+    // Beyond the population, and a pose table of another length: typed errors.
+    assert!(small.body(4).unwrap_err().to_string().contains("no body 4"));
+    let refused =
+        GeneratedBodies::new(assets.clone(), parameters, Some((rig, poses[..3].to_vec())));
+    assert!(
+        refused
+            .unwrap_err()
+            .to_string()
+            .contains("4 shapes but 3 poses")
+    );
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use lie_shapes::app::experiment::{self, ExperimentOptions, Population};
+use lie_shapes::app::experiment::{self, ExperimentOptions, Population, Route};
 use lie_shapes::app::makehuman::{Assets, read_parameters};
 use lie_shapes::app::reproduce::{ReproduceError, ReproduceOptions, reproduce, write_population};
 use lie_shapes::{Encoding, LengthUnit, MeshEncoder, io};
@@ -166,7 +166,11 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     // And as PLY files.
     let ply = tmp.join("population-ply");
     std::fs::create_dir_all(&ply).unwrap();
-    for (name, mesh) in population.names.iter().zip(&population.meshes) {
+    for (name, mesh) in population
+        .names
+        .iter()
+        .zip(population.meshes.held().unwrap())
+    {
         io::write_mesh(&ply.join(name.replace(".obj", ".ply")), mesh).unwrap();
     }
     let population = Population::from_directory(
@@ -179,6 +183,27 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     let from_ply =
         experiment::run(&population, &small_experiment(tmp.join("experiment-ply"))).unwrap();
     assert_eq!(from_ply.table, summary.table);
+
+    // The files never held (read again on every pass, the sketched PGA):
+    // the held numbers within the bound derived in the posed test below.
+    let unread =
+        Population::from_directory_unread(&folder, None, Some(&folder.join("targets.csv")), None)
+            .unwrap();
+    assert!(!unread.meshes.is_held());
+    let streamed = ExperimentOptions {
+        route: Route::Streamed,
+        ..small_experiment(tmp.join("experiment-streamed"))
+    };
+    tables_agree(
+        &summary,
+        &experiment::run(&unread, &streamed).unwrap(),
+        1e-8,
+    );
+
+    // A file that goes bad between passes is named, never skipped.
+    std::fs::write(folder.join("body0003.obj"), "v 0 0 0\nf 1 1 1\n").unwrap();
+    let error = experiment::run(&unread, &streamed).unwrap_err().to_string();
+    assert!(error.contains("body0003.obj"), "{error}");
 }
 
 #[test]
@@ -249,7 +274,59 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
     }
     assert!(!halfway.to_lowercase().contains("nan"), "{halfway}");
     factored_section_holds(&report, &summary, &out);
+
+    // The streamed route on the same population: the bodies generated again
+    // on every pass, the Karcher mean by passes, the sketched PGA. With 6
+    // training bodies the sketch's 6 columns span their whole range, so the
+    // fit is the exact one up to rounding and the mean's tolerance: both
+    // means stop within 1e-10 of the fixed point per triangle, a shift that
+    // moves a cell (an RMS of reconstructions, linear in the mean near it)
+    // by about 1e-10 of the tangents' size (below 1): 1e-8 relative bounds
+    // it with a margin. The halfway section does not depend on the fits.
+    let streamed_out = tmp.join("reproduce-posed-streamed");
+    let streamed = reproduce(&ReproduceOptions {
+        experiment: ExperimentOptions {
+            route: Route::Streamed,
+            ..small_experiment(streamed_out.clone())
+        },
+        ..options.clone()
+    })
+    .unwrap();
+    tables_agree(&summary, &streamed, 1e-8);
+    let streamed_report = std::fs::read_to_string(streamed_out.join("report.md")).unwrap();
+    assert!(
+        streamed_report.contains("Fits: streamed") && report.contains("Fits: held"),
+        "{streamed_report}"
+    );
+    let section = |text: &str| {
+        let start = text.find("## Posed bodies: halfway").unwrap();
+        let end = text.find("## Posed bodies: pose and shape").unwrap();
+        text[start..end].to_string()
+    };
+    assert_eq!(section(&streamed_report), section(&report));
     std::fs::remove_dir_all(&out).unwrap();
+    std::fs::remove_dir_all(&streamed_out).unwrap();
+}
+
+/// That two runs' Table 1 and variance ratios agree within `relative`.
+fn tables_agree(
+    a: &experiment::ExperimentSummary,
+    b: &experiment::ExperimentSummary,
+    relative: f64,
+) {
+    assert_eq!(a.table.len(), b.table.len());
+    for ((k, row), (k_b, row_b)) in a.table.iter().zip(&b.table) {
+        assert_eq!(k, k_b);
+        for ((train, test), (train_b, test_b)) in row.iter().zip(row_b) {
+            for (x, y) in [(train, train_b), (test, test_b)] {
+                assert!(
+                    (x - y).abs() <= relative * x.abs(),
+                    "k = {k}: {x} against {y}"
+                );
+            }
+        }
+    }
+    assert_eq!(a.variance_ratios, b.variance_ratios);
 }
 
 /// The numbers of a markdown table row that starts with `first`, after it.

@@ -39,14 +39,49 @@ const SHEET_PAIRS: usize = 3;
 /// as linear blend skinning moves a vertex by its bones' blend.
 const BLEND: Blend = Blend::Skinning;
 
-/// The posed population as the rig made it: per body its shape parameters,
-/// its pose and its mesh.
+/// The posed population as the rig made it: per body its shape parameters
+/// and its pose, and the meshes of the bodies the section looks at (see
+/// [`measured_bodies`]).
 pub(crate) struct PosedPopulation<'a> {
     pub(crate) assets: &'a Assets,
     pub(crate) rig: &'a Rig,
     pub(crate) parameters: &'a [BodyParameters],
     pub(crate) poses: &'a [RigPose],
-    pub(crate) bodies: &'a [Mesh],
+    /// The meshes of [`measured_bodies`]' two runs.
+    pub(crate) bodies: [&'a [Mesh]; 2],
+}
+
+impl PosedPopulation<'_> {
+    /// The population's size.
+    fn len(&self) -> usize {
+        self.parameters.len()
+    }
+
+    /// Body `i`'s mesh, `i` in one of [`measured_bodies`]' runs.
+    fn body(&self, i: usize, held: &[usize]) -> &Mesh {
+        match held.first() {
+            Some(&first) if i >= first => &self.bodies[1][i - first],
+            _ => &self.bodies[0][i],
+        }
+    }
+}
+
+/// The bodies the section looks at, two runs of a population of `count`:
+/// the first training bodies it fits on, and the main Table 1's held-out
+/// ones it measures.
+pub(crate) fn measured_bodies(
+    count: usize,
+    options: &ExperimentOptions,
+) -> [std::ops::Range<usize>; 2] {
+    let (n_train, n_test) = super::experiment::split(count, options.test_fraction);
+    let main_table_bodies = match options.table_bodies {
+        0 => n_test,
+        t => n_test.min(t),
+    };
+    [
+        0..n_train.min(FIT_BODIES),
+        n_train..n_train + main_table_bodies,
+    ]
 }
 
 /// The columns of the factored Table 1, in order.
@@ -135,17 +170,16 @@ pub(crate) fn measure(
     options: &ExperimentOptions,
     clock: &mut Stopwatch,
 ) -> Result<Factored, ReproduceError> {
-    let (assets, bodies) = (population.assets, population.bodies);
+    let assets = population.assets;
     let template = assets.base();
     let mm = crate::LengthUnit::Decimetre.millimetres_per_unit();
-    let (n_train, n_test) = super::experiment::split(bodies.len(), options.test_fraction);
-    let main_table_bodies = match options.table_bodies {
-        0 => n_test,
-        t => n_test.min(t),
-    };
+    let (n_train, _) = super::experiment::split(population.len(), options.test_fraction);
+    let [fitted, measured] = measured_bodies(population.len(), options);
+    let main_table_bodies = measured.len();
     // Measured on the main Table 1's held-out bodies.
-    let held: Vec<usize> = (n_train..n_train + main_table_bodies).collect();
-    let n_fit = n_train.min(FIT_BODIES);
+    let held: Vec<usize> = measured.collect();
+    let n_fit = fitted.len();
+    let body = |i: usize| population.body(i, &held);
     let ks: Vec<usize> = options
         .components
         .iter()
@@ -181,7 +215,7 @@ pub(crate) fn measure(
     let fit = |encoding| {
         FactoredModel::fit(
             template,
-            &bodies[..n_fit],
+            population.bodies[0],
             &fit_poses,
             &ModelOptions::new(encoding, ComponentCount::Count(k_max)),
         )
@@ -195,7 +229,7 @@ pub(crate) fn measure(
     // Held-out bodies: the estimated poses, then every column's errors per k.
     let estimated: Vec<Pose> = held
         .par_iter()
-        .map(|&i| estimate_pose(template, &bodies[i], &parts))
+        .map(|&i| estimate_pose(template, body(i), &parts))
         .collect::<Result<_, _>>()?;
     let labelled: Vec<usize> = (0..parts.part_count())
         .filter(|&b| !parts.part_vertices(b).is_empty())
@@ -256,7 +290,7 @@ pub(crate) fn measure(
             let shapes: Vec<_> = bodies_of
                 .par_iter()
                 .zip(poses_of)
-                .map(|(&i, pose)| factored_pga.shape_part(&bodies[i], pose))
+                .map(|(&i, pose)| factored_pga.shape_part(body(i), pose))
                 .collect::<Result<_, _>>()?;
             on_pga.extend(factored_pga.project_shapes(&shapes)?);
             on_pca.extend(factored_pca.project_shapes(&shapes)?);
@@ -274,7 +308,7 @@ pub(crate) fn measure(
                     Ok::<_, ReproduceError>(rms_edge_error_on(
                         &edges,
                         &mesh,
-                        &bodies[held[cells[cell].0]],
+                        body(held[cells[cell].0]),
                     )?)
                 })?,
             );
@@ -301,12 +335,12 @@ pub(crate) fn measure(
     for (s, source) in poses.iter().enumerate() {
         let into: Vec<&TrianglePose> = (0..pairs).map(|j| &source[j + 1]).collect();
         let mut candidates: Vec<Vec<Mesh>> = vec![
-            (0..pairs).map(|j| bodies[held[j + 1]].clone()).collect(),
+            (0..pairs).map(|j| body(held[j + 1]).clone()).collect(),
             (0..pairs)
                 .into_par_iter()
                 .map(|j| {
                     let encoded = deformation
-                        .encode(&bodies[held[j]])
+                        .encode(body(held[j]))
                         .map_err(crate::FactoringError::from)?;
                     repose_mesh(
                         deformation,
@@ -347,8 +381,8 @@ pub(crate) fn measure(
         for (j, row) in shown.iter_mut().enumerate() {
             if s == 0 {
                 row.extend([
-                    bodies[held[j]].clone(),
-                    bodies[held[j + 1]].clone(),
+                    body(held[j]).clone(),
+                    body(held[j + 1]).clone(),
                     truths[j].clone(),
                     candidates[1][j].clone(),
                 ]);

@@ -27,7 +27,11 @@ pub(crate) fn append_halfway(
     out: &Path,
 ) -> Result<(), ExperimentError> {
     let n = population.meshes.len();
-    let (a, b) = (&population.meshes[n - 2], &population.meshes[n - 1]);
+    let ends = population
+        .meshes
+        .get(&population.template, n - 2..n)
+        .map_err(ExperimentError::Model)?;
+    let (a, b) = (&ends[0], &ends[1]);
     let middles = halfway_meshes(&population.template, a, b, &HALFWAY)?;
     let mut text = String::from(
         "\n## Posed bodies: halfway between two held-out bodies\n\n\

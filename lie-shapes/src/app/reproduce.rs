@@ -4,16 +4,18 @@
 //! it.
 
 use super::experiment::{
-    self, ExperimentError, ExperimentOptions, ExperimentSummary, Population, Stopwatch, Targets,
+    self, ExperimentError, ExperimentOptions, ExperimentSummary, Population, PopulationMeshes,
+    Route, Stopwatch, Targets,
 };
 use super::makehuman::{
-    Assets, BodyParameters, MakeHumanError, Pose, Rig, posed_population, sample_parameters,
-    sample_poses, write_parameters, write_pose_table,
+    Assets, BODY_TRIANGLES, BodyParameters, GeneratedBodies, MakeHumanError, Pose, Rig,
+    posed_population, sample_parameters, sample_poses, write_parameters, write_pose_table,
 };
 use super::{Landmarks, MEASUREMENT_NAMES};
 use crate::{LengthUnit, Mesh};
 use rayon::prelude::*;
 use std::path::PathBuf;
+use std::sync::Arc;
 use thiserror::Error;
 
 /// What `reproduce` does: the population, then the experiment's options.
@@ -74,7 +76,7 @@ pub type ReproduceSummary = ExperimentSummary;
 pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, ReproduceError> {
     experiment::check_options(&options.experiment, options.bodies)?;
     let out = &options.experiment.out;
-    check_sizes(options, &[1.0])?;
+    let route = check_sizes(options, &[1.0])?;
     let mut clock = Stopwatch::new();
     // The assets first: a run that cannot read them makes nothing.
     let assets = Assets::load(&options.data)?;
@@ -84,47 +86,24 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     })?;
     let parameters = sample_parameters(options.bodies, options.seed, &assets.measure_names());
     write_parameters(&out.join("population.csv"), &parameters)?;
-    let (bodies, posed, rig_poses) = match options.pose_spread {
+    let (posing, posed) = match options.pose_spread {
         Some(spread) => {
             let rig = Rig::load(&options.data).map_err(MakeHumanError::from)?;
             let poses =
                 sample_poses(options.bodies, options.seed, spread).map_err(MakeHumanError::from)?;
             write_pose_table(&out.join(POSE_TABLE), &poses).map_err(MakeHumanError::from)?;
-            let bodies = posed_population(&assets, &rig, &parameters, &poses)?;
-            (
-                bodies,
-                format!(", posed with spread {spread} (poses: `{POSE_TABLE}`)"),
-                Some((rig, poses)),
-            )
+            let posed = format!(", posed with spread {spread} (poses: `{POSE_TABLE}`)");
+            (Some((rig, poses)), posed)
         }
-        None => (assets.population(&parameters)?, String::new(), None),
+        None => (None, String::new()),
     };
     let template = assets.base().clone();
-    clock.lap("population");
-    let factored = rig_poses
-        .as_ref()
-        .map(|(rig, poses)| {
-            let posed = super::factored_report::PosedPopulation {
-                assets: &assets,
-                rig,
-                parameters: &parameters,
-                poses,
-                bodies: &bodies,
-            };
-            super::factored_report::measure(&posed, &options.experiment, &mut clock)
-        })
-        .transpose()?;
-
-    let targets = body_targets(&template, &bodies, &parameters)?;
-    clock.lap("measurements");
-    // The assets (about 350 MB of targets) and the rig are not needed again.
-    drop(assets);
-    drop(rig_poses);
-    let population = Population {
+    let generated = Arc::new(GeneratedBodies::new(assets, parameters, posing)?);
+    let mut population = Population {
         template,
-        names: body_file_names(bodies.len()),
-        meshes: bodies,
-        targets: Some(targets),
+        names: body_file_names(options.bodies),
+        meshes: PopulationMeshes::Generated(Arc::clone(&generated)),
+        targets: None,
         unit: LengthUnit::Decimetre,
         template_name: format!("the base mesh of {}", options.data.display()),
         files: Vec::new(),
@@ -135,7 +114,32 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
             options.seed
         ),
     };
-    let summary = experiment::run_timed(&population, &options.experiment, clock)?;
+    if route.0 == Route::Held {
+        population = population.hold()?;
+    }
+    clock.lap("population");
+    let factored = match generated.posing() {
+        Some((rig, poses)) => Some(measure_factored(
+            &generated,
+            rig,
+            poses,
+            &population,
+            options,
+            &mut clock,
+        )?),
+        None => None,
+    };
+    population.targets = Some(body_targets(&population, generated.parameters())?);
+    clock.lap("measurements");
+    // A held population no longer needs the assets (about 350 MB of
+    // targets) and the rig; a streamed one makes its bodies of them.
+    drop(generated);
+    let experiment = ExperimentOptions {
+        route: route.0,
+        route_note: route.1,
+        ..options.experiment.clone()
+    };
+    let summary = experiment::run_timed(&population, &experiment, clock)?;
     if options.pose_spread.is_some() {
         super::posed_report::append_halfway(&population, &summary.report, out)?;
     }
@@ -145,9 +149,37 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     Ok(summary)
 }
 
-/// Refuses a run (of the pose spreads `spreads`: one, or a sweep's) that
-/// cannot fit in memory or on the output's disk, from the asset folder's
-/// files alone (before anything is loaded): see [`super::sizes`].
+/// The factored section's measures of a posed population, on the bodies it
+/// looks at (made now if the population is not held).
+fn measure_factored(
+    generated: &GeneratedBodies,
+    rig: &Rig,
+    poses: &[Pose],
+    population: &Population,
+    options: &ReproduceOptions,
+    clock: &mut Stopwatch,
+) -> Result<super::factored_report::Factored, ReproduceError> {
+    let runs =
+        super::factored_report::measured_bodies(population.meshes.len(), &options.experiment);
+    let [first, held] = runs.map(|run| population.meshes.get(&population.template, run));
+    let posed = super::factored_report::PosedPopulation {
+        assets: generated.assets(),
+        rig,
+        parameters: generated.parameters(),
+        poses,
+        bodies: [
+            &first.map_err(ExperimentError::from)?,
+            &held.map_err(ExperimentError::from)?,
+        ],
+    };
+    super::factored_report::measure(&posed, &options.experiment, clock)
+}
+
+/// The route of a run (of the pose spreads `spreads`: one, or a sweep's),
+/// `options.experiment.route` resolved by the held route's memory, with the
+/// report's sentence on it; refuses a run that cannot fit in memory or on
+/// the output's disk by that route, from the asset folder's files alone
+/// (before anything is loaded): see [`super::sizes`].
 ///
 /// # Errors
 /// [`ExperimentError::Option`] saying what would need how much, and how
@@ -155,7 +187,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
 pub(crate) fn check_sizes(
     options: &ReproduceOptions,
     spreads: &[f64],
-) -> Result<(), ReproduceError> {
+) -> Result<(Route, String), ReproduceError> {
     let refuse = |m: String| ReproduceError::Experiment(ExperimentError::Option(m));
     let experiment = &options.experiment;
     let (train, _) = experiment::split(options.bodies, experiment.test_fraction);
@@ -180,31 +212,80 @@ pub(crate) fn check_sizes(
         &experiment.out,
     )
     .map_err(refuse)?;
-    let memory = super::sizes::reproduce_memory(&options.data, options.bodies, components, posed);
-    super::limits::fits_in_memory(
-        &format!(
-            "--bodies {}: the bodies, their encodings and the models",
-            options.bodies
+    let held = super::sizes::reproduce_memory(&options.data, options.bodies, components, posed)
+        .saturating_add(super::sizes::held_tangents(
+            train,
+            BODY_TRIANGLES,
+            experiment.storage,
+        ));
+    let route = experiment.route.resolve(Some(held));
+    let (what, memory) = match route.0 {
+        Route::Streamed => (
+            "the streamed route",
+            super::sizes::reproduce_streamed_memory(
+                &options.data,
+                options.bodies,
+                components,
+                experiment.table_bodies,
+                posed,
+            ),
         ),
+        _ => ("the bodies, their encodings and the models", held),
+    };
+    super::limits::fits_in_memory(
+        &format!("--bodies {}: {what}", options.bodies),
         Some(memory),
     )
-    .map_err(refuse)
+    .map_err(refuse)?;
+    Ok(route)
 }
 
 /// Figure 6's targets of MakeHuman bodies: the landmark measurements (mm) and
-/// four generation parameters (weight, muscle, height, age).
+/// four generation parameters (weight, muscle, height, age), the bodies
+/// measured a chunk at a time (made then, if the population is not held).
 ///
 /// # Errors
-/// The [`crate::MeshError`] of a body that cannot be measured (another
-/// topology than `template`'s).
+/// The [`ExperimentError`] of a body that cannot be made or measured (another
+/// topology than the template's).
+///
+/// # Panics
+/// Never.
 pub fn body_targets(
+    population: &Population,
+    parameters: &[BodyParameters],
+) -> Result<Targets, ExperimentError> {
+    let meshes = &population.meshes;
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(meshes.len());
+    for first in (0..meshes.len()).step_by(super::cli::CHUNK) {
+        let range = first..meshes.len().min(first + super::cli::CHUNK);
+        let bodies = meshes.get(&population.template, range.clone())?;
+        let rows = parameters.get(range).unwrap_or_default();
+        values.extend(measure_bodies(&population.template, &bodies, rows)?);
+    }
+    Ok(Targets {
+        names: target_names(),
+        values,
+    })
+}
+
+/// The names of [`body_targets`]' columns.
+fn target_names() -> Vec<String> {
+    MEASUREMENT_NAMES
+        .iter()
+        .map(|s| format!("{s} (mm)"))
+        .chain(["weight", "muscle", "height", "age"].map(String::from))
+        .collect()
+}
+
+/// [`body_targets`]' rows of bodies and their parameters, in parallel.
+fn measure_bodies(
     template: &Mesh,
     bodies: &[Mesh],
     parameters: &[BodyParameters],
-) -> Result<Targets, crate::MeshError> {
+) -> Result<Vec<Vec<f64>>, crate::MeshError> {
     let mm = LengthUnit::Decimetre.millimetres_per_unit();
     let landmarks = Landmarks::from_template(template);
-    let values: Vec<Vec<f64>> = bodies
+    bodies
         .par_iter()
         .zip(parameters)
         .map(|(b, p)| {
@@ -217,13 +298,7 @@ pub fn body_targets(
             v.extend([p.weight, p.muscle, p.height, p.age]);
             Ok(v)
         })
-        .collect::<Result<_, crate::MeshError>>()?;
-    let names = MEASUREMENT_NAMES
-        .iter()
-        .map(|s| format!("{s} (mm)"))
-        .chain(["weight", "muscle", "height", "age"].map(String::from))
-        .collect();
-    Ok(Targets { names, values })
+        .collect()
 }
 
 /// The file names of a population's bodies, `body0000.obj` on.
@@ -310,7 +385,10 @@ fn write_bodies(
     for (chunk, rows) in parameters.chunks(super::cli::CHUNK).enumerate() {
         let first = chunk * super::cli::CHUNK;
         let bodies = make(first, rows)?;
-        let measured = body_targets(template, &bodies, rows)?;
+        let measured = Targets {
+            names: target_names(),
+            values: measure_bodies(template, &bodies, rows)?,
+        };
         match &mut targets {
             Some(t) => t.values.extend(measured.values),
             None => targets = Some(measured),

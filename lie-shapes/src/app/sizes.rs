@@ -179,6 +179,84 @@ pub(crate) fn reproduce_memory(data: &Path, bodies: usize, components: usize, po
         .saturating_add((bodies as u128).saturating_mul(extra))
 }
 
+/// The tangent data the held route's fits hold: every training mesh's
+/// tangent in the widest encoding (nine numbers a triangle), in `storage`.
+pub(crate) fn held_tangents(
+    train: usize,
+    triangles: usize,
+    storage: lie_stats::TangentStorage,
+) -> u128 {
+    let number = match storage {
+        lie_stats::TangentStorage::F32 => 4,
+        _ => 8,
+    };
+    (train as u128).saturating_mul(9 * triangles as u128 * number)
+}
+
+/// The memory of an experiment by the streamed route on `meshes` meshes of
+/// `vertices` and `triangles`: per mesh its coefficients (four methods),
+/// targets and name, and what does not grow with the meshes: a fit's sketch
+/// (the range and its basis, `components + 30` columns of the widest
+/// tangent, and a copy while it is orthonormalized), two batches, Table 1's
+/// meshes (`table_bodies` a split), the models, the per-triangle structures
+/// and the program.
+pub(crate) fn experiment_streamed_memory(
+    meshes: usize,
+    vertices: usize,
+    triangles: usize,
+    components: usize,
+    table_bodies: usize,
+) -> u128 {
+    let mesh = mesh_bytes(vertices, triangles);
+    let encoding = encoding_bytes(triangles);
+    let width = components as u128 + 30;
+    let per_mesh = 8 * (4 * components as u128 + width + 64);
+    let table = match table_bodies {
+        0 => meshes as u128,
+        t => 2 * t as u128,
+    };
+    (meshes as u128)
+        .saturating_mul(per_mesh)
+        .saturating_add(3 * width * encoding)
+        .saturating_add(2 * BATCH * (mesh + encoding))
+        .saturating_add(table.saturating_mul(mesh))
+        .saturating_add((2 * components as u128 + 2).saturating_mul(encoding))
+        .saturating_add(PER_TRIANGLE.saturating_mul(triangles as u128))
+        .saturating_add(BASE_MEMORY)
+}
+
+/// The memory of `reproduce` by the streamed route: the assets the bodies
+/// are made of (and the rig), per body its parameter and pose rows, the
+/// streamed experiment, and for posed bodies the factored section's fitting
+/// and measured bodies and their per-triangle poses.
+pub(crate) fn reproduce_streamed_memory(
+    data: &Path,
+    bodies: usize,
+    components: usize,
+    table_bodies: usize,
+    posed: bool,
+) -> u128 {
+    use super::makehuman::{BODY_TRIANGLES, BODY_VERTICES};
+    let mesh = mesh_bytes(BODY_VERTICES, BODY_TRIANGLES);
+    let factored = if posed {
+        let fitting = super::factored_report::FIT_BODIES as u128;
+        let measured = table_bodies.max(1) as u128;
+        (64 << 20) + fitting * (2 << 20) + (fitting + measured) * 3 * mesh
+    } else {
+        0
+    };
+    assets_memory(data)
+        .saturating_add((bodies as u128).saturating_mul(8 << 10))
+        .saturating_add(experiment_streamed_memory(
+            bodies,
+            BODY_VERTICES,
+            BODY_TRIANGLES,
+            components,
+            table_bodies,
+        ))
+        .saturating_add(factored)
+}
+
 /// The disk `reproduce` on `bodies` bodies writes at most: the experiment's
 /// outputs, the population table (and the pose table, and the posed
 /// sections' sheets), `runs` times for a sweep.

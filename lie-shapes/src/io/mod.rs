@@ -130,6 +130,41 @@ pub struct RegisteredMeshes {
 /// naming the file, or [`MeshError::TopologyMismatch`] naming the file that
 /// differs and how.
 pub fn read_registered(directory: &Path) -> Result<RegisteredMeshes, MeshError> {
+    let paths = registered_paths(directory)?;
+    let template = read_mesh(&paths[0])?;
+    let mut meshes = vec![template];
+    for path in &paths[1..] {
+        meshes.push(read_registered_mesh(path, &meshes[0], &paths[0])?);
+    }
+    Ok(RegisteredMeshes { paths, meshes })
+}
+
+/// The `.obj` and `.ply` files of a directory, sorted by name (what
+/// [`read_registered`] reads), none of them read.
+///
+/// # Errors
+/// As [`read_registered`], for listing: [`MeshError::Io`] and
+/// [`MeshError::EmptyDirectory`].
+///
+/// # Panics
+/// Never.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{Mesh, io};
+/// use nalgebra::Vector3;
+/// let dir = std::env::temp_dir().join(format!("lie-shapes-paths-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let mesh = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// io::write_mesh(&dir.join("b.ply"), &mesh)?;
+/// io::write_mesh(&dir.join("a.obj"), &mesh)?;
+/// let paths = io::registered_paths(&dir)?;
+/// assert_eq!(paths, [dir.join("a.obj"), dir.join("b.ply")]);
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), lie_shapes::MeshError>(())
+/// ```
+pub fn registered_paths(directory: &Path) -> Result<Vec<PathBuf>, MeshError> {
     let mut paths = Vec::new();
     for entry in std::fs::read_dir(directory).map_err(|e| MeshError::io(directory, e))? {
         let path = entry.map_err(|e| MeshError::io(directory, e))?.path();
@@ -152,25 +187,53 @@ pub fn read_registered(directory: &Path) -> Result<RegisteredMeshes, MeshError> 
         }
     }
     paths.sort();
-    let Some(first) = paths.first() else {
+    if paths.is_empty() {
         return Err(MeshError::EmptyDirectory {
             path: directory.to_path_buf(),
         });
-    };
-    let template = read_mesh(first)?;
-    let mut meshes = vec![template];
-    for path in &paths[1..] {
-        let mesh = read_mesh(path)?;
-        if let Some(reason) = meshes[0].topology_difference(&mesh) {
-            return Err(MeshError::TopologyMismatch {
-                path: path.clone(),
-                template: first.clone(),
-                reason,
-            });
-        }
-        meshes.push(mesh);
     }
-    Ok(RegisteredMeshes { paths, meshes })
+    Ok(paths)
+}
+
+/// The mesh of `path`, checked to have the topology of `template` (read
+/// from `template_path`).
+///
+/// # Errors
+/// A read or parse error naming the file, or [`MeshError::TopologyMismatch`]
+/// naming it and how it differs.
+///
+/// # Panics
+/// Never.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::{Mesh, io};
+/// use nalgebra::Vector3;
+/// let dir = std::env::temp_dir().join(format!("lie-shapes-checked-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let one = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 1, 2]])?;
+/// let other = Mesh::new(vec![Vector3::zeros(), Vector3::x(), Vector3::y()], vec![[0, 2, 1]])?;
+/// io::write_mesh(&dir.join("other.obj"), &other)?;
+/// let refused = io::read_registered_mesh(&dir.join("other.obj"), &one, &dir.join("one.obj"));
+/// assert!(refused.unwrap_err().to_string().contains("other.obj"));
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), lie_shapes::MeshError>(())
+/// ```
+pub fn read_registered_mesh(
+    path: &Path,
+    template: &Mesh,
+    template_path: &Path,
+) -> Result<Mesh, MeshError> {
+    let mesh = read_mesh(path)?;
+    match template.topology_difference(&mesh) {
+        Some(reason) => Err(MeshError::TopologyMismatch {
+            path: path.to_path_buf(),
+            template: template_path.to_path_buf(),
+            reason,
+        }),
+        None => Ok(mesh),
+    }
 }
 
 fn extension(path: &Path) -> Option<String> {

@@ -40,6 +40,16 @@ pub enum ModelError {
         #[source]
         source: DeformationError,
     },
+    /// The mesh at `mesh` of a source that makes its meshes when asked (a
+    /// generated population) could not be made.
+    #[error("mesh {mesh}: {source}")]
+    Source {
+        /// The mesh's index in the source.
+        mesh: usize,
+        /// Why.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// The one mesh given cannot be encoded.
     #[error("{0}")]
     Encode(#[source] DeformationError),

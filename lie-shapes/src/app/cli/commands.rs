@@ -4,7 +4,7 @@
 //! a staged output and commits it (see [`crate::app::output`]).
 
 use super::{CHUNK, Command, ExperimentArgs};
-use crate::app::experiment::{self, ExperimentOptions, ExperimentSummary, Population};
+use crate::app::experiment::{self, ExperimentOptions, ExperimentSummary, Population, Route};
 use crate::app::limits::{fits_in_memory, fits_on_disk, times};
 use crate::app::makehuman::{
     Assets, BodyParameters, Rig, read_parameters, sample_parameters, sample_poses,
@@ -385,26 +385,52 @@ fn experiment_command(
     named.extend(folder_inputs(dir));
     refuse_overwriting_inputs(&options.out, &refs(&named))?;
     check_output_folder(&options.out, args.force)?;
-    let population = Population::from_directory(dir, template, targets, unit).map_err(text)?;
+    let population =
+        Population::from_directory_unread(dir, template, targets, unit).map_err(text)?;
     // The files read first, so that a message names the file the user has
     // (a link) before what it points to.
     let mut inputs = population.files.clone();
     inputs.extend(folder_inputs(dir));
     refuse_overwriting_inputs(&options.out, &refs(&inputs))?;
     let n = population.meshes.len();
-    experiment::check_options(&options, n).map_err(|e| format!("{}: {e}", dir.display()))?;
     let (vertices, triangles) = (
         population.template.vertex_count(),
         population.template.triangle_count(),
     );
     let components = largest_count(&options, n);
-    fits_in_memory(
-        &format!(
-            "{}: {n} meshes, their encodings and the models",
-            dir.display()
+    let (train, _) = experiment::split(n, options.test_fraction);
+    let held = sizes::experiment_memory(n, vertices, triangles, components)
+        .saturating_add(sizes::held_tangents(train, triangles, options.storage));
+    let (route, route_note) = options.route.resolve(Some(held));
+    let (what, memory) = match route {
+        Route::Streamed => (
+            "the streamed route",
+            sizes::experiment_streamed_memory(
+                n,
+                vertices,
+                triangles,
+                components,
+                options.table_bodies,
+            ),
         ),
-        Some(sizes::experiment_memory(n, vertices, triangles, components)),
+        _ => ("their encodings and the models", held),
+    };
+    fits_in_memory(
+        &format!("{}: {n} meshes, {what}", dir.display()),
+        Some(memory),
     )?;
+    // A held population is read whole now, so a bad file is named before
+    // the options are checked against the meshes.
+    let population = match route {
+        Route::Streamed => population,
+        _ => population.hold().map_err(text)?,
+    };
+    experiment::check_options(&options, n).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let options = ExperimentOptions {
+        route,
+        route_note,
+        ..options
+    };
     let rows = population.targets.as_ref().map_or(0, |t| t.names.len());
     fits_on_disk(
         &format!("{}: the report, meshes and images", dir.display()),

@@ -5,7 +5,7 @@
 
 mod commands;
 
-use super::experiment::ExperimentOptions;
+use super::experiment::{ExperimentOptions, Route};
 use super::reproduce::ReproduceOptions;
 use crate::{Encoding, LengthUnit};
 use clap::{CommandFactory, Parser, Subcommand};
@@ -86,9 +86,17 @@ struct ExperimentArgs {
     /// How the fits store the samples' tangent data: f64, or f32 (half the fits' memory).
     #[arg(long, value_parser = parse_storage, default_value = "f64")]
     tangent_storage: TangentStorage,
+    /// How the fits hold the population: held (every mesh and the tangent data in memory, the exact PGA), streamed (the meshes made or read again on every pass, the sketched PGA: memory that does not grow with the population), or auto (held when it fits this machine's memory).
+    #[arg(long, value_parser = parse_route, default_value = "auto")]
+    route: Route,
     /// Replace a non-empty output folder (whole, when the run succeeds).
     #[arg(long)]
     force: bool,
+}
+
+/// A `--route` value.
+fn parse_route(text: &str) -> Result<Route, String> {
+    Route::parse(text).map_err(|e| e.to_string())
 }
 
 impl ExperimentArgs {
@@ -101,6 +109,7 @@ impl ExperimentArgs {
             table_bodies: self.table_bodies,
             methods: self.methods.clone(),
             storage: self.tangent_storage,
+            route: self.route,
             command: command_line.to_string(),
             ..defaults
         }

@@ -11,20 +11,23 @@
 //! for the fit, which returns their coefficients. The held-out meshes are
 //! encoded once, batch by batch, for the variance and their projection.
 
+mod meshes;
 mod report;
 mod targets;
 mod variance;
 
+pub(crate) use meshes::Training;
+pub use meshes::{PopulationMeshes, Route};
 pub use targets::{Targets, parse_targets, read_targets, write_targets};
 pub use variance::VarianceAccumulator;
 
 use super::{Panel, Scale, Series, panel_chart, sheet};
 use crate::{
-    EncodedMeshes, Encoding, LengthUnit, Mesh, MeshEncoder, MeshError, ModelError, ModelOptions,
-    Reconstructor, ShapeModel, rms_edge_error_on,
+    EncodedMeshes, Encoding, FitRoute, LengthUnit, Mesh, MeshEncoder, MeshError, ModelError,
+    ModelOptions, Reconstructor, ShapeModel, rms_edge_error_on,
 };
 use indicatif::{ProgressBar, ProgressStyle};
-use lie_stats::{ComponentCount, TangentStorage};
+use lie_stats::{ComponentCount, SketchOptions, TangentStorage};
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -36,9 +39,9 @@ use thiserror::Error;
 pub struct Population {
     /// The template every mesh is encoded against.
     pub template: Mesh,
-    /// The meshes: the first `(1 - test_fraction)` share fit the models, the
-    /// rest are held out.
-    pub meshes: Vec<Mesh>,
+    /// The meshes (held, or made when asked for): the first
+    /// `(1 - test_fraction)` share fit the models, the rest are held out.
+    pub meshes: PopulationMeshes,
     /// A name per mesh (its file name), for the report and errors.
     pub names: Vec<String>,
     /// Quantities to predict for Figure 6, if any.
@@ -176,41 +179,43 @@ impl Population {
         targets: Option<&std::path::Path>,
         unit: Option<LengthUnit>,
     ) -> Result<Population, ExperimentError> {
-        let set = crate::io::read_registered(dir)?;
-        let names: Vec<String> = set
-            .paths
+        Self::from_directory_unread(dir, template, targets, unit)?.hold()
+    }
+
+    /// [`Population::from_directory`] with the meshes listed but not read
+    /// (but the template, or the first mesh when it is the template): each
+    /// is read, and checked against the template's topology, whenever a
+    /// step needs it ([`PopulationMeshes::Files`]).
+    ///
+    /// # Errors
+    /// As [`Population::from_directory`], for what it reads.
+    ///
+    /// # Panics
+    /// Never.
+    pub fn from_directory_unread(
+        dir: &std::path::Path,
+        template: Option<&std::path::Path>,
+        targets: Option<&std::path::Path>,
+        unit: Option<LengthUnit>,
+    ) -> Result<Population, ExperimentError> {
+        let paths = crate::io::registered_paths(dir)?;
+        let names: Vec<String> = paths
             .iter()
             .map(|p| {
                 p.file_name()
                     .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
             })
             .collect();
-        let mut files = set.paths.clone();
+        let mut files = paths.clone();
         let template_path = match template {
             Some(path) => Some(path.to_path_buf()),
             None => template_in_folder(dir)?,
         };
-        let template_mesh = match &template_path {
-            Some(path) => {
-                let mesh = crate::io::read_mesh(path)?;
-                for (other, path_of) in set.meshes.iter().zip(&set.paths) {
-                    if let Some(reason) = mesh.topology_difference(other) {
-                        return Err(MeshError::TopologyMismatch {
-                            path: path_of.clone(),
-                            template: path.clone(),
-                            reason,
-                        }
-                        .into());
-                    }
-                }
-                files.push(path.clone());
-                mesh
-            }
-            None => set.meshes[0].clone(),
-        };
-        let template_name = template_path
-            .as_ref()
-            .map_or_else(|| set.paths[0].clone(), Clone::clone);
+        let template_name = template_path.clone().unwrap_or_else(|| paths[0].clone());
+        let template_mesh = crate::io::read_mesh(&template_name)?;
+        if let Some(path) = &template_path {
+            files.push(path.clone());
+        }
         crate::DeformationTemplate::new(&template_mesh).map_err(|source| {
             ExperimentError::Template {
                 template: template_name.display().to_string(),
@@ -238,13 +243,34 @@ impl Population {
                 template_path.map_or_else(|| names[0].clone(), |p| p.display().to_string())
             ),
             template: template_mesh,
-            meshes: set.meshes,
+            meshes: PopulationMeshes::Files {
+                paths,
+                template: template_name.clone(),
+            },
             names,
             targets,
             unit,
             template_name: template_name.display().to_string(),
             files,
         })
+    }
+
+    /// The population with its meshes in memory (read or generated now, in
+    /// order: the first that fails is the error).
+    ///
+    /// # Errors
+    /// The [`MeshError`] of a file that does not read or differs in topology
+    /// (naming it), the error of a body that cannot be generated.
+    ///
+    /// # Panics
+    /// Never.
+    pub fn hold(mut self) -> Result<Population, ExperimentError> {
+        if !self.meshes.is_held() {
+            let all = self.meshes.get(&self.template, 0..self.meshes.len());
+            let meshes = all.map_err(|e| name_meshes(e, &self))?.into_owned();
+            self.meshes = PopulationMeshes::Held(meshes);
+        }
+        Ok(self)
     }
 }
 
@@ -267,6 +293,11 @@ pub struct ExperimentOptions {
     pub methods: Vec<Encoding>,
     /// How the fits store the tangent data (f32 halves their memory).
     pub storage: TangentStorage,
+    /// How the fits hold the population: a population whose meshes are not
+    /// held is always streamed.
+    pub route: Route,
+    /// Why the route was chosen, for the report (empty: the route's name).
+    pub route_note: String,
     /// The command line, for the report.
     pub command: String,
 }
@@ -282,6 +313,8 @@ impl Default for ExperimentOptions {
             sigmas: 3.0,
             methods: Encoding::ALL.to_vec(),
             storage: TangentStorage::F64,
+            route: Route::Auto,
+            route_note: String::new(),
             command: String::new(),
         }
     }
@@ -331,6 +364,16 @@ pub enum ExperimentError {
         /// Why.
         #[source]
         source: crate::DeformationError,
+    },
+    /// A mesh of a population made when asked for (a generated body) could
+    /// not be made.
+    #[error("{mesh}: {source}")]
+    Made {
+        /// The mesh's file name.
+        mesh: String,
+        /// Why.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// A number of the run leaves the floating-point range; the message
     /// names the mesh or the column and the quantity.
@@ -565,6 +608,15 @@ fn name_meshes(e: ModelError, population: &Population) -> ExperimentError {
                 .unwrap_or_else(|| format!("mesh {mesh}")),
             source,
         },
+        ModelError::Source { mesh, source } => ExperimentError::Made {
+            mesh: population
+                .names
+                .get(mesh)
+                .cloned()
+                .unwrap_or_else(|| format!("mesh {mesh}")),
+            source,
+        },
+        ModelError::Mesh(e) => ExperimentError::Mesh(e),
         ModelError::Template(source) => ExperimentError::Template {
             template: population.template_name.clone(),
             source,
@@ -587,6 +639,7 @@ fn run_steps(
     mut clock: Stopwatch,
 ) -> Result<ExperimentSummary, ExperimentError> {
     let meshes = &population.meshes;
+    let template = &population.template;
     check_options(options, meshes.len())?;
     if population.names.len() != meshes.len() {
         return Err(ExperimentError::Option(format!(
@@ -595,13 +648,16 @@ fn run_steps(
             meshes.len()
         )));
     }
+    let fit_route = match (meshes.is_held(), options.route) {
+        (true, Route::Held | Route::Auto) => FitRoute::Held,
+        _ => FitRoute::Sketched(SketchOptions::default()),
+    };
     let out = &options.out;
     std::fs::create_dir_all(out.join("meshes")).map_err(|e| MeshError::Io {
         path: out.clone(),
         source: e,
     })?;
     let (n_train, n_test) = split(meshes.len(), options.test_fraction);
-    let (train, test) = meshes.split_at(n_train);
     let max_components = options
         .components
         .iter()
@@ -624,6 +680,15 @@ fn run_steps(
         (0..limit(n_train)).collect::<Vec<_>>(),
         (n_train..n_train + limit(n_test)).collect::<Vec<_>>(),
     ];
+    // Table 1's meshes, each split's a run of the population (made once).
+    let table_meshes = [
+        meshes.get(template, 0..splits[0].len())?,
+        meshes.get(template, n_train..n_train + splits[1].len())?,
+    ];
+    let table_mesh = |i: usize| match i.checked_sub(n_train) {
+        Some(held_out) => &table_meshes[1][held_out],
+        None => &table_meshes[0][i],
+    };
     let mm = population.unit.millimetres_per_unit();
     let edges = population.template.edges();
     let mut variances: Vec<(Encoding, VarianceAccumulator)> = Vec::new();
@@ -638,6 +703,7 @@ fn run_steps(
             .then(VarianceAccumulator::default);
         let model_options = ModelOptions {
             storage: options.storage,
+            route: fit_route,
             ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
         };
         // The fit encodes the training meshes as it goes (never all held),
@@ -647,12 +713,18 @@ fn run_steps(
         // A mesh whose encoding overflows is named (the fit would only
         // say which sample failed, or nothing).
         let (mut seen, mut overflow) = (0, None);
-        let fitted = ShapeModel::fit_and_project_meshes(encoder, train, &model_options, |batch| {
-            if overflow.is_none() {
-                overflow = accumulate(&mut variance, batch, seen, population, encoding).err();
-            }
-            seen += batch.len();
-        });
+        let training = Training {
+            meshes,
+            template,
+            count: n_train,
+        };
+        let fitted =
+            ShapeModel::fit_and_project_source(encoder, &training, &model_options, |batch| {
+                if overflow.is_none() {
+                    overflow = accumulate(&mut variance, batch, seen, population, encoding).err();
+                }
+                seen += batch.len();
+            });
         if let Some(e) = overflow {
             return Err(e);
         }
@@ -660,17 +732,10 @@ fn run_steps(
         progress.finish_and_clear();
         clock.lap(&format!("fit {name}"));
         let progress = bar(n_test, &format!("projecting on {name}"));
-        for (b, chunk) in test.chunks(ENCODE_BATCH).enumerate() {
-            let encoded = model
-                .encoder()
-                .encode_from(chunk, n_train + b * ENCODE_BATCH)?;
-            accumulate(
-                &mut variance,
-                &encoded,
-                n_train + b * ENCODE_BATCH,
-                population,
-                encoding,
-            )?;
+        for first in (n_train..meshes.len()).step_by(ENCODE_BATCH) {
+            let chunk = meshes.get(template, first..meshes.len().min(first + ENCODE_BATCH))?;
+            let encoded = model.encoder().encode_from(&chunk, first)?;
+            accumulate(&mut variance, &encoded, first, population, encoding)?;
             coefficients.extend(model.project_encoded(&encoded)?);
             progress.inc(chunk.len() as u64);
         }
@@ -707,7 +772,7 @@ fn run_steps(
         );
         // A cell's error, refused when it leaves the floating-point range.
         let cell_error = |(c, i): (usize, usize), mesh: &Mesh| {
-            let error = rms_edge_error_on(&edges, mesh, &meshes[i])?;
+            let error = rms_edge_error_on(&edges, mesh, table_mesh(i))?;
             if !error.is_finite() {
                 return Err(ExperimentError::NonFinite(format!(
                     "Table 1 (k = {}, {name}): the edge error of {}'s reconstruction leaves the floating-point range",
@@ -721,7 +786,7 @@ fn run_steps(
             Ok::<_, ExperimentError>((cell_error(lists[0][j], &mesh)?, (0, 0)))
         })?;
         let test_errors = model.synthesize_many_with(&prefixes(&lists[1]), |j, q, mesh| {
-            let original = &meshes[lists[1][j].1];
+            let original = table_mesh(lists[1][j].1);
             let flips = super::orientation_flips(original, &mesh, Some(q))?;
             let error = cell_error(lists[1][j], &mesh)?;
             Ok::<_, ExperimentError>((error, (flips.flipped, flips.triangles)))
@@ -766,14 +831,10 @@ fn run_steps(
         let encoder = MeshEncoder::new(&population.template, encoding)?;
         let mut variance = Some(VarianceAccumulator::default());
         let progress = bar(meshes.len(), &format!("variance of {}", encoding.name()));
-        for (b, chunk) in meshes.chunks(ENCODE_BATCH).enumerate() {
-            accumulate(
-                &mut variance,
-                &encoder.encode_from(chunk, b * ENCODE_BATCH)?,
-                b * ENCODE_BATCH,
-                population,
-                encoding,
-            )?;
+        for first in (0..meshes.len()).step_by(ENCODE_BATCH) {
+            let chunk = meshes.get(template, first..meshes.len().min(first + ENCODE_BATCH))?;
+            let encoded = encoder.encode_from(&chunk, first)?;
+            accumulate(&mut variance, &encoded, first, population, encoding)?;
             progress.inc(chunk.len() as u64);
         }
         progress.finish_and_clear();
@@ -827,7 +888,8 @@ fn run_steps(
         Some(model) => model.reconstructor().clone(),
         None => Reconstructor::new(&population.template).map_err(ModelError::from)?,
     };
-    let path = crate::GeodesicPath::new(deformation.deformation(), &test[0], &test[1]).map_err(
+    let ends = meshes.get(template, n_train..n_train + 2)?;
+    let path = crate::GeodesicPath::new(deformation.deformation(), &ends[0], &ends[1]).map_err(
         |e| match e {
             // The path's two meshes are held-out meshes 0 and 1.
             ModelError::Deformation { mesh, source } => ModelError::Deformation {
@@ -871,6 +933,7 @@ fn run_steps(
             flips: &flips,
             splits: (splits[0].len(), splits[1].len()),
             requested_components: &options.components,
+            route: fit_route,
             max_components,
             regression: regression.as_deref(),
             regression_ks: &regression_ks,

@@ -23,6 +23,8 @@ pub(super) struct ReportData<'a> {
     pub(super) flips: &'a [(usize, Vec<(usize, usize)>)],
     pub(super) splits: (usize, usize),
     pub(super) requested_components: &'a [usize],
+    /// How the fits held the population.
+    pub(super) route: crate::FitRoute,
     pub(super) max_components: usize,
     pub(super) regression: Option<&'a [Vec<Vec<f64>>]>,
     pub(super) regression_ks: &'a [usize],
@@ -110,6 +112,24 @@ impl ReportData<'_> {
     }
 }
 
+/// The report's sentence on the fits' route: held (exact) or streamed
+/// (sketched, with its sketch), and why.
+fn route_text(options: &ExperimentOptions, route: crate::FitRoute) -> String {
+    let how = match route {
+        crate::FitRoute::Held => {
+            "held: every training mesh's tangent data in memory, the exact PGA".to_string()
+        }
+        crate::FitRoute::Sketched(sketch) => format!(
+            "streamed: the meshes made or read again on every pass, the Karcher mean by passes and the sketched PGA ({} extra columns, {} power iterations, seed {}; docs/math.md section 14a bounds its error)",
+            sketch.oversampling, sketch.power_iterations, sketch.seed
+        ),
+    };
+    match options.route_note.as_str() {
+        "" => how,
+        note => format!("{how}. Route {note}"),
+    }
+}
+
 pub(super) fn write(
     options: &ExperimentOptions,
     d: &ReportData<'_>,
@@ -135,6 +155,7 @@ pub(super) fn write(
             _ => "f64",
         }
     );
+    let _ = writeln!(r, "Fits: {}\n", route_text(options, d.route));
     variance_section(&mut r, d, n);
     table_section(&mut r, d);
     regression_section(&mut r, d);
@@ -394,7 +415,7 @@ mod tests {
         let mesh = crate::Mesh::new(triangle, vec![[0, 1, 2]]).unwrap();
         let population = Population {
             template: mesh.clone(),
-            meshes: vec![mesh.clone(), mesh],
+            meshes: crate::app::experiment::PopulationMeshes::Held(vec![mesh.clone(), mesh]),
             names: vec!["a.obj".into(), "b.obj".into()],
             targets: None,
             unit: crate::LengthUnit::Metre,
@@ -421,6 +442,7 @@ mod tests {
             flips: &[],
             splits: (1, 1),
             requested_components: &[1],
+            route: crate::FitRoute::Held,
             max_components: 1,
             regression: None,
             regression_ks: &[],

@@ -17,6 +17,7 @@
 //! random anatomical poses ([`sample_poses`], with pose tables).
 
 mod assets;
+mod generated;
 mod parameters;
 mod pose;
 mod pose_sampler;
@@ -24,6 +25,7 @@ mod rig;
 mod skinning;
 
 pub use assets::{Assets, MakeHumanError, Target};
+pub use generated::GeneratedBodies;
 pub use parameters::{
     BodyParameters, parse_parameters, read_parameters, sample_parameters, write_parameters,
 };

@@ -1,0 +1,227 @@
+//! Where a population's meshes are, and how the fits hold them: all in
+//! memory (the held route, the exact PGA), or made when a step asks for them
+//! (read from their files or generated again on every pass: the streamed
+//! route, the sketched PGA, whose memory does not grow with the population).
+
+use super::ExperimentError;
+use crate::app::makehuman::GeneratedBodies;
+use crate::model::{EncodedMeshes, MeshEncoder, ModelError, SampleSource};
+use crate::{Mesh, io};
+use lie_groups::GT;
+use lie_groups::batch::Backend;
+use std::borrow::Cow;
+use std::ops::Range;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// A population's meshes: held, or made when asked for.
+#[derive(Clone, Debug)]
+pub enum PopulationMeshes {
+    /// The meshes, in memory.
+    Held(Vec<Mesh>),
+    /// Mesh files, read whenever a step needs them and checked then against
+    /// the template's topology.
+    Files {
+        /// The files, in the population's order.
+        paths: Vec<PathBuf>,
+        /// The template's file (or name), for a topology mismatch.
+        template: PathBuf,
+    },
+    /// MakeHuman bodies, generated whenever a step needs them.
+    Generated(Arc<GeneratedBodies>),
+}
+
+impl PopulationMeshes {
+    /// The number of meshes.
+    pub fn len(&self) -> usize {
+        match self {
+            PopulationMeshes::Held(meshes) => meshes.len(),
+            PopulationMeshes::Files { paths, .. } => paths.len(),
+            PopulationMeshes::Generated(bodies) => bodies.len(),
+        }
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether the meshes are in memory.
+    pub fn is_held(&self) -> bool {
+        matches!(self, PopulationMeshes::Held(_))
+    }
+
+    /// The meshes, if they are held.
+    pub fn held(&self) -> Option<&[Mesh]> {
+        match self {
+            PopulationMeshes::Held(meshes) => Some(meshes),
+            _ => None,
+        }
+    }
+
+    /// Meshes `range`: borrowed when held, else read or generated now (in
+    /// parallel).
+    ///
+    /// # Errors
+    /// [`ModelError::Mesh`] for a file that does not read or whose topology
+    /// is not `template`'s (naming the file), [`ModelError::Source`] for a
+    /// body that cannot be generated, [`ModelError::Source`] too for a range
+    /// beyond the meshes.
+    ///
+    /// # Panics
+    /// Never.
+    pub fn get(&self, template: &Mesh, range: Range<usize>) -> Result<Cow<'_, [Mesh]>, ModelError> {
+        if range.end > self.len() || range.start > range.end {
+            return Err(ModelError::Source {
+                mesh: range.start,
+                source: format!("meshes {range:?} of a population of {}", self.len()).into(),
+            });
+        }
+        match self {
+            PopulationMeshes::Held(meshes) => Ok(Cow::Borrowed(&meshes[range])),
+            PopulationMeshes::Files {
+                paths,
+                template: name,
+            } => {
+                let read = |k: usize| io::read_registered_mesh(&paths[k], template, name);
+                let meshes =
+                    crate::parallel::try_map_indices(range.len(), |k| read(range.start + k))?;
+                Ok(Cow::Owned(meshes))
+            }
+            PopulationMeshes::Generated(bodies) => {
+                let made = crate::parallel::try_map_indices(range.len(), |k| {
+                    let mesh = range.start + k;
+                    bodies.body(mesh).map_err(|source| ModelError::Source {
+                        mesh,
+                        source: Box::new(source),
+                    })
+                })?;
+                Ok(Cow::Owned(made))
+            }
+        }
+    }
+}
+
+/// The first `count` meshes of a population as a fit's samples (a held
+/// population's are borrowed, never copied).
+pub(crate) struct Training<'a> {
+    pub(crate) meshes: &'a PopulationMeshes,
+    pub(crate) template: &'a Mesh,
+    pub(crate) count: usize,
+}
+
+impl SampleSource for Training<'_> {
+    fn len(&self) -> usize {
+        self.count
+    }
+
+    fn triangles(
+        &self,
+        encoder: &MeshEncoder,
+        mesh: usize,
+        triangles: Range<usize>,
+    ) -> Result<Vec<GT>, ModelError> {
+        let meshes = self.meshes.get(self.template, mesh..mesh + 1)?;
+        encoder
+            .deformation()
+            .encode_triangles(Backend::best(), &meshes[0], triangles)
+            .map_err(|source| ModelError::Deformation { mesh, source })
+    }
+
+    fn batch(
+        &self,
+        encoder: &MeshEncoder,
+        range: Range<usize>,
+    ) -> Result<EncodedMeshes, ModelError> {
+        let meshes = self.meshes.get(self.template, range.clone())?;
+        encoder.encode_from(&meshes, range.start)
+    }
+}
+
+/// How the fits hold their population.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Route {
+    /// Held when the held route's estimated memory fits the machine, else
+    /// streamed.
+    #[default]
+    Auto,
+    /// Every mesh and the fits' tangent data in memory: the exact PGA.
+    Held,
+    /// The meshes made or read again on every pass, the sketched PGA
+    /// ([`lie_stats::Pga::fit_and_project_sketched`]) and the Karcher mean by
+    /// passes: nothing that grows with the population is held but the
+    /// coefficients.
+    Streamed,
+}
+
+impl Route {
+    /// The route's name on the command line (`auto`, `held`, `streamed`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Route::Auto => "auto",
+            Route::Held => "held",
+            Route::Streamed => "streamed",
+        }
+    }
+
+    /// The route of a name on the command line.
+    ///
+    /// # Errors
+    /// [`ExperimentError::Option`] naming the three routes.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::app::experiment::Route;
+    /// assert_eq!(Route::parse("streamed")?, Route::Streamed);
+    /// assert!(Route::parse("fast").is_err());
+    /// # Ok::<(), lie_shapes::app::experiment::ExperimentError>(())
+    /// ```
+    pub fn parse(key: &str) -> Result<Route, ExperimentError> {
+        [Route::Auto, Route::Held, Route::Streamed]
+            .into_iter()
+            .find(|r| r.key() == key)
+            .ok_or_else(|| {
+                ExperimentError::Option(format!("route `{key}`: expected auto, held or streamed"))
+            })
+    }
+
+    /// `Auto` resolved by the held route's memory (`held_bytes`, an
+    /// estimate): streamed when that does not fit the machine's memory (see
+    /// [`crate::app::limits::fits_in_memory`]), with the sentence the report
+    /// gives for the choice.
+    ///
+    /// # Panics
+    /// Never.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::app::experiment::Route;
+    /// assert_eq!(Route::Auto.resolve(Some(u128::MAX)).0, Route::Streamed);
+    /// assert_eq!(Route::Auto.resolve(Some(1 << 20)).0, Route::Held);
+    /// assert_eq!(Route::Held.resolve(Some(u128::MAX)).0, Route::Held);
+    /// ```
+    pub fn resolve(self, held_bytes: Option<u128>) -> (Route, String) {
+        let estimate = held_bytes.map_or_else(
+            || "more than this machine can count".to_string(),
+            crate::app::limits::show_bytes,
+        );
+        match self {
+            Route::Held => (Route::Held, "held (asked for with --route held)".into()),
+            Route::Streamed => (
+                Route::Streamed,
+                format!(
+                    "streamed (asked for with --route streamed; the held route would need about {estimate})"
+                ),
+            ),
+            Route::Auto => match crate::app::limits::fits_in_memory("the held route", held_bytes) {
+                Ok(()) => (
+                    Route::Held,
+                    format!("held (chosen: it needs about {estimate}, which fits)"),
+                ),
+                Err(why) => (Route::Streamed, format!("streamed (chosen: {why})")),
+            },
+        }
+    }
+}
