@@ -89,13 +89,13 @@ impl PopulationMeshes {
                 Ok(Cow::Owned(meshes))
             }
             PopulationMeshes::Generated(bodies) => {
-                let made = crate::parallel::try_map_indices(range.len(), |k| {
-                    let mesh = range.start + k;
-                    bodies.body(mesh).map_err(|source| ModelError::Source {
-                        mesh,
-                        source: Box::new(source),
-                    })
-                })?;
+                let made =
+                    bodies
+                        .bodies_named(range)
+                        .map_err(|(mesh, source)| ModelError::Source {
+                            mesh,
+                            source: Box::new(source),
+                        })?;
                 Ok(Cow::Owned(made))
             }
         }

@@ -386,17 +386,68 @@ impl Assets {
         parameters: &BodyParameters,
         body: usize,
     ) -> Result<Vec<Vector3<f64>>, MakeHumanError> {
-        parameters.check(body)?;
-        let mut vertices = self.full_base.clone();
+        let mut all = self.full_vertices_of(&[(parameters, body)])?;
+        Ok(all.pop().unwrap_or_default())
+    }
+
+    /// [`Assets::full_vertices`] of several bodies (each with the index that
+    /// names it in errors), bit for bit, each target read once for all of
+    /// them: making a body streams about 25 MB of target offsets from
+    /// memory, which a batch of bodies shares.
+    ///
+    /// # Errors
+    /// As [`Assets::body`], for the first failing body of the batch.
+    ///
+    /// # Panics
+    /// Never.
+    pub fn full_vertices_of(
+        &self,
+        bodies: &[(&BodyParameters, usize)],
+    ) -> Result<Vec<Vec<Vector3<f64>>>, MakeHumanError> {
+        let mut measures = Vec::with_capacity(bodies.len());
+        for &(parameters, body) in bodies {
+            parameters.check(body)?;
+            measures.push(self.measure_targets(parameters, body)?);
+        }
+        let mut vertices = vec![self.full_base.clone(); bodies.len()];
+        let mut weighted: Vec<(usize, f64)> = Vec::with_capacity(bodies.len());
         for (tokens, target) in &self.macro_targets {
-            let weight: f64 = tokens
-                .iter()
-                .map(|t| parameters.token_weight(t).unwrap_or(0.0))
-                .product();
-            if weight != 0.0 {
-                target.add_to(&mut vertices, weight);
+            weighted.clear();
+            for (b, (parameters, _)) in bodies.iter().enumerate() {
+                let weight: f64 = tokens
+                    .iter()
+                    .map(|t| parameters.token_weight(t).unwrap_or(0.0))
+                    .product();
+                if weight != 0.0 {
+                    weighted.push((b, weight));
+                }
+            }
+            // Each body gets the same additions in the same order as alone.
+            for (&i, d) in target.indices.iter().zip(&target.offsets) {
+                for &(b, weight) in &weighted {
+                    // A base mesh of another layout may be shorter than hm08's.
+                    if let Some(v) = vertices[b].get_mut(i as usize) {
+                        *v += d * weight;
+                    }
+                }
             }
         }
+        for (body, targets) in vertices.iter_mut().zip(measures) {
+            for (target, weight) in targets {
+                target.add_to(body, weight);
+            }
+        }
+        Ok(vertices)
+    }
+
+    /// The measurement targets a body's modifiers add, with their weights,
+    /// in the modifiers' order.
+    fn measure_targets(
+        &self,
+        parameters: &BodyParameters,
+        body: usize,
+    ) -> Result<Vec<(&Target, f64)>, MakeHumanError> {
+        let mut targets = Vec::new();
         for (name, value) in &parameters.measures {
             if *value == 0.0 {
                 continue;
@@ -407,9 +458,9 @@ impl Assets {
                     message: format!("the assets have no measurement modifier '{name}'"),
                 }
             })?;
-            (if *value > 0.0 { incr } else { decr }).add_to(&mut vertices, value.abs());
+            targets.push((if *value > 0.0 { incr } else { decr }, value.abs()));
         }
-        Ok(vertices)
+        Ok(targets)
     }
 
     /// The bodies of a parameter table, in parallel.

@@ -131,20 +131,12 @@ impl GeneratedBodies {
     /// # Panics
     /// Never.
     pub fn body(&self, index: usize) -> Result<Mesh, MakeHumanError> {
-        let parameters =
-            self.parameters
-                .get(index)
-                .ok_or_else(|| MakeHumanError::BadParameter {
-                    body: index,
-                    message: format!("no body {index} in a population of {}", self.len()),
-                })?;
-        match &self.posing {
-            Some((rig, poses)) => rig.pose_body(&self.assets, parameters, &poses[index], index),
-            None => self.assets.body(parameters, index),
-        }
+        let mut one = self.make(&[index]).map_err(|(_, e)| e)?;
+        Ok(one.pop().unwrap_or_else(|| self.assets.base().clone()))
     }
 
-    /// Bodies `range`, made now, in parallel.
+    /// Bodies `range`, made now, in parallel, a few at a time (a batch shares
+    /// its reading of the targets: [`Assets::full_vertices_of`]).
     ///
     /// # Errors
     /// As [`GeneratedBodies::body`], for the first failing body.
@@ -152,7 +144,64 @@ impl GeneratedBodies {
     /// # Panics
     /// Never.
     pub fn bodies(&self, range: Range<usize>) -> Result<Vec<Mesh>, MakeHumanError> {
+        self.bodies_named(range).map_err(|(_, e)| e)
+    }
+
+    /// [`GeneratedBodies::bodies`], the error with the index of its body.
+    pub(crate) fn bodies_named(
+        &self,
+        range: Range<usize>,
+    ) -> Result<Vec<Mesh>, (usize, MakeHumanError)> {
         use rayon::prelude::*;
-        range.into_par_iter().map(|i| self.body(i)).collect()
+        let indices: Vec<usize> = range.collect();
+        let batches: Vec<Vec<Mesh>> = indices
+            .par_chunks(BATCH)
+            .map(|batch| self.make(batch))
+            .collect::<Result<_, _>>()?;
+        Ok(batches.into_iter().flatten().collect())
+    }
+
+    /// The bodies of `indices`, made together; an error names its body.
+    fn make(&self, indices: &[usize]) -> Result<Vec<Mesh>, (usize, MakeHumanError)> {
+        let rows = indices
+            .iter()
+            .map(|&i| match self.parameters.get(i) {
+                Some(row) => Ok((row, i)),
+                None => Err((
+                    i,
+                    MakeHumanError::BadParameter {
+                        body: i,
+                        message: format!("no body {i} in a population of {}", self.len()),
+                    },
+                )),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let first = indices.first().copied().unwrap_or(0);
+        let named = |e: MakeHumanError| match &e {
+            MakeHumanError::BadParameter { body, .. } => (*body, e),
+            _ => (first, e),
+        };
+        let all = self.assets.full_vertices_of(&rows).map_err(named)?;
+        let base = self.assets.base();
+        all.into_iter()
+            .zip(indices)
+            .map(|(mut vertices, &i)| {
+                let made = match &self.posing {
+                    Some((rig, poses)) => rig
+                        .pose_vertices(&vertices, &poses[i])
+                        .map_err(MakeHumanError::from)
+                        .and_then(|posed| Ok(base.with_vertices(posed)?)),
+                    None => {
+                        vertices.truncate(super::BODY_VERTICES);
+                        base.with_vertices(vertices).map_err(MakeHumanError::from)
+                    }
+                };
+                made.map_err(|e| (i, e))
+            })
+            .collect()
     }
 }
+
+/// Bodies made together by one thread: 16 bodies' vertices (7.4 MB) stay in
+/// the cache while the targets stream past them once.
+const BATCH: usize = 16;
