@@ -304,6 +304,31 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
         text[start..end].to_string()
     };
     assert_eq!(section(&streamed_report), section(&report));
+
+    // A posed folder's targets are its bodies' measurements at rest: the
+    // unposed folder's, byte for byte.
+    let assets = lie_shapes::app::makehuman::Assets::load(&options.data).unwrap();
+    let rig = lie_shapes::app::makehuman::Rig::load(&options.data).unwrap();
+    let parameters = read_parameters(&out.join("population.csv")).unwrap();
+    let (rest_folder, posed_folder) = (tmp.join("rest"), tmp.join("posed"));
+    for folder in [&rest_folder, &posed_folder] {
+        std::fs::create_dir_all(folder).unwrap();
+    }
+    write_population(&assets, &parameters, &rest_folder).unwrap();
+    lie_shapes::app::reproduce::write_posed_population(
+        &assets,
+        &rig,
+        &parameters,
+        &poses,
+        &posed_folder,
+    )
+    .unwrap();
+    let targets = |folder: &std::path::Path| std::fs::read(folder.join("targets.csv")).unwrap();
+    assert_eq!(targets(&posed_folder), targets(&rest_folder));
+    assert_ne!(
+        std::fs::read(posed_folder.join("body0001.obj")).unwrap(),
+        std::fs::read(rest_folder.join("body0001.obj")).unwrap()
+    );
     std::fs::remove_dir_all(&out).unwrap();
     std::fs::remove_dir_all(&streamed_out).unwrap();
 }

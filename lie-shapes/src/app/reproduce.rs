@@ -14,6 +14,7 @@ use super::makehuman::{
 use super::{Landmarks, MEASUREMENT_NAMES};
 use crate::{LengthUnit, Mesh};
 use rayon::prelude::*;
+use std::borrow::Cow;
 use std::path::PathBuf;
 use std::sync::Arc;
 use thiserror::Error;
@@ -92,7 +93,9 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
             let poses =
                 sample_poses(options.bodies, options.seed, spread).map_err(MakeHumanError::from)?;
             write_pose_table(&out.join(POSE_TABLE), &poses).map_err(MakeHumanError::from)?;
-            let posed = format!(", posed with spread {spread} (poses: `{POSE_TABLE}`)");
+            let posed = format!(
+                ", posed with spread {spread} (poses: `{POSE_TABLE}`; Figure 6's targets measured on each body at rest, the shape its coefficients should predict)"
+            );
             (Some((rig, poses)), posed)
         }
         None => (None, String::new()),
@@ -129,7 +132,15 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
         )?),
         None => None,
     };
-    population.targets = Some(body_targets(&population, generated.parameters())?);
+    // Figure 6 predicts shape: a posed body is measured at rest (folded arms
+    // would make its arm span a measure of pose).
+    population.targets = Some(if generated.posing().is_some() {
+        measured_targets(&population.template, generated.parameters(), |range| {
+            Ok(Cow::Owned(generated.rest_bodies(range)?))
+        })?
+    } else {
+        body_targets(&population, generated.parameters())?
+    });
     clock.lap("measurements");
     // A held population no longer needs the assets (about 350 MB of
     // targets) and the rig; a streamed one makes its bodies of them.
@@ -245,7 +256,7 @@ pub(crate) fn check_sizes(
 /// measured a chunk at a time (made then, if the population is not held).
 ///
 /// # Errors
-/// The [`ExperimentError`] of a body that cannot be made or measured (another
+/// The [`ReproduceError`] of a body that cannot be made or measured (another
 /// topology than the template's).
 ///
 /// # Panics
@@ -253,14 +264,26 @@ pub(crate) fn check_sizes(
 pub fn body_targets(
     population: &Population,
     parameters: &[BodyParameters],
-) -> Result<Targets, ExperimentError> {
-    let meshes = &population.meshes;
-    let mut values: Vec<Vec<f64>> = Vec::with_capacity(meshes.len());
-    for first in (0..meshes.len()).step_by(super::cli::CHUNK) {
-        let range = first..meshes.len().min(first + super::cli::CHUNK);
-        let bodies = meshes.get(&population.template, range.clone())?;
-        let rows = parameters.get(range).unwrap_or_default();
-        values.extend(measure_bodies(&population.template, &bodies, rows)?);
+) -> Result<Targets, ReproduceError> {
+    measured_targets(&population.template, parameters, |range| {
+        let meshes = population.meshes.get(&population.template, range);
+        Ok(meshes.map_err(ExperimentError::from)?)
+    })
+}
+
+/// [`body_targets`] of the bodies `meshes(range)` makes, one per parameter
+/// row, a chunk at a time.
+fn measured_targets<'a>(
+    template: &Mesh,
+    parameters: &[BodyParameters],
+    meshes: impl Fn(std::ops::Range<usize>) -> Result<Cow<'a, [Mesh]>, ReproduceError>,
+) -> Result<Targets, ReproduceError> {
+    let count = parameters.len();
+    let mut values: Vec<Vec<f64>> = Vec::with_capacity(count);
+    for first in (0..count).step_by(super::cli::CHUNK) {
+        let range = first..count.min(first + super::cli::CHUNK);
+        let bodies = meshes(range.clone())?;
+        values.extend(measure_bodies(template, &bodies, &parameters[range])?);
     }
     Ok(Targets {
         names: target_names(),
@@ -318,7 +341,7 @@ pub fn write_population(
     parameters: &[BodyParameters],
     dir: &std::path::Path,
 ) -> Result<usize, ReproduceError> {
-    write_bodies(assets, parameters, dir, |first, rows| {
+    write_bodies(assets, parameters, dir, false, |first, rows| {
         Ok(rows
             .par_iter()
             .enumerate()
@@ -328,7 +351,9 @@ pub fn write_population(
 }
 
 /// [`write_population`] of posed bodies (body `i` in `poses[i]`), with the
-/// pose table `poses.csv`.
+/// pose table `poses.csv`; `targets.csv` holds the measurements of each body
+/// at rest (the shape, which Figure 6 predicts), so it is the table of the
+/// same parameters unposed.
 ///
 /// # Errors
 /// As [`write_population`], and the pose table's; a pose count other than
@@ -350,7 +375,7 @@ pub fn write_posed_population(
         )));
     }
     write_pose_table(&dir.join(POSE_TABLE), poses).map_err(MakeHumanError::from)?;
-    write_bodies(assets, parameters, dir, |first, rows| {
+    write_bodies(assets, parameters, dir, true, |first, rows| {
         Ok(posed_population(
             assets,
             rig,
@@ -365,11 +390,13 @@ pub const POSE_TABLE: &str = "poses.csv";
 
 /// Writes the bodies that `make(first, rows)` builds for the parameter rows
 /// starting at `first`, a few at a time (memory stays bounded however many
-/// are written), with the tables, the unit and the template.
+/// are written), with the tables, the unit and the template; the targets
+/// are measured on the bodies at rest when they are `posed`.
 fn write_bodies(
     assets: &Assets,
     parameters: &[BodyParameters],
     dir: &std::path::Path,
+    posed: bool,
     make: impl Fn(usize, &[BodyParameters]) -> Result<Vec<Mesh>, ReproduceError>,
 ) -> Result<usize, ReproduceError> {
     let template = assets.base();
@@ -381,24 +408,31 @@ fn write_bodies(
     })?;
     crate::io::write_mesh(&template_dir.join("base.obj"), template)?;
     write_parameters(&dir.join("parameters.csv"), parameters)?;
-    let mut targets: Option<Targets> = None;
+    let mut targets = Targets {
+        names: target_names(),
+        values: Vec::with_capacity(parameters.len()),
+    };
     for (chunk, rows) in parameters.chunks(super::cli::CHUNK).enumerate() {
         let first = chunk * super::cli::CHUNK;
         let bodies = make(first, rows)?;
-        let measured = Targets {
-            names: target_names(),
-            values: measure_bodies(template, &bodies, rows)?,
+        let rest = match posed {
+            true => Cow::Owned(
+                rows.par_iter()
+                    .enumerate()
+                    .map(|(j, p)| assets.body(p, first + j))
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+            false => Cow::Borrowed(&bodies[..]),
         };
-        match &mut targets {
-            Some(t) => t.values.extend(measured.values),
-            None => targets = Some(measured),
-        }
+        targets
+            .values
+            .extend(measure_bodies(template, &rest, rows)?);
         for (file, body) in files[first..].iter().zip(&bodies) {
             crate::io::write_mesh(&dir.join(file), body)?;
         }
     }
-    if let Some(targets) = &targets {
-        experiment::write_targets(&dir.join("targets.csv"), &files, targets)?;
+    if !parameters.is_empty() {
+        experiment::write_targets(&dir.join("targets.csv"), &files, &targets)?;
     }
     crate::io::write_atomically(
         &dir.join(experiment::UNIT_FILE),

@@ -131,7 +131,7 @@ impl GeneratedBodies {
     /// # Panics
     /// Never.
     pub fn body(&self, index: usize) -> Result<Mesh, MakeHumanError> {
-        let mut one = self.make(&[index]).map_err(|(_, e)| e)?;
+        let mut one = self.make(&[index], true).map_err(|(_, e)| e)?;
         Ok(one.pop().unwrap_or_else(|| self.assets.base().clone()))
     }
 
@@ -147,22 +147,40 @@ impl GeneratedBodies {
         self.bodies_named(range).map_err(|(_, e)| e)
     }
 
+    /// Bodies `range` at rest (unposed, whatever the pose table), as
+    /// [`GeneratedBodies::bodies`] makes them.
+    ///
+    /// # Errors
+    /// As [`GeneratedBodies::bodies`].
+    ///
+    /// # Panics
+    /// Never.
+    pub fn rest_bodies(&self, range: Range<usize>) -> Result<Vec<Mesh>, MakeHumanError> {
+        self.made(range, false).map_err(|(_, e)| e)
+    }
+
     /// [`GeneratedBodies::bodies`], the error with the index of its body.
     pub(crate) fn bodies_named(
         &self,
         range: Range<usize>,
     ) -> Result<Vec<Mesh>, (usize, MakeHumanError)> {
+        self.made(range, true)
+    }
+
+    /// Bodies `range` in batches, in parallel, posed if `posed` and posing.
+    fn made(&self, range: Range<usize>, posed: bool) -> Result<Vec<Mesh>, (usize, MakeHumanError)> {
         use rayon::prelude::*;
         let indices: Vec<usize> = range.collect();
         let batches: Vec<Vec<Mesh>> = indices
             .par_chunks(BATCH)
-            .map(|batch| self.make(batch))
+            .map(|batch| self.make(batch, posed))
             .collect::<Result<_, _>>()?;
         Ok(batches.into_iter().flatten().collect())
     }
 
-    /// The bodies of `indices`, made together; an error names its body.
-    fn make(&self, indices: &[usize]) -> Result<Vec<Mesh>, (usize, MakeHumanError)> {
+    /// The bodies of `indices`, made together (posed if `posed` and
+    /// posing); an error names its body.
+    fn make(&self, indices: &[usize], posed: bool) -> Result<Vec<Mesh>, (usize, MakeHumanError)> {
         let rows = indices
             .iter()
             .map(|&i| match self.parameters.get(i) {
@@ -186,7 +204,7 @@ impl GeneratedBodies {
         all.into_iter()
             .zip(indices)
             .map(|(mut vertices, &i)| {
-                let made = match &self.posing {
+                let made = match self.posing.as_ref().filter(|_| posed) {
                     Some((rig, poses)) => rig
                         .pose_vertices(&vertices, &poses[i])
                         .map_err(MakeHumanError::from)
