@@ -599,21 +599,20 @@ fn name_meshes(e: ModelError, population: &Population) -> ExperimentError {
             }
         ))
     };
+    let name = |mesh: usize| {
+        population
+            .names
+            .get(mesh)
+            .cloned()
+            .unwrap_or_else(|| format!("mesh {mesh}"))
+    };
     match e {
         ModelError::Deformation { mesh, source } => ExperimentError::Deformation {
-            mesh: population
-                .names
-                .get(mesh)
-                .cloned()
-                .unwrap_or_else(|| format!("mesh {mesh}")),
+            mesh: name(mesh),
             source,
         },
         ModelError::Source { mesh, source } => ExperimentError::Made {
-            mesh: population
-                .names
-                .get(mesh)
-                .cloned()
-                .unwrap_or_else(|| format!("mesh {mesh}")),
+            mesh: name(mesh),
             source,
         },
         ModelError::Mesh(e) => ExperimentError::Mesh(e),

@@ -52,17 +52,8 @@ impl GeneratedBodies {
         parameters: Vec<BodyParameters>,
         posing: Option<(Rig, Vec<Pose>)>,
     ) -> Result<Self, MakeHumanError> {
-        if let Some((_, poses)) = &posing
-            && poses.len() != parameters.len()
-        {
-            return Err(MakeHumanError::BadParameter {
-                body: parameters.len().min(poses.len()),
-                message: format!(
-                    "{} shapes but {} poses: a posed population pairs them",
-                    parameters.len(),
-                    poses.len()
-                ),
-            });
+        if let Some((_, poses)) = &posing {
+            super::skinning::check_pairing(parameters.len(), poses.len())?;
         }
         Ok(GeneratedBodies {
             assets,

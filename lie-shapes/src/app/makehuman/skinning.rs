@@ -261,20 +261,25 @@ pub fn posed_population(
     poses: &[Pose],
 ) -> Result<Vec<Mesh>, MakeHumanError> {
     use rayon::prelude::*;
-    if parameters.len() != poses.len() {
-        return Err(MakeHumanError::BadParameter {
-            body: parameters.len().min(poses.len()),
-            message: format!(
-                "{} shapes but {} poses: a posed population pairs them",
-                parameters.len(),
-                poses.len()
-            ),
-        });
-    }
+    check_pairing(parameters.len(), poses.len())?;
     parameters
         .par_iter()
         .zip(poses)
         .enumerate()
         .map(|(i, (p, pose))| rig.pose_body(assets, p, pose, i))
         .collect()
+}
+
+/// That a posed population's shape and pose tables pair up.
+///
+/// # Errors
+/// [`MakeHumanError::BadParameter`] naming both lengths.
+pub(crate) fn check_pairing(shapes: usize, poses: usize) -> Result<(), MakeHumanError> {
+    if shapes == poses {
+        return Ok(());
+    }
+    Err(MakeHumanError::BadParameter {
+        body: shapes.min(poses),
+        message: format!("{shapes} shapes but {poses} poses: a posed population pairs them"),
+    })
 }
