@@ -7,7 +7,8 @@
 //!   produced a block of triangles at a time; [`approximate_mean`], the paper's
 //!   `exp(mean log)`; [`ga_mean`] and [`gs_mean`] in closed form.
 //! - [`karcher_mean_batches`]: the same mean of samples produced batch by
-//!   batch, one pass per iteration.
+//!   batch, one pass per iteration; [`MeanPasses`] pass by pass, on sums
+//!   merged from partitions.
 //! - [`Pga`]: principal geodesic analysis (PCA in the tangent space at the
 //!   mean, in the metric of the distances), with projection and synthesis;
 //!   [`Pga::fit_and_project_sketched`] fits it in memory that does not grow
@@ -35,6 +36,7 @@
 //! ```
 
 mod batch_mean;
+mod bytes;
 mod closed_form;
 mod error;
 mod kernels;
@@ -47,7 +49,8 @@ mod sketch;
 mod split;
 mod tangents;
 
-pub use batch_mean::karcher_mean_batches;
+pub use batch_mean::{MeanPasses, MeanSums, karcher_mean_batches};
+pub use bytes::DecodeError;
 pub use closed_form::{ga_mean, gs_mean};
 pub use error::StatsError;
 pub use kernels::{
@@ -61,5 +64,5 @@ pub use mean::{
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
 pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};
 pub use power_blocks::karcher_mean_of_power_blocks;
-pub use sketch::{RangeFinder, SketchOptions, SketchSums};
+pub use sketch::{PassState, RangeFinder, SketchOptions, SketchSums};
 pub use tangents::TangentStorage;

@@ -276,28 +276,14 @@ pub(crate) fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
     options: &MeanOptions<G>,
     start: G,
 ) -> Result<MeanResult<G>, StatsError<G>> {
-    let tolerance = options.tolerance;
     let mut mean = start;
     let ranges = mean.factor_ranges();
     let mut factor_updates = vec![G::Scalar::zero(); ranges.len()];
     for iteration in 1..=options.max_iterations {
         let update = column.weighted_log_sum(&mean, weights);
-        let coordinates = update.as_slice();
-        for (norm, range) in factor_updates.iter_mut().zip(&ranges) {
-            let squared = range.clone().fold(G::Scalar::zero(), |acc, i| {
-                acc + options.metric.weight(&mean, i) * coordinates[i] * coordinates[i]
-            });
-            *norm = squared.sqrt();
-        }
-        mean = mean.compose(&G::exp(&update));
-        let worst = worst_of(&factor_updates);
-        if !worst.1.is_finite() {
-            return Err(StatsError::InvalidInput(format!(
-                "the mean diverged (factor {} is not finite)",
-                worst.0
-            )));
-        }
-        if worst.1 <= tolerance {
+        let (next, worst) = step(&mean, &update, &ranges, options, &mut factor_updates)?;
+        mean = next;
+        if worst.1 <= options.tolerance {
             let mean = checked_mean(mean)?;
             let (spread_warnings, spread_warning_count) =
                 column.spread(&mean, options.spread_margin);
@@ -311,13 +297,56 @@ pub(crate) fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
             });
         }
     }
-    let (worst_factor, worst_update) = worst_of(&factor_updates);
-    Err(StatsError::NotConverged {
+    Err(not_converged(mean, options, &factor_updates))
+}
+
+/// One iteration of the mean from the estimate `mean` and its weighted log
+/// sum `update`: the next estimate `mean exp(update)` and the worst factor's
+/// update norm, each factor's (in the options' metric) written into `norms`.
+///
+/// # Errors
+/// [`StatsError::InvalidInput`] when a factor's norm is not finite (the
+/// iteration diverged).
+#[allow(clippy::type_complexity)]
+pub(crate) fn step<G: LieGroupExt + Factored>(
+    mean: &G,
+    update: &G::Tangent,
+    ranges: &[std::ops::Range<usize>],
+    options: &MeanOptions<G>,
+    norms: &mut [G::Scalar],
+) -> Result<(G, (usize, G::Scalar)), StatsError<G>> {
+    let coordinates = update.as_slice();
+    for (norm, range) in norms.iter_mut().zip(ranges) {
+        let squared = range.clone().fold(G::Scalar::zero(), |acc, i| {
+            acc + options.metric.weight(mean, i) * coordinates[i] * coordinates[i]
+        });
+        *norm = squared.sqrt();
+    }
+    let next = mean.compose(&G::exp(update));
+    let worst = worst_of(norms);
+    if !worst.1.is_finite() {
+        return Err(StatsError::InvalidInput(format!(
+            "the mean diverged (factor {} is not finite)",
+            worst.0
+        )));
+    }
+    Ok((next, worst))
+}
+
+/// The error of an iteration whose budget ran out at `mean`, with the last
+/// update norms `norms`.
+pub(crate) fn not_converged<G: LieGroupExt + Factored>(
+    mean: G,
+    options: &MeanOptions<G>,
+    norms: &[G::Scalar],
+) -> StatsError<G> {
+    let (worst_factor, worst_update) = worst_of(norms);
+    StatsError::NotConverged {
         estimate: Box::new(mean),
         iterations: options.max_iterations,
         worst_update: worst_update.as_f64(),
         worst_factor,
-    })
+    }
 }
 
 pub(crate) fn worst_of<T: Real>(norms: &[T]) -> (usize, T) {

@@ -114,3 +114,21 @@ pub(crate) fn check_batch<G: LieGroupExt + Factored>(
         other => other,
     })
 }
+
+/// That ranges of samples `(first, len)` cover `0..count` once each:
+/// otherwise the first index that is missed or summed twice.
+pub(crate) fn check_covered(covered: &[(usize, usize)], count: usize) -> Result<(), usize> {
+    let mut covered = covered.to_vec();
+    covered.sort_unstable();
+    let mut next = 0;
+    for (first, len) in covered {
+        if first != next {
+            return Err(next);
+        }
+        next += len;
+    }
+    match next == count {
+        true => Ok(()),
+        false => Err(next),
+    }
+}

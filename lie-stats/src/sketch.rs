@@ -9,10 +9,11 @@
 //! addition, so that partitions of the samples can be summed apart
 //! ([`RangeFinder`]).
 
+use crate::bytes::{DecodeError, Reader, Writer};
 use crate::kernels::{Kernels, RelativeLogs};
 use crate::mean::check_given;
 use crate::pga::whitening_scale;
-use crate::samples::check_batch;
+use crate::samples::{check_batch, check_covered};
 use crate::split;
 use crate::{ComponentCount, Pga, PgaOptions, ScalarKernels, StatsError};
 use faer::{Mat, MatMut, MatRef, Par};
@@ -374,7 +375,9 @@ impl SketchSums {
         if self.refused.is_none() {
             self.refused = other.refused;
         }
-        if (self.fit, self.pass) != (other.fit, other.pass) {
+        if (self.fit, self.pass) != (other.fit, other.pass)
+            || self.product.shape() != other.product.shape()
+        {
             self.refused.get_or_insert_with(|| {
                 format!(
                     "sums of pass {} of a fit of {:?} (samples, dimension, width, seed) merged into sums of pass {} of {:?}",
@@ -393,6 +396,214 @@ impl SketchSums {
         self.rows.extend(other.rows);
         self.squares += other.squares;
         self.samples += other.samples;
+    }
+
+    /// The sums as bytes (little-endian, tagged and versioned), for a
+    /// partition's sums shipped to the process that merges them;
+    /// [`SketchSums::from_bytes`] reads them back bit for bit.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::Rn;
+    /// use lie_stats::{ComponentCount, PgaOptions, RangeFinder, SketchOptions, SketchSums};
+    /// use nalgebra::DVector;
+    /// let samples: Vec<Rn> = (0..6).map(|i| Rn::new(DVector::from_fn(3, |j, _| (i + j * i) as f64))).collect();
+    /// let options = PgaOptions { components: ComponentCount::Count(1), mean: Some(Rn::new(DVector::zeros(3))), ..PgaOptions::default() };
+    /// let mut finder = RangeFinder::new(6, &options, &SketchOptions::default())?;
+    /// let mut sums = finder.sums();
+    /// finder.add(&mut sums, 2, &samples[2..])?;
+    /// let bytes = sums.to_bytes();
+    /// assert_eq!(SketchSums::from_bytes(&bytes)?.to_bytes(), bytes);
+    /// assert!(SketchSums::from_bytes(&bytes[..bytes.len() - 1]).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut w = Writer::new(SUMS_TAG);
+        let (count, dim, width, seed) = self.fit;
+        w.usize(count);
+        w.usize(dim);
+        w.usize(width);
+        w.u64(seed);
+        w.usize(self.pass);
+        w.ranges(&self.covered);
+        match &self.refused {
+            None => w.u64(0),
+            Some(why) => {
+                w.u64(1);
+                w.text(why);
+            }
+        }
+        w.matrix(&self.product);
+        w.usize(self.rows.len());
+        for (first, rows) in &self.rows {
+            w.usize(*first);
+            w.matrix(rows);
+        }
+        w.f64s(&[self.squares]);
+        w.usize(self.samples);
+        w.0
+    }
+
+    /// The sums of [`SketchSums::to_bytes`], checked: the shapes those of
+    /// the fit the sums are of (`d x l` products, `l` columns of rows), the
+    /// ranges within its sample count and their lengths the sample count.
+    ///
+    /// # Errors
+    /// [`DecodeError`] naming the field for bytes that are truncated, of
+    /// another record or version, inconsistent, non-finite, or longer than
+    /// the record: never a panic.
+    ///
+    /// # Example
+    ///
+    /// See [`SketchSums::to_bytes`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, DecodeError> {
+        let mut r = Reader::new(bytes, SUMS_TAG, "sketch sums")?;
+        let count = r.usize("sample count")?;
+        let dim = r.usize("dimension")?;
+        let width = r.usize("width")?;
+        let seed = r.u64()?;
+        let pass = r.usize("pass")?;
+        let covered = r.ranges(count)?;
+        let refused = match r.u64()? {
+            0 => None,
+            1 => Some(r.text("refusal")?),
+            other => return Err(r.invalid(format!("refusal flag {other}"))),
+        };
+        let product = r.matrix("product")?;
+        if product.shape() != (dim, width) && product.shape() != (0, 0) {
+            return Err(r.invalid(format!(
+                "a {:?} product in sums of width {width} and dimension {dim}",
+                product.shape()
+            )));
+        }
+        let parts = r.usize("row block count")?;
+        let rows = (0..parts.min(covered.len()))
+            .map(|_| {
+                let first = r.usize("row block start")?;
+                let rows = r.matrix("rows")?;
+                if rows.ncols() != width || first.saturating_add(rows.nrows()) > count {
+                    return Err(r.invalid(format!(
+                        "rows {first}..+{} of width {} in sums of {count} samples of width {width}",
+                        rows.nrows(),
+                        rows.ncols()
+                    )));
+                }
+                Ok((first, rows))
+            })
+            .collect::<Result<Vec<_>, DecodeError>>()?;
+        if rows.len() != parts {
+            return Err(r.invalid(format!("{parts} row blocks for {} ranges", covered.len())));
+        }
+        let squares = r.f64s(1, "sum of squares")?[0];
+        let samples = r.usize("samples")?;
+        if covered.iter().map(|c| c.1).sum::<usize>() != samples {
+            return Err(r.invalid(format!("{samples} samples in ranges of another total")));
+        }
+        r.end()?;
+        Ok(SketchSums {
+            fit: (count, dim, width, seed),
+            pass,
+            covered,
+            refused,
+            product,
+            rows,
+            squares,
+            samples,
+        })
+    }
+}
+
+/// The tag of [`SketchSums`]' bytes.
+const SUMS_TAG: &[u8; 4] = b"LSSK";
+
+/// The tag of [`PassState`]'s bytes.
+const STATE_TAG: &[u8; 4] = b"LSPS";
+
+/// What a [`RangeFinder`] has reached between passes beyond its options
+/// and mean: the pass under way and the basis `Q` (`d x l`) of the passes
+/// after the first. A process that sums a partition of the samples builds
+/// the fit at this pass with [`RangeFinder::at_pass`].
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::Rn;
+/// use lie_stats::{ComponentCount, PassState, PgaOptions, RangeFinder, SketchOptions};
+/// use nalgebra::DVector;
+/// let samples: Vec<Rn> = (0..8).map(|i| Rn::new(DVector::from_fn(5, |j, _| ((i * j) % 4) as f64))).collect();
+/// let options = PgaOptions { components: ComponentCount::Count(2), mean: Some(Rn::new(DVector::zeros(5))), ..PgaOptions::default() };
+/// let sketch = SketchOptions::default();
+/// let mut finder = RangeFinder::new(8, &options, &sketch)?;
+/// let mut sums = finder.sums();
+/// finder.add(&mut sums, 0, &samples)?;
+/// finder.end_pass(sums)?;
+/// // Another process: the same fit at the same pass, from the state's bytes.
+/// let state = PassState::from_bytes(&finder.pass_state().to_bytes())?;
+/// assert_eq!(state.pass(), 1);
+/// let mut worker = RangeFinder::at_pass(8, &options, &sketch, state)?;
+/// let (mut mine, mut theirs) = (finder.sums(), worker.sums());
+/// finder.add(&mut mine, 0, &samples)?;
+/// worker.add(&mut theirs, 0, &samples)?;
+/// assert_eq!(mine.to_bytes(), theirs.to_bytes());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassState {
+    pass: usize,
+    basis: Option<Mat<f64>>,
+}
+
+impl PassState {
+    /// The pass under way (0 is the first).
+    ///
+    /// # Example
+    ///
+    /// See [`PassState`].
+    pub fn pass(&self) -> usize {
+        self.pass
+    }
+
+    /// The state as bytes (tagged, versioned, little-endian; the basis
+    /// column by column): [`PassState::from_bytes`] reads them back bit for
+    /// bit.
+    ///
+    /// # Example
+    ///
+    /// See [`PassState`].
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut w = Writer::new(STATE_TAG);
+        w.usize(self.pass);
+        match &self.basis {
+            None => w.u64(0),
+            Some(q) => {
+                w.u64(1);
+                w.matrix(q);
+            }
+        }
+        w.0
+    }
+
+    /// The state of [`PassState::to_bytes`] (its shapes are checked
+    /// against the fit by [`RangeFinder::at_pass`]).
+    ///
+    /// # Errors
+    /// [`DecodeError`] for bytes that are truncated, of another record or
+    /// version, non-finite, or longer than the record: never a panic.
+    ///
+    /// # Example
+    ///
+    /// See [`PassState`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self, DecodeError> {
+        let mut r = Reader::new(bytes, STATE_TAG, "sketch pass state")?;
+        let pass = r.usize("pass")?;
+        let basis = match r.u64()? {
+            0 => None,
+            1 => Some(r.matrix("basis")?),
+            other => return Err(r.invalid(format!("basis flag {other}"))),
+        };
+        r.end()?;
+        Ok(PassState { pass, basis })
     }
 }
 
@@ -519,6 +730,56 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         })
     }
 
+    /// The fit of [`RangeFinder::new`] at the pass and basis of `state`
+    /// (another process's [`RangeFinder::pass_state`] of the same fit):
+    /// its sums of a partition are those the other would make, bit for bit.
+    ///
+    /// # Errors
+    /// As [`RangeFinder::new`]; [`StatsError::InvalidInput`] when the
+    /// state's pass is beyond the fit's passes, or its basis is missing
+    /// (after the first pass), present (at the first) or not `d x l`.
+    ///
+    /// # Example
+    ///
+    /// See [`PassState`].
+    pub fn at_pass(
+        count: usize,
+        options: &PgaOptions<G, K>,
+        sketch: &SketchOptions,
+        state: PassState,
+    ) -> Result<Self, StatsError<G>> {
+        let mut finder = Self::new(count, options, sketch)?;
+        let expected = (finder.scale.len(), finder.width);
+        let fits = match &state.basis {
+            None => state.pass == 0,
+            Some(q) => state.pass > 0 && q.shape() == expected,
+        };
+        if state.pass >= finder.passes || !fits {
+            return Err(StatsError::InvalidInput(format!(
+                "a state at pass {} with a basis of shape {:?}, for a fit of {} passes with a {expected:?} basis after the first",
+                state.pass,
+                state.basis.as_ref().map(Mat::shape),
+                finder.passes
+            )));
+        }
+        finder.pass = state.pass;
+        finder.basis = state.basis;
+        Ok(finder)
+    }
+
+    /// The pass under way and the basis, for [`RangeFinder::at_pass`] in
+    /// another process (a copy of the basis, `d x l` numbers).
+    ///
+    /// # Example
+    ///
+    /// See [`PassState`].
+    pub fn pass_state(&self) -> PassState {
+        PassState {
+            pass: self.pass,
+            basis: self.basis.clone(),
+        }
+    }
+
     /// Whether the pass under way is the final one (`B = Q^T X`), whose
     /// merged sums go to [`RangeFinder::finish`] rather than
     /// [`RangeFinder::end_pass`].
@@ -536,10 +797,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
     ///
     /// See [`SketchSums`].
     pub fn sums(&self) -> SketchSums {
-        let (d, l) = match self.is_final_pass() {
-            true => (0, 0),
-            false => (self.scale.len(), self.width),
-        };
+        let (d, l) = self.product_shape();
         SketchSums {
             fit: self.fingerprint(),
             pass: self.pass,
@@ -573,6 +831,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         if first.saturating_add(samples.len()) > self.count
             || sums.pass != self.pass
             || sums.fit != self.fingerprint()
+            || sums.product.shape() != self.product_shape()
         {
             return Err(StatsError::InvalidInput(format!(
                 "samples {first}..{} of {} (pass {} of sums of pass {})",
@@ -618,6 +877,15 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         Ok(())
     }
 
+    /// The shape of the product `Y` of the pass under way (none in the
+    /// final pass).
+    fn product_shape(&self) -> (usize, usize) {
+        match self.is_final_pass() {
+            true => (0, 0),
+            false => (self.scale.len(), self.width),
+        }
+    }
+
     /// What identifies this fit's sums: its sample count, dimension, width
     /// and seed.
     fn fingerprint(&self) -> (usize, usize, usize, u64) {
@@ -656,7 +924,11 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         if let Some(refused) = &sums.refused {
             return invalid(refused.clone());
         }
-        if sums.fit != self.fingerprint() || sums.pass != self.pass || sums.samples != self.count {
+        if sums.fit != self.fingerprint()
+            || sums.pass != self.pass
+            || sums.samples != self.count
+            || sums.product.shape() != self.product_shape()
+        {
             return invalid(format!(
                 "sums of pass {} over {} samples of a fit of {:?}, for pass {} over {} of {:?} (samples, dimension, width, seed)",
                 sums.pass,
@@ -667,17 +939,11 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
                 self.fingerprint()
             ));
         }
-        let mut covered = sums.covered.clone();
-        covered.sort_unstable();
-        let mut next = 0;
-        for (first, len) in covered {
-            if first != next {
-                return invalid(format!(
-                    "the sums of pass {} miss or repeat samples from index {next}",
-                    self.pass + 1
-                ));
-            }
-            next += len;
+        if let Err(next) = check_covered(&sums.covered, self.count) {
+            return invalid(format!(
+                "the sums of pass {} miss or repeat samples from index {next}",
+                self.pass + 1
+            ));
         }
         if !sums.squares.is_finite() {
             return invalid("the samples' squared tangents overflow".to_string());
@@ -707,7 +973,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         let mut bt = Mat::<f64>::zeros(self.count, self.width);
         let mut next = 0;
         for (first, rows) in &sums.rows {
-            if *first != next {
+            if *first != next || rows.ncols() != self.width || next + rows.nrows() > self.count {
                 return Err(StatsError::InvalidInput(format!(
                     "the final sums miss or repeat samples from index {next}"
                 )));
