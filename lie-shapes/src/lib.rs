@@ -84,8 +84,8 @@ pub use mesh_kernels::{MeshColumns, MeshKernels, MeshLogs, TriangleColumn};
 pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error, rms_edge_error_on};
 pub use model::{
     EncodedMeshes, Encoding, FitRoute, GeodesicPath, MeshEncoder, ModelError, ModelFileError,
-    ModelOptions, ModelStatistics, ShapeModel, geodesic_distance, interpolate_meshes,
-    model_file_checksum,
+    ModelOptions, ModelStatistics, PartialSums, PartitionedFit, PassTask, ShapeModel,
+    geodesic_distance, interpolate_meshes, model_file_checksum,
 };
 pub use reconstruction::Reconstructor;
 pub use regularized::{RegularizedError, RegularizedGradients, SMOOTHNESS_RIDGE};

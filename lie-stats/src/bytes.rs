@@ -3,6 +3,24 @@
 //! [`MeanSums`](crate::MeanSums)), for a caller that ships them between
 //! processes: little-endian, a four-byte tag and a version first, every
 //! count checked against what is present before anything is allocated.
+//! [`Writer`] and [`Reader`] are public for a caller's records of the same
+//! kind (lie-shapes ships a pass's mean with them).
+//!
+//! # Example
+//!
+//! ```
+//! use lie_stats::bytes::{Reader, Writer};
+//! let mut w = Writer::new(b"DEMO");
+//! w.usize(2);
+//! w.f64s(&[1.5, -2.0]);
+//! let bytes = w.into_bytes();
+//! let mut r = Reader::new(&bytes, b"DEMO", "demo record")?;
+//! let n = r.usize("count")?;
+//! assert_eq!(r.f64s(n, "values")?, vec![1.5, -2.0]);
+//! r.end()?;
+//! assert!(Reader::new(&bytes[..3], b"DEMO", "demo record").is_err());
+//! # Ok::<(), lie_stats::DecodeError>(())
+//! ```
 
 use faer::Mat;
 use thiserror::Error;
@@ -63,26 +81,34 @@ pub enum DecodeError {
     },
 }
 
-/// A record being written.
-pub(crate) struct Writer(pub(crate) Vec<u8>);
+/// A record being written: a tag and the format version first.
+pub struct Writer(pub(crate) Vec<u8>);
 
 impl Writer {
     /// A record with its tag and the version.
-    pub(crate) fn new(tag: &[u8; 4]) -> Self {
+    pub fn new(tag: &[u8; 4]) -> Self {
         let mut bytes = tag.to_vec();
         bytes.extend(VERSION.to_le_bytes());
         Writer(bytes)
     }
 
-    pub(crate) fn u64(&mut self, x: u64) {
+    /// The bytes written.
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.0
+    }
+
+    /// A `u64`, little-endian.
+    pub fn u64(&mut self, x: u64) {
         self.0.extend(x.to_le_bytes());
     }
 
-    pub(crate) fn usize(&mut self, x: usize) {
+    /// A count or index, as a `u64`.
+    pub fn usize(&mut self, x: usize) {
         self.u64(x as u64);
     }
 
-    pub(crate) fn f64s(&mut self, xs: &[f64]) {
+    /// Numbers, each little-endian.
+    pub fn f64s(&mut self, xs: &[f64]) {
         self.0.reserve(8 * xs.len());
         for x in xs {
             self.0.extend(x.to_le_bytes());
@@ -90,7 +116,7 @@ impl Writer {
     }
 
     /// A matrix: rows, columns, then its entries column by column.
-    pub(crate) fn matrix(&mut self, m: &Mat<f64>) {
+    pub fn matrix(&mut self, m: &Mat<f64>) {
         self.usize(m.nrows());
         self.usize(m.ncols());
         for j in 0..m.ncols() {
@@ -99,13 +125,18 @@ impl Writer {
     }
 
     /// Text: its length, then its UTF-8 bytes.
-    pub(crate) fn text(&mut self, text: &str) {
-        self.usize(text.len());
-        self.0.extend(text.as_bytes());
+    pub fn text(&mut self, text: &str) {
+        self.bytes(text.as_bytes());
+    }
+
+    /// Bytes (another record, say): their length, then them.
+    pub fn bytes(&mut self, bytes: &[u8]) {
+        self.usize(bytes.len());
+        self.0.extend(bytes);
     }
 
     /// Ranges `(first, len)`: their count, then each.
-    pub(crate) fn ranges(&mut self, ranges: &[(usize, usize)]) {
+    pub fn ranges(&mut self, ranges: &[(usize, usize)]) {
         self.usize(ranges.len());
         for &(first, len) in ranges {
             self.usize(first);
@@ -114,8 +145,8 @@ impl Writer {
     }
 }
 
-/// A record being read.
-pub(crate) struct Reader<'a> {
+/// A record being read, each field checked present before it is read.
+pub struct Reader<'a> {
     what: &'static str,
     bytes: &'a [u8],
     at: usize,
@@ -123,7 +154,10 @@ pub(crate) struct Reader<'a> {
 
 impl<'a> Reader<'a> {
     /// The reader of a record `what` after checking its tag and version.
-    pub(crate) fn new(
+    ///
+    /// # Errors
+    /// [`DecodeError::Tag`], [`DecodeError::Version`], [`DecodeError::Truncated`].
+    pub fn new(
         bytes: &'a [u8],
         tag: &'static [u8; 4],
         what: &'static str,
@@ -146,15 +180,19 @@ impl<'a> Reader<'a> {
         Ok(reader)
     }
 
-    /// An invalid-field error of this record.
-    pub(crate) fn invalid(&self, problem: String) -> DecodeError {
+    /// An invalid-field error of this record ([`DecodeError::Invalid`]).
+    pub fn invalid(&self, problem: String) -> DecodeError {
         DecodeError::Invalid {
             what: self.what,
             problem,
         }
     }
 
-    fn take(&mut self, n: usize) -> Result<&'a [u8], DecodeError> {
+    /// The next `n` bytes.
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`].
+    pub fn take(&mut self, n: usize) -> Result<&'a [u8], DecodeError> {
         let end = self
             .at
             .checked_add(n)
@@ -176,18 +214,29 @@ impl<'a> Reader<'a> {
         Ok(out)
     }
 
-    pub(crate) fn u64(&mut self) -> Result<u64, DecodeError> {
+    /// A `u64`.
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`].
+    pub fn u64(&mut self) -> Result<u64, DecodeError> {
         Ok(u64::from_le_bytes(self.array::<8>()?))
     }
 
     /// A count or index, `field` naming it if it does not fit a `usize`.
-    pub(crate) fn usize(&mut self, field: &str) -> Result<usize, DecodeError> {
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`], [`DecodeError::Invalid`].
+    pub fn usize(&mut self, field: &str) -> Result<usize, DecodeError> {
         let v = self.u64()?;
         usize::try_from(v).map_err(|_| self.invalid(format!("{field} {v} is too large")))
     }
 
     /// `count` finite numbers of the field `field`, checked present first.
-    pub(crate) fn f64s(&mut self, count: usize, field: &str) -> Result<Vec<f64>, DecodeError> {
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`]; [`DecodeError::Invalid`] for a
+    /// non-finite number.
+    pub fn f64s(&mut self, count: usize, field: &str) -> Result<Vec<f64>, DecodeError> {
         let size = count
             .checked_mul(8)
             .ok_or_else(|| self.invalid(format!("{field}: {count} numbers is too many")))?;
@@ -207,14 +256,28 @@ impl<'a> Reader<'a> {
     }
 
     /// Text of [`Writer::text`].
-    pub(crate) fn text(&mut self, field: &str) -> Result<String, DecodeError> {
-        let len = self.usize(field)?;
-        let bytes = self.take(len)?;
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`]; [`DecodeError::Invalid`] if not UTF-8.
+    pub fn text(&mut self, field: &str) -> Result<String, DecodeError> {
+        let bytes = self.bytes(field)?;
         String::from_utf8(bytes.to_vec()).map_err(|_| self.invalid(format!("{field} is not UTF-8")))
     }
 
+    /// Bytes of [`Writer::bytes`].
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`], [`DecodeError::Invalid`].
+    pub fn bytes(&mut self, field: &str) -> Result<&'a [u8], DecodeError> {
+        let len = self.usize(field)?;
+        self.take(len)
+    }
+
     /// A matrix of [`Writer::matrix`].
-    pub(crate) fn matrix(&mut self, field: &str) -> Result<Mat<f64>, DecodeError> {
+    ///
+    /// # Errors
+    /// As [`Reader::f64s`].
+    pub fn matrix(&mut self, field: &str) -> Result<Mat<f64>, DecodeError> {
         let rows = self.usize(field)?;
         let columns = self.usize(field)?;
         let count = rows
@@ -225,7 +288,11 @@ impl<'a> Reader<'a> {
     }
 
     /// Ranges of [`Writer::ranges`], each `first + len` within `count`.
-    pub(crate) fn ranges(&mut self, count: usize) -> Result<Vec<(usize, usize)>, DecodeError> {
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`]; [`DecodeError::Invalid`] for a range
+    /// beyond `count`.
+    pub fn ranges(&mut self, count: usize) -> Result<Vec<(usize, usize)>, DecodeError> {
         let n = self.usize("range count")?;
         // Each range takes 16 bytes: a count beyond what is left is refused
         // before anything is allocated.
@@ -248,7 +315,10 @@ impl<'a> Reader<'a> {
     }
 
     /// That every byte was read.
-    pub(crate) fn end(self) -> Result<(), DecodeError> {
+    ///
+    /// # Errors
+    /// [`DecodeError::Trailing`].
+    pub fn end(self) -> Result<(), DecodeError> {
         match self.bytes.len() - self.at {
             0 => Ok(()),
             extra => Err(DecodeError::Trailing {

@@ -36,7 +36,7 @@
 //! ```
 
 mod batch_mean;
-mod bytes;
+pub mod bytes;
 mod closed_form;
 mod error;
 mod kernels;

@@ -40,6 +40,10 @@ pub enum ModelError {
         #[source]
         source: DeformationError,
     },
+    /// The bytes of a partitioned fit's pass task or partial sums are not
+    /// valid (see [`PartitionedFit`](crate::PartitionedFit)).
+    #[error("partitioned fit: {0}")]
+    PartialResult(#[from] lie_stats::DecodeError),
     /// The one mesh given cannot be encoded.
     #[error("{0}")]
     Encode(#[source] DeformationError),

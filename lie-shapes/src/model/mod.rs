@@ -6,6 +6,7 @@ mod encoder;
 mod error;
 mod file;
 mod linear;
+mod partitioned;
 mod paths;
 mod streamed;
 pub(crate) use streamed::{Meshes, SampleSource};
@@ -14,6 +15,7 @@ pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};
 pub use error::{ModelError, ModelFileError};
 pub use file::model_file_checksum;
+pub use partitioned::{PartialSums, PartitionedFit, PassTask};
 pub use paths::{GeodesicPath, geodesic_distance, interpolate_meshes};
 
 use crate::MeshKernels;

@@ -303,7 +303,7 @@ where
 
 /// That a sketched fit asks for a count of components (checked before the
 /// mean's passes, which would otherwise all run first).
-fn check_sketched_components(options: &ModelOptions) -> Result<(), ModelError> {
+pub(super) fn check_sketched_components(options: &ModelOptions) -> Result<(), ModelError> {
     match (options.route, options.components) {
         (FitRoute::Held, _) | (FitRoute::Sketched(_), lie_stats::ComponentCount::Count(1..)) => {
             Ok(())
