@@ -119,6 +119,16 @@ impl<'py, T: Float> Floats<'py, T> {
     }
 
     fn from_array(array: &Bound<'py, PyArrayDyn<T>>, what: &str) -> PyResult<Self> {
+        // An array whose numbers are not aligned (a view at an odd offset
+        // into a buffer, as Dask's deserialization gives) cannot be read in
+        // place: its copy is (before, such an array read as no numbers).
+        let aligned: bool = array.getattr("flags")?.getattr("aligned")?.extract()?;
+        if !aligned {
+            let copy = array
+                .call_method1("copy", ("C",))?
+                .cast_into::<PyArrayDyn<T>>()?;
+            return Self::from_array(&copy, what);
+        }
         let readonly = array.try_readonly().map_err(|e| {
             PyValueError::new_err(format!(
                 "{what}: the array is being written elsewhere ({e})"
@@ -141,6 +151,7 @@ impl<'py, T: Float> Floats<'py, T> {
     /// The numbers in C order.
     pub(crate) fn slice(&self) -> &[T] {
         match &self.data {
+            // Borrowed only when C-contiguous and aligned (`from_array`).
             Data::Borrowed(array) => array.as_slice().unwrap_or(&[]),
             Data::Owned(values) => values,
         }

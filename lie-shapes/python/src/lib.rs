@@ -15,6 +15,7 @@ mod makehuman;
 mod meshes;
 mod model;
 mod parallel;
+mod partitioned;
 mod stats;
 
 use pyo3::prelude::*;
@@ -43,6 +44,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     meshes::register(m)?;
     model::register(m)?;
     makehuman::register(m)?;
+    partitioned::register(m)?;
     bench::register(m)?;
     Ok(())
 }

@@ -21,7 +21,7 @@ use std::sync::Arc;
 
 /// The encoding named `name`: "lie" (GT^N, Karcher mean and PGA),
 /// "sumner-popovic", "regularized" or "lie-matrices" (R^(9N), PCA).
-fn encoding(name: &str) -> PyResult<Encoding> {
+pub(crate) fn encoding(name: &str) -> PyResult<Encoding> {
     Encoding::from_key(name).ok_or_else(|| {
         PyValueError::new_err(format!(
             "encoding '{name}': use 'lie', 'sumner-popovic', 'regularized' or 'lie-matrices'"
@@ -30,7 +30,7 @@ fn encoding(name: &str) -> PyResult<Encoding> {
 }
 
 /// A component count: None (all), an integer, or a variance fraction.
-fn components(object: Option<&Bound<'_, PyAny>>) -> PyResult<ComponentCount> {
+pub(crate) fn components(object: Option<&Bound<'_, PyAny>>) -> PyResult<ComponentCount> {
     match object.filter(|c| !c.is_none()) {
         None => Ok(ComponentCount::All),
         Some(c) => match c.extract::<usize>() {
@@ -69,6 +69,13 @@ pub(crate) struct PyShapeModel {
 }
 
 impl PyShapeModel {
+    /// The Python object of a model.
+    pub(crate) fn new(model: ShapeModel) -> Self {
+        PyShapeModel {
+            model: Arc::new(model),
+        }
+    }
+
     /// The streamed fit and its coefficients.
     fn fit_streamed(
         py: Python<'_>,
@@ -322,7 +329,7 @@ impl PyShapeModel {
 }
 
 /// The fit route named by `route`, with the sketch's options from `sketch`.
-fn fit_route(route: &str, sketch: Option<&Bound<'_, PyDict>>) -> PyResult<FitRoute> {
+pub(crate) fn fit_route(route: &str, sketch: Option<&Bound<'_, PyDict>>) -> PyResult<FitRoute> {
     let mut options = SketchOptions::default();
     if let Some(sketch) = sketch {
         for (key, value) in sketch.iter() {

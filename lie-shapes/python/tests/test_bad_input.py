@@ -112,6 +112,26 @@ def test_non_contiguous_input_gives_the_contiguous_results(spec):
     assert np.array_equal(spec.group.exp(big_endian).parameters(), expected)
 
 
+def unaligned(x):
+    """A C-contiguous copy of x whose numbers start at an odd byte (as
+    Dask's deserialization gives arrays)."""
+    buffer = np.zeros(x.nbytes + 1, np.uint8)
+    view = buffer[1:].view(x.dtype).reshape(x.shape)
+    view[...] = x
+    assert view.flags.c_contiguous and not view.flags.aligned
+    return view
+
+
+@pytest.mark.parametrize("spec", SPECS, ids=lambda s: s.name)
+def test_unaligned_input_gives_the_aligned_results(spec):
+    """An unaligned array was read as no numbers (a zero-length batch, a
+    mesh of no vertices): it is read from an aligned copy."""
+    x = np.random.default_rng(6).uniform(-1, 1, (40, spec.dim))
+    assert np.array_equal(spec.group.exp(unaligned(x)).parameters(), spec.group.exp(x).parameters())
+    template = ls.Mesh(np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]), np.array([[0, 1, 2], [0, 3, 1]]))
+    assert ls.Mesh(unaligned(template.vertices), template.faces) == template
+
+
 @pytest.mark.parametrize("spec", SPECS, ids=lambda s: s.name)
 def test_zero_length_batches(spec):
     g = spec.group.exp(np.zeros((0, spec.dim)))

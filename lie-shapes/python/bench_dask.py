@@ -1,0 +1,83 @@
+"""The sketched shape model of MakeHuman bodies written to OBJ files: one
+process (the partitioned fit driven in-process with one partition, which is
+ShapeModel::fit_and_project_files bit for bit) against fit_on_dask on a
+LocalCluster, each timed end to end (files read on every pass), and the
+results compared (docs/scale.md reports the numbers).
+
+    python bench_dask.py [--bodies 200] [--components 10] [--workers 2] [--threads 1]
+
+LIE_SHAPES_DATA names the MakeHuman assets.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+import time
+
+import numpy as np
+
+import lie_shapes as ls
+from lie_shapes import makehuman
+from lie_shapes.dask import fit_on_dask
+
+
+def one_process(template, paths, options):
+    """The partitioned fit with one partition, in this process."""
+    fit = ls.PartitionedFit(template, paths, **options)
+    while True:
+        sums = [ls._native.partition_sums(template, fit.task(), 0, paths, **options)]
+        if fit.is_final_pass:
+            return fit.finish(sums)
+        fit.end_pass(sums)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bodies", type=int, default=200)
+    parser.add_argument("--components", type=int, default=10)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--partitions", type=int, default=None)
+    args = parser.parse_args()
+    import distributed
+
+    assets = makehuman.load_assets()
+    template = assets.base()
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        paths = []
+        for k, body in enumerate(assets.population(args.bodies, seed=3)):
+            path = os.path.join(folder, f"body{k:05}.obj")
+            body.write(path)
+            paths.append(path)
+        print(f"{args.bodies} bodies of {template.triangle_count} triangles written in {time.perf_counter() - start:.1f} s")
+        options = {"encoding": "lie", "components": args.components, "sketch": None, "mean": None}
+
+        start = time.perf_counter()
+        whole, whole_coefficients = one_process(template, paths, options)
+        single = time.perf_counter() - start
+        print(f"one process: {single:.1f} s")
+
+        cluster = distributed.LocalCluster(
+            n_workers=args.workers, threads_per_worker=args.threads, processes=True, dashboard_address=":0"
+        )
+        with distributed.Client(cluster) as client:
+            passes = []
+            start = time.perf_counter()
+            model, coefficients = fit_on_dask(
+                client, template, paths, partitions=args.partitions, components=args.components,
+                on_pass=passes.append,
+            )
+            dask_time = time.perf_counter() - start
+        cluster.close()
+        print(f"LocalCluster of {args.workers} x {args.threads}: {dask_time:.1f} s ({len(passes)} passes)")
+        gap = np.max(np.abs(model.eigenvalues - whole.eigenvalues) / whole.eigenvalues)
+        largest = np.abs(whole_coefficients).max(axis=0)
+        coefficient_gap = np.max(np.abs(coefficients - whole_coefficients) / largest)
+        print(f"eigenvalues within {gap:.1e} relative, coefficients within {coefficient_gap:.1e} of each component's largest")
+
+
+if __name__ == "__main__":
+    main()
