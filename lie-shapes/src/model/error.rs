@@ -44,6 +44,16 @@ pub enum ModelError {
     /// valid (see [`PartitionedFit`](crate::PartitionedFit)).
     #[error("partitioned fit: {0}")]
     PartialResult(#[from] lie_stats::DecodeError),
+    /// The mesh at `mesh` of a source that makes its meshes when asked (a
+    /// generated population) could not be made.
+    #[error("mesh {mesh}: {source}")]
+    Source {
+        /// The mesh's index in the source.
+        mesh: usize,
+        /// Why.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// The one mesh given cannot be encoded.
     #[error("{0}")]
     Encode(#[source] DeformationError),
