@@ -44,7 +44,7 @@ def main():
     import distributed
 
     assets = makehuman.load_assets()
-    template = assets.base()
+    template = assets.base
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
         paths = []

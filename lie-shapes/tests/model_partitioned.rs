@@ -1,6 +1,9 @@
 //! The partitioned fit (`PartitionedFit`, `PassTask`, `PartialSums`) that a
-//! client drives over partitions of mesh files, against the one-process
-//! streamed fit `ShapeModel::fit_and_project_files` on the same files.
+//! client drives over partitions of mesh files (or generated MakeHuman
+//! bodies), against the one-process streamed fit
+//! `ShapeModel::fit_and_project_files` on the same files (or meshes).
+
+mod common;
 
 use lie_groups::testing::SplitMix64;
 use lie_shapes::testing::octahedron;
@@ -166,4 +169,66 @@ fn no_silent_partitioned_fit() {
     assert!(PartialSums::from_bytes(&sums[..sums.len() - 8]).is_err());
     assert!(PartialSums::from_bytes(b"garbage").is_err());
     std::fs::remove_dir_all(&folder).unwrap();
+}
+
+/// Generated bodies (posed, so every pass makes them again with the rig),
+/// in partitions of index ranges: one partition is the one-process fit of
+/// the same bodies made and held, bit for bit; two are within the merge's
+/// rounding (1e-12 relative, as for files).
+#[test]
+fn generated_bodies_fit_as_one_process() {
+    let Some(data) = common::makehuman_dir() else {
+        return;
+    };
+    let bodies =
+        lie_shapes::app::makehuman::GeneratedBodies::sample(&data, 10, 3, Some(0.5)).unwrap();
+    let template = bodies.assets().base().clone();
+    let encoder = MeshEncoder::new(&template, Encoding::Lie).unwrap();
+    let options = ModelOptions {
+        route: FitRoute::Sketched(SketchOptions::default()),
+        ..ModelOptions::new(Encoding::Lie, ComponentCount::Count(3))
+    };
+    let meshes = bodies.bodies(0..10).unwrap();
+    let (whole, whole_c) =
+        ShapeModel::fit_and_project_meshes(encoder.clone(), &meshes, &options, |_| {}).unwrap();
+    let fit_in = |cuts: &[usize]| {
+        let mut fit = PartitionedFit::for_generated(encoder.clone(), &bodies, &options).unwrap();
+        loop {
+            let task = PassTask::from_bytes(&fit.task().to_bytes()).unwrap();
+            let mut merged = fit.sums();
+            for w in cuts.windows(2) {
+                merged.merge(
+                    task.sums_of_generated(&encoder, &options, &bodies, w[0]..w[1])
+                        .unwrap(),
+                );
+            }
+            if fit.is_final_pass() {
+                return fit.finish(merged).unwrap();
+            }
+            fit.end_pass(merged).unwrap();
+        }
+    };
+    let (one, one_c) = fit_in(&[0, 10]);
+    assert_eq!(one.to_bytes(), whole.to_bytes());
+    assert_eq!(one_c, whole_c);
+    let (two, two_c) = fit_in(&[0, 4, 10]);
+    for (a, b) in two.eigenvalues().iter().zip(whole.eigenvalues()) {
+        assert!((a - b).abs() <= 1e-12 * b, "{a} {b}");
+    }
+    for k in 0..3 {
+        let largest = whole_c.iter().map(|c| c[k].abs()).fold(0.0, f64::max);
+        for (a, b) in two_c.iter().zip(&whole_c) {
+            assert!((a[k] - b[k]).abs() <= 1e-12 * largest);
+        }
+    }
+    let task = PartitionedFit::for_generated(encoder.clone(), &bodies, &options)
+        .unwrap()
+        .task();
+    let beyond = task
+        .sums_of_generated(&encoder, &options, &bodies, 8..11)
+        .unwrap_err();
+    assert!(
+        matches!(beyond, ModelError::Source { mesh: 8, .. }),
+        "{beyond}"
+    );
 }

@@ -7,7 +7,9 @@ use crate::meshes::PyMesh;
 use crate::model::PyPartLabels;
 use lie_groups::SO3;
 use lie_shapes::PartLabels;
-use lie_shapes::app::makehuman::{Assets, Rig, posed_population, sample_parameters, sample_poses};
+use lie_shapes::app::makehuman::{
+    Assets, GeneratedBodies, Rig, posed_population, sample_parameters, sample_poses,
+};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -127,9 +129,85 @@ impl PyRig {
     }
 }
 
+/// The population of lie-bodies reproduce --bodies count --seed seed
+/// (with spread: --posed --pose-spread spread) made on demand: body i is
+/// made whenever it is asked for, bit for bit the same each time, and never
+/// kept (what it holds is the assets, the rig and the parameter tables).
+/// Pickled as its arguments: where it is unpickled (a Dask worker), the
+/// asset folder must be at the same path.
+#[pyclass(module = "lie_shapes.makehuman", name = "GeneratedBodies", frozen)]
+pub(crate) struct PyGeneratedBodies {
+    pub(crate) bodies: Arc<GeneratedBodies>,
+    arguments: (PathBuf, usize, u64, Option<f64>),
+}
+
+#[pymethods]
+impl PyGeneratedBodies {
+    /// The count bodies of seed seed of the asset folder data, posed with
+    /// the folder's rig when spread (in [0, 1]) is given. OSError or
+    /// ValueError when the assets or the rig do not load.
+    #[new]
+    #[pyo3(signature = (data, count, seed = 1, spread = None))]
+    fn new(
+        py: Python<'_>,
+        data: PathBuf,
+        count: usize,
+        seed: u64,
+        spread: Option<f64>,
+    ) -> PyResult<Self> {
+        let bodies = py
+            .detach(|| GeneratedBodies::sample(&data, count, seed, spread))
+            .map_err(errors::value)?;
+        Ok(PyGeneratedBodies {
+            bodies: Arc::new(bodies),
+            arguments: (data, count, seed, spread),
+        })
+    }
+
+    fn __len__(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// The template of every body (the assets' base mesh).
+    #[getter]
+    fn template(&self) -> PyMesh {
+        PyMesh::new(self.bodies.assets().base().clone())
+    }
+
+    /// Body index, made now (ValueError beyond the population).
+    fn body(&self, py: Python<'_>, index: usize) -> PyResult<PyMesh> {
+        let bodies = Arc::clone(&self.bodies);
+        py.detach(|| bodies.body(index))
+            .map(PyMesh::new)
+            .map_err(errors::value)
+    }
+
+    /// Bodies start..stop, made now, in parallel.
+    fn bodies(&self, py: Python<'_>, start: usize, stop: usize) -> PyResult<Vec<PyMesh>> {
+        let bodies = Arc::clone(&self.bodies);
+        let meshes = py
+            .detach(|| bodies.bodies(start..stop.max(start)))
+            .map_err(errors::value)?;
+        Ok(meshes.into_iter().map(PyMesh::new).collect())
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        Ok((slf.get_type(), slf.get().arguments.clone())
+            .into_pyobject(py)?
+            .into_any())
+    }
+
+    fn __repr__(&self) -> String {
+        let (_, count, seed, spread) = &self.arguments;
+        format!("GeneratedBodies(count={count}, seed={seed}, spread={spread:?})")
+    }
+}
+
 /// Adds the MakeHuman classes to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyAssets>()?;
     m.add_class::<PyRig>()?;
+    m.add_class::<PyGeneratedBodies>()?;
     Ok(())
 }

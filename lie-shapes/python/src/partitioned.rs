@@ -6,8 +6,10 @@
 
 use crate::arrays::array;
 use crate::errors;
+use crate::makehuman::PyGeneratedBodies;
 use crate::meshes::{PyMesh, gt_batch};
 use crate::model::{PyShapeModel, components, encoding, fit_route};
+use lie_shapes::app::makehuman::GeneratedBodies;
 use lie_shapes::{
     Mesh, MeshEncoder, ModelError, ModelOptions, PartialSums, PartitionedFit, PassTask,
 };
@@ -84,8 +86,28 @@ fn merged(parts: &[Vec<u8>], into: PartialSums) -> Result<PartialSums, ModelErro
     Ok(sums)
 }
 
-/// The client's state of a fit over partitions of `files` (the population,
-/// in this order): each pass, `task()` is shipped to the workers, each
+/// A partitioned fit's population: mesh files, or generated bodies.
+enum Population {
+    Files(Vec<PathBuf>),
+    Generated(Arc<GeneratedBodies>),
+}
+
+impl Population {
+    /// A list of paths, or a `GeneratedBodies`.
+    fn of(object: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(bodies) = object.cast::<PyGeneratedBodies>() {
+            return Ok(Population::Generated(Arc::clone(&bodies.get().bodies)));
+        }
+        Ok(Population::Files(object.extract().map_err(|_| {
+            pyo3::exceptions::PyTypeError::new_err(
+                "population: a list of mesh files or a makehuman.GeneratedBodies",
+            )
+        })?))
+    }
+}
+
+/// The client's state of a fit over partitions of a population (a list of
+/// mesh files, in this order, or a `makehuman.GeneratedBodies`): each pass, `task()` is shipped to the workers, each
 /// returns `partition_sums(...)` of its files, and `end_pass(sums)` (or,
 /// after the last pass, `finish(sums)`) merges them in the order given.
 /// The Lie encoding, with the sketched route: the model of
@@ -110,11 +132,11 @@ impl PyPartitionedFit {
     /// mean's start). encoding "lie"; components a count; sketch as in
     /// ShapeModel.fit; mean: {"max_iterations": 100, "tolerance": 1e-10}.
     #[new]
-    #[pyo3(signature = (template, files, encoding = "lie", components = None, sketch = None, mean = None))]
+    #[pyo3(signature = (template, population, encoding = "lie", components = None, sketch = None, mean = None))]
     fn new(
         py: Python<'_>,
         template: PyRef<'_, PyMesh>,
-        files: Vec<PathBuf>,
+        population: &Bound<'_, PyAny>,
         encoding: &str,
         components: Option<&Bound<'_, PyAny>>,
         sketch: Option<&Bound<'_, PyDict>>,
@@ -122,10 +144,16 @@ impl PyPartitionedFit {
     ) -> PyResult<Self> {
         let options = self::options(encoding, components, sketch, mean)?;
         let template = Arc::clone(&template.mesh);
+        let population = Population::of(population)?;
         let fit = py
             .detach(|| {
                 let encoder = MeshEncoder::new(&template, options.encoding)?;
-                PartitionedFit::for_files(encoder, &files, &options)
+                match &population {
+                    Population::Files(files) => PartitionedFit::for_files(encoder, files, &options),
+                    Population::Generated(bodies) => {
+                        PartitionedFit::for_generated(encoder, bodies, &options)
+                    }
+                }
             })
             .map_err(|e| error(py, e))?;
         Ok(PyPartitionedFit { fit: Some(fit) })
@@ -225,6 +253,40 @@ fn partition_sums<'py>(
     Ok(PyBytes::new(py, &bytes))
 }
 
+/// A worker's sums of one pass over the generated bodies start..stop (each
+/// made and encoded, 64 at a time, with the GIL released), as
+/// partition_sums. ValueError naming a body that cannot be made.
+#[pyfunction]
+#[pyo3(signature = (template, task, bodies, start, stop, encoding = "lie", components = None, sketch = None, mean = None))]
+#[allow(clippy::too_many_arguments)]
+fn generated_partition_sums<'py>(
+    py: Python<'py>,
+    template: PyRef<'py, PyMesh>,
+    task: &Bound<'py, PyBytes>,
+    bodies: PyRef<'py, PyGeneratedBodies>,
+    start: usize,
+    stop: usize,
+    encoding: &str,
+    components: Option<&Bound<'py, PyAny>>,
+    sketch: Option<&Bound<'py, PyDict>>,
+    mean: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let options = self::options(encoding, components, sketch, mean)?;
+    let template: Arc<Mesh> = Arc::clone(&template.mesh);
+    let bodies = Arc::clone(&bodies.bodies);
+    let task = task.as_bytes();
+    let bytes = py
+        .detach(|| {
+            let encoder = MeshEncoder::new(&template, options.encoding)?;
+            let task = PassTask::from_bytes(task)?;
+            let range = start..stop.max(start);
+            let sums = task.sums_of_generated(&encoder, &options, &bodies, range)?;
+            Ok::<_, ModelError>(sums.to_bytes())
+        })
+        .map_err(|e| error(py, e))?;
+    Ok(PyBytes::new(py, &bytes))
+}
+
 /// Partitions' sums (a list of bytes) merged in order into one (for a tree
 /// of merges on the workers); refusals are kept for end_pass.
 #[pyfunction]
@@ -244,6 +306,7 @@ fn merge_sums<'py>(py: Python<'py>, sums: Vec<Vec<u8>>) -> PyResult<Bound<'py, P
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPartitionedFit>()?;
     m.add_function(wrap_pyfunction!(partition_sums, m)?)?;
+    m.add_function(wrap_pyfunction!(generated_partition_sums, m)?)?;
     m.add_function(wrap_pyfunction!(merge_sums, m)?)?;
     Ok(())
 }

@@ -3,11 +3,13 @@ against the one-process sketched fit on the same files, on a LocalCluster of
 two worker processes: equal within the rounding of the merge (bit for bit
 with one partition, and from run to run with the same partitions); a bad
 file named; partitions that miss or repeat files refused; a mean out of
-passes an error; a worker killed mid-task retried to the same result."""
+passes an error; a worker killed mid-task retried to the same result; and
+generated MakeHuman bodies in index ranges (with the data)."""
 
 from __future__ import annotations
 
 import os
+import pickle
 import sys
 
 import numpy as np
@@ -179,3 +181,25 @@ def test_a_worker_killed_mid_task_is_retried_to_the_same_fit(population, tmp_pat
     finally:
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
         cluster.close()
+
+
+def test_generated_bodies_in_index_ranges(client, data):
+    """Posed MakeHuman bodies made on the workers (each loads the assets
+    once, from the scattered GeneratedBodies' arguments): the one-process
+    fit of the same bodies made and held, bit for bit with one partition,
+    within the merge's rounding with two."""
+    from lie_shapes import makehuman
+
+    bodies = makehuman.GeneratedBodies(str(data), 6, seed=2, spread=0.5)
+    assert len(bodies) == 6 and pickle.loads(pickle.dumps(bodies)).body(4) == bodies.body(4)
+    template = bodies.template
+    whole, whole_coefficients = ls.ShapeModel.fit_and_project(
+        template, bodies.bodies(0, 6), components=3, route="sketched"
+    )
+    one, one_coefficients = fit_on_dask(client, template, bodies, partitions=1, components=3)
+    assert one.to_bytes() == whole.to_bytes()
+    assert np.array_equal(one_coefficients, whole_coefficients)
+    model, coefficients = fit_on_dask(client, template, bodies, partitions=[(0, 2), (2, 6)], components=3)
+    assert_within_merge_rounding(model, coefficients, whole, whole_coefficients)
+    with pytest.raises(ValueError, match="miss or repeat"):
+        fit_on_dask(client, template, bodies, partitions=[(0, 2), (3, 6)], components=3)

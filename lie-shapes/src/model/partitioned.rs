@@ -297,6 +297,99 @@ impl PartitionedFit {
     }
 }
 
+/// Generated MakeHuman bodies as a partitioned fit's samples: body `i`
+/// made whenever a pass asks for it.
+#[cfg(feature = "app")]
+struct Generated<'a>(&'a crate::app::makehuman::GeneratedBodies);
+
+#[cfg(feature = "app")]
+impl Generated<'_> {
+    /// Body `mesh`, made now (an error naming it).
+    fn body(&self, mesh: usize) -> Result<crate::Mesh, ModelError> {
+        self.0.body(mesh).map_err(|source| ModelError::Source {
+            mesh,
+            source: Box::new(source),
+        })
+    }
+}
+
+#[cfg(feature = "app")]
+impl SampleSource for Generated<'_> {
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    fn triangles(
+        &self,
+        encoder: &MeshEncoder,
+        mesh: usize,
+        triangles: Range<usize>,
+    ) -> Result<Vec<GT>, ModelError> {
+        encoder
+            .deformation()
+            .encode_triangles(
+                lie_groups::batch::Backend::best(),
+                &self.body(mesh)?,
+                triangles,
+            )
+            .map_err(|source| ModelError::Deformation { mesh, source })
+    }
+
+    fn batch(
+        &self,
+        encoder: &MeshEncoder,
+        range: Range<usize>,
+    ) -> Result<super::EncodedMeshes, ModelError> {
+        let meshes = crate::parallel::try_map_indices(range.len(), |k| self.body(range.start + k))?;
+        encoder.encode_from(&meshes, range.start)
+    }
+}
+
+/// # Generated MakeHuman bodies as the population
+#[cfg(feature = "app")]
+impl PartitionedFit {
+    /// The fit of the generated bodies `bodies` (every body made again on
+    /// every pass by the worker that sums it; the client makes body 0, for
+    /// the mean's start), before its first pass.
+    ///
+    /// # Errors
+    /// As [`PartitionedFit::for_files`]; [`ModelError::Source`] for a body
+    /// 0 that cannot be made.
+    pub fn for_generated(
+        encoder: MeshEncoder,
+        bodies: &crate::app::makehuman::GeneratedBodies,
+        options: &ModelOptions,
+    ) -> Result<Self, ModelError> {
+        Self::new(encoder, &Generated(bodies), options)
+    }
+}
+
+#[cfg(feature = "app")]
+impl PassTask {
+    /// The sums of the generated bodies `range` for this pass (each made
+    /// and encoded, 64 at a time), as [`PassTask::sums_of_files`].
+    ///
+    /// # Errors
+    /// [`ModelError::Source`] naming a body that cannot be made or a range
+    /// beyond the bodies; otherwise as [`PassTask::sums_of_files`].
+    pub fn sums_of_generated(
+        &self,
+        encoder: &MeshEncoder,
+        options: &ModelOptions,
+        bodies: &crate::app::makehuman::GeneratedBodies,
+        range: Range<usize>,
+    ) -> Result<PartialSums, ModelError> {
+        if range.start > range.end || range.end > bodies.len() {
+            return Err(ModelError::Source {
+                mesh: range.start,
+                source: format!("bodies {range:?} of a population of {}", bodies.len()).into(),
+            });
+        }
+        let source = Generated(bodies);
+        self.sums_of(encoder, options, range, |r| source.batch(encoder, r))
+    }
+}
+
 /// That a partitioned fit can take these options: the encoder's encoding,
 /// Lie, the sketched route with a count of components; the sketch's options.
 fn partitioned_route(

@@ -1,6 +1,8 @@
 """Fitting a shape model on a Dask cluster (``dask.distributed``): the
 streamed, sketched fit of ``ShapeModel.fit(..., route="sketched")`` with
-the population's mesh files split into partitions that the workers encode.
+the population (mesh files, or generated MakeHuman bodies,
+``makehuman.GeneratedBodies``) split into index ranges that the workers
+read or make, and encode.
 
 Each pass (the Lie mean's Karcher iterations, then the sketch's
 ``power_iterations + 2``), the client scatters the pass's task (the mean,
@@ -29,7 +31,15 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ._native import Mesh, PartitionedFit, ShapeModel, merge_sums, partition_sums
+from ._native import (
+    GeneratedBodies,
+    Mesh,
+    PartitionedFit,
+    ShapeModel,
+    generated_partition_sums,
+    merge_sums,
+    partition_sums,
+)
 
 Range = Tuple[int, int]
 """A partition: the meshes ``start:stop`` of the population."""
@@ -74,6 +84,14 @@ def _sums(template: Mesh, task: bytes, first: int, files: List[str], options: Di
     return partition_sums(template, task, first, files, **options)
 
 
+def _generated_sums(
+    template: Mesh, task: bytes, bodies: GeneratedBodies, start: int, stop: int, options: Dict[str, Any]
+) -> bytes:
+    """A worker's task over generated bodies ``start:stop`` (each made and
+    encoded, GIL released)."""
+    return generated_partition_sums(template, task, bodies, start, stop, **options)
+
+
 def _merge(*sums: bytes) -> bytes:
     """A worker's merge of consecutive partitions' sums, in order."""
     return merge_sums(list(sums))
@@ -96,7 +114,7 @@ def _gathered(client: Any, futures: List[Any], fan_in: int, key: str) -> List[by
 def fit_on_dask(
     client: Any,
     template: Mesh,
-    files: Sequence[Union[str, "os.PathLike[str]"]],
+    population: Union[GeneratedBodies, Sequence[Union[str, "os.PathLike[str]"]]],
     partitions: Union[None, int, Sequence[Range]] = None,
     encoding: str = "lie",
     components: Optional[int] = None,
@@ -106,47 +124,53 @@ def fit_on_dask(
     fan_in: int = 8,
     on_pass: Optional[Callable[[str], None]] = None,
 ) -> Tuple[ShapeModel, np.ndarray]:
-    """The sketched shape model of the meshes in ``files`` (the population,
-    in this order) and their coefficients (M, k), fitted on the workers of
-    ``client`` (a ``distributed.Client``).
+    """The sketched shape model of ``population`` and its meshes'
+    coefficients (M, k), fitted on the workers of ``client`` (a
+    ``distributed.Client``). population: mesh files (in this order; every
+    worker must see them at these paths), or a ``makehuman.GeneratedBodies``
+    (scattered to the workers as its arguments: each loads the assets once,
+    from the same folder; template its ``template``).
 
     partitions: None (two per worker), a count of even partitions, or
-    ``(start, stop)`` ranges of ``files``, which must cover every file once
-    (otherwise a ``ValueError`` at the end of the first pass). encoding
+    ``(start, stop)`` ranges of the population, which must cover every mesh
+    once (otherwise a ``ValueError`` at the end of the first pass). encoding
     "lie"; components a count; sketch as in ``ShapeModel.fit``; mean:
     ``{"max_iterations": 100, "tolerance": 1e-10}``, each optional.
     retries: the Dask retries of a partition's task that raises. fan_in:
     partial sums merged per merge task on the workers (the client merges
     at most this many). on_pass: called with each pass's name as it starts.
     """
-    paths = [os.fspath(f) for f in files]
-    ranges = _ranges(partitions, len(paths), client)
     if fan_in < 2:
         raise ValueError(f"fan_in: {fan_in} (at least 2)")
     options = {"encoding": encoding, "components": components, "sketch": sketch, "mean": mean}
-    fit = PartitionedFit(template, paths, **options)
+    generated = isinstance(population, GeneratedBodies)
+    if generated:
+        fit = PartitionedFit(template, population, **options)
+        [shared_population] = client.scatter([population], broadcast=True, hash=False)
+    else:
+        paths = [os.fspath(f) for f in population]
+        fit = PartitionedFit(template, paths, **options)
+    ranges = _ranges(partitions, fit.count, client)
     token = uuid.uuid4().hex[:12]
     [shared_template] = client.scatter([template], broadcast=True, hash=False)
+
+    def submit(k: int, start: int, stop: int, task: Any, key: str) -> Any:
+        """Partition k's task of the pass."""
+        if generated:
+            function, arguments = _generated_sums, (task, shared_population, start, stop)
+        else:
+            function, arguments = _sums, (task, start, paths[start:stop])
+        return client.submit(
+            function, shared_template, *arguments, options, key=f"{key}-{k}", retries=retries, pure=False
+        )
+
     passes = 0
     while True:
         if on_pass is not None:
             on_pass(fit.pass_name)
         [task] = client.scatter([fit.task()], broadcast=True, hash=False)
         key = f"lie-shapes-sums-{token}-{passes}"
-        futures = [
-            client.submit(
-                _sums,
-                shared_template,
-                task,
-                start,
-                paths[start:stop],
-                options,
-                key=f"{key}-{k}",
-                retries=retries,
-                pure=False,
-            )
-            for k, (start, stop) in enumerate(ranges)
-        ]
+        futures = [submit(k, start, stop, task, key) for k, (start, stop) in enumerate(ranges)]
         try:
             sums = _gathered(client, futures, fan_in, key)
         finally:

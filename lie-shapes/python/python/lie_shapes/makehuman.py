@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from typing import Optional
 
-from ._native import MakeHumanAssets, MakeHumanRig
+from ._native import GeneratedBodies, MakeHumanAssets, MakeHumanRig
 
 Assets = MakeHumanAssets
 Rig = MakeHumanRig
@@ -35,4 +35,4 @@ def load_rig(path: Optional[str] = None) -> Rig:
     return Rig.load(data_folder(path))
 
 
-__all__ = ["Assets", "Rig", "data_folder", "load_assets", "load_rig"]
+__all__ = ["Assets", "GeneratedBodies", "Rig", "data_folder", "load_assets", "load_rig"]
