@@ -66,11 +66,20 @@ def main():
         with distributed.Client(cluster) as client:
             passes = []
             start = time.perf_counter()
-            model, coefficients = fit_on_dask(
-                client, template, paths, partitions=args.partitions, components=args.components,
-                on_pass=passes.append,
-            )
+            with distributed.get_task_stream(client) as stream:
+                model, coefficients = fit_on_dask(
+                    client, template, paths, partitions=args.partitions, components=args.components,
+                    on_pass=passes.append,
+                )
             dask_time = time.perf_counter() - start
+            busy = {}
+            for record in stream.data:
+                for part in record.get("startstops", []):
+                    if part["action"] == "compute":
+                        worker = record["worker"]
+                        busy[worker] = busy.get(worker, 0.0) + part["stop"] - part["start"]
+            for worker, seconds in sorted(busy.items()):
+                print(f"  worker {worker}: {seconds:.1f} s computing")
         cluster.close()
         print(f"LocalCluster of {args.workers} x {args.threads}: {dask_time:.1f} s ({len(passes)} passes)")
         gap = np.max(np.abs(model.eigenvalues - whole.eigenvalues) / whole.eigenvalues)

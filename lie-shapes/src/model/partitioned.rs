@@ -111,9 +111,12 @@ impl PartitionedFit {
     /// the mean's start), before its first pass.
     ///
     /// # Errors
-    /// As [`PartitionedFit::new`]; [`ModelError::Mesh`] or
-    /// [`ModelError::MeshFile`] for a first file that cannot be read or
-    /// encoded.
+    /// [`ModelError::EncodingMismatch`] when the encoder's encoding is not
+    /// `options.encoding`'s; an invalid option (a statistics error) for an
+    /// encoding other than Lie, a route other than [`FitRoute::Sketched`] or
+    /// a component count that is not a count; too few files (below two);
+    /// [`ModelError::Mesh`] or [`ModelError::MeshFile`] for a first file
+    /// that cannot be read or encoded; the mean's option errors.
     ///
     /// # Example
     ///
@@ -129,11 +132,8 @@ impl PartitionedFit {
     /// The fit of the source's samples, before its first pass.
     ///
     /// # Errors
-    /// [`ModelError::EncodingMismatch`] when the encoder's encoding is not
-    /// `options.encoding`'s; an invalid option (statistics error) for an
-    /// encoding other than Lie, a route other than [`FitRoute::Sketched`] or
-    /// a component count that is not a count; too few samples (below two);
-    /// the first sample's encoding error; the mean's option errors.
+    /// As [`PartitionedFit::for_files`], the first sample's error that of
+    /// the source.
     pub(crate) fn new(
         encoder: MeshEncoder,
         source: &impl SampleSource,
