@@ -189,16 +189,18 @@ fn generated_bodies_fit_as_one_process() {
         ..ModelOptions::new(Encoding::Lie, ComponentCount::Count(3))
     };
     let meshes = bodies.bodies(0..10).unwrap();
+    let bodies =
+        lie_shapes::app::experiment::PopulationMeshes::Generated(std::sync::Arc::new(bodies));
     let (whole, whole_c) =
         ShapeModel::fit_and_project_meshes(encoder.clone(), &meshes, &options, |_| {}).unwrap();
     let fit_in = |cuts: &[usize]| {
-        let mut fit = PartitionedFit::for_generated(encoder.clone(), &bodies, &options).unwrap();
+        let mut fit = PartitionedFit::for_population(encoder.clone(), &bodies, &options).unwrap();
         loop {
             let task = PassTask::from_bytes(&fit.task().to_bytes()).unwrap();
             let mut merged = fit.sums();
             for w in cuts.windows(2) {
                 merged.merge(
-                    task.sums_of_generated(&encoder, &options, &bodies, w[0]..w[1])
+                    task.sums_of_population(&encoder, &options, &bodies, w[0]..w[1])
                         .unwrap(),
                 );
             }
@@ -221,11 +223,11 @@ fn generated_bodies_fit_as_one_process() {
             assert!((a[k] - b[k]).abs() <= 1e-12 * largest);
         }
     }
-    let task = PartitionedFit::for_generated(encoder.clone(), &bodies, &options)
+    let task = PartitionedFit::for_population(encoder.clone(), &bodies, &options)
         .unwrap()
         .task();
     let beyond = task
-        .sums_of_generated(&encoder, &options, &bodies, 8..11)
+        .sums_of_population(&encoder, &options, &bodies, 8..11)
         .unwrap_err();
     assert!(
         matches!(beyond, ModelError::Source { mesh: 8, .. }),

@@ -9,6 +9,7 @@ use crate::errors;
 use crate::makehuman::PyGeneratedBodies;
 use crate::meshes::{PyMesh, gt_batch};
 use crate::model::{PyShapeModel, components, encoding, fit_route};
+use lie_shapes::app::experiment::PopulationMeshes;
 use lie_shapes::app::makehuman::GeneratedBodies;
 use lie_shapes::{
     Mesh, MeshEncoder, ModelError, ModelOptions, PartialSums, PartitionedFit, PassTask,
@@ -151,7 +152,8 @@ impl PyPartitionedFit {
                 match &population {
                     Population::Files(files) => PartitionedFit::for_files(encoder, files, &options),
                     Population::Generated(bodies) => {
-                        PartitionedFit::for_generated(encoder, bodies, &options)
+                        let bodies = PopulationMeshes::Generated(Arc::clone(bodies));
+                        PartitionedFit::for_population(encoder, &bodies, &options)
                     }
                 }
             })
@@ -273,14 +275,14 @@ fn generated_partition_sums<'py>(
 ) -> PyResult<Bound<'py, PyBytes>> {
     let options = self::options(encoding, components, sketch, mean)?;
     let template: Arc<Mesh> = Arc::clone(&template.mesh);
-    let bodies = Arc::clone(&bodies.bodies);
+    let bodies = PopulationMeshes::Generated(Arc::clone(&bodies.bodies));
     let task = task.as_bytes();
     let bytes = py
         .detach(|| {
             let encoder = MeshEncoder::new(&template, options.encoding)?;
             let task = PassTask::from_bytes(task)?;
             let range = start..stop.max(start);
-            let sums = task.sums_of_generated(&encoder, &options, &bodies, range)?;
+            let sums = task.sums_of_population(&encoder, &options, &bodies, range)?;
             Ok::<_, ModelError>(sums.to_bytes())
         })
         .map_err(|e| error(py, e))?;

@@ -297,95 +297,60 @@ impl PartitionedFit {
     }
 }
 
-/// Generated MakeHuman bodies as a partitioned fit's samples: body `i`
-/// made whenever a pass asks for it.
-#[cfg(feature = "app")]
-struct Generated<'a>(&'a crate::app::makehuman::GeneratedBodies);
-
-#[cfg(feature = "app")]
-impl Generated<'_> {
-    /// Body `mesh`, made now (an error naming it).
-    fn body(&self, mesh: usize) -> Result<crate::Mesh, ModelError> {
-        self.0.body(mesh).map_err(|source| ModelError::Source {
-            mesh,
-            source: Box::new(source),
-        })
-    }
-}
-
-#[cfg(feature = "app")]
-impl SampleSource for Generated<'_> {
-    fn len(&self) -> usize {
-        self.0.len()
-    }
-
-    fn triangles(
-        &self,
-        encoder: &MeshEncoder,
-        mesh: usize,
-        triangles: Range<usize>,
-    ) -> Result<Vec<GT>, ModelError> {
-        encoder
-            .deformation()
-            .encode_triangles(
-                lie_groups::batch::Backend::best(),
-                &self.body(mesh)?,
-                triangles,
-            )
-            .map_err(|source| ModelError::Deformation { mesh, source })
-    }
-
-    fn batch(
-        &self,
-        encoder: &MeshEncoder,
-        range: Range<usize>,
-    ) -> Result<super::EncodedMeshes, ModelError> {
-        let meshes = crate::parallel::try_map_indices(range.len(), |k| self.body(range.start + k))?;
-        encoder.encode_from(&meshes, range.start)
-    }
-}
-
-/// # Generated MakeHuman bodies as the population
+/// # A program's population (generated MakeHuman bodies, files, held meshes)
 #[cfg(feature = "app")]
 impl PartitionedFit {
-    /// The fit of the generated bodies `bodies` (every body made again on
-    /// every pass by the worker that sums it; the client makes body 0, for
-    /// the mean's start), before its first pass.
+    /// The fit of a population of the `lie-bodies` program (its meshes
+    /// made or read again on every pass by the worker that sums them, as
+    /// the program's streamed route does: for generated bodies, body `i`
+    /// made from its rows; the client makes or reads mesh 0, for the mean's
+    /// start), before its first pass.
     ///
     /// # Errors
-    /// As [`PartitionedFit::for_files`]; [`ModelError::Source`] for a body
-    /// 0 that cannot be made.
-    pub fn for_generated(
+    /// As [`PartitionedFit::for_files`]; [`ModelError::Source`] for a first
+    /// body that cannot be made, [`ModelError::Mesh`] for a first file
+    /// that cannot be read or is not of the template's topology.
+    pub fn for_population(
         encoder: MeshEncoder,
-        bodies: &crate::app::makehuman::GeneratedBodies,
+        population: &crate::app::experiment::PopulationMeshes,
         options: &ModelOptions,
     ) -> Result<Self, ModelError> {
-        Self::new(encoder, &Generated(bodies), options)
+        let template = encoder.template().clone();
+        let source = crate::app::experiment::Training {
+            meshes: population,
+            template: &template,
+            count: population.len(),
+        };
+        Self::new(encoder, &source, options)
     }
 }
 
 #[cfg(feature = "app")]
 impl PassTask {
-    /// The sums of the generated bodies `range` for this pass (each made
-    /// and encoded, 64 at a time), as [`PassTask::sums_of_files`].
+    /// The sums of the population's meshes `range` for this pass (each
+    /// made or read, and encoded, 64 at a time), as
+    /// [`PassTask::sums_of_files`].
     ///
     /// # Errors
-    /// [`ModelError::Source`] naming a body that cannot be made or a range
-    /// beyond the bodies; otherwise as [`PassTask::sums_of_files`].
-    pub fn sums_of_generated(
+    /// [`ModelError::Source`] naming a body that cannot be made, or for a
+    /// range beyond the population; [`ModelError::Mesh`] naming a file; and
+    /// as [`PassTask::sums_of_files`].
+    pub fn sums_of_population(
         &self,
         encoder: &MeshEncoder,
         options: &ModelOptions,
-        bodies: &crate::app::makehuman::GeneratedBodies,
+        population: &crate::app::experiment::PopulationMeshes,
         range: Range<usize>,
     ) -> Result<PartialSums, ModelError> {
-        if range.start > range.end || range.end > bodies.len() {
-            return Err(ModelError::Source {
-                mesh: range.start,
-                source: format!("bodies {range:?} of a population of {}", bodies.len()).into(),
-            });
+        if range.start > range.end || range.end > population.len() {
+            // The population's own error for a range beyond it (read nothing).
+            population.get(encoder.template(), range.clone())?;
         }
-        let source = Generated(bodies);
+        let source = crate::app::experiment::Training {
+            meshes: population,
+            template: encoder.template(),
+            count: population.len(),
+        };
         self.sums_of(encoder, options, range, |r| source.batch(encoder, r))
     }
 }
@@ -412,6 +377,9 @@ fn partitioned_route(
         FitRoute::Held => refuse("the sketched route"),
     }
 }
+
+/// What a partition's sums take each batch: `(first, samples)`.
+type AddBatch<'a> = dyn FnMut(usize, &[Power<GT>]) -> Result<(), ModelError> + 'a;
 
 /// What the workers of one pass need, shipped from the client as bytes
 /// ([`PassTask::to_bytes`]): the sample count, and for the mean's
@@ -483,32 +451,32 @@ impl PassTask {
         batch: impl Fn(Range<usize>) -> Result<super::EncodedMeshes, ModelError>,
     ) -> Result<PartialSums, ModelError> {
         let sketch = partitioned_route(encoder, options)?;
-        let batches = (range.start..range.end)
-            .step_by(BATCH)
-            .map(|a| a..range.end.min(a + BATCH));
-        match &self.stage {
+        // Every batch of the range in order, 64 samples at a time, given to `add`.
+        let each_batch = |add: &mut AddBatch<'_>| {
+            for first in range.clone().step_by(BATCH) {
+                let part = first..range.end.min(first + BATCH);
+                add(first, &Power::<GT>::take(batch(part)?)?)?;
+            }
+            Ok::<_, ModelError>(())
+        };
+        let sums = match &self.stage {
             TaskStage::Mean { pass, estimate } => {
                 let mean_options = lie_mean_options(options);
                 let mean =
                     MeanPasses::at_pass(self.count, None, &mean_options, *pass, estimate.clone())?;
                 let mut sums = mean.sums();
-                for part in batches {
-                    let samples = Power::<GT>::take(batch(part.clone())?)?;
-                    mean.add(&mut sums, part.start, &samples)?;
-                }
-                Ok(PartialSums(Partial::Mean(sums)))
+                each_batch(&mut |first, samples| Ok(mean.add(&mut sums, first, samples)?))?;
+                Partial::Mean(sums)
             }
             TaskStage::Sketch { mean, state } => {
                 let pga = pga_options(options, Some(mean.clone()));
                 let mut finder = RangeFinder::at_pass(self.count, &pga, &sketch, state.clone())?;
                 let mut sums = finder.sums();
-                for part in batches {
-                    let samples = Power::<GT>::take(batch(part.clone())?)?;
-                    finder.add(&mut sums, part.start, &samples)?;
-                }
-                Ok(PartialSums(Partial::Sketch(sums)))
+                each_batch(&mut |first, samples| Ok(finder.add(&mut sums, first, samples)?))?;
+                Partial::Sketch(sums)
             }
-        }
+        };
+        Ok(PartialSums(sums))
     }
 
     /// The task as bytes (tagged, versioned, little-endian; the mean per
