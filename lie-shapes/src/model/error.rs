@@ -40,6 +40,10 @@ pub enum ModelError {
         #[source]
         source: DeformationError,
     },
+    /// The bytes of a partitioned fit's pass task or partial sums are not
+    /// valid (see [`PartitionedFit`](crate::PartitionedFit)).
+    #[error("partitioned fit: {0}")]
+    PartialResult(#[from] lie_stats::DecodeError),
     /// The mesh at `mesh` of a source that makes its meshes when asked (a
     /// generated population) could not be made.
     #[error("mesh {mesh}: {source}")]
