@@ -1,9 +1,12 @@
 //! Bad input gives typed errors that name what was wrong, never a panic or NaN.
 
 use lie_groups::{
-    ClosedForms, FixedLieGroup, GA, GS, GT, LieError, LieGroup, LieGroupExt, Power, SE3, SO3, Sim3,
+    ClosedForms, FixedLieGroup, GA, GS, GT, LieError, LieGroup, LieGroupExt, Power, SE2, SE3, SE23,
+    SO2, SO3, Sim3,
 };
-use nalgebra::{DVector, Matrix3, Vector1, Vector2, Vector3, Vector6};
+use nalgebra::{
+    DVector, Matrix2, Matrix3, Matrix4, Rotation2, SVector, Vector1, Vector2, Vector3, Vector6,
+};
 
 #[test]
 fn so3_from_matrix_rejects_each_kind_of_bad_matrix() {
@@ -267,4 +270,62 @@ fn computed_rigid_motions_and_similarities_are_checked_for_range_only() {
         Vector3::zeros(),
     );
     assert!(rotten.validate_computed().is_err());
+}
+
+#[test]
+fn so2_and_rigid_motion_constructors_name_the_bad_input() {
+    assert!(matches!(
+        SO2::from_cos_sin(0.5, 0.5),
+        Err(LieError::NotOrthonormal { .. })
+    ));
+    assert!(matches!(
+        SO2::<f64>::from_angle(f64::NAN),
+        Err(LieError::NonFinite {
+            what: "SO(2) angle",
+            ..
+        })
+    ));
+    let reflection = Rotation2::from_matrix_unchecked(Matrix2::new(1.0, 0.0, 0.0, -1.0));
+    assert!(SO2::from_rotation2(&reflection).is_err());
+    assert!(matches!(
+        SE2::new(SO2::identity(), Vector2::new(0.0, f64::INFINITY)),
+        Err(LieError::NonFinite {
+            what: "SE(2) translation coordinate",
+            ..
+        })
+    ));
+    assert!(matches!(
+        SE3::new(SO3::identity(), Vector3::new(f64::NAN, 0.0, 0.0)),
+        Err(LieError::NonFinite {
+            what: "SE(3) translation coordinate",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Sim3::new(SO3::identity(), Vector3::zeros(), -1.0),
+        Err(LieError::NotPositive {
+            what: "Sim(3) scale",
+            ..
+        })
+    ));
+    assert!(matches!(
+        SE23::new(
+            SO3::identity(),
+            Vector3::zeros(),
+            Vector3::new(f64::NAN, 0.0, 0.0)
+        ),
+        Err(LieError::NonFinite {
+            what: "SE_2(3) velocity coordinate",
+            ..
+        })
+    ));
+    assert!(SE3::<f64>::try_exp(&Vector6::new(f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0)).is_err());
+    assert!(
+        Sim3::<f64>::try_exp(&SVector::<f64, 7>::from_column_slice(&[
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1e4
+        ]))
+        .is_err()
+    );
+    let bad = Matrix4::<f64>::identity() * 2.0;
+    assert!(SO3::from_matrix(bad.fixed_view::<3, 3>(0, 0).into()).is_err());
 }

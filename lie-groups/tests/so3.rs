@@ -1,13 +1,15 @@
-//! Against the peers' own tests: the cases Sophus tests SO(3) at, and the
-//! bugs that manif, Sophus, nalgebra and others shipped, as regression cases
-//! here. The values are facts taken from those projects (cited at each);
-//! the checks are this crate's.
+//! SO(3): its exp and log near pi and at small angles, the sign
+//! conventions of its Jacobians, and its conversions, at the cases peer
+//! libraries test (Sophus) and the bugs they shipped (manif, Sophus,
+//! nalgebra, Webots, pytorch3d, PointNetLK) as regression cases. The values
+//! are facts taken from those projects (cited at each); the checks are this
+//! crate's.
 
 use approx::assert_relative_eq;
 use lie_groups::testing::strategies::rotation_from_quaternion;
 use lie_groups::testing::{LawSuite, Sampled};
 use lie_groups::{ClosedForms, LieGroup, LieGroupExt, Real, SO3};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
 /// The SO(3) elements of Sophus's `test/core/test_so3.cpp` (strasdat/Sophus):
@@ -72,70 +74,6 @@ fn sophus_so3_cases_pass_every_law() {
     }
     for g in sophus_elements() {
         assert_relative_eq!(SO3::exp(&g.log()).matrix(), g.matrix(), epsilon = 1e-15);
-    }
-}
-
-/// Small angles, each side of both series thresholds.
-fn small_angles() -> Vec<f64> {
-    let (small, series) = (f64::SMALL_ANGLE, f64::JACOBIAN_SERIES_ANGLE);
-    vec![
-        1e-300,
-        1e-12,
-        1e-9,
-        1e-6,
-        small * (1.0 - 1e-9),
-        small * (1.0 + 1e-9),
-        0.1,
-        series * (1.0 - 1e-9),
-        series * (1.0 + 1e-9),
-    ]
-}
-
-#[test]
-fn manif_223_small_angle_left_jacobian_inverse_has_the_minus_sign() {
-    // manif issue #223 (fixed in PR #224): below its small-angle threshold
-    // manif returned J_l^-1 = I + W/2 (and a wrong small-angle J_l); the
-    // series are J_l = I + W/2 + W^2/6 + O(t^3) and
-    // J_l^-1 = I - W/2 + W^2/12 + O(t^4), J_r the same with -W.
-    for t in small_angles() {
-        let w = Vector3::new(1.0, -2.0, 3.0).normalize() * t;
-        let skew = w.cross_matrix();
-        let identity = Matrix3::identity();
-        // The first omitted terms: t^3/24 |W|... in J, t^4/720 in J^-1.
-        let (bound, bound_inverse) = (1e-16 + t.powi(3) / 20.0, 1e-16 + t.powi(4) / 500.0);
-        let expected = |sign: f64, quadratic: f64| identity + skew * sign + skew * skew * quadratic;
-        assert_relative_eq!(
-            SO3::left_jacobian(&w),
-            expected(0.5, 1.0 / 6.0),
-            epsilon = bound
-        );
-        assert_relative_eq!(
-            SO3::right_jacobian(&w),
-            expected(-0.5, 1.0 / 6.0),
-            epsilon = bound
-        );
-        let left_inverse = SO3::left_jacobian_inverse(&w).unwrap();
-        let right_inverse = SO3::right_jacobian_inverse(&w).unwrap();
-        assert_relative_eq!(
-            left_inverse,
-            expected(-0.5, 1.0 / 12.0),
-            epsilon = bound_inverse
-        );
-        assert_relative_eq!(
-            right_inverse,
-            expected(0.5, 1.0 / 12.0),
-            epsilon = bound_inverse
-        );
-        assert_relative_eq!(
-            left_inverse * SO3::left_jacobian(&w),
-            identity,
-            epsilon = 1e-15
-        );
-        assert_relative_eq!(
-            right_inverse * SO3::right_jacobian(&w),
-            identity,
-            epsilon = 1e-15
-        );
     }
 }
 
@@ -254,4 +192,102 @@ fn pytorch3d_188_and_pointnetlk_21_noisy_half_turns_have_a_log() {
         assert_relative_eq!(SO3::exp(&w).matrix(), r.matrix(), epsilon = 1e-14);
         assert!((r.matrix() - m).norm() < 10.0 * tolerance);
     }
+}
+/// Small angles, each side of both series thresholds.
+fn small_angles() -> Vec<f64> {
+    let (small, series) = (f64::SMALL_ANGLE, f64::JACOBIAN_SERIES_ANGLE);
+    vec![
+        1e-300,
+        1e-12,
+        1e-9,
+        1e-6,
+        small * (1.0 - 1e-9),
+        small * (1.0 + 1e-9),
+        0.1,
+        series * (1.0 - 1e-9),
+        series * (1.0 + 1e-9),
+    ]
+}
+
+#[test]
+fn manif_223_small_angle_inverse_jacobians_have_the_minus_sign() {
+    // manif issue #223 (fixed in PR #224): below its small-angle threshold
+    // manif returned J_l^-1 = I + W/2 (and a wrong small-angle J_l); the
+    // series are J_l = I + W/2 + W^2/6 + O(t^3) and
+    // J_l^-1 = I - W/2 + W^2/12 + O(t^4), J_r the same with -W.
+    for t in small_angles() {
+        let w = Vector3::new(1.0, -2.0, 3.0).normalize() * t;
+        let skew = w.cross_matrix();
+        let identity = Matrix3::identity();
+        // The first omitted terms: t^3/24 |W|... in J, t^4/720 in J^-1.
+        let (bound, bound_inverse) = (1e-16 + t.powi(3) / 20.0, 1e-16 + t.powi(4) / 500.0);
+        let expected = |sign: f64, quadratic: f64| identity + skew * sign + skew * skew * quadratic;
+        assert_relative_eq!(
+            SO3::left_jacobian(&w),
+            expected(0.5, 1.0 / 6.0),
+            epsilon = bound
+        );
+        assert_relative_eq!(
+            SO3::right_jacobian(&w),
+            expected(-0.5, 1.0 / 6.0),
+            epsilon = bound
+        );
+        let left_inverse = SO3::left_jacobian_inverse(&w).unwrap();
+        let right_inverse = SO3::right_jacobian_inverse(&w).unwrap();
+        assert_relative_eq!(
+            left_inverse,
+            expected(-0.5, 1.0 / 12.0),
+            epsilon = bound_inverse
+        );
+        assert_relative_eq!(
+            right_inverse,
+            expected(0.5, 1.0 / 12.0),
+            epsilon = bound_inverse
+        );
+        assert_relative_eq!(
+            left_inverse * SO3::left_jacobian(&w),
+            identity,
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(
+            right_inverse * SO3::right_jacobian(&w),
+            identity,
+            epsilon = 1e-15
+        );
+    }
+    // The same sign about z, read off one entry: J_l^-1 = I - [w]x/2 + O(w^2)
+    // on the rotation block, and [w]x^2 has no (1, 0) entry for w along z,
+    // so the entry is -angle/2 up to rounding (the case rigid.rs kept after
+    // manif's small-angle `ljacinv` sign bug).
+    for angle in [1e-5, 1e-3 * (1.0 - 1e-6), 0.1] {
+        let inverse = SO3::left_jacobian_inverse(&Vector3::new(0.0, 0.0, angle)).unwrap();
+        assert_relative_eq!(inverse[(1, 0)], -angle / 2.0, max_relative = 1e-6);
+    }
+}
+
+/// nalgebra's axis of a half turn: a rotation by exactly pi must keep its
+/// axis through the quaternion and `Rotation3` conversions (up to the sign
+/// that pi leaves free).
+#[test]
+fn conversions_keep_half_turns() {
+    let axis = Vector3::new(1.0, 2.0, 3.0).normalize();
+    let r = SO3::exp(&(axis * PI));
+    for back in [
+        SO3::from_unit_quaternion(&r.to_unit_quaternion()).unwrap(),
+        SO3::from_rotation3(&r.to_rotation3()).unwrap(),
+    ] {
+        let w = back.log();
+        assert_relative_eq!(w.norm(), PI, epsilon = 1e-12);
+        assert_relative_eq!(w.normalize().dot(&axis).abs(), 1.0, epsilon = 1e-12);
+    }
+}
+
+#[test]
+fn unit_quaternions_round_trip() {
+    let q = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, 2.0, -1.0));
+    assert_relative_eq!(
+        SO3::from_unit_quaternion(&q).unwrap().to_unit_quaternion(),
+        q,
+        epsilon = 1e-15
+    );
 }
