@@ -341,9 +341,14 @@ fn wrappers_without_defect_pass() {
 #[test]
 fn wrong_compose_order_is_caught() {
     // Where the sampled elements commute, the compose Jacobian (which
-    // perturbs them apart) is what sees the order.
+    // perturbs them apart) is what sees the order; on a power whose first
+    // hard case is near the identity in the factor that does not commute,
+    // the left-invariance of the distance (`d(c a, c b) = d(a, b)`, which
+    // composes on the left) sees it first.
     assert_all(&caught(Defect::Compose), |l| {
-        l == "matrix homomorphism" || l == "compose Jacobian wrt a = finite differences"
+        l == "matrix homomorphism"
+            || l == "compose Jacobian wrt a = finite differences"
+            || l == "distance is left-invariant"
     });
 }
 

@@ -6,8 +6,9 @@
 //! [`FrobeniusMetric`](crate::FrobeniusMetric) and
 //! [`Factored`](crate::Factored), one module each) on samples of four kinds: random elements, `exp` of `N(0, 1)`
 //! tangents, elements near the identity (`exp(1e-7 N(0, 1))`), and the group's
-//! numerically hard places (angles near `pi`, `v` near 0, each side of every
-//! series threshold). [`Sampled`] supplies those samples for the groups of this
+//! numerically hard places, in named [`samples`] sets (near the identity,
+//! angles near `pi`, each side of every branch threshold, large
+//! magnitudes). [`Sampled`] supplies those samples for the groups of this
 //! crate; a user's own group needs only strategies, as in [`LawSuite::new`].
 //!
 //! # Example
@@ -26,10 +27,12 @@ mod jacobians;
 mod laws;
 mod layout;
 mod sampled;
+pub mod samples;
 pub mod strategies;
 mod suite;
 
 pub use sampled::Sampled;
+pub use samples::SampleSet;
 pub use suite::{LawSuite, LawViolation, Tolerance};
 
 /// A tiny deterministic generator (SplitMix64) for benchmarks and examples

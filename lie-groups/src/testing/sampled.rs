@@ -1,5 +1,6 @@
 //! The samples a law suite draws for each group of the crate.
 
+use super::samples::SampleSet;
 use super::strategies;
 use crate::{
     Factored, FixedLieGroup, GA, GS, LieGroup, LieGroupExt, Power, Product, Real, Rigid, Rn, SE2,
@@ -17,6 +18,7 @@ use proptest::prelude::*;
 /// use lie_groups::testing::Sampled;
 /// // v = 0, each side of the series thresholds, each side of |v| = 1, ...
 /// assert!(GA::<f64>::hard_tangents().len() > 20);
+/// assert!(GA::<f64>::sample_set(lie_groups::testing::SampleSet::Thresholds).len() > 20);
 /// ```
 pub trait Sampled: LieGroupExt + Factored + 'static {
     /// Random elements spread over a bounded part of the group.
@@ -25,8 +27,16 @@ pub trait Sampled: LieGroupExt + Factored + 'static {
     fn points() -> BoxedStrategy<Self::Point>;
     /// The tangent dimension of the sampled elements.
     fn sample_dim() -> usize;
-    /// Tangents at the numerically hard places of `exp` and `log`.
-    fn hard_tangents() -> Vec<Self::Tangent>;
+    /// Tangents at the numerically hard places of `exp` and `log` of one
+    /// named set (empty where the group has no such place).
+    fn sample_set(set: SampleSet) -> Vec<Self::Tangent>;
+    /// Tangents at all the numerically hard places: every [`SampleSet`].
+    fn hard_tangents() -> Vec<Self::Tangent> {
+        SampleSet::ALL
+            .iter()
+            .flat_map(|&set| Self::sample_set(set))
+            .collect()
+    }
     /// Whether `x` is inside the injectivity domain of `exp`, so that
     /// `log(exp x) = x` must hold.
     fn in_injectivity_domain(_x: &Self::Tangent) -> bool {
@@ -49,33 +59,36 @@ impl<T: Real> Sampled for SO3<T> {
     fn sample_dim() -> usize {
         3
     }
-    /// Angles at 0, tiny, subnormal, each side of `T::SMALL_ANGLE` and of
-    /// `T::JACOBIAN_SERIES_ANGLE`, each side of `pi / 2` and `2 pi / 3` (where
-    /// the log's pivot leaves the trace about the coordinate axes and about
-    /// `(-1, 1, -1)`; `pi / 2` is also its half angle's octant), and within
-    /// `1e-6`, `1e-9`, `1e-12` of `pi`, about several axes.
-    fn hard_tangents() -> Vec<Vector3<T>> {
+    /// Angles about several axes. Near zero: 0, subnormal, tiny. Near pi:
+    /// within `1e-6`, `1e-9`, `1e-12` of `pi`, and `pi`. Thresholds: each side
+    /// of `T::SMALL_ANGLE` (exp's series) and of `2 atan(T::SMALL_ANGLE / 2)`
+    /// (the log's series in `tan(theta/2)`), of `T::JACOBIAN_SERIES_ANGLE`, of
+    /// `pi / 2` and `2 pi / 3` (where the log's pivot leaves the trace about
+    /// the coordinate axes and about `(-1, 1, -1)`; `pi / 2` is also its half
+    /// angle's octant), and of the angles where the log's arctangent changes
+    /// its reduction (`tan(theta/2)` or `cot(theta/2)` at `7/16` and `11/16`).
+    fn sample_set(set: SampleSet) -> Vec<Vector3<T>> {
         let pi = std::f64::consts::PI;
         let small = T::SMALL_ANGLE.as_f64();
         let series = T::JACOBIAN_SERIES_ANGLE.as_f64();
-        let angles = [
-            0.0,
-            1e-310,
-            1e-200,
-            1e-12,
-            small * (1.0 - 1e-6),
-            small * (1.0 + 1e-6),
-            series * (1.0 - 1e-6),
-            series * (1.0 + 1e-6),
-            pi / 2.0 - 1e-9,
-            pi / 2.0 + 1e-9,
-            2.0 * pi / 3.0 - 1e-9,
-            2.0 * pi / 3.0 + 1e-9,
-            pi - 1e-6,
-            pi - 1e-9,
-            pi - 1e-12,
-            pi,
-        ];
+        let sides = |a: f64, d: f64| [a * (1.0 - d), a * (1.0 + d)];
+        let angles: Vec<f64> = match set {
+            SampleSet::NearZero => vec![0.0, 1e-310, 1e-200, 1e-12],
+            SampleSet::NearPi => vec![pi - 1e-6, pi - 1e-9, pi - 1e-12, pi],
+            SampleSet::Thresholds => [
+                sides(small, 1e-6),
+                sides(series, 1e-6),
+                [pi / 2.0 - 1e-9, pi / 2.0 + 1e-9],
+                [2.0 * pi / 3.0 - 1e-9, 2.0 * pi / 3.0 + 1e-9],
+                sides(2.0 * (small / 2.0).atan(), 1e-6),
+                sides(2.0 * (7.0f64 / 16.0).atan(), 1e-6),
+                sides(2.0 * (11.0f64 / 16.0).atan(), 1e-6),
+                sides(pi - 2.0 * (11.0f64 / 16.0).atan(), 1e-6),
+                sides(pi - 2.0 * (7.0f64 / 16.0).atan(), 1e-6),
+            ]
+            .concat(),
+            SampleSet::Large => vec![],
+        };
         let axes = [
             [1.0, 0.0, 0.0],
             [0.0, 1.0, 0.0],
@@ -108,25 +121,34 @@ impl<T: Real> Sampled for GA<T> {
     fn sample_dim() -> usize {
         2
     }
-    /// `v` at 0, tiny, within `1e-9` of 0, each side of `T::SMALL_V` (in `v`
-    /// for exp, in `V - 1` for log), of `T::JACOBIAN_SERIES_V`, of `|v| = 1`
-    /// (exp's branch) and of `|V - 1| = 1/2` (log's branch).
-    fn hard_tangents() -> Vec<Vector2<T>> {
+    /// `v` (with both signs, each with `u` at 0, 1 and -3). Near zero: 0,
+    /// subnormal, tiny, within `1e-9` of 0. Thresholds: each side of
+    /// `T::SMALL_V` (in `v` for exp, in `V - 1` for log), of
+    /// `T::JACOBIAN_SERIES_V`, of `|v| = 1` (exp's branch) and of
+    /// `|V - 1| = 1/2` (log's branch).
+    fn sample_set(set: SampleSet) -> Vec<Vector2<T>> {
         let small = T::SMALL_V.as_f64();
         let series = T::JACOBIAN_SERIES_V.as_f64();
-        let mut vs = vec![0.0, 1e-310, 1e-12, 1e-9, 1.0 - 1e-12, 1.0 + 1e-12];
-        for side in [1.0 - 1e-3, 1.0 + 1e-3] {
-            vs.push(small * side);
-            vs.push((small * side).ln_1p());
-            vs.push((-small * side).ln_1p());
-        }
-        for side in [1.0 - 1e-6, 1.0 + 1e-6] {
-            vs.push(series * side);
-        }
-        for d in [0.5f64 - 1e-9, 0.5 + 1e-9] {
-            vs.push(d.ln_1p());
-            vs.push((-d).ln_1p());
-        }
+        let vs = match set {
+            SampleSet::NearZero => vec![0.0, 1e-310, 1e-12, 1e-9],
+            SampleSet::Thresholds => {
+                let mut vs = vec![1.0 - 1e-12, 1.0 + 1e-12];
+                for side in [1.0 - 1e-3, 1.0 + 1e-3] {
+                    vs.push(small * side);
+                    vs.push((small * side).ln_1p());
+                    vs.push((-small * side).ln_1p());
+                }
+                for side in [1.0 - 1e-6, 1.0 + 1e-6] {
+                    vs.push(series * side);
+                }
+                for d in [0.5f64 - 1e-9, 0.5 + 1e-9] {
+                    vs.push(d.ln_1p());
+                    vs.push((-d).ln_1p());
+                }
+                vs
+            }
+            SampleSet::NearPi | SampleSet::Large => vec![],
+        };
         let vs: Vec<f64> = vs.iter().flat_map(|&v| [v, -v]).collect();
         vs.iter()
             .flat_map(|&v| [0.0, 1.0, -3.0].map(|u| Vector2::new(T::constant(u), T::constant(v))))
@@ -144,16 +166,22 @@ impl<T: Real> Sampled for GS<T> {
     fn sample_dim() -> usize {
         1
     }
-    /// Log-scales at 0, tiny, and large enough to be far from 1 but not overflow.
-    fn hard_tangents() -> Vec<Vector1<T>> {
+    /// Log-scales near zero (0, subnormal, tiny) and large enough to be far
+    /// from 1 but not overflow; `exp` and `log` have no branches.
+    fn sample_set(set: SampleSet) -> Vec<Vector1<T>> {
         let large = if T::EPSILON.as_f64() < 1e-10 {
             300.0
         } else {
             40.0
         };
-        [0.0, 1e-310, 1e-12, -1e-12, large, -large]
+        let xs = match set {
+            SampleSet::NearZero => vec![0.0, 1e-310, 1e-12, -1e-12],
+            SampleSet::Large => vec![large, -large],
+            SampleSet::NearPi | SampleSet::Thresholds => vec![],
+        };
+        xs.into_iter()
             .map(|x| Vector1::new(T::constant(x)))
-            .to_vec()
+            .collect()
     }
 }
 
@@ -173,9 +201,10 @@ where
     fn sample_dim() -> usize {
         D
     }
-    /// Each factor's hard tangents with the other factor at 0, and pairs of them.
-    fn hard_tangents() -> Vec<SVector<A::Scalar, D>> {
-        let (ha, hb) = (A::hard_tangents(), B::hard_tangents());
+    /// Each factor's tangents of the set with the other factor at 0, and
+    /// pairs of them.
+    fn sample_set(set: SampleSet) -> Vec<SVector<A::Scalar, D>> {
+        let (ha, hb) = (A::sample_set(set), B::sample_set(set));
         let (za, zb) = (A::Tangent::zeros(A::DIM), B::Tangent::zeros(B::DIM));
         let join = |a: &A::Tangent, b: &B::Tangent| {
             let mut c = a.as_slice().to_vec();
@@ -207,10 +236,10 @@ impl<G: Sampled + FixedLieGroup> Sampled for Power<G> {
     fn sample_dim() -> usize {
         SAMPLED_POWER_LEN * G::DIM
     }
-    /// Each of the factor's hard tangents in one factor, the others at 0 or
-    /// at another hard tangent.
-    fn hard_tangents() -> Vec<nalgebra::DVector<G::Scalar>> {
-        let hard = G::hard_tangents();
+    /// Each of the factor's tangents of the set in one factor, the others at
+    /// 0 or at another tangent of the set.
+    fn sample_set(set: SampleSet) -> Vec<nalgebra::DVector<G::Scalar>> {
+        let hard = G::sample_set(set);
         let zero = G::Tangent::zeros(G::DIM);
         hard.iter()
             .enumerate()
@@ -250,36 +279,44 @@ impl<T: Real> Sampled for Rn<T> {
     fn sample_dim() -> usize {
         SAMPLED_RN_DIM
     }
-    /// Zero, tiny and huge coordinates.
-    fn hard_tangents() -> Vec<nalgebra::DVector<T>> {
-        [0.0, 1e-300, 1e-12, 1e12]
-            .iter()
+    /// Zero and tiny coordinates (near zero), huge ones (large).
+    fn sample_set(set: SampleSet) -> Vec<nalgebra::DVector<T>> {
+        let xs = match set {
+            SampleSet::NearZero => vec![0.0, 1e-300, 1e-12],
+            SampleSet::Large => vec![1e12],
+            SampleSet::NearPi | SampleSet::Thresholds => vec![],
+        };
+        xs.iter()
             .map(|&x| nalgebra::DVector::from_element(SAMPLED_RN_DIM, T::constant(x)))
             .collect()
     }
 }
 
-/// Planar angles at the hard places of SO(2) and SE(2): 0, tiny, subnormal,
-/// each side of `T::SMALL_ANGLE` and `T::JACOBIAN_SERIES_ANGLE`, and within
-/// `1e-6`, `1e-9`, `1e-12` of `+-pi`.
-fn hard_angles<T: Real>() -> Vec<f64> {
+/// Planar angles of one set, with both signs, at the hard places of SO(2)
+/// and SE(2). Near zero: 0, subnormal, tiny. Near pi: within `1e-6`,
+/// `1e-9`, `1e-12` of `pi`, and `pi`. Thresholds: each side of
+/// `T::SMALL_ANGLE` and `T::JACOBIAN_SERIES_ANGLE`, of `pi / 4` and
+/// `3 pi / 4` (where the angle's arctangent changes octant), and 1.
+fn hard_angles<T: Real>(set: SampleSet) -> Vec<f64> {
     let pi = std::f64::consts::PI;
     let small = T::SMALL_ANGLE.as_f64();
     let series = T::JACOBIAN_SERIES_ANGLE.as_f64();
-    let magnitudes = [
-        0.0,
-        1e-310,
-        1e-12,
-        small * (1.0 - 1e-6),
-        small * (1.0 + 1e-6),
-        series * (1.0 - 1e-6),
-        series * (1.0 + 1e-6),
-        1.0,
-        pi - 1e-6,
-        pi - 1e-9,
-        pi - 1e-12,
-        pi,
-    ];
+    let magnitudes = match set {
+        SampleSet::NearZero => vec![0.0, 1e-310, 1e-12],
+        SampleSet::NearPi => vec![pi - 1e-6, pi - 1e-9, pi - 1e-12, pi],
+        SampleSet::Thresholds => vec![
+            small * (1.0 - 1e-6),
+            small * (1.0 + 1e-6),
+            series * (1.0 - 1e-6),
+            series * (1.0 + 1e-6),
+            pi / 4.0 * (1.0 - 1e-6),
+            pi / 4.0 * (1.0 + 1e-6),
+            3.0 * pi / 4.0 * (1.0 - 1e-6),
+            3.0 * pi / 4.0 * (1.0 + 1e-6),
+            1.0,
+        ],
+        SampleSet::Large => vec![],
+    };
     magnitudes.iter().flat_map(|&a| [a, -a]).collect()
 }
 
@@ -318,10 +355,9 @@ impl<T: Real> Sampled for SO2<T> {
     fn sample_dim() -> usize {
         1
     }
-    /// Angles at 0, tiny, each side of `T::SMALL_ANGLE` and
-    /// `T::JACOBIAN_SERIES_ANGLE`, and within `1e-6`, `1e-9`, `1e-12` of `+-pi`.
-    fn hard_tangents() -> Vec<Vector1<T>> {
-        hard_angles::<T>()
+    /// The planar hard angles of the set.
+    fn sample_set(set: SampleSet) -> Vec<Vector1<T>> {
+        hard_angles::<T>(set)
             .into_iter()
             .map(|a| Vector1::new(T::constant(a)))
             .collect()
@@ -344,9 +380,9 @@ impl<T: Real> Sampled for SE2<T> {
     fn sample_dim() -> usize {
         3
     }
-    /// The hard angles of SO(2), each with several translations.
-    fn hard_tangents() -> Vec<Vector3<T>> {
-        hard_angles::<T>()
+    /// The hard angles of SO(2) of the set, each with several translations.
+    fn sample_set(set: SampleSet) -> Vec<Vector3<T>> {
+        hard_angles::<T>(set)
             .into_iter()
             .flat_map(|a| {
                 hard_translations::<T>().map(|t| Vector3::new(t[0], t[1], a).map(T::constant))
@@ -401,9 +437,9 @@ impl<T: Real, const K: usize, const D: usize, const M: usize> Sampled
     fn sample_dim() -> usize {
         D
     }
-    /// The hard rotations of SO(3), each with several columns.
-    fn hard_tangents() -> Vec<SVector<T, D>> {
-        rigid_hard_tangents(&SO3::<T>::hard_tangents(), K)
+    /// The hard rotations of SO(3) of the set, each with several columns.
+    fn sample_set(set: SampleSet) -> Vec<SVector<T, D>> {
+        rigid_hard_tangents(&SO3::<T>::sample_set(set), K)
             .into_iter()
             .map(|c| SVector::from_column_slice(&c))
             .collect()
@@ -425,10 +461,13 @@ impl<T: Real> Sampled for Sim3<T> {
     fn sample_dim() -> usize {
         7
     }
-    /// The hard rotations and translations of SE(3), each with a log-scale
-    /// in turn from: 0, tiny, each side of `T::SMALL_ANGLE` (where
-    /// `(e^z - 1)/z` switches to its series), moderate and large.
-    fn hard_tangents() -> Vec<SVector<T, 7>> {
+    /// The hard rotations and translations of SE(3) of the set, each with a
+    /// log-scale in turn from: 0, tiny, each side of `T::SMALL_ANGLE` (where
+    /// `(e^z - 1)/z`, `z = sigma + i theta`, switches to its series),
+    /// moderate and large. The thresholds add pure scalings with those
+    /// log-scales, and `z` each side of `|z| = T::SMALL_ANGLE` with both
+    /// parts nonzero.
+    fn sample_set(set: SampleSet) -> Vec<SVector<T, 7>> {
         let small = T::SMALL_ANGLE.as_f64();
         let sigmas = [
             0.0,
@@ -439,7 +478,7 @@ impl<T: Real> Sampled for Sim3<T> {
             -1.0,
             4.0,
         ];
-        let mut all: Vec<SVector<T, 7>> = rigid_hard_tangents(&SO3::<T>::hard_tangents(), 1)
+        let mut all: Vec<SVector<T, 7>> = rigid_hard_tangents(&SO3::<T>::sample_set(set), 1)
             .into_iter()
             .enumerate()
             .map(|(i, mut c)| {
@@ -447,10 +486,22 @@ impl<T: Real> Sampled for Sim3<T> {
                 SVector::from_column_slice(&c)
             })
             .collect();
-        // Pure scalings each side of the threshold, with a translation.
-        for &sigma in &sigmas {
-            let c = [1.0, -2.0, 0.5, 0.0, 0.0, 0.0, sigma];
-            all.push(SVector::from_column_slice(&c.map(T::constant)));
+        if set == SampleSet::Thresholds {
+            // Pure scalings each side of the threshold, with a translation.
+            for &sigma in &sigmas {
+                let c = [1.0, -2.0, 0.5, 0.0, 0.0, 0.0, sigma];
+                all.push(SVector::from_column_slice(&c.map(T::constant)));
+            }
+            // |z| each side of the threshold with sigma = +-theta.
+            let axis = unit([1.0, 2.0, 3.0]);
+            for side in [1.0 - 1e-6, 1.0 + 1e-6] {
+                let part = small * side / std::f64::consts::SQRT_2;
+                for sigma in [part, -part] {
+                    let w = axis.map(|c| c * part);
+                    let c = [1.0, -2.0, 0.5, w[0], w[1], w[2], sigma];
+                    all.push(SVector::from_column_slice(&c.map(T::constant)));
+                }
+            }
         }
         all
     }

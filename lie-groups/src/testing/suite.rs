@@ -7,6 +7,7 @@ use super::Sampled;
 use super::case::{Case, Inputs};
 use super::failure::{Failure, reason_text, violation, violation_from_reason};
 use super::layout::Layout;
+use super::samples::SampleSet;
 use crate::{Factored, LieGroupExt, Real};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
@@ -166,6 +167,21 @@ where
         LawSuite::new(G::uniform(), G::sample_dim(), G::points())
             .with_hard_tangents(G::hard_tangents())
             .with_injectivity_domain(G::in_injectivity_domain)
+    }
+
+    /// The suite for a group of this crate on one named sample set: its
+    /// hard tangents are the set's only (each checked once
+    /// deterministically, and sampled among the random cases).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::SO3;
+    /// use lie_groups::testing::{LawSuite, SampleSet};
+    /// LawSuite::<SO3<f64>>::for_sample_set(SampleSet::NearPi).with_cases(0).run().unwrap();
+    /// ```
+    pub fn for_sample_set(set: SampleSet) -> Self {
+        Self::for_group().with_hard_tangents(G::sample_set(set))
     }
 }
 
