@@ -175,6 +175,7 @@ fn no_silent_partitioned_fit() {
 /// in partitions of index ranges: one partition is the one-process fit of
 /// the same bodies made and held, bit for bit; two are within the merge's
 /// rounding (1e-12 relative, as for files).
+#[cfg(feature = "app")]
 #[test]
 fn generated_bodies_fit_as_one_process() {
     let Some(data) = common::makehuman_dir() else {
