@@ -1,11 +1,14 @@
-//! The shape model's sketched route (`FitRoute::Sketched`): the mean by
-//! passes and the randomized range finder, against the held route on the
-//! same meshes.
+//! The shape model's bounded-memory routes against the held route on the
+//! same meshes: the sketched one (`FitRoute::Sketched`: the mean by passes
+//! and the randomized range finder) and the blocked one (`FitRoute::Blocked`:
+//! the held route's mean, the exact PGA a block of tangents at a time).
 
 mod common;
 
 use common::{octahedron, octahedron_family};
-use lie_shapes::{EncodedMeshes, Encoding, FitRoute, MeshEncoder, ModelOptions, ShapeModel};
+use lie_shapes::{
+    EncodedMeshes, Encoding, FitRoute, MeshEncoder, ModelOptions, ModelStatistics, ShapeModel,
+};
 use lie_stats::{ComponentCount, SketchOptions};
 
 const EPS: f64 = f64::EPSILON;
@@ -98,17 +101,26 @@ fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
     for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
         let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
         let samples: EncodedMeshes = encoder.encode_all(&meshes).unwrap();
+        for route in [
+            FitRoute::Blocked { columns: 3 },
+            FitRoute::Sketched(SketchOptions::default()),
+        ] {
+            let options = ModelOptions {
+                route,
+                ..ModelOptions::new(encoding, ComponentCount::Count(2))
+            };
+            let refused = ShapeModel::fit_encoded(encoder.clone(), &samples, &options).unwrap_err();
+            assert!(
+                refused
+                    .to_string()
+                    .contains("sketched and blocked routes are for samples streamed"),
+                "{refused}"
+            );
+        }
         let options = ModelOptions {
             route: FitRoute::Sketched(SketchOptions::default()),
             ..ModelOptions::new(encoding, ComponentCount::Count(2))
         };
-        let refused = ShapeModel::fit_encoded(encoder.clone(), &samples, &options).unwrap_err();
-        assert!(
-            refused
-                .to_string()
-                .contains("sketched route is for samples streamed"),
-            "{refused}"
-        );
         let all = ModelOptions {
             components: ComponentCount::All,
             ..options
@@ -121,7 +133,8 @@ fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
 
 /// `each_batch` sees every mesh once on every route: the held fit's dual
 /// (dimension above the mesh count) and primal (below it, which reads the
-/// meshes twice) routes and the sketched one (q + 2 passes after the mean).
+/// meshes twice) routes, the sketched one (q + 2 passes after the mean) and
+/// the blocked one (a pass per block, the later ones from the block on).
 #[test]
 fn each_batch_sees_every_mesh_once_on_every_route() {
     let sketched = FitRoute::Sketched(SketchOptions::default());
@@ -129,7 +142,7 @@ fn each_batch_sees_every_mesh_once_on_every_route() {
     for count in [20, 80] {
         let meshes = octahedron_family(count);
         for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
-            for route in [FitRoute::Held, sketched] {
+            for route in [FitRoute::Held, sketched, FitRoute::Blocked { columns: 7 }] {
                 let (_, coefficients, seen) = fit(encoding, &meshes, route);
                 assert_eq!(
                     (seen, coefficients.len()),
@@ -175,7 +188,11 @@ fn mesh_files_read_on_every_pass_fit_as_the_meshes_held() {
         paths.push(path);
     }
     for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
-        for route in [FitRoute::Held, FitRoute::Sketched(SketchOptions::default())] {
+        for route in [
+            FitRoute::Held,
+            FitRoute::Sketched(SketchOptions::default()),
+            FitRoute::Blocked { columns: 5 },
+        ] {
             let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
             let options = ModelOptions {
                 route,
@@ -225,4 +242,58 @@ fn mesh_files_read_on_every_pass_fit_as_the_meshes_held() {
         );
     }
     std::fs::remove_dir_all(&folder).unwrap();
+}
+
+/// The blocked route is the held fit: the same Lie mean bit for bit (the
+/// held route's blocks of triangles, of another size, converge triangle by
+/// triangle), and the same PGA to rounding. Its Gram entries are the held
+/// ones' dot products of `d` terms summed in another order, at most
+/// `2 gamma_d |x_i| |x_j|` apart, so the Gram matrices (and by Weyl the
+/// eigenvalues) differ by at most `2 gamma_d n T` (`T` the total
+/// variance), and the eigen-solvers add `n eps lambda_1` each; the test
+/// allows twice the sum. Where the dimension is at most the mesh count
+/// (Sumner-Popovic's 72 on 80 meshes), both take the covariance route,
+/// which holds no tangents: bit for bit.
+#[test]
+fn the_blocked_route_is_the_held_fit() {
+    for (count, columns) in [(20, 1), (20, 6), (20, 19), (20, 40), (80, 30)] {
+        let meshes = octahedron_family(count);
+        for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+            let (held, held_c, _) = fit(encoding, &meshes, FitRoute::Held);
+            let (blocked, blocked_c, _) = fit(encoding, &meshes, FitRoute::Blocked { columns });
+            if let (ModelStatistics::Lie(a), ModelStatistics::Lie(b)) =
+                (held.statistics(), blocked.statistics())
+            {
+                assert_eq!(a.mean(), b.mean(), "the Lie mean, bit for bit");
+            }
+            let d = encoding.tangent_dimension(8);
+            if d <= count {
+                assert_eq!(held.to_bytes(), blocked.to_bytes(), "{encoding:?} {count}");
+                assert_eq!(held_c, blocked_c);
+                continue;
+            }
+            let n = count as f64;
+            let lambda = held.eigenvalues();
+            let gamma = d as f64 * EPS / (1.0 - d as f64 * EPS);
+            let bound = 2.0 * (2.0 * gamma * n * held.total_variance() + 2.0 * n * EPS * lambda[0]);
+            for (a, b) in blocked.eigenvalues().iter().zip(&lambda) {
+                assert!(
+                    (a - b).abs() <= bound,
+                    "{encoding:?} {columns}: {a:e} against {b:e}, bound {bound:e}"
+                );
+            }
+            // The coefficients of the widest-gapped direction (Davis-Kahan:
+            // the perturbation over the gap, times the longest sample).
+            let gap = lambda[0] - lambda[1];
+            let tolerance = (bound / gap + 16.0 * EPS) * (n * held.total_variance()).sqrt();
+            for (a, b) in held_c.iter().zip(&blocked_c) {
+                assert!(
+                    (a[0] - b[0]).abs() <= tolerance,
+                    "{encoding:?} {columns}: {} against {}",
+                    a[0],
+                    b[0]
+                );
+            }
+        }
+    }
 }

@@ -184,8 +184,9 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
         experiment::run(&population, &small_experiment(tmp.join("experiment-ply"))).unwrap();
     assert_eq!(from_ply.table, summary.table);
 
-    // The files never held (read again on every pass, the sketched PGA):
-    // the held numbers within the bound derived in the posed test below.
+    // The files never held (read again on every pass, or kept from the
+    // first read within the budget; the blocked exact fit): the held
+    // numbers to rounding, as derived in the posed test below.
     let unread =
         Population::from_directory_unread(&folder, None, Some(&folder.join("targets.csv")), None)
             .unwrap();
@@ -275,14 +276,15 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
     assert!(!halfway.to_lowercase().contains("nan"), "{halfway}");
     factored_section_holds(&report, &summary, &out);
 
-    // The streamed route on the same population: the bodies generated again
-    // on every pass, the Karcher mean by passes, the sketched PGA. With 6
-    // training bodies the sketch's 6 columns span their whole range, so the
-    // fit is the exact one up to rounding and the mean's tolerance: both
-    // means stop within 1e-10 of the fixed point per triangle, a shift that
-    // moves a cell (an RMS of reconstructions, linear in the mean near it)
-    // by about 1e-10 of the tangents' size (below 1): 1e-8 relative bounds
-    // it with a margin. The halfway section does not depend on the fits.
+    // The streamed route on the same population: the bodies made once and
+    // kept (12 fit the budget), and, 6 training bodies being few, the
+    // blocked exact fit: the held route's Lie mean bit for bit, and the PGA
+    // of a Gram matrix whose entries are the same dot products summed in
+    // another order (d = 160,536 terms: gamma_d = 3.6e-11 of their size).
+    // A cell, an RMS of reconstructions, moves with the directions and
+    // coefficients by a few gamma_d of the tangents' size (below 1):
+    // 1e-9 relative bounds it with a margin. The halfway section does not
+    // depend on the fits.
     let streamed_out = tmp.join("reproduce-posed-streamed");
     let streamed = reproduce(&ReproduceOptions {
         experiment: ExperimentOptions {
@@ -292,10 +294,15 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
         ..options.clone()
     })
     .unwrap();
-    tables_agree(&summary, &streamed, 1e-8);
+    tables_agree(&summary, &streamed, 1e-9);
     let streamed_report = std::fs::read_to_string(streamed_out.join("report.md")).unwrap();
     assert!(
         streamed_report.contains("Fits: streamed") && report.contains("Fits: held"),
+        "{streamed_report}"
+    );
+    assert!(
+        streamed_report.contains("the exact fit in bounded memory")
+            && streamed_report.contains("the first 12 meshes kept in memory"),
         "{streamed_report}"
     );
     let section = |text: &str| {

@@ -13,7 +13,8 @@
 //!   mean, in the metric of the distances), with projection and synthesis;
 //!   [`Pga::fit_and_project_sketched`] fits it in memory that does not grow
 //!   with the sample count (a randomized range finder, [`SketchOptions`];
-//!   [`RangeFinder`] pass by pass, on sums merged from partitions).
+//!   [`RangeFinder`] pass by pass, on sums merged from partitions), and
+//!   [`Pga::fit_and_project_blocked`] exactly, a block of tangents at a time.
 //! - [`geodesic_path`], [`pairwise_distances`], [`total_variance`].
 //!
 //! # Example
@@ -48,6 +49,7 @@ mod samples;
 mod sketch;
 mod split;
 mod tangents;
+mod whiten;
 
 pub use batch_mean::{MeanPasses, MeanSums, karcher_mean_batches};
 pub use bytes::DecodeError;

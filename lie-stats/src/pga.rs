@@ -7,6 +7,7 @@ use crate::samples::Samples;
 use crate::sketch::{RangeFinder, SketchOptions, Sketched};
 use crate::split;
 use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
+use crate::whiten::whitening_scale;
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::{Mat, MatRef};
 use lie_groups::{Factored, LieGroupExt, Metric, Real, TangentVector};
@@ -14,6 +15,8 @@ use nalgebra::ComplexField;
 use num_traits::Zero;
 use std::ops::Range;
 use std::sync::OnceLock;
+
+mod blocked;
 
 /// How many principal directions to keep.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -877,7 +880,7 @@ fn synthesized<G: LieGroupExt + Factored>(element: G, index: usize) -> Result<G,
 
 /// The eigen-decomposition of the covariance `X X^T`, by the route that
 /// factors the smaller of `X X^T` (primal) and the Gram matrix `X^T X` (dual).
-struct Decomposition {
+pub(crate) struct Decomposition {
     /// Eigenvalues, decreasing, clamped at 0.
     values: Vec<f64>,
     /// Eigenvectors of the factored matrix, column `k` for `values[k]`.
@@ -914,10 +917,17 @@ impl Decomposition {
         count: usize,
     ) -> (Vec<Mat<f64>>, Vec<f64>) {
         let leading = self.vectors.as_ref().subcols(0, count);
-        let mut blocks = match tangents {
+        let blocks = match tangents {
             Some(tangents) if self.dual => tangents.times(leading),
             _ => vec![leading.to_owned()],
         };
+        self.signed(blocks, count)
+    }
+
+    /// The directions `blocks` (rows in blocks; column `k` is `X a_k` on
+    /// the dual route, `a_k` on the primal one) made unit and sign-fixed, as
+    /// [`Decomposition::directions`] returns them, with their factors.
+    fn signed(&self, mut blocks: Vec<Mat<f64>>, count: usize) -> (Vec<Mat<f64>>, Vec<f64>) {
         let mut factors = Vec::with_capacity(count);
         for k in 0..count {
             let norm = if self.dual {
@@ -1311,17 +1321,6 @@ fn unwhitened<G: LieGroupExt + Factored>(
                 .collect();
             G::Tangent::from_slice(&coordinates)
         })
-        .collect()
-}
-
-/// Per coordinate at `mean`, the square root of the metric's weight: the
-/// factor that whitens a tangent (makes the metric the Euclidean one).
-pub(crate) fn whitening_scale<G: LieGroupExt + Factored>(
-    metric: &Metric<G::Scalar>,
-    mean: &G,
-) -> Vec<f64> {
-    (0..mean.dim())
-        .map(|j| metric.weight(mean, j).as_f64().sqrt())
         .collect()
 }
 

@@ -63,12 +63,31 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> Samples<'_, G, E> {
                 Ok(())
             }
             Samples::Owned(samples) => visit(0, samples),
-            Samples::Batches { count, produce } => {
-                for (first, len) in split::pieces(*count, BATCH) {
-                    let range = first..first + len;
-                    let batch = produce(range.clone())?;
-                    check_batch(&batch, range, dim)?;
-                    visit(first, &batch)?;
+            Samples::Batches { count, .. } => {
+                let all = 0..*count;
+                self.visit_range(all, dim, visit)
+            }
+        }
+    }
+
+    /// [`Samples::visit`] of the samples `range` (produced ones asked for
+    /// from `range.start`, in batches of [`BATCH`]; held ones as one chunk),
+    /// never consuming them.
+    pub(crate) fn visit_range(
+        &mut self,
+        range: Range<usize>,
+        dim: usize,
+        mut visit: impl FnMut(usize, &[G]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        match self {
+            Samples::Borrowed(samples) => visit(range.start, &samples[range]),
+            Samples::Owned(samples) => visit(range.start, &samples[range]),
+            Samples::Batches { produce, .. } => {
+                for (offset, len) in split::pieces(range.len(), BATCH) {
+                    let batch_range = range.start + offset..range.start + offset + len;
+                    let batch = produce(batch_range.clone())?;
+                    check_batch(&batch, batch_range.clone(), dim)?;
+                    visit(batch_range.start, &batch)?;
                 }
                 Ok(())
             }

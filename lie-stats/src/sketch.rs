@@ -12,9 +12,9 @@
 use crate::bytes::{DecodeError, Reader, Writer};
 use crate::kernels::{Kernels, RelativeLogs};
 use crate::mean::check_given;
-use crate::pga::whitening_scale;
 use crate::samples::{check_batch, check_covered};
 use crate::split;
+use crate::whiten::{Whitener, add_squares, whitening_scale};
 use crate::{ComponentCount, Pga, PgaOptions, ScalarKernels, StatsError};
 use faer::{Mat, MatMut, MatRef, Par};
 use lie_groups::{Factored, LieGroupExt};
@@ -97,25 +97,18 @@ pub(crate) struct Sketcher<'a, L> {
 }
 
 impl<L> Sketcher<'_, L> {
-    /// The whitened columns `x_i` of a chunk written into `x` (`d x m`,
-    /// column-major, made in parallel; the buffer is kept from batch to
-    /// batch, so that its pages are not mapped anew for each), with their
-    /// squared norms.
+    /// The whitened columns `x_i` of a chunk written into `x`, with their
+    /// squared norms (see [`Whitener::columns`]).
     fn columns<G: LieGroupExt + Factored>(&self, chunk: &[G], x: &mut Vec<f64>) -> Vec<f64>
     where
         L: RelativeLogs<G>,
     {
-        let d = self.scale.len();
-        let root_n = (self.count as f64).sqrt();
-        x.resize(d * chunk.len(), 0.0);
-        let jobs: Vec<(&G, &mut [f64])> = chunk.iter().zip(x.chunks_mut(d.max(1))).collect();
-        split::map(jobs, |(sample, column)| {
-            self.logs.write(sample, column);
-            for (c, s) in column.iter_mut().zip(self.scale) {
-                *c = s * *c / root_n;
-            }
-            column.iter().map(|c| c * c).sum::<f64>()
-        })
+        Whitener {
+            logs: self.logs,
+            scale: self.scale,
+            count: self.count,
+        }
+        .columns(chunk, x)
     }
 
     /// Adds the terms of the samples `first..first + chunk.len()` to
@@ -183,25 +176,6 @@ impl<L> Sketcher<'_, L> {
         rows.copy_from(&z);
         Ok(())
     }
-}
-
-/// Adds the squared norms of samples `first..` to `total` in order; the
-/// first sample that makes it overflow is named.
-fn add_squares<G: std::fmt::Debug>(
-    total: &mut f64,
-    first: usize,
-    norms: &[f64],
-) -> Result<(), StatsError<G>> {
-    for (k, s) in norms.iter().enumerate() {
-        *total += s;
-        if !total.is_finite() {
-            return Err(StatsError::InvalidInput(format!(
-                "sample {} is too far from the mean: its squared tangent overflows",
-                first + k
-            )));
-        }
-    }
-    Ok(())
 }
 
 /// The sketched decomposition: the variances (decreasing, `l` of them), the

@@ -197,9 +197,10 @@ pub(crate) fn held_tangents(
 /// `vertices` and `triangles`: per mesh its coefficients (four methods),
 /// targets and name, and what does not grow with the meshes: a fit's sketch
 /// (the range and its basis, `components + 30` columns of the widest
-/// tangent, and a copy while it is orthonormalized), two batches, Table 1's
-/// meshes (`table_bodies` a split), the models, the per-triangle structures
-/// and the program.
+/// tangent, and a copy while it is orthonormalized; the blocked route's
+/// block of tangents is no larger), two batches, the meshes a fit keeps from
+/// its first pass, Table 1's meshes (`table_bodies` a split), the models, the
+/// per-triangle structures and the program.
 pub(crate) fn experiment_streamed_memory(
     meshes: usize,
     vertices: usize,
@@ -219,10 +220,16 @@ pub(crate) fn experiment_streamed_memory(
         .saturating_mul(per_mesh)
         .saturating_add(3 * width * encoding)
         .saturating_add(2 * BATCH * (mesh + encoding))
+        .saturating_add((meshes as u128).saturating_mul(mesh).min(kept_mesh_bytes()))
         .saturating_add(table.saturating_mul(mesh))
         .saturating_add((2 * components as u128 + 2).saturating_mul(encoding))
         .saturating_add(PER_TRIANGLE.saturating_mul(triangles as u128))
         .saturating_add(BASE_MEMORY)
+}
+
+/// At most what a streamed fit keeps of its meshes.
+fn kept_mesh_bytes() -> u128 {
+    super::experiment::KEPT_MESH_BYTES as u128
 }
 
 /// The memory of `reproduce` by the streamed route: the assets the bodies

@@ -180,6 +180,55 @@ pub enum FitRoute {
     /// the sample count (`docs/math.md`, the sketched PGA). The component
     /// count must be a count.
     Sketched(SketchOptions),
+    /// The exact fit in bounded memory, for populations small enough that
+    /// it takes no more passes than the sketch: PGA with `columns` samples'
+    /// tangents held at a time ([`lie_stats::Pga::fit_and_project_blocked`]:
+    /// the Gram matrix in `ceil(n / columns)` passes, the directions in one
+    /// more) and, for the Lie encoding, the Karcher mean a block of
+    /// triangles of every sample at a time, each block holding about as
+    /// many bytes as `columns` tangents (the held route's mean, bit for bit).
+    /// Memory: `columns` tangents, the `n x n` Gram matrix and one batch.
+    /// [`FitRoute::bounded`] picks it or the sketch.
+    Blocked {
+        /// Samples whose tangents are held at a time (at least 1).
+        columns: usize,
+    },
+}
+
+/// # Choosing a bounded-memory route
+impl FitRoute {
+    /// The route of bounded memory for `samples` samples and `components`
+    /// directions with `sketch`: the exact [`FitRoute::Blocked`] fit in
+    /// blocks of `2 (components + sketch.oversampling)` samples (as many
+    /// numbers as the sketch's two `d x l` matrices) when its PGA takes no
+    /// more passes than the sketch's (`ceil(n / columns) + 1 <=
+    /// sketch.power_iterations + 2`), else [`FitRoute::Sketched`]. The
+    /// blocked route's Gram matrix grows as `n^2`, which this bound keeps
+    /// small (`n <= 2 l (q + 1)`).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::FitRoute;
+    /// let sketch = lie_stats::SketchOptions::default(); // l = k + 30, q = 2
+    /// // 493 samples, 100 directions: blocks of 260, 2 + 1 passes <= 4.
+    /// assert_eq!(FitRoute::bounded(493, 100, &sketch), FitRoute::Blocked { columns: 260 });
+    /// // 20,000 samples: 78 passes would be needed; the sketch takes 4.
+    /// assert_eq!(FitRoute::bounded(20_000, 100, &sketch), FitRoute::Sketched(sketch));
+    /// ```
+    ///
+    /// # Panics
+    /// Never.
+    pub fn bounded(samples: usize, components: usize, sketch: &SketchOptions) -> FitRoute {
+        let columns = 2 * components.saturating_add(sketch.oversampling).max(1);
+        // ceil(n / columns) Gram passes and one for the directions, against
+        // the sketch's q + 2.
+        let sketch_passes = sketch.power_iterations.saturating_add(2);
+        match samples.div_ceil(columns) < sketch_passes {
+            true => FitRoute::Blocked { columns },
+            false => FitRoute::Sketched(*sketch),
+        }
+    }
 }
 
 impl ModelOptions {
@@ -574,9 +623,9 @@ fn check_encodings(
 fn check_held_route(options: &ModelOptions) -> Result<(), ModelError> {
     match options.route {
         FitRoute::Held => Ok(()),
-        FitRoute::Sketched(_) => Err(invalid_option(
+        FitRoute::Sketched(_) | FitRoute::Blocked { .. } => Err(invalid_option(
             options.encoding,
-            "the sketched route is for samples streamed by \
+            "the sketched and blocked routes are for samples streamed by \
              ShapeModel::fit_and_project_meshes; held encodings fit exactly (FitRoute::Held)"
                 .to_string(),
         )),

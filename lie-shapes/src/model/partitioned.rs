@@ -316,9 +316,9 @@ impl PartitionedFit {
         options: &ModelOptions,
     ) -> Result<Self, ModelError> {
         let template = encoder.template().clone();
+        let meshes = crate::app::experiment::KeptMeshes::none(population, &template);
         let source = crate::app::experiment::Training {
-            meshes: population,
-            template: &template,
+            meshes: &meshes,
             count: population.len(),
         };
         Self::new(encoder, &source, options)
@@ -346,9 +346,9 @@ impl PassTask {
             // The population's own error for a range beyond it (read nothing).
             population.get(encoder.template(), range.clone())?;
         }
+        let meshes = crate::app::experiment::KeptMeshes::none(population, encoder.template());
         let source = crate::app::experiment::Training {
-            meshes: population,
-            template: encoder.template(),
+            meshes: &meshes,
             count: population.len(),
         };
         self.sums_of(encoder, options, range, |r| source.batch(encoder, r))
@@ -374,7 +374,7 @@ fn partitioned_route(
     check_sketched_components(options)?;
     match options.route {
         FitRoute::Sketched(sketch) => Ok(sketch),
-        FitRoute::Held => refuse("the sketched route"),
+        FitRoute::Held | FitRoute::Blocked { .. } => refuse("the sketched route"),
     }
 }
 

@@ -100,7 +100,11 @@ impl ShapeModel {
         check_sketched_components(options)?;
         let (statistics, coefficients) = if lie {
             let mean = match route {
-                FitRoute::Held => lie_mean(&encoder, source, options)?,
+                FitRoute::Held => lie_mean(&encoder, source, options, MEAN_TRIANGLES)?,
+                FitRoute::Blocked { columns } => {
+                    let block = blocked_mean_triangles(columns, &encoder, found);
+                    lie_mean(&encoder, source, options, block)?
+                }
                 FitRoute::Sketched(_) => lie_mean_by_passes(&encoder, source, options)?,
             };
             let options = pga_options(options, Some(mean));
@@ -283,21 +287,22 @@ fn fit_batches<G: ModelSpace>(
 where
     ModelError: From<StatsError<G>>,
 {
-    let mut passes = 0;
+    // Every sample's first encoding is shown: the first pass asks for them
+    // in order from index 0 (later ones may start anywhere).
+    let mut shown = 0;
     let produce = |range: Range<usize>| {
-        // Every pass asks for the samples in order from index 0.
-        passes += usize::from(range.start == 0);
-        let encoded = source.batch(encoder, range)?;
-        if passes == 1 {
+        let encoded = source.batch(encoder, range.clone())?;
+        if range.start == shown {
             each_batch(&encoded);
+            shown = range.end;
         }
         G::take(encoded)
     };
+    let n = source.len();
     match route {
-        FitRoute::Held => Pga::fit_and_project_batches(source.len(), options, produce),
-        FitRoute::Sketched(sketch) => {
-            Pga::fit_and_project_sketched(source.len(), options, &sketch, produce)
-        }
+        FitRoute::Held => Pga::fit_and_project_batches(n, options, produce),
+        FitRoute::Blocked { columns } => Pga::fit_and_project_blocked(n, options, columns, produce),
+        FitRoute::Sketched(sketch) => Pga::fit_and_project_sketched(n, options, &sketch, produce),
     }
 }
 
@@ -305,9 +310,8 @@ where
 /// mean's passes, which would otherwise all run first).
 pub(super) fn check_sketched_components(options: &ModelOptions) -> Result<(), ModelError> {
     match (options.route, options.components) {
-        (FitRoute::Held, _) | (FitRoute::Sketched(_), lie_stats::ComponentCount::Count(1..)) => {
-            Ok(())
-        }
+        (FitRoute::Held | FitRoute::Blocked { .. }, _)
+        | (FitRoute::Sketched(_), lie_stats::ComponentCount::Count(1..)) => Ok(()),
         (FitRoute::Sketched(_), other) => Err(super::invalid_option(
             options.encoding,
             format!("a sketched fit needs a count of at least one component, not {other:?}"),
@@ -330,12 +334,22 @@ fn lie_mean_by_passes(
     Ok(result.mean)
 }
 
-/// The Karcher mean of the source's Lie samples, a block of triangles of
-/// every sample at a time.
+/// Triangles per block of the blocked route's Lie mean: every sample's
+/// elements of a block hold about as many bytes as `columns` tangents.
+fn blocked_mean_triangles(columns: usize, encoder: &MeshEncoder, samples: usize) -> usize {
+    let triangles = encoder.template().triangle_count();
+    let tangent_bytes = 6 * triangles * std::mem::size_of::<f64>();
+    let per_triangle = samples.max(1) * std::mem::size_of::<GT>();
+    (columns.saturating_mul(tangent_bytes) / per_triangle).clamp(1, triangles.max(1))
+}
+
+/// The Karcher mean of the source's Lie samples, `block` triangles of
+/// every sample at a time (the same mean, bit for bit, for any block).
 fn lie_mean(
     encoder: &MeshEncoder,
     source: &impl SampleSource,
     options: &ModelOptions,
+    triangles_per_block: usize,
 ) -> Result<Power<GT>, ModelError> {
     let block = |triangles: Range<usize>| {
         try_map_indices(source.len(), |sample| {
@@ -348,7 +362,7 @@ fn lie_mean(
     let mean_options = super::lie_mean_options(options);
     Ok(karcher_mean_of_power_blocks(
         triangles,
-        MEAN_TRIANGLES,
+        triangles_per_block,
         block,
         None,
         &mean_options,

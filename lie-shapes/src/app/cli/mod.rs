@@ -86,7 +86,7 @@ struct ExperimentArgs {
     /// How the fits store the samples' tangent data: f64, or f32 (half the fits' memory).
     #[arg(long, value_parser = parse_storage, default_value = "f64")]
     tangent_storage: TangentStorage,
-    /// How the fits hold the population: held (every mesh and the tangent data in memory, the exact PGA), streamed (the meshes made or read again on every pass, the sketched PGA: memory that does not grow with the population), or auto (held when it fits this machine's memory).
+    /// How the fits hold the population: held (every mesh and the tangent data in memory, the exact PGA), streamed (the meshes made or read again on every pass, the first 512 MB of them kept; fits in bounded memory: exact a block of tangents at a time for small populations, else the sketched PGA; memory that does not grow with the population), or auto (held when it fits this machine's memory).
     #[arg(long, value_parser = parse_route, default_value = "auto")]
     route: Route,
     /// Replace a non-empty output folder (whole, when the run succeeds).

@@ -1,7 +1,8 @@
 //! Where a population's meshes are, and how the fits hold them: all in
 //! memory (the held route, the exact PGA), or made when a step asks for them
-//! (read from their files or generated again on every pass: the streamed
-//! route, the sketched PGA, whose memory does not grow with the population).
+//! (read from their files or generated again on every pass, the first of
+//! them kept within a budget: the streamed route, whose fits' memory does
+//! not grow with the population).
 
 use super::ExperimentError;
 use crate::app::makehuman::GeneratedBodies;
@@ -102,11 +103,77 @@ impl PopulationMeshes {
     }
 }
 
-/// The first `count` meshes of a population as a fit's samples (a held
-/// population's are borrowed, never copied).
+/// Bytes of meshes the streamed route keeps in memory (the population's
+/// first, as many as fit): on a population this small or smaller, only the
+/// first pass makes or reads a mesh.
+pub(crate) const KEPT_MESH_BYTES: usize = 512 << 20;
+
+/// A population's meshes with the first of them kept in memory within a
+/// budget (made or read once), the others made or read when asked for.
+pub(crate) struct KeptMeshes<'a> {
+    meshes: &'a PopulationMeshes,
+    template: &'a Mesh,
+    /// The first meshes, made or read once.
+    kept: Cow<'a, [Mesh]>,
+}
+
+impl<'a> KeptMeshes<'a> {
+    /// None kept: each mesh made or read whenever asked for.
+    pub(crate) fn none(meshes: &'a PopulationMeshes, template: &'a Mesh) -> Self {
+        KeptMeshes {
+            meshes,
+            template,
+            kept: Cow::Borrowed(&[]),
+        }
+    }
+
+    /// The first meshes (as many as `budget` bytes of vertices hold) made
+    /// or read now and kept; a held population's are only borrowed.
+    ///
+    /// # Errors
+    /// As [`PopulationMeshes::get`].
+    pub(crate) fn new(
+        meshes: &'a PopulationMeshes,
+        template: &'a Mesh,
+        budget: usize,
+    ) -> Result<Self, ModelError> {
+        let mesh = (template.vertex_count() * std::mem::size_of::<nalgebra::Vector3<f64>>()).max(1);
+        let keep = match meshes.is_held() {
+            true => 0,
+            false => meshes.len().min(budget / mesh),
+        };
+        Ok(KeptMeshes {
+            kept: meshes.get(template, 0..keep)?,
+            ..Self::none(meshes, template)
+        })
+    }
+
+    /// How many meshes are kept that would otherwise be made or read again.
+    pub(crate) fn kept(&self) -> usize {
+        self.kept.len()
+    }
+
+    /// Meshes `range`: borrowed when kept or held, else made or read now.
+    ///
+    /// # Errors
+    /// As [`PopulationMeshes::get`].
+    pub(crate) fn get(&self, range: Range<usize>) -> Result<Cow<'_, [Mesh]>, ModelError> {
+        let kept = self.kept.len();
+        if range.end <= kept {
+            return Ok(Cow::Borrowed(&self.kept[range]));
+        }
+        if range.start >= kept {
+            return self.meshes.get(self.template, range);
+        }
+        let mut joined = self.kept[range.start..].to_vec();
+        joined.extend_from_slice(&self.meshes.get(self.template, kept..range.end)?);
+        Ok(Cow::Owned(joined))
+    }
+}
+
+/// The first `count` meshes of a population as a fit's samples.
 pub(crate) struct Training<'a> {
-    pub(crate) meshes: &'a PopulationMeshes,
-    pub(crate) template: &'a Mesh,
+    pub(crate) meshes: &'a KeptMeshes<'a>,
     pub(crate) count: usize,
 }
 
@@ -121,7 +188,7 @@ impl SampleSource for Training<'_> {
         mesh: usize,
         triangles: Range<usize>,
     ) -> Result<Vec<GT>, ModelError> {
-        let meshes = self.meshes.get(self.template, mesh..mesh + 1)?;
+        let meshes = self.meshes.get(mesh..mesh + 1)?;
         encoder
             .deformation()
             .encode_triangles(Backend::best(), &meshes[0], triangles)
@@ -133,7 +200,7 @@ impl SampleSource for Training<'_> {
         encoder: &MeshEncoder,
         range: Range<usize>,
     ) -> Result<EncodedMeshes, ModelError> {
-        let meshes = self.meshes.get(self.template, range.clone())?;
+        let meshes = self.meshes.get(range.clone())?;
         encoder.encode_from(&meshes, range.start)
     }
 }
@@ -147,10 +214,13 @@ pub enum Route {
     Auto,
     /// Every mesh and the fits' tangent data in memory: the exact PGA.
     Held,
-    /// The meshes made or read again on every pass, the sketched PGA
-    /// ([`lie_stats::Pga::fit_and_project_sketched`]) and the Karcher mean by
-    /// passes: nothing that grows with the population is held but the
-    /// coefficients.
+    /// The meshes made or read again on every pass (the first of them, up
+    /// to 512 MB, kept from the first), and fits of bounded memory
+    /// ([`crate::FitRoute::bounded`]): exact in blocks for populations small
+    /// enough, else the sketched PGA
+    /// ([`lie_stats::Pga::fit_and_project_sketched`]) and the Karcher mean
+    /// by passes. Nothing that grows with the population is held but the
+    /// coefficients (and, for small populations, the Gram matrix).
     Streamed,
 }
 

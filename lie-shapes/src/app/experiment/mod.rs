@@ -16,7 +16,7 @@ mod report;
 mod targets;
 mod variance;
 
-pub(crate) use meshes::Training;
+pub(crate) use meshes::{KEPT_MESH_BYTES, KeptMeshes, Training};
 pub use meshes::{PopulationMeshes, Route};
 pub use targets::{Targets, parse_targets, read_targets, write_targets};
 pub use variance::VarianceAccumulator;
@@ -647,10 +647,6 @@ fn run_steps(
             meshes.len()
         )));
     }
-    let fit_route = match (meshes.is_held(), options.route) {
-        (true, Route::Held | Route::Auto) => FitRoute::Held,
-        _ => FitRoute::Sketched(SketchOptions::default()),
-    };
     let out = &options.out;
     std::fs::create_dir_all(out.join("meshes")).map_err(|e| MeshError::Io {
         path: out.clone(),
@@ -665,6 +661,10 @@ fn run_steps(
         .unwrap_or(1)
         .max(options.regression_components)
         .min(n_train - 1);
+    let fit_route = match (meshes.is_held(), options.route) {
+        (true, Route::Held | Route::Auto) => FitRoute::Held,
+        _ => FitRoute::bounded(n_train, max_components, &SketchOptions::default()),
+    };
     let ks: Vec<usize> = options
         .components
         .iter()
@@ -679,10 +679,16 @@ fn run_steps(
         (0..limit(n_train)).collect::<Vec<_>>(),
         (n_train..n_train + limit(n_test)).collect::<Vec<_>>(),
     ];
+    // The streamed route keeps what it can of the population from the
+    // first making or reading (a held population is only borrowed).
+    let kept = KeptMeshes::new(meshes, template, KEPT_MESH_BYTES)?;
+    if kept.kept() > 0 {
+        clock.lap("meshes kept in memory");
+    }
     // Table 1's meshes, each split's a run of the population (made once).
     let table_meshes = [
-        meshes.get(template, 0..splits[0].len())?,
-        meshes.get(template, n_train..n_train + splits[1].len())?,
+        kept.get(0..splits[0].len())?,
+        kept.get(n_train..n_train + splits[1].len())?,
     ];
     let table_mesh = |i: usize| match i.checked_sub(n_train) {
         Some(held_out) => &table_meshes[1][held_out],
@@ -713,8 +719,7 @@ fn run_steps(
         // say which sample failed, or nothing).
         let (mut seen, mut overflow) = (0, None);
         let training = Training {
-            meshes,
-            template,
+            meshes: &kept,
             count: n_train,
         };
         let fitted =
@@ -732,7 +737,7 @@ fn run_steps(
         clock.lap(&format!("fit {name}"));
         let progress = bar(n_test, &format!("projecting on {name}"));
         for first in (n_train..meshes.len()).step_by(ENCODE_BATCH) {
-            let chunk = meshes.get(template, first..meshes.len().min(first + ENCODE_BATCH))?;
+            let chunk = kept.get(first..meshes.len().min(first + ENCODE_BATCH))?;
             let encoded = model.encoder().encode_from(&chunk, first)?;
             accumulate(&mut variance, &encoded, first, population, encoding)?;
             coefficients.extend(model.project_encoded(&encoded)?);
@@ -831,7 +836,7 @@ fn run_steps(
         let mut variance = Some(VarianceAccumulator::default());
         let progress = bar(meshes.len(), &format!("variance of {}", encoding.name()));
         for first in (0..meshes.len()).step_by(ENCODE_BATCH) {
-            let chunk = meshes.get(template, first..meshes.len().min(first + ENCODE_BATCH))?;
+            let chunk = kept.get(first..meshes.len().min(first + ENCODE_BATCH))?;
             let encoded = encoder.encode_from(&chunk, first)?;
             accumulate(&mut variance, &encoded, first, population, encoding)?;
             progress.inc(chunk.len() as u64);
@@ -887,7 +892,7 @@ fn run_steps(
         Some(model) => model.reconstructor().clone(),
         None => Reconstructor::new(&population.template).map_err(ModelError::from)?,
     };
-    let ends = meshes.get(template, n_train..n_train + 2)?;
+    let ends = kept.get(n_train..n_train + 2)?;
     let path = crate::GeodesicPath::new(deformation.deformation(), &ends[0], &ends[1]).map_err(
         |e| match e {
             // The path's two meshes are held-out meshes 0 and 1.
@@ -933,6 +938,7 @@ fn run_steps(
             splits: (splits[0].len(), splits[1].len()),
             requested_components: &options.components,
             route: fit_route,
+            kept_meshes: kept.kept(),
             max_components,
             regression: regression.as_deref(),
             regression_ks: &regression_ks,

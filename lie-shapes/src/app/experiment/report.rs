@@ -25,6 +25,9 @@ pub(super) struct ReportData<'a> {
     pub(super) requested_components: &'a [usize],
     /// How the fits held the population.
     pub(super) route: crate::FitRoute,
+    /// Meshes the streamed route kept in memory from their first making or
+    /// reading.
+    pub(super) kept_meshes: usize,
     pub(super) max_components: usize,
     pub(super) regression: Option<&'a [Vec<Vec<f64>>]>,
     pub(super) regression_ks: &'a [usize],
@@ -114,16 +117,26 @@ impl ReportData<'_> {
 
 /// The report's sentence on the fits' route: held (exact) or streamed
 /// (sketched, with its sketch), and why.
-fn route_text(options: &ExperimentOptions, route: crate::FitRoute) -> String {
-    let how = match route {
+fn route_text(options: &ExperimentOptions, route: crate::FitRoute, kept: usize) -> String {
+    let mut how = match route {
         crate::FitRoute::Held => {
             "held: every training mesh's tangent data in memory, the exact PGA".to_string()
         }
+        crate::FitRoute::Blocked { columns } => format!(
+            "streamed: the meshes made or read again on every pass, the exact fit in bounded memory (the Karcher mean a block of triangles of every mesh at a time, PGA with {columns} meshes' tangents held at a time; the population is small enough that this takes no more passes than the sketch)"
+        ),
         crate::FitRoute::Sketched(sketch) => format!(
             "streamed: the meshes made or read again on every pass, the Karcher mean by passes and the sketched PGA ({} extra columns, {} power iterations, seed {}; docs/math.md section 14a bounds its error)",
             sketch.oversampling, sketch.power_iterations, sketch.seed
         ),
     };
+    if kept > 0 {
+        let _ = write!(
+            how,
+            "; the first {kept} meshes kept in memory from when they were first made or read ({} MB at most)",
+            super::KEPT_MESH_BYTES >> 20
+        );
+    }
     match options.route_note.as_str() {
         "" => how,
         note => format!("{how}. Route {note}"),
@@ -155,7 +168,7 @@ pub(super) fn write(
             _ => "f64",
         }
     );
-    let _ = writeln!(r, "Fits: {}\n", route_text(options, d.route));
+    let _ = writeln!(r, "Fits: {}\n", route_text(options, d.route, d.kept_meshes));
     variance_section(&mut r, d, n);
     table_section(&mut r, d);
     regression_section(&mut r, d);
@@ -443,6 +456,7 @@ mod tests {
             splits: (1, 1),
             requested_components: &[1],
             route: crate::FitRoute::Held,
+            kept_meshes: 0,
             max_components: 1,
             regression: None,
             regression_ks: &[],
