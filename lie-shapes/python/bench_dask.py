@@ -45,7 +45,13 @@ def one_process(template, population, options):
 
 
 def peak_mb():
-    """The peak resident memory of the calling process, in MiB (run on each worker too)."""
+    """The peak resident memory of the calling process, in MiB (run on each worker too):
+    its VmHWM, which starts afresh in a new program (getrusage's ru_maxrss carries the
+    parent's peak into a worker process)."""
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
