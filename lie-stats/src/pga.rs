@@ -7,7 +7,7 @@ use crate::samples::Samples;
 use crate::sketch::{RangeFinder, SketchOptions, Sketched};
 use crate::split;
 use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
-use crate::whiten::whitening_scale;
+use crate::whiten::{Whitener, add_squares, whitening_scale};
 use crate::{MeanOptions, StatsError, karcher_mean};
 use faer::{Mat, MatRef};
 use lie_groups::{Factored, LieGroupExt, Metric, Real, TangentVector};
@@ -434,27 +434,14 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
         // the covariance.
         let relative_logs = options.kernels.relative_logs(&mean);
         let root_n = (n as f64).sqrt();
-        // A sample's column and its sum of squares.
-        let whiten = |sample: &G, column: &mut [f64]| {
-            relative_logs.write(sample, column);
-            for (c, s) in column.iter_mut().zip(&scale) {
-                *c = s * *c / root_n;
-            }
-            column.iter().map(|c| c * c).sum::<f64>()
+        let whitener = Whitener {
+            logs: &relative_logs,
+            scale: &scale,
+            count: n,
         };
         // The running sum in sample order, so that the first sample to
         // overflow it is named whatever ran in parallel.
         let mut total = 0.0;
-        let mut add_squares = |i: usize, squares: f64| {
-            total += squares;
-            if total.is_finite() {
-                Ok(())
-            } else {
-                Err(StatsError::InvalidInput(format!(
-                    "sample {i} is too far from the mean: its squared tangent overflows"
-                )))
-            }
-        };
         // The dual route needs the data twice (the Gram matrix, then the
         // directions `X a_k`): it stores it, dropping owned samples as it
         // goes. The primal one streams it.
@@ -469,10 +456,10 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
                     let part = &chunk[start..start + count];
                     columns.resize_with(count.max(columns.len()), || vec![0.0; d]);
                     let jobs: Vec<(&G, &mut Vec<f64>)> = part.iter().zip(&mut columns).collect();
-                    let squares = split::map(jobs, |(sample, column)| whiten(sample, column));
+                    let squares = split::map(jobs, |(sample, column)| whitener.column(sample, column));
                     for (k, (squares, column)) in squares.into_iter().zip(&columns).enumerate() {
                         let i = first + start + k;
-                        add_squares(i, squares)?;
+                        add_squares(&mut total, i, &[squares])?;
                         tangents.push_column(column).map_err(|j| {
                             StatsError::InvalidInput(format!(
                                 "sample {i}: tangent coordinate {j} is beyond the f32 range of the tangent storage"
@@ -489,8 +476,8 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
             let mut covariance = StreamedCovariance::new(d, n);
             samples.visit(false, d, |first, chunk| {
                 for (k, sample) in chunk.iter().enumerate() {
-                    let squares = whiten(sample, covariance.next_column());
-                    add_squares(first + k, squares)?;
+                    let squares = whitener.column(sample, covariance.next_column());
+                    add_squares(&mut total, first + k, &[squares])?;
                 }
                 Ok(())
             })?;

@@ -84,12 +84,8 @@ pub(crate) fn gaussian(seed: u64, i: usize, j: usize) -> f64 {
 /// The per-sample terms of the sketch's passes: the whitened tangents
 /// `x_i = W log(mu^-1 p_i) / sqrt(n)` and the products with them.
 pub(crate) struct Sketcher<'a, L> {
-    /// The relative logs about the mean.
-    pub(crate) logs: &'a L,
-    /// The metric's whitening factor of each coordinate.
-    pub(crate) scale: &'a [f64],
-    /// The sample count `n`.
-    pub(crate) count: usize,
+    /// The whitened tangents' maker.
+    pub(crate) whitener: Whitener<'a, L>,
     /// The sketch's columns `l`.
     pub(crate) width: usize,
     /// `Omega`'s seed.
@@ -97,20 +93,6 @@ pub(crate) struct Sketcher<'a, L> {
 }
 
 impl<L> Sketcher<'_, L> {
-    /// The whitened columns `x_i` of a chunk written into `x`, with their
-    /// squared norms (see [`Whitener::columns`]).
-    fn columns<G: LieGroupExt + Factored>(&self, chunk: &[G], x: &mut Vec<f64>) -> Vec<f64>
-    where
-        L: RelativeLogs<G>,
-    {
-        Whitener {
-            logs: self.logs,
-            scale: self.scale,
-            count: self.count,
-        }
-        .columns(chunk, x)
-    }
-
     /// Adds the terms of the samples `first..first + chunk.len()` to
     /// the sums `(Y, squares)`: `x_i z_i^T` with `z_i` row `i` of `Omega` (no `basis`) or
     /// `Q^T x_i`, and `|x_i|^2`, and returns the rows `z_i` (`m x l`); `x`
@@ -128,7 +110,7 @@ impl<L> Sketcher<'_, L> {
         L: RelativeLogs<G>,
     {
         let z = self.coordinates(first, chunk, basis, squares, x)?;
-        let x = MatRef::from_column_major_slice(x, self.scale.len(), chunk.len());
+        let x = MatRef::from_column_major_slice(x, self.whitener.scale.len(), chunk.len());
         split::add_times(product, x, z.as_ref());
         Ok(z)
     }
@@ -146,9 +128,9 @@ impl<L> Sketcher<'_, L> {
     where
         L: RelativeLogs<G>,
     {
-        let norms = self.columns(chunk, x);
+        let norms = self.whitener.columns(chunk, x);
         add_squares(squares, first, &norms)?;
-        let columns = MatRef::from_column_major_slice(x, self.scale.len(), chunk.len());
+        let columns = MatRef::from_column_major_slice(x, self.whitener.scale.len(), chunk.len());
         let z = match basis {
             None => Mat::from_fn(chunk.len(), self.width, |r, j| {
                 gaussian(self.seed, first + r, j)
@@ -830,9 +812,11 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
         samples: &[G],
     ) -> Result<(), StatsError<G>> {
         let sketcher = Sketcher {
-            logs: &self.logs,
-            scale: &self.scale,
-            count: self.count,
+            whitener: Whitener {
+                logs: &self.logs,
+                scale: &self.scale,
+                count: self.count,
+            },
             width: self.width,
             seed: self.seed,
         };

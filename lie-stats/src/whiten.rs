@@ -30,6 +30,20 @@ pub(crate) struct Whitener<'a, L> {
 }
 
 impl<L> Whitener<'_, L> {
+    /// `sample`'s column `x_i` written into `column` (`d` long), and its
+    /// squared norm.
+    pub(crate) fn column<G: LieGroupExt + Factored>(&self, sample: &G, column: &mut [f64]) -> f64
+    where
+        L: RelativeLogs<G>,
+    {
+        let root_n = (self.count as f64).sqrt();
+        self.logs.write(sample, column);
+        for (c, s) in column.iter_mut().zip(self.scale) {
+            *c = s * *c / root_n;
+        }
+        column.iter().map(|c| c * c).sum::<f64>()
+    }
+
     /// The whitened columns `x_i` of a chunk written into `x` (`d x m`,
     /// column-major, made in parallel; the buffer is kept from batch to
     /// batch, so that its pages are not mapped anew for each), with their
@@ -43,16 +57,9 @@ impl<L> Whitener<'_, L> {
         L: RelativeLogs<G>,
     {
         let d = self.scale.len();
-        let root_n = (self.count as f64).sqrt();
         x.resize(d * chunk.len(), 0.0);
         let jobs: Vec<(&G, &mut [f64])> = chunk.iter().zip(x.chunks_mut(d.max(1))).collect();
-        split::map(jobs, |(sample, column)| {
-            self.logs.write(sample, column);
-            for (c, s) in column.iter_mut().zip(self.scale) {
-                *c = s * *c / root_n;
-            }
-            column.iter().map(|c| c * c).sum::<f64>()
-        })
+        split::map(jobs, |(sample, column)| self.column(sample, column))
     }
 }
 

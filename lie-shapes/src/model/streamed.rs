@@ -338,7 +338,7 @@ fn lie_mean_by_passes(
 /// elements of a block hold about as many bytes as `columns` tangents.
 fn blocked_mean_triangles(columns: usize, encoder: &MeshEncoder, samples: usize) -> usize {
     let triangles = encoder.template().triangle_count();
-    let tangent_bytes = 6 * triangles * std::mem::size_of::<f64>();
+    let tangent_bytes = Encoding::Lie.tangent_dimension(triangles) * std::mem::size_of::<f64>();
     let per_triangle = samples.max(1) * std::mem::size_of::<GT>();
     (columns.saturating_mul(tangent_bytes) / per_triangle).clamp(1, triangles.max(1))
 }

@@ -144,9 +144,10 @@ where
     let mut x = Vec::new();
     let mut last = (0, Mat::<f64>::zeros(0, 0));
     for (start, width) in split::pieces(n, columns) {
-        drop(std::mem::replace(&mut last, (start, Mat::zeros(0, 0))));
+        // The previous block freed before the next is allocated.
+        last = (start, Mat::zeros(0, 0));
+        last.1 = Mat::zeros(d, width);
         let block = &mut last.1;
-        *block = Mat::<f64>::zeros(d, width);
         samples.visit_range(start..n, d, |first, chunk| {
             let norms = whitener.columns(chunk, &mut x);
             if start == 0 {
