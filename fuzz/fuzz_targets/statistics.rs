@@ -14,8 +14,9 @@ use lie_groups::prelude::*;
 use lie_groups::{GA, GS, GT, Metric, Power};
 use lie_shapes::MeshKernels;
 use lie_stats::{
-    ComponentCount, MeanOptions, Pga, PgaOptions, approximate_mean, ga_mean, geodesic_path,
-    gs_mean, karcher_mean, karcher_mean_of_power, pairwise_distances, total_variance,
+    ComponentCount, MeanOptions, MeanStep, Pga, PgaOptions, approximate_mean, ga_mean,
+    geodesic_path, gs_mean, karcher_mean, karcher_mean_of_power, pairwise_distances,
+    total_variance,
 };
 use nalgebra::Vector6;
 use numbers::numbers;
@@ -39,6 +40,20 @@ fuzz_target!(|data: &[u8]| {
         max_iterations: 20,
         ..MeanOptions::default()
     };
+    // Newton steps on the same samples: a valid mean or an error, never
+    // a panic or a non-finite update (the safeguard takes the fixed step).
+    let newton = MeanOptions {
+        step: MeanStep::Newton,
+        ..options.clone()
+    };
+    if let Ok(result) = karcher_mean(&samples, weights, &newton) {
+        assert!(
+            result.mean.validate().is_ok(),
+            "Newton mean {:?}",
+            result.mean
+        );
+        assert!(result.worst_update.1.is_finite());
+    }
     if let Ok(result) = karcher_mean(&samples, weights, &options) {
         assert!(
             result.mean.validate().is_ok(),

@@ -402,6 +402,29 @@ impl<G: FixedLieGroup + Factored> Factored for Power<G> {
             .collect()
     }
 
+    /// Each factor's block alone: the factor's own `J_l^-1`.
+    fn add_left_jacobian_inverse_blocks(
+        &self,
+        x: &DVector<G::Scalar>,
+        weight: G::Scalar,
+        factors: std::ops::Range<usize>,
+        blocks: &mut [G::Scalar],
+    ) -> Result<(), LieError> {
+        let size = G::DIM * G::DIM;
+        for (k, factor) in factors.enumerate() {
+            let mirrored = -Self::factor_tangent(x, factor);
+            let block =
+                G::right_jacobian_inverse(&mirrored).map_err(|e| e.mirrored().in_factor(factor))?;
+            let out = &mut blocks[k * size..(k + 1) * size];
+            for i in 0..G::DIM {
+                for j in 0..G::DIM {
+                    out[i * G::DIM + j] += weight * block.entry(i, j);
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn log_margin(&self) -> Option<(usize, G::Scalar)> {
         self.factors
             .iter()

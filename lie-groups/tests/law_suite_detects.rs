@@ -33,6 +33,7 @@ enum Defect {
     ValidateComputed,
     FactorRanges,
     LogMargin,
+    JacobianBlocks,
     ActJacobian,
     None,
 }
@@ -275,6 +276,31 @@ impl<G: LieGroupExt + Factored> Factored for Mutant<G> {
         }
         ranges
     }
+    /// The default's blocks, but of `J_r^-1(x)` for the defect (the sign of
+    /// the mirrored tangent forgotten).
+    fn add_left_jacobian_inverse_blocks(
+        &self,
+        x: &G::Tangent,
+        weight: G::Scalar,
+        factors: std::ops::Range<usize>,
+        blocks: &mut [G::Scalar],
+    ) -> Result<(), LieError> {
+        let mirrored = match defect() {
+            Defect::JacobianBlocks => x.clone(),
+            _ => -x.clone(),
+        };
+        let dense = Self::right_jacobian_inverse(&mirrored).map_err(LieError::mirrored)?;
+        let mut k = 0;
+        for range in &self.factor_ranges()[factors] {
+            for i in range.clone() {
+                for j in range.clone() {
+                    blocks[k] += weight * dense.entry(i, j);
+                    k += 1;
+                }
+            }
+        }
+        Ok(())
+    }
     fn log_margin(&self) -> Option<(usize, G::Scalar)> {
         if defect() == Defect::LogMargin {
             Some((0, -G::Scalar::one()))
@@ -467,6 +493,13 @@ fn missing_factor_range_is_caught() {
 fn negative_log_margin_is_caught() {
     assert_all(&caught(Defect::LogMargin), |l| {
         l == "log margin names a factor and is >= 0"
+    });
+}
+
+#[test]
+fn right_jacobian_blocks_for_left_ones_are_caught() {
+    assert_all(&caught(Defect::JacobianBlocks), |l| {
+        l == "left Jacobian inverse blocks"
     });
 }
 

@@ -9,7 +9,7 @@ use common::{octahedron, octahedron_family};
 use lie_shapes::{
     EncodedMeshes, Encoding, FitRoute, MeshEncoder, ModelOptions, ModelStatistics, ShapeModel,
 };
-use lie_stats::{ComponentCount, SketchOptions};
+use lie_stats::{ComponentCount, MeanOptions, MeanStep, SketchOptions};
 
 const EPS: f64 = f64::EPSILON;
 
@@ -19,9 +19,23 @@ fn fit(
     meshes: &[lie_shapes::Mesh],
     route: FitRoute,
 ) -> (ShapeModel, Vec<Vec<f64>>, usize) {
+    fit_stepping(encoding, meshes, route, MeanStep::Fixed)
+}
+
+/// [`fit`] with the mean's iterations taking `step`.
+fn fit_stepping(
+    encoding: Encoding,
+    meshes: &[lie_shapes::Mesh],
+    route: FitRoute,
+    step: MeanStep,
+) -> (ShapeModel, Vec<Vec<f64>>, usize) {
     let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
     let options = ModelOptions {
         route,
+        mean: MeanOptions {
+            step,
+            ..MeanOptions::default()
+        },
         ..ModelOptions::new(encoding, ComponentCount::Count(4))
     };
     let mut seen = 0;
@@ -39,7 +53,9 @@ fn fit(
 /// `(d + n + l) eps lambda_1`; two routes, twice that. The Lie mean comes
 /// from two iterations (blocks of triangles, whole meshes) that each stop
 /// within `tau` (1e-10) of the fixed point (their updates contract by less
-/// than 1/2 here), so the means differ by `2 tau`, which moves each
+/// than 1/2 here; the Newton step's within `tau^2`, `MeanStep::Newton`
+/// taking the sketch's place in the second run), so the means differ by
+/// `2 tau`, which moves each
 /// sample's log by at most twice that and an eigenvalue by
 /// `2 |X| |dX| <= 8 tau sqrt(lambda_1)`. The coefficients of the two
 /// widest-gapped directions agree up to their signs within Davis-Kahan's
@@ -50,9 +66,14 @@ fn a_sketch_wider_than_the_rank_is_the_exact_fit() {
     let n = meshes.len() as f64;
     let l = (4 + SketchOptions::default().oversampling).min(meshes.len()) as f64;
     let sketched = FitRoute::Sketched(SketchOptions::default());
-    for encoding in [Encoding::SumnerPopovic, Encoding::Lie] {
+    let runs = [
+        (Encoding::SumnerPopovic, MeanStep::Fixed),
+        (Encoding::Lie, MeanStep::Fixed),
+        (Encoding::Lie, MeanStep::Newton),
+    ];
+    for (encoding, step) in runs {
         let (held, held_c, _) = fit(encoding, &meshes, FitRoute::Held);
-        let (sketch, sketch_c, seen) = fit(encoding, &meshes, sketched);
+        let (sketch, sketch_c, seen) = fit_stepping(encoding, &meshes, sketched, step);
         assert_eq!(seen, meshes.len(), "each_batch sees every mesh once");
         let d = encoding.tangent_dimension(8) as f64;
         let lambda = held.eigenvalues();
@@ -68,10 +89,13 @@ fn a_sketch_wider_than_the_rank_is_the_exact_fit() {
                 "{encoding:?}: eigenvalue {a:e} against {b:e}, bound {bound:e}"
             );
         }
-        assert_eq!(
-            sketch.total_variance().to_bits() == held.total_variance().to_bits(),
-            encoding != Encoding::Lie
-        );
+        if step == MeanStep::Fixed {
+            // The Lie means stop apart (Newton's may land on the held bits).
+            assert_eq!(
+                sketch.total_variance().to_bits() == held.total_variance().to_bits(),
+                encoding != Encoding::Lie
+            );
+        }
         assert!((sketch.total_variance() - held.total_variance()).abs() <= bound);
         let longest = (n * held.total_variance()).sqrt();
         for k in 0..2 {
@@ -128,6 +152,45 @@ fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
         let refused =
             ShapeModel::fit_and_project_meshes(encoder, &meshes, &all, |_| {}).unwrap_err();
         assert!(refused.to_string().contains("needs a count"), "{refused}");
+    }
+}
+
+/// The held and blocked routes' Lie mean iterates through the mesh kernels,
+/// which give no Jacobians: a Newton step there is refused before any work,
+/// held or streamed; the Euclidean encodings' mean (closed form) takes it.
+#[test]
+fn only_the_sketched_route_takes_newton_steps() {
+    let meshes = octahedron_family(6);
+    let newton = MeanOptions {
+        step: MeanStep::Newton,
+        ..MeanOptions::default()
+    };
+    for encoding in [Encoding::Lie, Encoding::SumnerPopovic] {
+        let encoder = MeshEncoder::new(&octahedron(1.0), encoding).unwrap();
+        let samples = encoder.encode_all(&meshes).unwrap();
+        for route in [FitRoute::Held, FitRoute::Blocked { columns: 3 }] {
+            let options = ModelOptions {
+                route,
+                mean: newton.clone(),
+                ..ModelOptions::new(encoding, ComponentCount::Count(2))
+            };
+            let streamed =
+                ShapeModel::fit_and_project_meshes(encoder.clone(), &meshes, &options, |_| {});
+            let held = ShapeModel::fit_encoded(encoder.clone(), &samples, &options);
+            for result in [streamed.map(|r| r.0), held] {
+                match encoding {
+                    Encoding::Lie => {
+                        let refused = result.unwrap_err().to_string();
+                        assert!(
+                            refused.contains("Newton step of the mean is the sketched route's"),
+                            "{refused}"
+                        );
+                    }
+                    _ if route == FitRoute::Held => assert!(result.is_ok()),
+                    _ => {}
+                }
+            }
+        }
     }
 }
 

@@ -9,6 +9,7 @@ mod common;
 use lie_shapes::app::experiment::{self, ExperimentOptions, Population, Route};
 use lie_shapes::app::makehuman::{Assets, read_parameters};
 use lie_shapes::app::reproduce::{ReproduceError, ReproduceOptions, reproduce, write_population};
+use lie_shapes::io::MeshFormat;
 use lie_shapes::{Encoding, LengthUnit, MeshEncoder, io};
 use nalgebra::Matrix3;
 
@@ -153,7 +154,7 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     // The experiment on the population's files gives the same numbers.
     let folder = tmp.join("population-files");
     std::fs::create_dir_all(&folder).unwrap();
-    write_population(&assets, &parameters, &folder).unwrap();
+    write_population(&assets, &parameters, &folder, MeshFormat::Obj).unwrap();
     let population =
         Population::from_directory(&folder, None, Some(&folder.join("targets.csv")), None).unwrap();
     assert_eq!(population.unit, LengthUnit::Decimetre);
@@ -321,21 +322,31 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
     for folder in [&rest_folder, &posed_folder] {
         std::fs::create_dir_all(folder).unwrap();
     }
-    write_population(&assets, &parameters, &rest_folder).unwrap();
+    write_population(&assets, &parameters, &rest_folder, MeshFormat::Obj).unwrap();
     lie_shapes::app::reproduce::write_posed_population(
         &assets,
         &rig,
         &parameters,
         &poses,
         &posed_folder,
+        MeshFormat::Ply,
     )
     .unwrap();
-    let targets = |folder: &std::path::Path| std::fs::read(folder.join("targets.csv")).unwrap();
-    assert_eq!(targets(&posed_folder), targets(&rest_folder));
-    assert_ne!(
-        std::fs::read(posed_folder.join("body0001.obj")).unwrap(),
-        std::fs::read(rest_folder.join("body0001.obj")).unwrap()
+    let targets =
+        |folder: &std::path::Path| std::fs::read_to_string(folder.join("targets.csv")).unwrap();
+    // The same rows, the files named in each folder's format.
+    assert_eq!(
+        targets(&posed_folder).replace(".ply,", ".obj,"),
+        targets(&rest_folder)
     );
+    // The posed folder is binary PLY: the same meshes a folder reader gives
+    // back, bit for bit, as the OBJ of the rest folder's are.
+    let posed = io::read_mesh(&posed_folder.join("body0001.ply")).unwrap();
+    let rest = io::read_mesh(&rest_folder.join("body0001.obj")).unwrap();
+    assert_ne!(posed, rest);
+    let listed = Population::from_directory(&posed_folder, None, None, None).unwrap();
+    assert_eq!(listed.names[1], "body0001.ply");
+    assert_eq!(listed.meshes.get(&listed.template, 1..2).unwrap()[0], posed);
     std::fs::remove_dir_all(&out).unwrap();
     std::fs::remove_dir_all(&streamed_out).unwrap();
 }

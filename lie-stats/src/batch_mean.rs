@@ -7,8 +7,8 @@ use crate::mean::{
     check_given, check_options, checked_mean, iterate, normalized_weights, not_converged, step,
 };
 use crate::samples::{Samples, check_batch, check_covered};
-use crate::split;
-use crate::{MeanOptions, MeanResult, MeanStart, SpreadWarning, StatsError};
+use crate::{MeanOptions, MeanResult, MeanStart, MeanStep, SpreadWarning, StatsError};
+use crate::{newton, split};
 use lie_groups::{Factored, LieGroupExt, TangentVector};
 use std::ops::Range;
 
@@ -32,7 +32,13 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Pass
         }
         let base_inverse = base.inverse();
         let result = self.samples.visit(false, self.dim, |first, chunk| {
-            add_weighted_logs(sum.as_mut_slice(), &base_inverse, chunk, &weights[first..]);
+            add_weighted_logs(
+                sum.as_mut_slice(),
+                None,
+                &base_inverse,
+                chunk,
+                &weights[first..],
+            );
             Ok(())
         });
         if let Err(error) = result {
@@ -40,6 +46,35 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Pass
             return G::Tangent::zeros(self.dim);
         }
         sum
+    }
+
+    fn weighted_log_and_jacobian_sums(
+        &mut self,
+        base: &G,
+        weights: &[G::Scalar],
+        blocks: &mut [G::Scalar],
+    ) -> Option<G::Tangent> {
+        let mut sum = G::Tangent::zeros(self.dim);
+        if self.error.is_some() {
+            return Some(sum);
+        }
+        let base_inverse = base.inverse();
+        let result = self.samples.visit(false, self.dim, |first, chunk| {
+            let weights = &weights[first..];
+            add_weighted_logs(
+                sum.as_mut_slice(),
+                Some(&mut *blocks),
+                &base_inverse,
+                chunk,
+                weights,
+            );
+            Ok(())
+        });
+        if let Err(error) = result {
+            self.error = Some(error);
+            return Some(G::Tangent::zeros(self.dim));
+        }
+        Some(sum)
     }
 
     fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
@@ -65,9 +100,11 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Pass
 
 /// Adds `w_i log(base^-1 p_i)` of a chunk's samples `p_i` to `sum`, the
 /// logs taken in parallel and added in sample order (`weights` from the
-/// chunk's first sample on).
+/// chunk's first sample on); with `blocks`, their Jacobian blocks too (the
+/// Newton step's).
 fn add_weighted_logs<G: LieGroupExt + Factored>(
     sum: &mut [G::Scalar],
+    blocks: Option<&mut [G::Scalar]>,
     base_inverse: &G,
     chunk: &[G],
     weights: &[G::Scalar],
@@ -77,6 +114,10 @@ fn add_weighted_logs<G: LieGroupExt + Factored>(
         for (s, &c) in sum.iter_mut().zip(x.as_slice()) {
             *s += w * c;
         }
+    }
+    if let Some(blocks) = blocks {
+        // The inverse has the estimate's factors, which is all the blocks read of it.
+        newton::add_jacobian_blocks(base_inverse, &logs, &weights[..logs.len()], blocks);
     }
 }
 
@@ -184,6 +225,8 @@ pub struct MeanSums {
     /// Why a merge was refused (reported by `end_pass`).
     refused: Option<String>,
     sum: Vec<f64>,
+    /// The Newton step's Jacobian blocks (empty for the fixed step).
+    blocks: Vec<f64>,
 }
 
 /// The tag of [`MeanSums`]' bytes.
@@ -220,8 +263,21 @@ impl MeanSums {
             });
             return;
         }
+        if self.blocks.len() != other.blocks.len() {
+            self.refused.get_or_insert_with(|| {
+                format!(
+                    "mean sums with {} Jacobian block entries merged into sums with {}",
+                    other.blocks.len(),
+                    self.blocks.len()
+                )
+            });
+            return;
+        }
         self.covered.extend(other.covered);
         for (s, o) in self.sum.iter_mut().zip(&other.sum) {
+            *s += o;
+        }
+        for (s, o) in self.blocks.iter_mut().zip(&other.blocks) {
             *s += o;
         }
     }
@@ -246,6 +302,8 @@ impl MeanSums {
             }
         }
         w.f64s(&self.sum);
+        w.usize(self.blocks.len());
+        w.f64s(&self.blocks);
         w.0
     }
 
@@ -272,6 +330,8 @@ impl MeanSums {
             other => return Err(r.invalid(format!("refusal flag {other}"))),
         };
         let sum = r.f64s(dim, "sum")?;
+        let block_count = r.usize("Jacobian block count")?;
+        let blocks = r.f64s(block_count, "Jacobian blocks")?;
         r.end()?;
         Ok(MeanSums {
             fit: (count, dim),
@@ -279,6 +339,7 @@ impl MeanSums {
             covered,
             refused,
             sum,
+            blocks,
         })
     }
 }
@@ -480,6 +541,24 @@ impl<G: LieGroupExt<Scalar = f64> + Factored> MeanPasses<G> {
             covered: Vec::new(),
             refused: None,
             sum: vec![0.0; self.estimate.dim()],
+            blocks: vec![0.0; self.block_count()],
+        }
+    }
+
+    /// Whether the pass under way sums Jacobian blocks: a Newton step's
+    /// pass, not the start's (which every process tells from the options
+    /// and the pass index alone).
+    fn takes_newton_step(&self) -> bool {
+        let start = self.pass == 0 && matches!(self.options.start, MeanStart::ExpOfMeanLog);
+        self.options.step == MeanStep::Newton && !start
+    }
+
+    /// The Jacobian block entries of the pass under way's sums (none for
+    /// a fixed step's).
+    fn block_count(&self) -> usize {
+        match self.takes_newton_step() {
+            true => newton::block_len(&self.estimate.factor_ranges()),
+            false => 0,
         }
     }
 
@@ -514,7 +593,14 @@ impl<G: LieGroupExt<Scalar = f64> + Factored> MeanPasses<G> {
         }
         check_batch(samples, first..end, self.estimate.dim())?;
         let inverse = self.estimate.inverse();
-        add_weighted_logs(&mut sums.sum, &inverse, samples, &self.weights[first..]);
+        let blocks = (!sums.blocks.is_empty()).then_some(&mut sums.blocks[..]);
+        add_weighted_logs(
+            &mut sums.sum,
+            blocks,
+            &inverse,
+            samples,
+            &self.weights[first..],
+        );
         sums.covered.push((first, samples.len()));
         Ok(())
     }
@@ -555,7 +641,18 @@ impl<G: LieGroupExt<Scalar = f64> + Factored> MeanPasses<G> {
                 self.pass + 1
             ));
         }
-        let update = G::Tangent::from_slice(&sums.sum);
+        if sums.blocks.len() != self.block_count() {
+            return invalid(format!(
+                "mean sums of pass {} with {} Jacobian block entries, not {}",
+                self.pass + 1,
+                sums.blocks.len(),
+                self.block_count()
+            ));
+        }
+        let mut update = G::Tangent::from_slice(&sums.sum);
+        if self.takes_newton_step() {
+            update = newton::newton_update(&self.estimate, &update, &sums.blocks);
+        }
         self.pass += 1;
         if std::mem::take(&mut self.start_pass) {
             self.estimate = G::exp(&update);

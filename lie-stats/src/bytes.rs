@@ -26,7 +26,7 @@ use faer::Mat;
 use thiserror::Error;
 
 /// The format version of every tagged record.
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// Why bytes are not a valid partial result or pass state: decoding never
 /// panics and never trusts a count it has not checked against the length.

@@ -47,6 +47,21 @@ pub trait RelativeLogs<G: LieGroup>: Send + Sync {
 pub trait SampleColumn<F: LieGroupExt + Factored> {
     /// `sum_i w_i log(base^-1 p_i)`, summed sample by sample.
     fn weighted_log_sum(&mut self, base: &F, weights: &[F::Scalar]) -> F::Tangent;
+    /// [`SampleColumn::weighted_log_sum`], adding to `blocks` the same
+    /// weights times the blocks of `J_l^-1` of each log on the factors
+    /// ([`Factored::add_left_jacobian_inverse_blocks`], for
+    /// [`MeanStep::Newton`](crate::MeanStep::Newton)). `None` (the default)
+    /// for a column that gives no Jacobians: its mean takes the fixed step
+    /// only.
+    fn weighted_log_and_jacobian_sums(
+        &mut self,
+        base: &F,
+        weights: &[F::Scalar],
+        blocks: &mut [F::Scalar],
+    ) -> Option<F::Tangent> {
+        let _ = (base, weights, blocks);
+        None
+    }
     /// The samples whose relative element from the mean is within `margin`
     /// of the cut locus: the first [`MAX_SPREAD_WARNINGS`], and the count
     /// (see [`spread_warnings`]).
@@ -132,9 +147,43 @@ pub(crate) fn weighted_log_sum<G: LieGroupExt + Factored>(
     sum
 }
 
+/// [`weighted_log_sum`] with the logs' Jacobian blocks added to `blocks`
+/// (a chunk of logs held at a time).
+pub(crate) fn weighted_log_and_jacobian_sums<G: LieGroupExt + Factored>(
+    base: &G,
+    samples: &[G],
+    weights: &[G::Scalar],
+    blocks: &mut [G::Scalar],
+) -> G::Tangent {
+    let base_inverse = base.inverse();
+    let mut sum = G::Tangent::zeros(base.dim());
+    for (chunk, chunk_weights) in samples.chunks(LOG_CHUNK).zip(weights.chunks(LOG_CHUNK)) {
+        let logs: Vec<G::Tangent> = chunk.iter().map(|p| base_inverse.compose_log(p)).collect();
+        for (x, &w) in logs.iter().zip(chunk_weights) {
+            for (s, &c) in sum.as_mut_slice().iter_mut().zip(x.as_slice()) {
+                *s += w * c;
+            }
+        }
+        crate::newton::add_jacobian_blocks(base, &logs, chunk_weights, blocks);
+    }
+    sum
+}
+
+/// Logs held at a time by [`weighted_log_and_jacobian_sums`].
+const LOG_CHUNK: usize = 64;
+
 impl<G: LieGroupExt + Factored> SampleColumn<G> for &[G] {
     fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
         weighted_log_sum(base, self, weights)
+    }
+
+    fn weighted_log_and_jacobian_sums(
+        &mut self,
+        base: &G,
+        weights: &[G::Scalar],
+        blocks: &mut [G::Scalar],
+    ) -> Option<G::Tangent> {
+        Some(weighted_log_and_jacobian_sums(base, self, weights, blocks))
     }
 
     fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
@@ -147,6 +196,15 @@ impl<G: LieGroupExt + Factored> SampleColumn<G> for &[G] {
 impl<G: FixedLieGroup + LieGroupExt + Factored> SampleColumn<G> for Vec<G> {
     fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
         weighted_log_sum(base, self, weights)
+    }
+
+    fn weighted_log_and_jacobian_sums(
+        &mut self,
+        base: &G,
+        weights: &[G::Scalar],
+        blocks: &mut [G::Scalar],
+    ) -> Option<G::Tangent> {
+        (&mut self.as_slice()).weighted_log_and_jacobian_sums(base, weights, blocks)
     }
 
     fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {

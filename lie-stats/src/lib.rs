@@ -42,6 +42,7 @@ mod closed_form;
 mod error;
 mod kernels;
 mod mean;
+mod newton;
 mod paths;
 mod pga;
 mod power_blocks;
@@ -60,8 +61,8 @@ pub use kernels::{
     spread_warnings,
 };
 pub use mean::{
-    MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, SpreadWarning, approximate_mean,
-    karcher_mean, karcher_mean_of_power,
+    MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, MeanStep, SpreadWarning,
+    approximate_mean, karcher_mean, karcher_mean_of_power,
 };
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
 pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};

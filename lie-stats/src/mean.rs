@@ -2,6 +2,7 @@
 
 use crate::StatsError;
 use crate::kernels::{FactorColumns, PowerKernels, SampleColumn, weighted_log_sum};
+use crate::newton;
 use lie_groups::{
     Factored, FixedLieGroup, LieGroup, LieGroupExt, Metric, Power, Real, TangentVector,
 };
@@ -21,6 +22,42 @@ pub enum MeanStart<G> {
     ExpOfMeanLog,
     /// A given element.
     Given(G),
+}
+
+/// How each iteration of a mean moves its estimate `mu`, from the weighted
+/// logs `x_i = log(mu^-1 p_i)` of the samples about it.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::{LieGroup, SO3};
+/// use lie_stats::{karcher_mean, MeanOptions, MeanStep};
+/// use nalgebra::Vector3;
+/// let samples: Vec<SO3> = (0..40).map(|i| SO3::exp(&Vector3::new(1.2 * (i as f64).sin(), 0.8, 0.05 * i as f64))).collect();
+/// let fixed = karcher_mean(&samples, None, &MeanOptions::default())?;
+/// let newton = karcher_mean(&samples, None, &MeanOptions { step: MeanStep::Newton, ..MeanOptions::default() })?;
+/// assert!(newton.iterations < fixed.iterations);
+/// approx::assert_relative_eq!(newton.mean.matrix(), fixed.mean.matrix(), epsilon = 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MeanStep {
+    /// `mu exp(sum_i w_i x_i)`: the fixed-point iteration, which converges
+    /// linearly (docs/math.md, section 14c).
+    #[default]
+    Fixed,
+    /// `mu exp(delta)` with `H delta = sum_i w_i x_i` factor by factor,
+    /// `H = sum_i w_i J_l^-1(x_i)`: Newton's method for the mean's equation,
+    /// which converges quadratically near the mean (one pass over the
+    /// samples computes both sums; see
+    /// [`Factored::add_left_jacobian_inverse_blocks`]). A factor takes the
+    /// fixed step where its `H` is singular or its Newton step is more than
+    /// twice as long as the fixed one. The means whose samples go through a
+    /// caller's batch kernels ([`karcher_mean_of_power`] and
+    /// [`karcher_mean_of_power_blocks`](crate::karcher_mean_of_power_blocks)
+    /// with kernels other than [`ScalarKernels`](crate::ScalarKernels))
+    /// refuse it.
+    Newton,
 }
 
 /// The options of [`karcher_mean`].
@@ -48,6 +85,8 @@ pub struct MeanOptions<G: LieGroupExt + Factored> {
     /// from the mean). Default `pi/2`: data within a ball of radius below
     /// `pi/2` about the mean has a unique mean; beyond, it may not.
     pub spread_margin: G::Scalar,
+    /// How each iteration steps (default [`MeanStep::Fixed`]).
+    pub step: MeanStep,
 }
 
 impl<G: LieGroupExt + Factored> Default for MeanOptions<G> {
@@ -58,6 +97,7 @@ impl<G: LieGroupExt + Factored> Default for MeanOptions<G> {
             max_iterations: 100,
             metric: Metric::frobenius(),
             spread_margin: G::Scalar::frac_pi_2(),
+            step: MeanStep::Fixed,
         }
     }
 }
@@ -214,7 +254,9 @@ pub(crate) fn checked_mean<G: LieGroupExt + Factored>(mean: G) -> Result<G, Stat
 
 /// The interior (Karcher) mean of weighted samples (Section 3.4 of the paper,
 /// after Fletcher et al.): the fixed point of
-/// `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
+/// `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`, or with [`MeanStep::Newton`]
+/// in `options.step` the same mean by Newton's method (docs/math.md,
+/// section 14c).
 ///
 /// On SO(3) and G_S this is the Riemannian Frechet mean of the bi-invariant
 /// metric; on G_A (and so on G_T) it is the group's exponential barycenter,
@@ -280,7 +322,10 @@ pub(crate) fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
     let ranges = mean.factor_ranges();
     let mut factor_updates = vec![G::Scalar::zero(); ranges.len()];
     for iteration in 1..=options.max_iterations {
-        let update = column.weighted_log_sum(&mean, weights);
+        let update = match options.step {
+            MeanStep::Fixed => column.weighted_log_sum(&mean, weights),
+            MeanStep::Newton => newton_step(column, &mean, weights)?,
+        };
         let (next, worst) = step(&mean, &update, &ranges, options, &mut factor_updates)?;
         mean = next;
         if worst.1 <= options.tolerance {
@@ -298,6 +343,24 @@ pub(crate) fn iterate<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
         }
     }
     Err(not_converged(mean, options, &factor_updates))
+}
+
+/// The Newton update about `mean` (see [`MeanStep::Newton`]).
+///
+/// # Errors
+/// [`StatsError::InvalidOption`] for a column that gives no Jacobians.
+fn newton_step<G: LieGroupExt + Factored, C: SampleColumn<G> + ?Sized>(
+    column: &mut C,
+    mean: &G,
+    weights: &[G::Scalar],
+) -> Result<G::Tangent, StatsError<G>> {
+    let mut blocks = vec![G::Scalar::zero(); newton::block_len(&mean.factor_ranges())];
+    match column.weighted_log_and_jacobian_sums(mean, weights, &mut blocks) {
+        Some(update) => Ok(newton::newton_update(mean, &update, &blocks)),
+        None => Err(StatsError::InvalidOption(
+            "the Newton step needs the logs' Jacobians, which these batch kernels do not give: use MeanStep::Fixed".to_string(),
+        )),
+    }
 }
 
 /// One iteration of the mean from the estimate `mean` and its weighted log
@@ -419,7 +482,10 @@ pub(crate) fn check_given<G: LieGroupExt + Factored>(
 ///
 /// # Errors
 /// As [`karcher_mean`]; [`StatsError::NotConverged`] names the first factor
-/// that did not converge and carries every factor's last estimate.
+/// that did not converge and carries every factor's last estimate;
+/// [`StatsError::InvalidOption`] for [`MeanStep::Newton`] with kernels whose
+/// columns give no Jacobians (those of lie-shapes' meshes; [`ScalarKernels`](crate::ScalarKernels)'
+/// do).
 ///
 /// # Example
 ///
@@ -469,6 +535,7 @@ where
         max_iterations: options.max_iterations,
         metric: options.metric.clone(),
         spread_margin: options.spread_margin,
+        step: options.step,
     };
     let one = |column: &mut dyn SampleColumn<G>, t: usize| {
         let start = match &options.start {

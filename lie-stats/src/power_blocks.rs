@@ -100,6 +100,7 @@ where
             max_iterations: options.max_iterations,
             metric: options.metric.clone(),
             spread_margin: options.spread_margin,
+            step: options.step,
         };
         let result = karcher_mean_of_power(&samples, weights, &block_options, kernels);
         merged.add(result, range.start)?;

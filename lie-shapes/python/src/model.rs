@@ -86,10 +86,14 @@ impl PyShapeModel {
         route: &str,
         sketch: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<(Self, Vec<Vec<f64>>)> {
-        let options = ModelOptions {
-            route: fit_route(route, sketch)?,
+        let route = fit_route(route, sketch)?;
+        let mut options = ModelOptions {
+            route,
             ..ModelOptions::new(self::encoding(encoding)?, self::components(components)?)
         };
+        // The mean takes the step its route takes best (Newton's for the
+        // sketched route's passes), as the program's and the Dask fit's.
+        options.mean.step = route.mean_step();
         let meshes = mesh_list(meshes)?;
         let template = Arc::clone(&template.mesh);
         let (model, coefficients) = py
@@ -124,7 +128,7 @@ impl PyShapeModel {
     /// components None (all with nonzero variance), a count, or a variance
     /// fraction). The meshes are encoded a batch at a time (the streamed fit
     /// of `lie-bodies reproduce`), never all held encoded. route "held"
-    /// (default, exact) or "sketched" (the mean by passes, then a randomized
+    /// (default, exact) or "sketched" (the mean by passes with Newton steps, then a randomized
     /// range finder: memory independent of the mesh count; components must
     /// be a count; sketch: {"oversampling": 30, "power_iterations": 2,
     /// "seed": int}, each optional).

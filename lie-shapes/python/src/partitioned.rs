@@ -22,27 +22,32 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The options of a partitioned fit from the keyword arguments (the same
-/// on the client and every worker): the sketched route always, and the
-/// mean's `max_iterations` and `tolerance` from `mean`.
+/// on the client and every worker): the sketched route always, its mean
+/// taking Newton steps (as the program's and `ShapeModel.fit`'s sketched
+/// route), and the mean's `max_iterations`, `tolerance` and `step` from
+/// `mean`.
 fn options(
     encoding_name: &str,
     count: Option<&Bound<'_, PyAny>>,
     sketch: Option<&Bound<'_, PyDict>>,
     mean: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<ModelOptions> {
+    let route = fit_route("sketched", sketch)?;
     let mut options = ModelOptions {
-        route: fit_route("sketched", sketch)?,
+        route,
         ..ModelOptions::new(encoding(encoding_name)?, components(count)?)
     };
+    options.mean.step = route.mean_step();
     if let Some(mean) = mean {
         for (key, value) in mean.iter() {
             let key: String = key.extract()?;
             match key.as_str() {
                 "max_iterations" => options.mean.max_iterations = value.extract()?,
                 "tolerance" => options.mean.tolerance = value.extract()?,
+                "step" => options.mean.step = crate::stats::mean_step(&value.extract::<String>()?)?,
                 other => {
                     return Err(PyValueError::new_err(format!(
-                        "mean: unknown option '{other}' (max_iterations, tolerance)"
+                        "mean: unknown option '{other}' (max_iterations, tolerance, step)"
                     )));
                 }
             }

@@ -9,8 +9,8 @@ use crate::groups::{PyGA, PyGS, PyGT, PySE2, PySE3, PySE23, PySO2, PySO3, PySim3
 use lie_groups::prelude::*;
 use lie_groups::{Power, Real, TangentVector};
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanResult, MeanStart, Pga, PgaOptions, ScalarKernels, StatsError,
-    TangentStorage, karcher_mean, karcher_mean_of_power, pairwise_distances,
+    ComponentCount, MeanOptions, MeanResult, MeanStart, MeanStep, Pga, PgaOptions, ScalarKernels,
+    StatsError, TangentStorage, karcher_mean, karcher_mean_of_power, pairwise_distances,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -98,6 +98,9 @@ fn mean_options<G: Wrap>(
     if let Some(margin) = options.get_item("spread_margin")?.filter(|v| !v.is_none()) {
         result.spread_margin = G::Scalar::constant(margin.extract()?);
     }
+    if let Some(step) = options.get_item("step")?.filter(|v| !v.is_none()) {
+        result.step = mean_step(&step.extract::<String>()?)?;
+    }
     result.metric = metric(options.get_item("metric")?.as_ref(), dim)?;
     if let Some(start) = options.get_item("start")?.filter(|v| !v.is_none()) {
         result.start = match start.extract::<String>() {
@@ -118,6 +121,17 @@ fn mean_options<G: Wrap>(
         };
     }
     Ok(result)
+}
+
+/// A mean step by its name: "fixed" or "newton".
+pub(crate) fn mean_step(name: &str) -> PyResult<MeanStep> {
+    match name {
+        "fixed" => Ok(MeanStep::Fixed),
+        "newton" => Ok(MeanStep::Newton),
+        other => Err(PyValueError::new_err(format!(
+            "step '{other}': use 'fixed' or 'newton'"
+        ))),
+    }
 }
 
 /// The weights, one per sample, as an owned vector.
@@ -206,6 +220,7 @@ fn mean_of<'py, G: Wrap>(
         max_iterations: options_one.max_iterations,
         metric: options_one.metric,
         spread_margin: options_one.spread_margin,
+        step: options_one.step,
     };
     let result = py
         .detach(|| karcher_mean_of_power(&power, weights.as_deref(), &options, &ScalarKernels))

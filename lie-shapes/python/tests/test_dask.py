@@ -112,6 +112,26 @@ def test_the_dask_fit_is_the_one_process_fit(client, population, one_process):
     assert_within_merge_rounding(tree, tree_coefficients, whole, whole_coefficients)
 
 
+def test_the_mean_steps_newton_by_default_and_fixed_on_request(client, population, one_process):
+    # Newton's mean (the default) in no more passes than the fixed step's,
+    # the same mean to the tolerance 1e-10 (a model differing by that,
+    # relative to the population's spread of 0.03: eigenvalues within 1e-7).
+    template, paths, _ = population
+    whole, _ = one_process
+    newton_passes, fixed_passes = [], []
+    fit_on_dask(client, template, paths, partitions=2, components=COMPONENTS, on_pass=newton_passes.append)
+    fixed, _ = fit_on_dask(
+        client, template, paths, partitions=2, components=COMPONENTS,
+        mean={"step": "fixed"}, on_pass=fixed_passes.append,
+    )
+    def mean_passes(names):
+        return sum(name.startswith("mean iteration") for name in names)
+    assert 1 <= mean_passes(newton_passes) <= mean_passes(fixed_passes)
+    np.testing.assert_allclose(fixed.eigenvalues, whole.eigenvalues, rtol=1e-7, atol=0)
+    with pytest.raises(ValueError, match="step 'gauss'"):
+        fit_on_dask(client, template, paths, partitions=2, components=COMPONENTS, mean={"step": "gauss"})
+
+
 def test_a_bad_file_is_named(client, population, tmp_path):
     template, paths, _ = population
     malformed = tmp_path / "malformed.obj"

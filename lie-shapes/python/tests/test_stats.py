@@ -63,6 +63,20 @@ def test_spread_warnings_report_far_samples():
     assert all(isinstance(w, ls.SpreadWarning) for w in report.spread_warnings)
 
 
+def test_newton_steps_find_the_same_mean_in_fewer_iterations():
+    # Rotations up to 2.5 rad: the fixed step contracts slowly there.
+    axes = RNG.normal(size=(60, 3))
+    angles = RNG.uniform(0.0, 2.5, (60, 1))
+    samples = ls.SO3.exp(axes / np.linalg.norm(axes, axis=1, keepdims=True) * angles)
+    fixed = ls.karcher_mean(samples, tolerance=1e-12)
+    newton = ls.karcher_mean(samples, tolerance=1e-12, step="newton")
+    assert newton.iterations < fixed.iterations
+    # Both within 1e-12 of the mean (the fixed step's rate is below 1/2).
+    assert np.max(np.abs(newton.mean.matrix() - fixed.mean.matrix())) < 4e-12
+    with pytest.raises(ValueError, match="step 'gauss'"):
+        ls.karcher_mean(samples, step="gauss")
+
+
 def test_start_options():
     samples = ls.SE3.exp(RNG.uniform(-0.3, 0.3, (20, 6)))
     base = ls.karcher_mean(samples, tolerance=1e-12).mean.matrix()

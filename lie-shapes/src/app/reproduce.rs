@@ -104,7 +104,7 @@ pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, Reprodu
     let generated = Arc::new(GeneratedBodies::new(assets, parameters, posing)?);
     let mut population = Population {
         template,
-        names: body_file_names(options.bodies),
+        names: body_file_names(options.bodies, crate::io::MeshFormat::Obj),
         meshes: PopulationMeshes::Generated(Arc::clone(&generated)),
         targets: None,
         unit: LengthUnit::Decimetre,
@@ -324,13 +324,33 @@ fn measure_bodies(
         .collect()
 }
 
-/// The file names of a population's bodies, `body0000.obj` on.
-pub fn body_file_names(count: usize) -> Vec<String> {
-    (0..count).map(|i| format!("body{i:04}.obj")).collect()
+/// The file names of a population's bodies in `format`, `body0000.obj`
+/// on: numbered with as many digits as the last needs (four at least), so
+/// that the names sort in body order.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::app::reproduce::body_file_names;
+/// use lie_shapes::io::MeshFormat;
+/// assert_eq!(body_file_names(2, MeshFormat::Obj), ["body0000.obj", "body0001.obj"]);
+/// let many = body_file_names(10_001, MeshFormat::Ply);
+/// assert_eq!((many[9_999].as_str(), many[10_000].as_str()), ("body09999.ply", "body10000.ply"));
+/// ```
+///
+/// # Panics
+/// Never.
+pub fn body_file_names(count: usize, format: crate::io::MeshFormat) -> Vec<String> {
+    let width = count.saturating_sub(1).to_string().len().max(4);
+    let extension = format.extension();
+    (0..count)
+        .map(|i| format!("body{i:0width$}.{extension}"))
+        .collect()
 }
 
 /// Writes a MakeHuman population as a folder that
-/// [`Population::from_directory`] reads: the bodies (`body0000.obj`, ...),
+/// [`Population::from_directory`] reads: the bodies (`body0000.obj`, ...,
+/// in `format`),
 /// `parameters.csv`, `targets.csv` (Figure 6's targets), `unit.txt`
 /// (decimetre) and the template in `template/base.obj`.
 ///
@@ -340,8 +360,9 @@ pub fn write_population(
     assets: &Assets,
     parameters: &[BodyParameters],
     dir: &std::path::Path,
+    format: crate::io::MeshFormat,
 ) -> Result<usize, ReproduceError> {
-    write_bodies(assets, parameters, dir, false, |first, rows| {
+    write_bodies(assets, parameters, (dir, format), false, |first, rows| {
         Ok(rows
             .par_iter()
             .enumerate()
@@ -364,6 +385,7 @@ pub fn write_posed_population(
     parameters: &[BodyParameters],
     poses: &[Pose],
     dir: &std::path::Path,
+    format: crate::io::MeshFormat,
 ) -> Result<usize, ReproduceError> {
     if poses.len() != parameters.len() {
         return Err(ReproduceError::Experiment(ExperimentError::Option(
@@ -375,7 +397,7 @@ pub fn write_posed_population(
         )));
     }
     write_pose_table(&dir.join(POSE_TABLE), poses).map_err(MakeHumanError::from)?;
-    write_bodies(assets, parameters, dir, true, |first, rows| {
+    write_bodies(assets, parameters, (dir, format), true, |first, rows| {
         Ok(posed_population(
             assets,
             rig,
@@ -390,17 +412,18 @@ pub const POSE_TABLE: &str = "poses.csv";
 
 /// Writes the bodies that `make(first, rows)` builds for the parameter rows
 /// starting at `first`, a few at a time (memory stays bounded however many
-/// are written), with the tables, the unit and the template; the targets
-/// are measured on the bodies at rest when they are `posed`.
+/// are written), into the folder in the format of `output`, with the
+/// tables, the unit and the template; the targets are measured on the
+/// bodies at rest when they are `posed`.
 fn write_bodies(
     assets: &Assets,
     parameters: &[BodyParameters],
-    dir: &std::path::Path,
+    (dir, format): (&std::path::Path, crate::io::MeshFormat),
     posed: bool,
     make: impl Fn(usize, &[BodyParameters]) -> Result<Vec<Mesh>, ReproduceError>,
 ) -> Result<usize, ReproduceError> {
     let template = assets.base();
-    let files = body_file_names(parameters.len());
+    let files = body_file_names(parameters.len(), format);
     let template_dir = dir.join(experiment::TEMPLATE_FOLDER);
     std::fs::create_dir_all(&template_dir).map_err(|source| crate::MeshError::Io {
         path: template_dir.clone(),

@@ -11,6 +11,58 @@ pub use ply::{PlyFormat, parse_ply, ply_bytes, read_ply, write_ply};
 use crate::{Mesh, MeshError};
 use std::path::{Path, PathBuf};
 
+/// The mesh formats the writers know: [`write_mesh`] picks one by a
+/// path's extension.
+///
+/// # Example
+///
+/// ```
+/// use lie_shapes::io::MeshFormat;
+/// assert_eq!(MeshFormat::Ply.extension(), "ply");
+/// assert_eq!("OBJ".parse::<MeshFormat>(), Ok(MeshFormat::Obj));
+/// assert!("stl".parse::<MeshFormat>().is_err());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// OBJ text (exact: each number in its shortest round-trip form).
+    Obj,
+    /// Binary little-endian PLY with `double` coordinates (exact, and about
+    /// half the bytes of OBJ for a MakeHuman body).
+    Ply,
+}
+
+impl MeshFormat {
+    /// The file extension, without the dot.
+    ///
+    /// # Example
+    ///
+    /// See [`MeshFormat`].
+    ///
+    /// # Panics
+    /// Never.
+    pub fn extension(self) -> &'static str {
+        match self {
+            MeshFormat::Obj => "obj",
+            MeshFormat::Ply => "ply",
+        }
+    }
+}
+
+impl std::str::FromStr for MeshFormat {
+    type Err = String;
+
+    /// `obj` or `ply`, in any case.
+    fn from_str(text: &str) -> Result<Self, String> {
+        match text.to_ascii_lowercase().as_str() {
+            "obj" => Ok(MeshFormat::Obj),
+            "ply" => Ok(MeshFormat::Ply),
+            _ => Err(format!(
+                "unknown mesh format '{text}' (expected obj or ply)"
+            )),
+        }
+    }
+}
+
 /// Reads a mesh, choosing the format by the extension (`.obj` or `.ply`).
 ///
 /// # Errors

@@ -25,7 +25,7 @@ use encoder::vector_matrices;
 use lie_groups::batch::{GtBatch, So3Batch};
 use lie_groups::{Factored, GT, LieGroupExt, Metric, Power, Rn, SO3};
 use lie_stats::{
-    ComponentCount, Kernels, MeanOptions, Pga, PgaOptions, ScalarKernels, SketchOptions,
+    ComponentCount, Kernels, MeanOptions, MeanStep, Pga, PgaOptions, ScalarKernels, SketchOptions,
     TangentStorage,
 };
 use nalgebra::Matrix3;
@@ -229,6 +229,47 @@ impl FitRoute {
             false => FitRoute::Sketched(*sketch),
         }
     }
+
+    /// The step the route's Lie mean takes best: Newton's for the sketched
+    /// route, whose mean takes a pass over the samples per iteration (it
+    /// reaches the tolerance in about a third of the fixed step's passes on
+    /// posed bodies: docs/math.md, section 14c); the fixed step for the
+    /// others, whose iterations run in memory through the mesh kernels
+    /// (the only step those take).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::FitRoute;
+    /// use lie_stats::MeanStep;
+    /// let sketch = lie_stats::SketchOptions::default();
+    /// assert_eq!(FitRoute::Sketched(sketch).mean_step(), MeanStep::Newton);
+    /// assert_eq!(FitRoute::Held.mean_step(), MeanStep::Fixed);
+    /// ```
+    ///
+    /// # Panics
+    /// Never.
+    pub fn mean_step(&self) -> MeanStep {
+        match self {
+            FitRoute::Sketched(_) => MeanStep::Newton,
+            FitRoute::Held | FitRoute::Blocked { .. } => MeanStep::Fixed,
+        }
+    }
+}
+
+/// That a Lie fit's mean step is one its route takes: the held and blocked
+/// routes' means iterate through the mesh kernels, which give no Jacobians.
+pub(super) fn check_mean_step(options: &ModelOptions) -> Result<(), ModelError> {
+    let kernels_mean = !matches!(options.route, FitRoute::Sketched(_));
+    if options.encoding == Encoding::Lie && kernels_mean && options.mean.step == MeanStep::Newton {
+        return Err(invalid_option(
+            options.encoding,
+            "the Newton step of the mean is the sketched route's (its mean by passes); \
+             the held and blocked routes' mean takes the fixed step (MeanStep::Fixed)"
+                .to_string(),
+        ));
+    }
+    Ok(())
 }
 
 impl ModelOptions {
@@ -621,6 +662,7 @@ fn check_encodings(
 /// already all in memory, where the sketch would only approximate what the
 /// exact fit computes.
 fn check_held_route(options: &ModelOptions) -> Result<(), ModelError> {
+    check_mean_step(options)?;
     match options.route {
         FitRoute::Held => Ok(()),
         FitRoute::Sketched(_) | FitRoute::Blocked { .. } => Err(invalid_option(

@@ -98,6 +98,7 @@ impl ShapeModel {
         }
         let route = options.route;
         check_sketched_components(options)?;
+        super::check_mean_step(options)?;
         let (statistics, coefficients) = if lie {
             let mean = match route {
                 FitRoute::Held => lie_mean(&encoder, source, options, MEAN_TRIANGLES)?,

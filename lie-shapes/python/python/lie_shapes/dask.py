@@ -135,7 +135,8 @@ def fit_on_dask(
     ``(start, stop)`` ranges of the population, which must cover every mesh
     once (otherwise a ``ValueError`` at the end of the first pass). encoding
     "lie"; components a count; sketch as in ``ShapeModel.fit``; mean:
-    ``{"max_iterations": 100, "tolerance": 1e-10}``, each optional.
+    ``{"max_iterations": 100, "tolerance": 1e-10, "step": "newton"}``, each
+    optional (step "newton", the default, or "fixed": see ``karcher_mean``).
     retries: the Dask retries of a partition's task that raises. fan_in:
     partial sums merged per merge task on the workers (the client merges
     at most this many). on_pass: called with each pass's name as it starts.

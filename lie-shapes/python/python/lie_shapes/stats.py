@@ -66,6 +66,7 @@ def karcher_mean(
     metric: Metric = None,
     spread_margin: Optional[float] = None,
     factors: Optional[int] = None,
+    step: Optional[str] = None,
 ) -> MeanReport:
     """The Karcher (interior) mean ``mu <- mu exp(sum_i w_i log(mu^-1 p_i))``.
 
@@ -86,6 +87,11 @@ def karcher_mean(
         factors: the samples are ``S * factors`` elements, sample after
             sample, of the power group G^factors; the mean is converged per
             factor (as for the triangles of a mesh).
+        step: "fixed" (the default: ``mu exp(sum_i w_i x_i)``, linear
+            convergence) or "newton" (``H delta = sum_i w_i x_i`` with
+            ``H = sum_i w_i J_l^-1(x_i)``, per factor: quadratic
+            convergence, fewer iterations on spread samples; docs/math.md
+            section 14c).
 
     Returns:
         A :class:`MeanReport`.
@@ -102,6 +108,7 @@ def karcher_mean(
         "start": start,
         "metric": metric,
         "spread_margin": spread_margin,
+        "step": step,
     }
     raw = _native._karcher_mean(samples, weights, options, factors)
     warnings = [SpreadWarning(*w) for w in raw.pop("spread_warnings")]

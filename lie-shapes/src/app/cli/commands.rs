@@ -271,6 +271,7 @@ pub(super) fn execute(
             n,
             parameters,
             seed,
+            format,
             output,
             data,
             force,
@@ -289,6 +290,7 @@ pub(super) fn execute(
                 data: &data,
                 posed: posed.then_some(pose_spread),
                 seed,
+                format,
             };
             population_command(&body, given, count, &output, force, out)
         }
@@ -655,6 +657,7 @@ struct PopulationBody<'a> {
     data: &'a Path,
     posed: Option<f64>,
     seed: u64,
+    format: io::MeshFormat,
 }
 
 /// `population`: the memory check, the assets, the disk check from one
@@ -683,7 +686,11 @@ fn population_command(
         Some(table) => table[0].clone(),
         None => sample_parameters(1, body.seed, &names).remove(0),
     };
-    let file_bytes = io::obj_text(&assets.body(&probe, 0).map_err(text)?).len();
+    let probe_body = assets.body(&probe, 0).map_err(text)?;
+    let probe_name = format!("probe.{}", body.format.extension());
+    let file_bytes = io::mesh_bytes(Path::new(&probe_name), &probe_body)
+        .map_err(text)?
+        .len();
     let tables = sizes::table_row_bytes(13 + names.len())
         + sizes::table_row_bytes(24)
         + body.posed.map_or(0, |_| sizes::table_row_bytes(54));
@@ -701,9 +708,9 @@ fn population_command(
         Some(spread) => {
             let rig = Rig::load(body.data).map_err(text)?;
             let poses = sample_poses(table.len(), body.seed, spread).map_err(text)?;
-            write_posed_population(&assets, &rig, &table, &poses, staged.path())
+            write_posed_population(&assets, &rig, &table, &poses, staged.path(), body.format)
         }
-        None => write_population(&assets, &table, staged.path()),
+        None => write_population(&assets, &table, staged.path(), body.format),
     }
     .map_err(|e| staged.name_target(e))?;
     let target = staged.commit()?;

@@ -261,6 +261,9 @@ enum Command {
         /// The seed.
         #[arg(long, default_value_t = 1, value_parser = seed, allow_hyphen_values = true)]
         seed: u64,
+        /// The bodies' file format: obj (text) or ply (binary, about half the bytes; both exact).
+        #[arg(long, default_value = "obj", value_parser = mesh_format)]
+        format: crate::io::MeshFormat,
         /// The output folder.
         #[arg(short, long)]
         output: PathBuf,
@@ -271,6 +274,11 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+}
+
+/// A mesh format's name, as [`crate::io::MeshFormat`] parses it.
+fn mesh_format(text: &str) -> Result<crate::io::MeshFormat, String> {
+    text.parse()
 }
 
 /// A parser of whole numbers in `min..=max` whose message says what was expected.

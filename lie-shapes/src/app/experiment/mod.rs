@@ -709,6 +709,10 @@ fn run_steps(
         let model_options = ModelOptions {
             storage: options.storage,
             route: fit_route,
+            mean: lie_stats::MeanOptions {
+                step: fit_route.mean_step(),
+                ..lie_stats::MeanOptions::default()
+            },
             ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
         };
         // The fit encodes the training meshes as it goes (never all held),

@@ -126,7 +126,7 @@ fn route_text(options: &ExperimentOptions, route: crate::FitRoute, kept: usize) 
             "streamed: the meshes made or read again on every pass, the exact fit in bounded memory (the Karcher mean a block of triangles of every mesh at a time, PGA with {columns} meshes' tangents held at a time; the population is small enough that this takes no more passes than the sketch)"
         ),
         crate::FitRoute::Sketched(sketch) => format!(
-            "streamed: the meshes made or read again on every pass, the Karcher mean by passes and the sketched PGA ({} extra columns, {} power iterations, seed {}; docs/math.md section 14a bounds its error)",
+            "streamed: the meshes made or read again on every pass, the Karcher mean by passes with Newton steps (docs/math.md section 14c) and the sketched PGA ({} extra columns, {} power iterations, seed {}; docs/math.md section 14a bounds its error)",
             sketch.oversampling, sketch.power_iterations, sketch.seed
         ),
     };
