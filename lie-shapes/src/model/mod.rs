@@ -232,8 +232,8 @@ impl FitRoute {
 
     /// The step the route's Lie mean takes best: Newton's for the sketched
     /// route, whose mean takes a pass over the samples per iteration (it
-    /// reaches the tolerance in about a third of the fixed step's passes on
-    /// posed bodies: docs/math.md, section 14c); the fixed step for the
+    /// reaches the tolerance in a half to a third of the fixed step's
+    /// passes on posed bodies: docs/math.md, section 14c); the fixed step for the
     /// others, whose iterations run in memory through the mesh kernels
     /// (the only step those take).
     ///
