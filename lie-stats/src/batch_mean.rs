@@ -2,7 +2,7 @@
 //! over them per iteration, never all held.
 
 use crate::bytes::{DecodeError, Reader, Writer};
-use crate::kernels::{SampleColumn, spread_warnings};
+use crate::kernels::{SampleColumn, add_weighted_logs, spread_warnings};
 use crate::mean::{
     check_given, check_options, checked_mean, iterate, normalized_weights, not_converged, step,
 };
@@ -21,23 +21,30 @@ struct Passes<'a, G: LieGroupExt + Factored, E> {
     error: Option<E>,
 }
 
-impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Passes<'_, G, E> {
-    /// `sum_i w_i log(base^-1 p_i)`, the logs of a batch taken in parallel
-    /// and added in sample order, as `karcher_mean` adds them (so the same
-    /// numbers, bit for bit).
-    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
+impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> Passes<'_, G, E> {
+    /// One pass's `sum_i w_i log(base^-1 p_i)`, the logs of a batch taken
+    /// in parallel and added in sample order, as `karcher_mean` adds them
+    /// (so the same numbers, bit for bit); with `blocks`, their Jacobian
+    /// blocks added there too. A failed pass keeps its error and sums zero.
+    fn pass_sums(
+        &mut self,
+        base: &G,
+        weights: &[G::Scalar],
+        mut blocks: Option<&mut [G::Scalar]>,
+    ) -> G::Tangent {
         let mut sum = G::Tangent::zeros(self.dim);
         if self.error.is_some() {
             return sum;
         }
         let base_inverse = base.inverse();
         let result = self.samples.visit(false, self.dim, |first, chunk| {
+            let weights = &weights[first..];
             add_weighted_logs(
                 sum.as_mut_slice(),
-                None,
+                blocks.as_deref_mut(),
                 &base_inverse,
                 chunk,
-                &weights[first..],
+                weights,
             );
             Ok(())
         });
@@ -47,6 +54,12 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Pass
         }
         sum
     }
+}
+
+impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Passes<'_, G, E> {
+    fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {
+        self.pass_sums(base, weights, None)
+    }
 
     fn weighted_log_and_jacobian_sums(
         &mut self,
@@ -54,27 +67,7 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Pass
         weights: &[G::Scalar],
         blocks: &mut [G::Scalar],
     ) -> Option<G::Tangent> {
-        let mut sum = G::Tangent::zeros(self.dim);
-        if self.error.is_some() {
-            return Some(sum);
-        }
-        let base_inverse = base.inverse();
-        let result = self.samples.visit(false, self.dim, |first, chunk| {
-            let weights = &weights[first..];
-            add_weighted_logs(
-                sum.as_mut_slice(),
-                Some(&mut *blocks),
-                &base_inverse,
-                chunk,
-                weights,
-            );
-            Ok(())
-        });
-        if let Err(error) = result {
-            self.error = Some(error);
-            return Some(G::Tangent::zeros(self.dim));
-        }
-        Some(sum)
+        Some(self.pass_sums(base, weights, Some(blocks)))
     }
 
     fn spread(&mut self, mean: &G, margin: G::Scalar) -> (Vec<SpreadWarning>, usize) {
@@ -95,29 +88,6 @@ impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> SampleColumn<G> for Pass
             return (Vec::new(), 0);
         }
         spread_warnings(margins.into_iter(), margin)
-    }
-}
-
-/// Adds `w_i log(base^-1 p_i)` of a chunk's samples `p_i` to `sum`, the
-/// logs taken in parallel and added in sample order (`weights` from the
-/// chunk's first sample on); with `blocks`, their Jacobian blocks too (the
-/// Newton step's).
-fn add_weighted_logs<G: LieGroupExt + Factored>(
-    sum: &mut [G::Scalar],
-    blocks: Option<&mut [G::Scalar]>,
-    base_inverse: &G,
-    chunk: &[G],
-    weights: &[G::Scalar],
-) {
-    let logs = split::map(chunk.iter().collect(), |p| base_inverse.compose_log(p));
-    for (x, &w) in logs.iter().zip(weights) {
-        for (s, &c) in sum.iter_mut().zip(x.as_slice()) {
-            *s += w * c;
-        }
-    }
-    if let Some(blocks) = blocks {
-        // The inverse has the estimate's factors, which is all the blocks read of it.
-        newton::add_jacobian_blocks(base_inverse, &logs, &weights[..logs.len()], blocks);
     }
 }
 

@@ -4,8 +4,8 @@
 //! `lie_groups::batch`). A route is chosen by the caller, by type: nothing
 //! here inspects a group to find one.
 
-use crate::SpreadWarning;
 use crate::mean::MAX_SPREAD_WARNINGS;
+use crate::{SpreadWarning, split};
 use lie_groups::{Factored, FixedLieGroup, LieGroup, LieGroupExt, Power, Real, TangentVector};
 use std::fmt::Debug;
 use std::ops::Range;
@@ -147,8 +147,8 @@ pub(crate) fn weighted_log_sum<G: LieGroupExt + Factored>(
     sum
 }
 
-/// [`weighted_log_sum`] with the logs' Jacobian blocks added to `blocks`
-/// (a chunk of logs held at a time).
+/// [`weighted_log_sum`] with the logs' Jacobian blocks added to `blocks`,
+/// [`LOG_CHUNK`] logs held at a time.
 pub(crate) fn weighted_log_and_jacobian_sums<G: LieGroupExt + Factored>(
     base: &G,
     samples: &[G],
@@ -158,19 +158,42 @@ pub(crate) fn weighted_log_and_jacobian_sums<G: LieGroupExt + Factored>(
     let base_inverse = base.inverse();
     let mut sum = G::Tangent::zeros(base.dim());
     for (chunk, chunk_weights) in samples.chunks(LOG_CHUNK).zip(weights.chunks(LOG_CHUNK)) {
-        let logs: Vec<G::Tangent> = chunk.iter().map(|p| base_inverse.compose_log(p)).collect();
-        for (x, &w) in logs.iter().zip(chunk_weights) {
-            for (s, &c) in sum.as_mut_slice().iter_mut().zip(x.as_slice()) {
-                *s += w * c;
-            }
-        }
-        crate::newton::add_jacobian_blocks(base, &logs, chunk_weights, blocks);
+        add_weighted_logs(
+            sum.as_mut_slice(),
+            Some(&mut *blocks),
+            &base_inverse,
+            chunk,
+            chunk_weights,
+        );
     }
     sum
 }
 
 /// Logs held at a time by [`weighted_log_and_jacobian_sums`].
 const LOG_CHUNK: usize = 64;
+
+/// Adds `w_i log(base^-1 p_i)` of a chunk's samples `p_i` to `sum`, the
+/// logs taken in parallel and added in sample order (`weights` from the
+/// chunk's first sample on); with `blocks`, their Jacobian blocks too (the
+/// Newton step's).
+pub(crate) fn add_weighted_logs<G: LieGroupExt + Factored>(
+    sum: &mut [G::Scalar],
+    blocks: Option<&mut [G::Scalar]>,
+    base_inverse: &G,
+    chunk: &[G],
+    weights: &[G::Scalar],
+) {
+    let logs = split::map(chunk.iter().collect(), |p| base_inverse.compose_log(p));
+    for (x, &w) in logs.iter().zip(weights) {
+        for (s, &c) in sum.iter_mut().zip(x.as_slice()) {
+            *s += w * c;
+        }
+    }
+    if let Some(blocks) = blocks {
+        // The inverse has the estimate's factors, which is all the blocks read of it.
+        crate::newton::add_jacobian_blocks(base_inverse, &logs, &weights[..logs.len()], blocks);
+    }
+}
 
 impl<G: LieGroupExt + Factored> SampleColumn<G> for &[G] {
     fn weighted_log_sum(&mut self, base: &G, weights: &[G::Scalar]) -> G::Tangent {

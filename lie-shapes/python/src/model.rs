@@ -86,14 +86,10 @@ impl PyShapeModel {
         route: &str,
         sketch: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<(Self, Vec<Vec<f64>>)> {
-        let route = fit_route(route, sketch)?;
-        let mut options = ModelOptions {
-            route,
-            ..ModelOptions::new(self::encoding(encoding)?, self::components(components)?)
-        };
         // The mean takes the step its route takes best (Newton's for the
         // sketched route's passes), as the program's and the Dask fit's.
-        options.mean.step = route.mean_step();
+        let options = ModelOptions::new(self::encoding(encoding)?, self::components(components)?)
+            .with_route(fit_route(route, sketch)?);
         let meshes = mesh_list(meshes)?;
         let template = Arc::clone(&template.mesh);
         let (model, coefficients) = py

@@ -32,12 +32,8 @@ fn options(
     sketch: Option<&Bound<'_, PyDict>>,
     mean: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<ModelOptions> {
-    let route = fit_route("sketched", sketch)?;
-    let mut options = ModelOptions {
-        route,
-        ..ModelOptions::new(encoding(encoding_name)?, components(count)?)
-    };
-    options.mean.step = route.mean_step();
+    let mut options = ModelOptions::new(encoding(encoding_name)?, components(count)?)
+        .with_route(fit_route("sketched", sketch)?);
     if let Some(mean) = mean {
         for (key, value) in mean.iter() {
             let key: String = key.extract()?;

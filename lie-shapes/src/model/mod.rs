@@ -293,6 +293,27 @@ impl ModelOptions {
             route: FitRoute::Held,
         }
     }
+
+    /// These options on `route`, the mean taking the step the route takes
+    /// best ([`FitRoute::mean_step`]: Newton's for the sketched route).
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Encoding, FitRoute, ModelOptions};
+    /// let sketched = FitRoute::Sketched(lie_stats::SketchOptions::default());
+    /// let o = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::Count(5)).with_route(sketched);
+    /// assert_eq!((o.route, o.mean.step), (sketched, lie_stats::MeanStep::Newton));
+    /// ```
+    ///
+    /// # Panics
+    /// Never.
+    #[must_use]
+    pub fn with_route(self, route: FitRoute) -> Self {
+        let mut options = ModelOptions { route, ..self };
+        options.mean.step = route.mean_step();
+        options
+    }
 }
 
 /// The fitted statistics of a [`ShapeModel`]: PGA in `GT^N` for the Lie

@@ -708,12 +708,8 @@ fn run_steps(
             .then(VarianceAccumulator::default);
         let model_options = ModelOptions {
             storage: options.storage,
-            route: fit_route,
-            mean: lie_stats::MeanOptions {
-                step: fit_route.mean_step(),
-                ..lie_stats::MeanOptions::default()
-            },
             ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
+                .with_route(fit_route)
         };
         // The fit encodes the training meshes as it goes (never all held),
         // shows each batch to the variance, and returns the training
