@@ -7,9 +7,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use lie_shapes::app::cli::{CliError, run};
-use lie_shapes::io;
-use lie_shapes::testing::octahedron;
-use nalgebra::Vector3;
+use lie_shapes::testing::scene::{Entry, snapshot, write_crafted_inputs};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -110,28 +108,8 @@ fn scene() -> &'static Path {
     SCENE.get_or_init(|| {
         let dir = std::env::temp_dir().join(format!("lie-fuzz-cli-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(dir.join("meshes")).unwrap();
-        for k in 0..6 {
-            io::write_mesh(
-                &dir.join(format!("meshes/m{k}.obj")),
-                &octahedron(1.0 + 0.3 * k as f64),
-            )
-            .unwrap();
-        }
-        let base = octahedron(1.0);
-        let mut v = base.vertices().to_vec();
-        v[2] = v[0];
-        std::fs::write(dir.join("degenerate.obj"), obj(&v, base.triangles())).unwrap();
-        let mut v = base.vertices().to_vec();
-        v.push(Vector3::new(5.0, 5.0, 5.0));
-        std::fs::write(dir.join("seven.obj"), obj(&v, base.triangles())).unwrap();
-        std::fs::write(dir.join("garbage.obj"), "v 1 2\nf 1 2 3\n").unwrap();
+        write_crafted_inputs(&dir, 6, 0.3).unwrap();
         std::fs::write(dir.join("targets.csv"), "file,size\nm0.obj,1\nm1.obj,2\n").unwrap();
-        std::fs::create_dir_all(dir.join("old")).unwrap();
-        std::fs::write(dir.join("old/report.md"), "an earlier run").unwrap();
-        std::fs::write(dir.join("old.obj"), "an earlier mesh").unwrap();
-        std::fs::create_dir_all(dir.join("assets")).unwrap();
-        io::write_mesh(&dir.join("assets/base.obj"), &base).unwrap();
         // Only the crafted assets may be found: the real ones (named by the
         // environment) would make `reproduce` run for minutes.
         // SAFETY: the setup runs once, before any other thread of this process
@@ -158,39 +136,9 @@ fn scene() -> &'static Path {
     })
 }
 
-fn obj(vertices: &[Vector3<f64>], triangles: &[[u32; 3]]) -> String {
-    let mut text = String::new();
-    for v in vertices {
-        text.push_str(&format!("v {} {} {}\n", v.x, v.y, v.z));
-    }
-    for t in triangles {
-        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
-    }
-    text
-}
-
-/// Every file and folder under `dir` (hidden ones too), files with their bytes.
-fn files(dir: &Path) -> BTreeMap<PathBuf, Option<Vec<u8>>> {
-    let mut all = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(folder) = stack.pop() {
-        for entry in std::fs::read_dir(&folder).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                all.insert(path.clone(), None);
-                stack.push(path);
-            } else {
-                let bytes = std::fs::read(&path).unwrap();
-                all.insert(path, Some(bytes));
-            }
-        }
-    }
-    all
-}
-
 /// Puts the folder back as `before` was (after a run that succeeded).
-fn restore(dir: &Path, before: &BTreeMap<PathBuf, Option<Vec<u8>>>) {
-    let now = files(dir);
+fn restore(dir: &Path, before: &BTreeMap<PathBuf, Entry>) {
+    let now = snapshot(dir).unwrap();
     for path in now.keys().rev() {
         if !before.contains_key(path) {
             if path.is_dir() {
@@ -200,43 +148,26 @@ fn restore(dir: &Path, before: &BTreeMap<PathBuf, Option<Vec<u8>>>) {
             }
         }
     }
-    for (path, bytes) in before {
-        match bytes {
-            None => std::fs::create_dir_all(path).unwrap(),
-            Some(b) if now.get(path) != Some(&Some(b.clone())) => {
+    for (path, entry) in before {
+        match entry {
+            Entry::Folder => std::fs::create_dir_all(path).unwrap(),
+            Entry::File(b) if now.get(path) != Some(entry) => {
                 let _ = std::fs::remove_dir_all(path);
                 std::fs::write(path, b).unwrap();
             }
-            Some(_) => {}
+            Entry::File(_) | Entry::Link(_) => {}
         }
     }
 }
 
-/// The values that are paths: they are made absolute, inside the scratch
-/// folder (the fuzzer's own working folder is not touched).
-const PATHS: [&str; 21] = [
-    "meshes",
-    "meshes/m0.obj",
-    "meshes/m1.obj",
-    "meshes/m2.obj",
-    "degenerate.obj",
-    "seven.obj",
-    "garbage.obj",
-    "missing.obj",
-    "model.lsm",
-    "old",
-    "old/report.md",
-    "old.obj",
-    "new.obj",
-    "new.ply",
-    "new.stl",
-    "newdir",
-    ".",
-    "old/..",
-    "assets",
-    "nowhere",
-    "targets.csv",
-];
+/// The first values of [`VALUES`] are paths (so is the targets table): they
+/// are made absolute, inside the scratch folder (the fuzzer's own working
+/// folder is not touched).
+const PATH_VALUES: usize = 20;
+
+fn is_path(index: usize) -> bool {
+    index < PATH_VALUES || VALUES[index].ends_with(".csv")
+}
 
 /// The argument vector (every path in it inside the scratch folder): the first byte picks the subcommand, then each byte
 /// an option (high bit clear) or a value (high bit set), a byte of 255
@@ -260,9 +191,9 @@ fn arguments(data: &[u8], dir: &Path) -> Vec<String> {
         } else if b & 0x80 == 0 {
             args.push(OPTIONS[b as usize % OPTIONS.len()].to_string());
         } else {
-            let value = VALUES[(b & 0x7f) as usize % VALUES.len()];
-            let path_like = PATHS.contains(&value);
-            args.push(if path_like {
+            let index = (b & 0x7f) as usize % VALUES.len();
+            let value = VALUES[index];
+            args.push(if is_path(index) {
                 inside(value)
             } else {
                 value.to_string()
@@ -278,9 +209,9 @@ fn arguments(data: &[u8], dir: &Path) -> Vec<String> {
 fuzz_target!(|data: &[u8]| {
     let dir = scene();
     let args = arguments(data, dir);
-    let before = files(dir);
+    let before = snapshot(dir).unwrap();
     let outcome = run(&args, &mut std::io::sink());
-    let after = files(dir);
+    let after = snapshot(dir).unwrap();
     let leftovers: Vec<&PathBuf> = after
         .keys()
         .filter(|p| p.to_string_lossy().contains(".lie-"))
@@ -295,7 +226,7 @@ fuzz_target!(|data: &[u8]| {
             // no run that succeeded may change the meshes it read.
             if args[1] != "synthesize" {
                 let meshes = dir.join("meshes");
-                let inputs = |m: &BTreeMap<PathBuf, Option<Vec<u8>>>| {
+                let inputs = |m: &BTreeMap<PathBuf, Entry>| {
                     m.iter()
                         .filter(|(p, _)| p.starts_with(&meshes))
                         .map(|(p, b)| (p.clone(), b.clone()))

@@ -10,20 +10,11 @@ mod numbers;
 use libfuzzer_sys::fuzz_target;
 use lie_groups::LieGroup;
 use lie_shapes::{CanonicalTriangle, deformation_matrix, encode_triangle};
-use nalgebra::Vector3;
 use numbers::numbers;
 
 fuzz_target!(|data: &[u8]| {
     let x = numbers(data);
-    let at = |i: usize| x.get(i).copied().unwrap_or(1.0);
-    let template = [
-        Vector3::new(at(0), at(1), at(2)),
-        Vector3::new(at(3), at(4), at(5)),
-    ];
-    let target = [
-        Vector3::new(at(6), at(7), at(8)),
-        Vector3::new(at(9), at(10), at(11)),
-    ];
+    let (template, target) = lie_shapes::testing::edge_pairs(&x);
     let Ok(canonical) = CanonicalTriangle::new(template) else {
         return;
     };

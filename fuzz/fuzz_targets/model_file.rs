@@ -9,7 +9,7 @@
 
 use libfuzzer_sys::fuzz_target;
 use lie_shapes::testing::octahedron;
-use lie_shapes::{Encoding, Mesh, ShapeModel};
+use lie_shapes::{Encoding, Mesh, MeshEncoder, ModelOptions, ShapeModel};
 use lie_stats::ComponentCount;
 use nalgebra::Vector3;
 use std::sync::OnceLock;
@@ -29,8 +29,11 @@ fn valid_model() -> &'static [u8] {
                 .expect("finite")
             })
             .collect();
-        ShapeModel::fit(&t, &meshes, Encoding::Lie, ComponentCount::Count(2))
+        let encoder = MeshEncoder::new(&t, Encoding::Lie).expect("a template");
+        let options = ModelOptions::new(Encoding::Lie, ComponentCount::Count(2));
+        ShapeModel::fit(encoder, &meshes, &options)
             .expect("fits")
+            .model
             .to_bytes()
     })
 }

@@ -130,7 +130,7 @@ fuzz_target!(|data: &[u8]| {
         mean_options: options,
         ..PgaOptions::default()
     };
-    if let Ok(fit) = Pga::fit(&samples, &pga) {
+    if let Ok(fit) = Pga::fit(&samples, &pga).map(|fit| fit.pga) {
         assert!(fit.mean().validate().is_ok());
         assert!(fit.eigenvalues().iter().all(|v| v.is_finite() && *v >= 0.0));
         assert!(

@@ -160,14 +160,14 @@ fn stats(c: &mut Criterion) {
     }
     .with_kernels(MeshKernels);
     let f64_fit = report_peak("pga_fit_100", tangent_mb, || {
-        Pga::fit(&samples, &pga_options).unwrap()
+        Pga::fit(&samples, &pga_options).unwrap().pga
     });
     let f32_options = PgaOptions {
         storage: TangentStorage::F32,
         ..pga_options.clone()
     };
     let f32_fit = report_peak("pga_fit_100 (f32 storage)", tangent_mb, || {
-        Pga::fit(&samples, &f32_options).unwrap()
+        Pga::fit(&samples, &f32_options).unwrap().pga
     });
     let largest_change = f64_fit
         .eigenvalues()

@@ -1,7 +1,7 @@
 """The sketched shape model of MakeHuman bodies written to OBJ files (or,
 with --generated, made again on every pass from their seed and index, posed
 with --spread): one process (the partitioned fit driven in-process with one
-partition, which is ShapeModel::fit_and_project_files bit for bit) against
+partition, which is ShapeModel::fit of Samples::Files bit for bit) against
 fit_on_dask on a LocalCluster, each timed end to end (files read or bodies
 made on every pass), with the peak resident memory of this process and of
 the largest worker, and the results compared (docs/scale.md reports the

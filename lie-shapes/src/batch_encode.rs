@@ -12,7 +12,7 @@
 //! triangle order, so the error is the lowest triangle's, as in scalar code.
 
 use crate::canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, SMALLEST_EDGE};
-use crate::deformation::{encode_triangle, target_error};
+use crate::triangle_deformation::{encode_triangle, target_error};
 use crate::{DeformationError, Mesh};
 use lie_groups::batch::Backend;
 use lie_groups::{GA, GS, GT, SO3};

@@ -70,10 +70,11 @@ mod regularized;
 mod sparse;
 #[cfg(feature = "testing")]
 pub mod testing;
+mod triangle_deformation;
 
 pub use baseline::{SumnerPopovicGradients, sumner_popovic_gradients};
 pub use canonical::{CanonicalTriangle, DEGENERACY_TOLERANCE, Degeneracy, SMALLEST_EDGE};
-pub use deformation::{DeformationTemplate, deformation_matrix, encode_triangle};
+pub use deformation::DeformationTemplate;
 pub use error::{DeformationError, Location, MeshError, ReconstructionError};
 pub use factoring::{
     Blend, FactoredModel, FactoringError, PartLabels, Pose, TrianglePose, estimate_pose, repose,
@@ -83,9 +84,11 @@ pub use mesh::Mesh;
 pub use mesh_kernels::{MeshColumns, MeshKernels, MeshLogs, TriangleColumn};
 pub use metrics::{LengthUnit, mean_vertex_error, rms_edge_error, rms_edge_error_on};
 pub use model::{
-    EncodedMeshes, Encoding, FitRoute, GeodesicPath, MeshEncoder, ModelError, ModelFileError,
-    ModelOptions, ModelStatistics, PartialSums, PartitionedFit, PassTask, ShapeModel,
-    geodesic_distance, interpolate_meshes, model_file_checksum,
+    EncodedMeshes, Encoding, FitRoute, GeodesicPath, MeshEncoder, MeshSynthesis, ModelBatch,
+    ModelError, ModelFileError, ModelFit, ModelOptions, ModelStatistics, PartialSums,
+    PartitionedFit, PassTask, Samples, ShapeModel, geodesic_distance, interpolate_meshes,
+    model_file_checksum,
 };
 pub use reconstruction::Reconstructor;
 pub use regularized::{RegularizedError, RegularizedGradients, SMOOTHNESS_RIDGE};
+pub use triangle_deformation::{deformation_matrix, encode_triangle};

@@ -67,7 +67,7 @@ fn fit_project_synthesize_distance_interpolate() {
         .collect();
     let saved = ShapeModel::load(&model).unwrap();
     let library =
-        ShapeModel::fit(&read[0], &read, Encoding::Lie, ComponentCount::Count(2)).unwrap();
+        common::fit_meshes(&read[0], &read, Encoding::Lie, ComponentCount::Count(2)).unwrap();
     assert_eq!(saved.template(), library.template());
     assert_eq!(saved.component_count(), 2);
     for (a, b) in saved.eigenvalues().iter().zip(library.eigenvalues()) {

@@ -288,15 +288,7 @@ fn fuzz_regression_tiny_template_gives_a_valid_rotation() {
         .chunks_exact(8)
         .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
         .collect();
-    let at = |i: usize| x.get(i).copied().unwrap_or(1.0);
-    let template = [
-        Vector3::new(at(0), at(1), at(2)),
-        Vector3::new(at(3), at(4), at(5)),
-    ];
-    let target = [
-        Vector3::new(at(6), at(7), at(8)),
-        Vector3::new(at(9), at(10), at(11)),
-    ];
+    let (template, target) = lie_shapes::testing::edge_pairs(&x);
     match CanonicalTriangle::new(template) {
         Ok(canonical) => {
             let r = canonical.rotation();

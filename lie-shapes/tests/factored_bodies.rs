@@ -348,8 +348,8 @@ fn factoring_beats_the_unfactored_model_on_held_out_posed_bodies() {
     let options = ModelOptions::new(Encoding::Lie, ComponentCount::Count(5));
     let factored =
         FactoredModel::fit(s.assets.base(), &posed[..10], &poses[..10], &options).unwrap();
-    let plain = lie_shapes::ShapeModel::fit_with(s.assets.base(), &posed[..10], &options).unwrap();
-    let unposed = lie_shapes::ShapeModel::fit_with(s.assets.base(), &rest[..10], &options).unwrap();
+    let plain = common::fit_with(s.assets.base(), &posed[..10], &options).unwrap();
+    let unposed = common::fit_with(s.assets.base(), &rest[..10], &options).unwrap();
     let (mut f, mut p, mut u) = (0.0, 0.0, 0.0);
     for i in 10..14 {
         f += rms_edge_error(

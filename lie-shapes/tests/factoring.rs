@@ -523,7 +523,7 @@ fn factored_models_of_turned_bodies_are_the_models_of_the_unturned_ones() {
     for encoding in [Encoding::Lie, Encoding::LieMatrices] {
         let options = ModelOptions::new(encoding, ComponentCount::All);
         let model = FactoredModel::fit(&body, &posed, &poses, &options).unwrap();
-        let reference = ShapeModel::fit_with(&body, &shapes, &options).unwrap();
+        let reference = common::fit_with(&body, &shapes, &options).unwrap();
         let factored = model.shape_model().encoding();
         assert_eq!(factored, encoding);
         // The same samples up to a few eps of rounding per triangle: the
@@ -647,7 +647,7 @@ fn factored_fits_are_the_fits_of_the_held_shape_parts_bit_for_bit() {
                     .collect(),
             )
         };
-        let held = ShapeModel::fit_encoded(encoder, &samples, &options).unwrap();
+        let held = ShapeModel::fit(encoder, &samples, &options).unwrap().model;
         assert_eq!(
             model.shape_model().eigenvalues(),
             held.eigenvalues(),
@@ -655,7 +655,7 @@ fn factored_fits_are_the_fits_of_the_held_shape_parts_bit_for_bit() {
         );
         assert_eq!(
             model.project_shapes(&shapes).unwrap(),
-            held.project_encoded(&samples).unwrap(),
+            held.batch().project(&samples).unwrap(),
             "{encoding:?}"
         );
         let mean = model.shape_model().matrices(&[]).unwrap();

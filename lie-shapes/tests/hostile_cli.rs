@@ -14,6 +14,7 @@ mod model_file;
 
 use common::{grid, octahedron, warps};
 use lie_shapes::io;
+use lie_shapes::testing::scene::{Entry, snapshot, write_crafted_inputs, write_raw_obj};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -21,19 +22,6 @@ use std::process::{Command, Stdio};
 /// A scene: a folder of crafted inputs and the outputs of earlier good runs.
 struct Scene {
     dir: PathBuf,
-}
-
-/// Writes an OBJ of given vertices and triangles as text (for meshes the
-/// library would refuse to build).
-fn write_raw(path: &Path, vertices: &[nalgebra::Vector3<f64>], triangles: &[[u32; 3]]) {
-    let mut text = String::new();
-    for v in vertices {
-        text.push_str(&format!("v {:?} {:?} {:?}\n", v.x, v.y, v.z));
-    }
-    for t in triangles {
-        text.push_str(&format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1));
-    }
-    std::fs::write(path, text).unwrap();
 }
 
 /// A folder of `n` registered octahedra (`m00.obj`...), mesh `k` scaled by
@@ -52,11 +40,12 @@ fn mesh_folder(dir: &Path, n: usize, scale: impl Fn(usize) -> f64) {
                 v.component_mul(&wobble) * s
             })
             .collect();
-        write_raw(
+        write_raw_obj(
             &dir.join(format!("m{k:02}.obj")),
             &vertices,
             mesh.triangles(),
-        );
+        )
+        .unwrap();
     }
 }
 
@@ -69,36 +58,19 @@ impl Scene {
     fn new(name: &str) -> Scene {
         let dir = std::env::temp_dir().join(format!("lie-hostile-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(dir.join("meshes")).unwrap();
+        // The shared inputs: meshes/, degenerate.obj (a zero edge),
+        // seven.obj (a vertex more), garbage.obj, old/, old.obj, assets/.
+        write_crafted_inputs(&dir, 4, 0.2).unwrap();
         let at = |name: &str| dir.join(name);
-        for k in 0..4 {
-            let mesh = octahedron(1.0 + 0.2 * k as f64);
-            io::write_mesh(&at(&format!("meshes/m{k}.obj")), &mesh).unwrap();
-        }
         let base = octahedron(1.0);
-        // A degenerate mesh: vertex 2 on vertex 0 (triangle 0 has a zero edge).
-        let mut v = base.vertices().to_vec();
-        v[2] = v[0];
-        write_raw(&at("degenerate.obj"), &v, base.triangles());
-        // One vertex more, same triangles.
-        let mut v = base.vertices().to_vec();
-        v.push(nalgebra::Vector3::new(5.0, 5.0, 5.0));
-        write_raw(&at("seven.obj"), &v, base.triangles());
         // The same vertices, one triangle's corners in another order.
         let mut t = base.triangles().to_vec();
         t[0] = [t[0][1], t[0][2], t[0][0]];
-        write_raw(&at("othertopo.obj"), base.vertices(), &t);
-        std::fs::write(at("garbage.obj"), "v 1 2\nf 1 2 3\n").unwrap();
+        write_raw_obj(&at("othertopo.obj"), base.vertices(), &t).unwrap();
         std::fs::write(at("bomgarbage.obj"), "\u{feff}v 1 2\nf 1 2 3\n").unwrap();
         std::fs::write(at("afile"), "a plain file").unwrap();
-        std::fs::write(at("old.obj"), "an earlier mesh").unwrap();
-        std::fs::create_dir_all(at("old")).unwrap();
-        std::fs::write(at("old/report.md"), "an earlier good run").unwrap();
         std::fs::write(at("old/step00000_t+0.000.obj"), "old mesh").unwrap();
         std::fs::create_dir_all(at("empty")).unwrap();
-        // A crafted asset folder: base.obj only (enough to be found).
-        std::fs::create_dir_all(at("assets")).unwrap();
-        io::write_mesh(&at("assets/base.obj"), &base).unwrap();
         // Population folders for `experiment`.
         mesh_folder(&at("scans"), 8, |_| 1.0);
         std::fs::create_dir_all(at("scans/template")).unwrap();
@@ -306,27 +278,9 @@ struct Outcome {
     stderr: String,
 }
 
-/// Every entry under `dir` (hidden ones too, links as links) with its bytes
-/// (a link: its target; a folder: nothing).
-fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut all = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(folder) = stack.pop() {
-        for entry in std::fs::read_dir(&folder).unwrap() {
-            let path = entry.unwrap().path();
-            let meta = std::fs::symlink_metadata(&path).unwrap();
-            if meta.is_symlink() {
-                let target = std::fs::read_link(&path).unwrap();
-                all.insert(path, target.to_string_lossy().as_bytes().to_vec());
-            } else if meta.is_dir() {
-                all.insert(path.clone(), Vec::new());
-                stack.push(path);
-            } else {
-                all.insert(path.clone(), std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    all
+/// Every entry under `dir` (the shared kit's snapshot).
+fn files(dir: &Path) -> BTreeMap<PathBuf, Entry> {
+    snapshot(dir).unwrap()
 }
 
 /// A command line that must fail: its words (split at spaces; `''` is an

@@ -196,8 +196,10 @@ fn mesh_kernel_pga_is_the_scalar_pga() {
         components: ComponentCount::Count(4),
         ..PgaOptions::default()
     };
-    let scalar = Pga::fit(&samples, &options).unwrap();
-    let mesh = Pga::fit(&samples, &options.clone().with_kernels(MeshKernels)).unwrap();
+    let scalar = Pga::fit(&samples, &options).unwrap().pga;
+    let mesh = Pga::fit(&samples, &options.clone().with_kernels(MeshKernels))
+        .unwrap()
+        .pga;
     for (a, b) in scalar.eigenvalues().iter().zip(mesh.eigenvalues()) {
         assert_relative_eq!(a, b, max_relative = 1e-12);
     }

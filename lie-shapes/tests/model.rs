@@ -20,7 +20,7 @@ fn every_encoding_fits_and_reconstructs_with_all_components() {
     let meshes = octahedron_family(12);
     for encoding in REBUILDING {
         let model =
-            ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
+            common::fit_meshes(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
         // This one-parameter family's tail variances fall below PGA's
         // numerical rank (`1e-12 max(n, d)` of the largest), so "all"
         // directions drop them: each dropped one is below that threshold,
@@ -84,7 +84,7 @@ fn a_family_of_full_numerical_rank_is_rebuilt_to_rounding_by_all_components() {
     let meshes = octahedron_family(4);
     for encoding in REBUILDING {
         let model =
-            ShapeModel::fit(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
+            common::fit_meshes(&octahedron(1.0), &meshes, encoding, ComponentCount::All).unwrap();
         assert_eq!(model.component_count(), 3, "{encoding:?}");
         let eigenvalues = model.eigenvalues();
         let spread = (eigenvalues[0] / eigenvalues[2]).sqrt();
@@ -107,7 +107,7 @@ fn saved_models_load_back_identically() {
         Encoding::SumnerPopovic,
         Encoding::Regularized,
     ] {
-        let model = ShapeModel::fit(
+        let model = common::fit_meshes(
             &octahedron(1.0),
             &meshes,
             encoding,
@@ -140,7 +140,7 @@ fn saved_models_load_back_identically() {
 
 #[test]
 fn truncated_and_corrupted_model_files_are_typed_errors() {
-    let model = ShapeModel::fit(
+    let model = common::fit_meshes(
         &octahedron(1.0),
         &octahedron_family(6),
         Encoding::Lie,
@@ -186,7 +186,7 @@ fn truncated_and_corrupted_model_files_are_typed_errors() {
 fn bad_input_is_a_typed_error() {
     let meshes = octahedron_family(4);
     assert!(
-        ShapeModel::fit(
+        common::fit_meshes(
             &octahedron(1.0),
             &meshes[..1],
             Encoding::Lie,
@@ -195,7 +195,7 @@ fn bad_input_is_a_typed_error() {
         .is_err()
     );
     assert!(
-        ShapeModel::fit(
+        common::fit_meshes(
             &octahedron(1.0),
             &meshes,
             Encoding::Lie,
@@ -203,7 +203,7 @@ fn bad_input_is_a_typed_error() {
         )
         .is_err()
     );
-    let model = ShapeModel::fit(
+    let model = common::fit_meshes(
         &octahedron(1.0),
         &meshes,
         Encoding::Lie,
@@ -217,7 +217,7 @@ fn bad_input_is_a_typed_error() {
         .unwrap();
     assert!(matches!(model.project(&flat), Err(ModelError::Encode(_))));
     assert!(matches!(
-        model.project_many(&[octahedron(1.1), flat]),
+        model.batch().project(&[octahedron(1.1), flat]),
         Err(ModelError::Deformation { mesh: 1, .. })
     ));
 }

@@ -17,7 +17,7 @@ fn fit(encoding: Encoding, metric: Metric<f64>) -> ShapeModel {
         metric,
         ..ModelOptions::new(encoding, ComponentCount::Count(2))
     };
-    ShapeModel::fit_with(&octahedron(1.0), &octahedron_family(6), &options).unwrap()
+    common::fit_with(&octahedron(1.0), &octahedron_family(6), &options).unwrap()
 }
 
 /// The metrics each encoding is saved with: all three kinds, the diagonal

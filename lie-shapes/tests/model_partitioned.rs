@@ -81,7 +81,8 @@ fn partitions_fit_as_one_process() {
     let (folder, paths) = files(150, "equal");
     let options = options();
     let encoder = MeshEncoder::new(&octahedron(1.0), Encoding::Lie).unwrap();
-    let (whole, whole_c) = ShapeModel::fit_and_project_files(encoder, &paths, &options).unwrap();
+    let (whole, whole_c) =
+        common::fit_and_project(encoder, lie_shapes::Samples::Files(&paths), &options).unwrap();
     let (one, one_c) = partitioned(&paths, &[0, 150], &options).unwrap();
     assert_eq!(one.to_bytes(), whole.to_bytes());
     assert_eq!(one_c, whole_c);
@@ -193,7 +194,7 @@ fn generated_bodies_fit_as_one_process() {
     let bodies =
         lie_shapes::app::experiment::PopulationMeshes::Generated(std::sync::Arc::new(bodies));
     let (whole, whole_c) =
-        ShapeModel::fit_and_project_meshes(encoder.clone(), &meshes, &options, |_| {}).unwrap();
+        common::fit_streamed(encoder.clone(), &meshes, &options, |_| {}).unwrap();
     let fit_in = |cuts: &[usize]| {
         let mut fit = PartitionedFit::for_population(encoder.clone(), &bodies, &options).unwrap();
         loop {

@@ -40,7 +40,7 @@ fn fit_stepping(
     };
     let mut seen = 0;
     let (model, coefficients) =
-        ShapeModel::fit_and_project_meshes(encoder, meshes, &options, |b| seen += b.len()).unwrap();
+        common::fit_streamed(encoder, meshes, &options, |b| seen += b.len()).unwrap();
     (model, coefficients, seen)
 }
 
@@ -133,7 +133,7 @@ fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
                 route,
                 ..ModelOptions::new(encoding, ComponentCount::Count(2))
             };
-            let refused = ShapeModel::fit_encoded(encoder.clone(), &samples, &options).unwrap_err();
+            let refused = ShapeModel::fit(encoder.clone(), &samples, &options).unwrap_err();
             assert!(
                 refused
                     .to_string()
@@ -149,8 +149,7 @@ fn held_encodings_refuse_the_sketched_route_and_a_sketch_needs_a_count() {
             components: ComponentCount::All,
             ..options
         };
-        let refused =
-            ShapeModel::fit_and_project_meshes(encoder, &meshes, &all, |_| {}).unwrap_err();
+        let refused = common::fit_streamed(encoder, &meshes, &all, |_| {}).unwrap_err();
         assert!(refused.to_string().contains("needs a count"), "{refused}");
     }
 }
@@ -174,9 +173,8 @@ fn only_the_sketched_route_takes_newton_steps() {
                 mean: newton.clone(),
                 ..ModelOptions::new(encoding, ComponentCount::Count(2))
             };
-            let streamed =
-                ShapeModel::fit_and_project_meshes(encoder.clone(), &meshes, &options, |_| {});
-            let held = ShapeModel::fit_encoded(encoder.clone(), &samples, &options);
+            let streamed = common::fit_streamed(encoder.clone(), &meshes, &options, |_| {});
+            let held = ShapeModel::fit(encoder.clone(), &samples, &options).map(|f| f.model);
             for result in [streamed.map(|r| r.0), held] {
                 match encoding {
                     Encoding::Lie => {
@@ -261,10 +259,13 @@ fn mesh_files_read_on_every_pass_fit_as_the_meshes_held() {
                 route,
                 ..ModelOptions::new(encoding, ComponentCount::Count(3))
             };
-            let files =
-                ShapeModel::fit_and_project_files(encoder.clone(), &paths, &options).unwrap();
-            let held =
-                ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |_| {}).unwrap();
+            let files = common::fit_and_project(
+                encoder.clone(),
+                lie_shapes::Samples::Files(&paths),
+                &options,
+            )
+            .unwrap();
+            let held = common::fit_streamed(encoder, &meshes, &options, |_| {}).unwrap();
             assert_eq!(
                 files.0.to_bytes(),
                 held.0.to_bytes(),
@@ -277,7 +278,12 @@ fn mesh_files_read_on_every_pass_fit_as_the_meshes_held() {
     let options = ModelOptions::new(Encoding::Lie, ComponentCount::Count(3));
     let mut missing = paths.clone();
     missing[5] = folder.join("nowhere.obj");
-    let error = ShapeModel::fit_and_project_files(encoder.clone(), &missing, &options).unwrap_err();
+    let error = common::fit_and_project(
+        encoder.clone(),
+        lie_shapes::Samples::Files(&missing),
+        &options,
+    )
+    .unwrap_err();
     assert!(error.to_string().contains("nowhere.obj"), "{error}");
     // A mesh whose triangle 0 collapsed to a point cannot be encoded.
     let mut vertices = meshes[7].vertices().to_vec();
@@ -294,7 +300,9 @@ fn mesh_files_read_on_every_pass_fit_as_the_meshes_held() {
         ..options.clone()
     };
     for options in [options, sketched] {
-        let error = ShapeModel::fit_and_project_files(encoder.clone(), &bad, &options).unwrap_err();
+        let error =
+            common::fit_and_project(encoder.clone(), lie_shapes::Samples::Files(&bad), &options)
+                .unwrap_err();
         assert!(
             matches!(&error, lie_shapes::ModelError::MeshFile { mesh: 7, path, .. } if path.ends_with("collapsed.obj")),
             "{error}"

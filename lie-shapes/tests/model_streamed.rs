@@ -21,11 +21,9 @@ fn both_fits(meshes: &[Mesh], encoding: Encoding) -> (Fitted, Vec<EncodedMeshes>
     let encoder = MeshEncoder::new(&grid(46), encoding).unwrap();
     let options = ModelOptions::new(encoding, ComponentCount::All);
     let mut shown = Vec::new();
-    let streamed = ShapeModel::fit_and_project_meshes(encoder.clone(), meshes, &options, |b| {
-        shown.push(b.clone())
-    })
-    .unwrap();
-    let held = ShapeModel::fit_and_project(
+    let streamed =
+        common::fit_streamed(encoder.clone(), meshes, &options, |b| shown.push(b.clone())).unwrap();
+    let held = common::fit_and_project(
         encoder.clone(),
         encoder.encode_all(meshes).unwrap(),
         &options,
@@ -109,9 +107,7 @@ fn bad_meshes_and_options_are_typed_errors() {
     for encoding in [Encoding::Lie, Encoding::LieMatrices] {
         let encoder = MeshEncoder::new(&template, encoding).unwrap();
         let options = ModelOptions::new(encoding, ComponentCount::All);
-        let Err(error) =
-            ShapeModel::fit_and_project_meshes(encoder.clone(), &meshes, &options, |_| {})
-        else {
+        let Err(error) = common::fit_streamed(encoder.clone(), &meshes, &options, |_| {}) else {
             panic!("{encoding:?}: a mesh with a collapsed triangle was fitted");
         };
         match &error {
@@ -123,7 +119,7 @@ fn bad_meshes_and_options_are_typed_errors() {
             }
             other => panic!("{encoding:?}: {other}"),
         }
-        let one = ShapeModel::fit_and_project_meshes(encoder, &meshes[..1], &options, |_| {});
+        let one = common::fit_streamed(encoder, &meshes[..1], &options, |_| {});
         assert!(
             matches!(
                 one.as_ref().map(|_| ()),
@@ -141,7 +137,7 @@ fn bad_meshes_and_options_are_typed_errors() {
     let other = MeshEncoder::new(&template, Encoding::LieMatrices).unwrap();
     let options = ModelOptions::new(Encoding::Lie, ComponentCount::All);
     assert!(matches!(
-        ShapeModel::fit_and_project_meshes(other, &meshes, &options, |_| {}),
+        common::fit_streamed(other, &meshes, &options, |_| {}),
         Err(ModelError::EncodingMismatch { .. })
     ));
 }

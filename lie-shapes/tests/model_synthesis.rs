@@ -1,6 +1,6 @@
 //! A Lie model's synthesis in one kernel pass (`FramedMesh`, from each
 //! tangent straight to the triangles' matrices) against the staged path it
-//! replaces (the elements `mu exp(x)` of `PgaBatch::synthesize_blocks`, then
+//! replaces (the elements `mu exp(x)` of `Synthesis::Blocks`, then
 //! `DeformationTemplate::decode`): the same matrices bit for bit, and the
 //! same error, naming the same list, when a list leaves the floating-point
 //! range.
@@ -8,8 +8,8 @@
 mod common;
 
 use common::{grid, warps};
-use lie_shapes::{Encoding, ModelError, ModelStatistics, ShapeModel};
-use lie_stats::ComponentCount;
+use lie_shapes::{Encoding, MeshSynthesis, ModelError, ModelStatistics, ShapeModel};
+use lie_stats::{ComponentCount, Synthesis};
 use nalgebra::Matrix3;
 
 /// A model of warped grids of 1,058 triangles (five blocks of the kernel's
@@ -17,7 +17,7 @@ use nalgebra::Matrix3;
 /// of 64), of every length and up to 3 standard deviations.
 fn model_and_lists() -> (ShapeModel, Vec<Vec<f64>>) {
     let template = grid(24);
-    let model = ShapeModel::fit(
+    let model = common::fit_meshes(
         &template,
         &warps(&template, 12),
         Encoding::Lie,
@@ -42,18 +42,21 @@ fn staged(model: &ShapeModel, lists: &[&[f64]]) -> Result<Vec<Vec<Matrix3<f64>>>
         panic!("a Lie model");
     };
     let mut out = Vec::new();
-    pga.batch().synthesize_blocks(lists, |_, _, elements| {
-        for g in elements {
-            out.push(
-                model
-                    .encoder()
-                    .deformation()
-                    .decode(&g)
-                    .map_err(ModelError::Decode)?,
-            );
-        }
-        Ok::<_, ModelError>(())
-    })?;
+    pga.batch().synthesize(
+        lists,
+        Synthesis::Blocks(&mut |_, _, elements| {
+            for g in elements {
+                out.push(
+                    model
+                        .encoder()
+                        .deformation()
+                        .decode(&g)
+                        .map_err(ModelError::Decode)?,
+                );
+            }
+            Ok::<Vec<()>, ModelError>(Vec::new())
+        }),
+    )?;
     Ok(out)
 }
 
@@ -68,10 +71,14 @@ fn lie_synthesis_in_one_pass_is_the_staged_synthesis_bit_for_bit() {
     let (model, lists) = model_and_lists();
     let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
     let one_pass = model
-        .synthesize_many_with(&slices, |i, q, mesh| {
-            assert_eq!(mesh.triangle_count(), q.len());
-            Ok::<_, ModelError>((i, q.to_vec()))
-        })
+        .batch()
+        .synthesize(
+            &slices,
+            MeshSynthesis::WithMatrices(&|i, q, mesh| {
+                assert_eq!(mesh.triangle_count(), q.len());
+                Ok::<_, ModelError>((i, q.to_vec()))
+            }),
+        )
         .expect("every list synthesizes");
     let staged = staged(&model, &slices).expect("every list synthesizes");
     assert_eq!(one_pass.len(), staged.len());
@@ -87,7 +94,10 @@ fn a_list_that_leaves_the_range_is_named_as_the_staged_synthesis_names_it() {
     // finite, its exponential is not (e^(1e299) overflows).
     lists[66] = vec![model.standard_deviations()[0] * 1e300];
     let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
-    let one_pass = model.synthesize_many(&slices).unwrap_err();
+    let one_pass = model
+        .batch()
+        .synthesize(&slices, MeshSynthesis::meshes())
+        .unwrap_err();
     let staged = staged(&model, &slices).unwrap_err();
     assert!(
         matches!(one_pass, ModelError::LieStatistics(_)),

@@ -23,7 +23,7 @@ fn model() -> &'static ShapeModel {
     static MODEL: OnceLock<ShapeModel> = OnceLock::new();
     MODEL.get_or_init(|| {
         let meshes: Vec<_> = (0..5).map(|k| octahedron(1.0 + 0.15 * k as f64)).collect();
-        ShapeModel::fit(
+        common::fit_meshes(
             &octahedron(1.0),
             &meshes,
             Encoding::Lie,
@@ -132,7 +132,7 @@ proptest! {
         assert!(matches!(model.matrices(&coefficients), Err(ModelError::LieStatistics(_))));
         assert!(matches!(model.synthesize(&coefficients), Err(ModelError::LieStatistics(_))));
         let lists: Vec<&[f64]> = vec![&[0.1, 0.1], &coefficients];
-        assert!(matches!(model.synthesize_many(&lists), Err(ModelError::LieStatistics(_))));
+        assert!(matches!(model.batch().synthesize(&lists, lie_shapes::MeshSynthesis::meshes()), Err(ModelError::LieStatistics(_))));
         let mesh = octahedron(1.0);
         let template = DeformationTemplate::new(&mesh).unwrap();
         let reconstructor = Reconstructor::new(&mesh).unwrap();

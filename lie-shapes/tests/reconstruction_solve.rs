@@ -395,7 +395,7 @@ proptest! {
 /// bound over the sum of those sizes.
 #[test]
 fn a_euclidean_models_meshes_are_the_solves_of_its_matrices() {
-    use lie_shapes::{Encoding, ShapeModel};
+    use lie_shapes::Encoding;
     use lie_stats::ComponentCount;
     let template = pieces(&[(4, 3)], &[0.2, -0.1, 0.3, 0.0], false, 1.0);
     let meshes: Vec<Mesh> = (0..9)
@@ -419,14 +419,20 @@ fn a_euclidean_models_meshes_are_the_solves_of_its_matrices() {
     let n = template.vertex_count() as f64;
     let unit = 4.0 * n * f64::EPSILON * kappa * kappa;
     for encoding in [Encoding::SumnerPopovic, Encoding::LieMatrices] {
-        let model = ShapeModel::fit(&template, &meshes, encoding, ComponentCount::All).unwrap();
+        let model = common::fit_meshes(&template, &meshes, encoding, ComponentCount::All).unwrap();
         let k = model.component_count();
         let lists: Vec<Vec<f64>> = (0..6)
             .map(|i| (0..k).map(|j| ((i * 7 + j * 3) % 5) as f64 - 2.0).collect())
             .collect();
         let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
         let linear = model
-            .synthesize_many_with(&slices, |_, _, mesh| Ok::<_, lie_shapes::ModelError>(mesh))
+            .batch()
+            .synthesize(
+                &slices,
+                lie_shapes::MeshSynthesis::WithMatrices(&|_, _, mesh| {
+                    Ok::<_, lie_shapes::ModelError>(mesh)
+                }),
+            )
             .unwrap();
         let solve = |c: &[f64]| {
             model

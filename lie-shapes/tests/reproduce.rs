@@ -6,9 +6,12 @@
 
 mod common;
 
-use lie_shapes::app::experiment::{self, ExperimentOptions, Population, Route};
+use lie_shapes::app::error::ReproduceError;
+use lie_shapes::app::experiment::{self, Population};
 use lie_shapes::app::makehuman::{Assets, read_parameters};
-use lie_shapes::app::reproduce::{ReproduceError, ReproduceOptions, reproduce, write_population};
+use lie_shapes::app::pipeline::{reproduce, run_experiment};
+use lie_shapes::app::plan::{ExperimentOptions, Route};
+use lie_shapes::app::reproduce::{ReproduceOptions, write_population};
 use lie_shapes::io::MeshFormat;
 use lie_shapes::{Encoding, LengthUnit, MeshEncoder, io};
 use nalgebra::Matrix3;
@@ -160,7 +163,7 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     assert_eq!(population.unit, LengthUnit::Decimetre);
     assert_eq!(&population.template, template);
     let from_files =
-        experiment::run(&population, &small_experiment(tmp.join("experiment-obj"))).unwrap();
+        run_experiment(&population, &small_experiment(tmp.join("experiment-obj"))).unwrap();
     assert_eq!(from_files.table, summary.table);
     assert_eq!(from_files.variance_ratios, summary.variance_ratios);
 
@@ -182,7 +185,7 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
     )
     .unwrap();
     let from_ply =
-        experiment::run(&population, &small_experiment(tmp.join("experiment-ply"))).unwrap();
+        run_experiment(&population, &small_experiment(tmp.join("experiment-ply"))).unwrap();
     assert_eq!(from_ply.table, summary.table);
 
     // The files never held (read again on every pass, or kept from the
@@ -196,15 +199,11 @@ fn a_small_reproduction_obeys_the_relations_and_the_experiment_on_its_files_matc
         route: Route::Streamed,
         ..small_experiment(tmp.join("experiment-streamed"))
     };
-    tables_agree(
-        &summary,
-        &experiment::run(&unread, &streamed).unwrap(),
-        1e-8,
-    );
+    tables_agree(&summary, &run_experiment(&unread, &streamed).unwrap(), 1e-8);
 
     // A file that goes bad between passes is named, never skipped.
     std::fs::write(folder.join("body0003.obj"), "v 0 0 0\nf 1 1 1\n").unwrap();
-    let error = experiment::run(&unread, &streamed).unwrap_err().to_string();
+    let error = run_experiment(&unread, &streamed).unwrap_err().to_string();
     assert!(error.contains("body0003.obj"), "{error}");
 }
 
@@ -276,6 +275,15 @@ fn a_small_posed_reproduction_writes_its_poses_the_halfway_comparison_and_the_fa
     }
     assert!(!halfway.to_lowercase().contains("nan"), "{halfway}");
     factored_section_holds(&report, &summary, &out);
+    // One report builder: every section in one file, the timings last (with
+    // the posed stages' rows), written once.
+    let sections: Vec<&str> = report.lines().filter(|l| l.starts_with("## ")).collect();
+    assert_eq!(sections.last(), Some(&"## Timings"), "{sections:?}");
+    assert_eq!(sections.iter().filter(|s| **s == "## Timings").count(), 1);
+    let timings = &report[report.find("## Timings").unwrap()..];
+    for stage in ["| population |", "| factored: fit PGA |", "| halfway |"] {
+        assert!(timings.contains(stage), "{stage}: {timings}");
+    }
 
     // The streamed route on the same population: the bodies made once and
     // kept (12 fit the budget), and, 6 training bodies being few, the

@@ -1,5 +1,5 @@
-//! The sketched PGA fit (`Pga::fit_and_project_sketched`) against the exact
-//! held fit (`Pga::fit_and_project_batches`) on a synthetic population of
+//! The sketched PGA fit (`Pga::fit` on `PgaRoute::Sketched`) against the exact
+//! held fit (`PgaRoute::Exact`, produced samples) on a synthetic population of
 //! `R^d`: `x_i = E c_i`, `E` a fixed `d x r` Gaussian matrix over `sqrt(d)`
 //! (nearly orthonormal columns), `c_ir` Gaussian of standard deviation
 //! `1 / (r + 1)^decay`, produced 64 samples at a time (never all held).
@@ -14,7 +14,7 @@
 
 use faer::Mat;
 use lie_groups::Rn;
-use lie_stats::{ComponentCount, Pga, PgaOptions, SketchOptions, StatsError};
+use lie_stats::{ComponentCount, Pga, PgaOptions, PgaRoute, Samples, SketchOptions, StatsError};
 use nalgebra::DVector;
 use std::time::Instant;
 
@@ -60,6 +60,26 @@ impl Population {
 
 type Fitted = (Pga<Rn>, Vec<Vec<f64>>);
 
+/// `Pga::fit` of `n` produced samples on `route`, with their coefficients.
+fn fit(
+    n: usize,
+    options: &PgaOptions<Rn>,
+    route: PgaRoute,
+    mut produce: impl FnMut(std::ops::Range<usize>) -> Result<Vec<Rn>, StatsError<Rn>>,
+) -> Result<Fitted, StatsError<Rn>> {
+    let options = PgaOptions {
+        route,
+        coefficients: true,
+        ..options.clone()
+    };
+    let samples = Samples::Batches {
+        count: n,
+        produce: &mut produce,
+    };
+    let fit = Pga::fit(samples, &options)?;
+    Ok((fit.pga, fit.coefficients.unwrap_or_default()))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mode = args.first().map_or("compare", String::as_str).to_string();
@@ -93,7 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let held = || -> Result<(Fitted, f64), StatsError<Rn>> {
         let start = Instant::now();
         in_source.set(0.0);
-        let fitted = Pga::fit_and_project_batches(n, &options, source)?;
+        let fitted = fit(n, &options, PgaRoute::Exact, source)?;
         let time = start.elapsed().as_secs_f64();
         println!(
             "held: {time:.2} s, {:.2} s of it in the source",
@@ -104,7 +124,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sketched = || -> Result<(Fitted, f64), StatsError<Rn>> {
         let start = Instant::now();
         in_source.set(0.0);
-        let fitted = Pga::fit_and_project_sketched(n, &options, &sketch, source)?;
+        let fitted = fit(n, &options, PgaRoute::Sketched(sketch), source)?;
         let time = start.elapsed().as_secs_f64();
         println!(
             "sketched: {time:.2} s, {:.2} s of it in the source",

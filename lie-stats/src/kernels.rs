@@ -4,11 +4,13 @@
 //! `lie_groups::batch`). A route is chosen by the caller, by type: nothing
 //! here inspects a group to find one.
 
-use crate::mean::MAX_SPREAD_WARNINGS;
 use crate::{SpreadWarning, split};
 use lie_groups::{Factored, FixedLieGroup, LieGroup, LieGroupExt, Power, Real, TangentVector};
 use std::fmt::Debug;
 use std::ops::Range;
+
+/// How many spread warnings a result keeps (the count is always complete).
+pub const MAX_SPREAD_WARNINGS: usize = 100;
 
 /// What a principal geodesic analysis computes through kernels: the
 /// relative logs of samples about its mean, and elements about it.

@@ -11,10 +11,10 @@
 //!   merged from partitions.
 //! - [`Pga`]: principal geodesic analysis (PCA in the tangent space at the
 //!   mean, in the metric of the distances), with projection and synthesis;
-//!   [`Pga::fit_and_project_sketched`] fits it in memory that does not grow
+//!   [`Pga::fit`] on [`PgaRoute::Sketched`] fits it in memory that does not grow
 //!   with the sample count (a randomized range finder, [`SketchOptions`];
 //!   [`RangeFinder`] pass by pass, on sums merged from partitions), and
-//!   [`Pga::fit_and_project_blocked`] exactly, a block of tangents at a time.
+//!   [`PgaRoute::Blocked`] exactly, a block of tangents at a time.
 //! - [`geodesic_path`], [`pairwise_distances`], [`total_variance`].
 //!
 //! # Example
@@ -57,15 +57,16 @@ pub use bytes::DecodeError;
 pub use closed_form::{ga_mean, gs_mean};
 pub use error::StatsError;
 pub use kernels::{
-    FactorColumns, Kernels, PowerKernels, RelativeLogs, SampleColumn, ScalarKernels, ScalarLogs,
-    spread_warnings,
+    FactorColumns, Kernels, MAX_SPREAD_WARNINGS, PowerKernels, RelativeLogs, SampleColumn,
+    ScalarKernels, ScalarLogs, spread_warnings,
 };
 pub use mean::{
-    MAX_SPREAD_WARNINGS, MeanOptions, MeanResult, MeanStart, MeanStep, SpreadWarning,
-    approximate_mean, karcher_mean, karcher_mean_of_power,
+    MeanOptions, MeanResult, MeanStart, MeanStep, SpreadWarning, approximate_mean, karcher_mean,
+    karcher_mean_of_power,
 };
 pub use paths::{geodesic_path, pairwise_distances, total_variance};
-pub use pga::{ComponentCount, Pga, PgaBatch, PgaOptions};
+pub use pga::{ComponentCount, Fit, Pga, PgaBatch, PgaOptions, PgaRoute, Synthesis};
 pub use power_blocks::karcher_mean_of_power_blocks;
+pub use samples::Samples;
 pub use sketch::{PassState, RangeFinder, SketchOptions, SketchSums};
 pub use tangents::TangentStorage;

@@ -1,7 +1,9 @@
 //! The interior (Karcher) mean: `mu <- mu exp(sum_i w_i log(mu^-1 p_i))`.
 
 use crate::StatsError;
-use crate::kernels::{FactorColumns, PowerKernels, SampleColumn, weighted_log_sum};
+use crate::kernels::{
+    FactorColumns, MAX_SPREAD_WARNINGS, PowerKernels, SampleColumn, weighted_log_sum,
+};
 use crate::newton;
 use lie_groups::{
     Factored, FixedLieGroup, LieGroup, LieGroupExt, Metric, Power, Real, TangentVector,
@@ -113,9 +115,6 @@ pub struct SpreadWarning {
     /// Its distance to the cut locus (for SO(3), `pi` minus the angle).
     pub margin: f64,
 }
-
-/// How many spread warnings a result keeps (the count is always complete).
-pub const MAX_SPREAD_WARNINGS: usize = 100;
 
 /// A converged mean.
 #[derive(Clone, Debug, PartialEq)]

@@ -3,7 +3,7 @@
 
 use crate::kernels::{Kernels, RelativeLogs, ScalarKernels};
 use crate::mean::{check_given, check_samples};
-use crate::samples::Samples;
+use crate::samples::{Samples, check_batch};
 use crate::sketch::{RangeFinder, SketchOptions, Sketched};
 use crate::split;
 use crate::tangents::{StreamedCovariance, TangentBlocks, TangentStorage};
@@ -13,7 +13,6 @@ use faer::{Mat, MatRef};
 use lie_groups::{Factored, LieGroupExt, Metric, Real, TangentVector};
 use nalgebra::ComplexField;
 use num_traits::Zero;
-use std::ops::Range;
 use std::sync::OnceLock;
 
 mod blocked;
@@ -31,14 +30,16 @@ pub enum ComponentCount {
     VarianceFraction(f64),
 }
 
-/// The options of [`Pga::fit`].
+/// The options of [`Pga::fit`]: what to keep, about which mean, by which
+/// route, and whether the samples' coefficients come back too.
 ///
 /// # Example
 ///
 /// ```
-/// use lie_stats::{ComponentCount, PgaOptions};
+/// use lie_stats::{ComponentCount, PgaOptions, PgaRoute};
 /// let options = PgaOptions::<lie_groups::GT> { components: ComponentCount::Count(10), ..PgaOptions::default() };
 /// assert!(options.mean.is_none());
+/// assert_eq!((options.route, options.coefficients), (PgaRoute::Exact, false));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct PgaOptions<G: LieGroupExt + Factored, K = ScalarKernels> {
@@ -55,6 +56,58 @@ pub struct PgaOptions<G: LieGroupExt + Factored, K = ScalarKernels> {
     /// The kernels of the samples' relative logs and of synthesis, kept by
     /// the fitted analysis ([`ScalarKernels`] by default).
     pub kernels: K,
+    /// How the fit reaches the decomposition ([`PgaRoute::Exact`] by default).
+    pub route: PgaRoute,
+    /// Whether [`Fit::coefficients`] holds every sample's coefficients
+    /// (false by default: the analysis alone).
+    pub coefficients: bool,
+}
+
+/// How [`Pga::fit`] reaches its decomposition. Every route takes any
+/// [`Samples`]; the blocked and sketched ones need the mean given
+/// (`options.mean`) for produced samples, as the exact one does.
+///
+/// # Example
+///
+/// ```
+/// use lie_stats::{PgaRoute, SketchOptions};
+/// assert_eq!(PgaRoute::default(), PgaRoute::Exact);
+/// assert_ne!(PgaRoute::Sketched(SketchOptions::default()), PgaRoute::Blocked { columns: 64 });
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PgaRoute {
+    /// The exact fit: by the dual (Gram-matrix, `n x n`) decomposition with
+    /// every tangent stored when the dimension exceeds the sample count, by
+    /// the primal (`d x d`) covariance streamed over the samples otherwise.
+    #[default]
+    Exact,
+    /// The exact fit holding at most `columns` samples' tangents at a time:
+    /// the Gram matrix a block of columns per pass, then the directions in
+    /// one more pass (`pga/blocked.rs`; where the dimension is at most the
+    /// sample count, the exact route, which holds no tangents). Equal to
+    /// the exact route to rounding (the same dot products summed in another
+    /// order); `options.storage` plays no part (the block is held in f64).
+    Blocked {
+        /// Samples whose tangents are held at a time (at least 1).
+        columns: usize,
+    },
+    /// The randomized range finder with a fixed sketch, in memory that does
+    /// not grow with the sample count times the dimension (Halko, Martinsson
+    /// & Tropp 2011, Algorithms 4.3 and 4.4; `docs/math.md` section 14a):
+    /// see [`RangeFinder`], which runs it pass by pass. `options.components`
+    /// must be a [`ComponentCount::Count`]; `options.storage` plays no part.
+    Sketched(SketchOptions),
+}
+
+/// A fitted analysis and, when [`PgaOptions::coefficients`] asked for them,
+/// every sample's coefficients (as [`Pga::project`] gives them, up to
+/// rounding).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fit<G: LieGroupExt + Factored, K: Kernels<G> = ScalarKernels> {
+    /// The analysis.
+    pub pga: Pga<G, K>,
+    /// Sample `i`'s coefficients at `i`, when asked for.
+    pub coefficients: Option<Vec<Vec<G::Scalar>>>,
 }
 
 impl<G: LieGroupExt + Factored> Default for PgaOptions<G> {
@@ -66,6 +119,8 @@ impl<G: LieGroupExt + Factored> Default for PgaOptions<G> {
             mean_options: MeanOptions::default(),
             storage: TangentStorage::default(),
             kernels: ScalarKernels,
+            route: PgaRoute::Exact,
+            coefficients: false,
         }
     }
 }
@@ -88,6 +143,8 @@ impl<G: LieGroupExt + Factored, K> PgaOptions<G, K> {
             mean_options: self.mean_options,
             storage: self.storage,
             kernels,
+            route: self.route,
+            coefficients: self.coefficients,
         }
     }
 }
@@ -113,7 +170,7 @@ impl<G: LieGroupExt + Factored, K> PgaOptions<G, K> {
 ///     .iter()
 ///     .map(|&t| SO3::exp(&Vector3::new(t, 0.5 * t, 0.0)))
 ///     .collect();
-/// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+/// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
 /// assert_eq!(pga.eigenvalues().len(), 1); // one direction carries all variance
 /// let a = pga.project(&samples[3])?;
 /// assert_relative_eq!(pga.synthesize(&a)?.matrix(), samples[3].matrix(), epsilon = 1e-12);
@@ -174,207 +231,120 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> std::fmt::Debug for BatchCache<G,
 }
 
 impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
-    /// Fits the analysis: the mean (computed or given), the tangents
-    /// `log(mu^-1 p_i)`, and the eigen-decomposition of their covariance in
-    /// the metric, by the dual (Gram-matrix, `n x n`) route when the
-    /// dimension exceeds the sample count and the primal (`d x d`) one
-    /// otherwise. Deterministic: each direction's largest-magnitude
-    /// (metric-scaled) coordinate is positive. For meshes (`Power<GT>`) the
-    /// logs run through `lie_groups::batch`'s SIMD kernels where the
-    /// processor has them (within 1e-15 relative error of the scalar code).
+    /// Fits the analysis by `options.route`: the mean (`options.mean`, or
+    /// the Karcher mean of held samples), the tangents `log(mu^-1 p_i)`,
+    /// and the eigen-decomposition of their covariance in the metric.
+    /// Deterministic: each direction's largest-magnitude (metric-scaled)
+    /// coordinate is positive. For meshes (`Power<GT>`) the logs run through
+    /// `lie_groups::batch`'s SIMD kernels where the processor has them
+    /// (within 1e-15 relative error of the scalar code).
+    ///
+    /// The samples say how they are held ([`Samples`]): borrowed (`&[G]`),
+    /// owned (`Vec<G>`, each dropped as soon as its tangent is stored, so
+    /// that the samples and their tangent data are not held together), or
+    /// produced a batch at a time and never held together (the mean must
+    /// then be given; on the exact route's primal case and for the
+    /// coefficients they are asked for again).
+    ///
+    /// The routes ([`PgaRoute`]): [`PgaRoute::Exact`], by the dual
+    /// (Gram-matrix, `n x n`) route when the dimension exceeds the sample
+    /// count and the primal (`d x d`) one otherwise; [`PgaRoute::Blocked`],
+    /// the same decomposition a block of tangents at a time;
+    /// [`PgaRoute::Sketched`], the randomized range finder, which reads the
+    /// samples `power_iterations + 2` times and holds two `d x l` matrices
+    /// (`l = k + oversampling`): each variance at most the exact one and
+    /// within `2 sqrt(lambda_j) |(I - Q Q^T) X|` of it, the total variance
+    /// exact.
+    ///
+    /// With `options.coefficients`, every sample's coefficients come back
+    /// too, as [`Pga::project`] would give them up to rounding: on the dual
+    /// and blocked routes from the decomposition itself, `sqrt(n) (G a_k)_i
+    /// / sqrt(lambda_k)` (no second pass; `docs/math.md` section 14), on the
+    /// sketched one as `sqrt(n) B^T U`, on the primal one by projecting the
+    /// samples after the fit.
     ///
     /// # Errors
     /// [`StatsError::TooFewSamples`] below two samples, the sample and mean
     /// errors of [`karcher_mean`], [`StatsError::TooManyComponents`] when
-    /// more directions are requested than have nonzero variance,
-    /// [`StatsError::InvalidOption`] for a variance fraction outside `(0, 1]`.
-    pub fn fit(samples: &[G], options: &PgaOptions<G, K>) -> Result<Self, StatsError<G>> {
-        Ok(Self::fit_samples(
-            Samples::<G, StatsError<G>>::Borrowed(samples),
-            options,
-            false,
-        )?
-        .0)
-    }
-
-    /// [`Pga::fit`], taking the samples and dropping each one as soon as its
-    /// tangent is stored (the samples and their tangent data are not held
-    /// together), and returning with the analysis every sample's
-    /// coefficients, as [`Pga::project`] would give them up to rounding. On
-    /// the dual route they come from the decomposition itself,
-    /// `sqrt(n) (G a_k)_i / sqrt(lambda_k)` (signed as direction `k`) with
-    /// `G` the Gram matrix and `a_k` its eigenvector (no second pass over
-    /// the samples; `docs/math.md` section 14); on the
-    /// primal route (dimension at most the sample count) the samples are
-    /// projected after the fit.
+    /// more directions are requested than have nonzero variance (or than
+    /// the sketch finds), [`StatsError::InvalidOption`] for a variance
+    /// fraction outside `(0, 1]`, produced samples without `options.mean`,
+    /// [`PgaRoute::Blocked`] with 0 columns or [`PgaRoute::Sketched`]
+    /// without a count of at least one component; for produced samples,
+    /// `produce`'s own error, passed on, and a batch of the wrong length or
+    /// a sample that is invalid or of another dimension than the mean,
+    /// named by its index; [`StatsError::InvalidInput`] for a sample whose
+    /// squared tangent overflows. Errors of the statistics are converted
+    /// into `E`.
     ///
-    /// # Errors
-    /// As [`Pga::fit`].
+    /// # Panics
+    /// Never on valid input; a `produce` that panics unwinds through it.
     ///
     /// # Example
     ///
     /// ```
     /// use approx::assert_relative_eq;
     /// use lie_groups::{LieGroup, Rn};
-    /// use lie_stats::{Pga, PgaOptions};
+    /// use lie_stats::{Pga, PgaOptions, PgaRoute, Samples, StatsError};
     /// use nalgebra::DVector;
     ///
-    /// let samples: Vec<Rn> = (0..4)
-    ///     .map(|i| Rn::new(DVector::from_fn(6, |j, _| ((i * 7 + j * 3) % 5) as f64)))
-    ///     .collect();
-    /// let fitted = Pga::fit(&samples, &PgaOptions::default())?;
-    /// let projected: Vec<Vec<f64>> = samples.iter().map(|s| fitted.project(s)).collect::<Result<_, _>>()?;
-    /// let (pga, coefficients) = Pga::fit_and_project(samples, &PgaOptions::default())?;
-    /// assert_eq!(pga, fitted);
-    /// for (a, b) in coefficients.iter().flatten().zip(projected.iter().flatten()) {
-    ///     assert_relative_eq!(a, b, epsilon = 1e-12);
-    /// }
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    #[allow(clippy::type_complexity)]
-    pub fn fit_and_project(
-        samples: Vec<G>,
-        options: &PgaOptions<G, K>,
-    ) -> Result<(Self, Vec<Vec<G::Scalar>>), StatsError<G>> {
-        let samples = Samples::<G, StatsError<G>>::Owned(samples);
-        let (pga, coefficients) = Self::fit_samples(samples, options, true)?;
-        Ok((pga, coefficients.unwrap_or_default()))
-    }
-
-    /// [`Pga::fit_and_project`] of `count` samples that are never held
-    /// together: `produce(range)` returns the samples of a range of indices
-    /// (ranges of at most 64, in order, covering `0..count`), and each batch
-    /// is dropped once its tangents are stored. On the primal route
-    /// (dimension at most `count`) the samples are asked for twice, for the
-    /// covariance and for the coefficients. The mean cannot come from the
-    /// samples here: it is `options.mean`, which must be given. The result
-    /// is [`Pga::fit_and_project`]'s on the same samples and mean, bit for
-    /// bit.
-    ///
-    /// # Errors
-    /// `produce`'s own error, passed on; [`StatsError::InvalidOption`]
-    /// (converted into `E`) when `options.mean` is `None`; a batch of the
-    /// wrong length, or a sample that is invalid or of another dimension
-    /// than the mean, named by its index; and otherwise as [`Pga::fit`].
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{LieGroup, Rn};
-    /// use lie_stats::{Pga, PgaOptions, StatsError};
-    /// use nalgebra::DVector;
-    ///
-    /// let sample = |i: usize| Rn::new(DVector::from_fn(200, |j, _| ((i * 7 + j * 3) % 5) as f64));
+    /// let sample = |i: usize| Rn::new(DVector::from_fn(200, |j, _| ((i * 7 + j * 3) % 5) as f64 + (i * j) as f64 * 1e-3));
     /// let samples: Vec<Rn> = (0..100).map(sample).collect();
-    /// let options = PgaOptions { mean: Some(lie_stats::karcher_mean(&samples, None, &Default::default())?.mean), ..PgaOptions::default() };
-    /// let held = Pga::fit_and_project(samples, &options)?;
-    /// let produced = Pga::fit_and_project_batches(100, &options, |range| {
-    ///     Ok::<_, StatsError<Rn>>(range.map(sample).collect())
-    /// })?;
-    /// assert_eq!(produced, held);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    #[allow(clippy::type_complexity)]
-    pub fn fit_and_project_batches<E: From<StatsError<G>>>(
-        count: usize,
-        options: &PgaOptions<G, K>,
-        mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
-    ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
-        let samples = Samples::Batches {
-            count,
-            produce: &mut produce,
-        };
-        let (pga, coefficients) = Self::fit_samples(samples, options, true)?;
-        Ok((pga, coefficients.unwrap_or_default()))
-    }
-
-    /// A fit of `count` produced samples about a given mean whose memory
-    /// does not grow with the sample count times the dimension: principal
-    /// geodesic analysis by a randomized range finder with a fixed sketch
-    /// (Halko, Martinsson & Tropp 2011, Algorithms 4.3 and 4.4; see
-    /// `docs/math.md` section 14a). With `X` the `d x n` matrix of the
-    /// whitened tangents over `sqrt(n)` and `l = k + sketch.oversampling`
-    /// (at most `min(n, d)`), it holds two `d x l` matrices, one batch of
-    /// samples and their tangents, and the `n x l` coefficients, and reads
-    /// the samples `sketch.power_iterations + 2` times: `Y = X Omega`
-    /// (`Omega`'s row `i` regenerated from `sketch.seed` and `i`), then
-    /// per power iteration `Q = orth(Y)`, `Y = X (X^T Q)`, then
-    /// `B = Q^T X`; the eigen-decomposition `B B^T = U S U^T` gives the
-    /// variances `S`, the directions `Q U` (signed as [`Pga::fit`]'s) and
-    /// every sample's coefficients `sqrt(n) B^T U`, which are
-    /// [`Pga::project`]'s up to rounding. The total variance is summed
-    /// exactly (from the tangents), so the explained-variance ratios have the
-    /// exact denominator; each variance is at most the exact fit's and
-    /// within `2 sqrt(lambda_j) |(I - Q Q^T) X|` of it.
-    ///
-    /// `produce` is asked for the samples once per pass, as
-    /// [`Pga::fit_and_project_batches`] asks (ranges of at most 64, in
-    /// order). `options.components` must be [`ComponentCount::Count`]
-    /// (`options.storage` plays no part: no tangent data is held). The
-    /// result is deterministic for a given thread count. [`RangeFinder`]
-    /// runs the same fit pass by pass, on sums a caller may compute per
-    /// partition of the samples and merge.
-    ///
-    /// # Errors
-    /// `produce`'s own error, passed on; [`StatsError::InvalidOption`]
-    /// (converted into `E`) when `options.mean` is `None` or invalid, or
-    /// `options.components` is not a count of at least one;
-    /// [`StatsError::TooManyComponents`] for more components than
-    /// `min(count, dimension)` or than the sketch finds nonzero variances
-    /// for; [`StatsError::TooFewSamples`] below two samples; a batch of the
-    /// wrong length, or a sample that is invalid or of another dimension
-    /// than the mean, named by its index; [`StatsError::InvalidInput`] for a
-    /// sample whose squared tangent overflows.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{LieGroup, Rn};
-    /// use lie_stats::{ComponentCount, Pga, PgaOptions, SketchOptions, StatsError};
-    /// use nalgebra::DVector;
-    ///
-    /// // 300 samples of rank 3 in dimension 500.
-    /// let sample = |i: usize| {
-    ///     let t = i as f64;
-    ///     Rn::new(DVector::from_fn(500, |j, _| {
-    ///         let j = j as f64;
-    ///         3.0 * (0.1 * t).sin() * (0.01 * j).cos() + (0.37 * t).cos() * (0.03 * j).sin()
-    ///             + 0.1 * (1.3 * t).sin() * (0.05 * j).cos()
-    ///     }))
-    /// };
+    /// // Borrowed samples, the analysis alone.
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
+    /// // Produced samples about that mean, 30 tangents at a time, with
+    /// // every sample's coefficients.
     /// let options = PgaOptions {
-    ///     components: ComponentCount::Count(2),
-    ///     mean: Some(Rn::new(DVector::zeros(500))),
+    ///     mean: Some(pga.mean().clone()),
+    ///     route: PgaRoute::Blocked { columns: 30 },
+    ///     coefficients: true,
     ///     ..PgaOptions::default()
     /// };
-    /// let source = |range: std::ops::Range<usize>| Ok::<_, StatsError<Rn>>(range.map(sample).collect());
-    /// let (exact, _) = Pga::fit_and_project_batches(300, &options, source)?;
-    /// let (sketched, coefficients) =
-    ///     Pga::fit_and_project_sketched(300, &options, &SketchOptions::default(), source)?;
-    /// for (a, b) in sketched.eigenvalues().iter().zip(exact.eigenvalues()) {
-    ///     assert!((a - b).abs() <= 1e-10 * b);
-    /// }
-    /// assert_eq!(sketched.total_variance(), exact.total_variance());
-    /// let projected = sketched.project(&sample(17))?;
-    /// assert!((coefficients[17][0] - projected[0]).abs() < 1e-9);
+    /// let mut produce = |range: std::ops::Range<usize>| Ok::<_, StatsError<Rn>>(range.map(sample).collect());
+    /// let fit = Pga::fit(Samples::Batches { count: 100, produce: &mut produce }, &options)?;
+    /// assert_relative_eq!(fit.pga.eigenvalues()[0], pga.eigenvalues()[0], max_relative = 1e-12);
+    /// let coefficients = fit.coefficients.expect("asked for");
+    /// assert_relative_eq!(coefficients[17][0], pga.project(&samples[17])?[0], epsilon = 1e-10);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    ///
-    /// # Panics
-    /// Never on valid input; a `produce` that panics unwinds through it.
+    pub fn fit<'a, E>(
+        samples: impl Into<Samples<'a, G, E>>,
+        options: &PgaOptions<G, K>,
+    ) -> Result<Fit<G, K>, E>
+    where
+        G: 'a,
+        E: From<StatsError<G>> + 'a,
+    {
+        let samples = samples.into();
+        let project = options.coefficients;
+        let (pga, coefficients) = match options.route {
+            PgaRoute::Exact => Self::fit_samples(samples, options, project)?,
+            PgaRoute::Blocked { columns } => {
+                let (pga, c) = Self::fit_blocked(samples, options, columns, project)?;
+                (pga, c.filter(|_| project))
+            }
+            PgaRoute::Sketched(sketch) => {
+                let (pga, c) = Self::fit_sketched(samples, options, &sketch)?;
+                (pga, Some(c).filter(|_| project))
+            }
+        };
+        Ok(Fit { pga, coefficients })
+    }
+
+    /// The sketched route of [`Pga::fit`]: the range finder's passes over
+    /// the samples, then its decomposition and every sample's coefficients.
     #[allow(clippy::type_complexity)]
-    pub fn fit_and_project_sketched<E: From<StatsError<G>>>(
-        count: usize,
+    fn fit_sketched<E: From<StatsError<G>>>(
+        mut samples: Samples<'_, G, E>,
         options: &PgaOptions<G, K>,
         sketch: &SketchOptions,
-        mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
     ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
-        let mut finder = RangeFinder::new(count, options, sketch)?;
+        let mut finder = RangeFinder::new(samples.count(), options, sketch)?;
         let d = finder_dim(options);
-        let mut samples = Samples::Batches {
-            count,
-            produce: &mut produce,
-        };
+        // Produced batches are checked as they come; held samples here.
+        if let Some(all) = samples.held() {
+            check_batch(all, 0..all.len(), d)?;
+        }
         loop {
             let mut sums = finder.sums();
             samples.visit(false, d, |first, chunk| {
@@ -570,7 +540,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::GS;
     /// use lie_stats::{Pga, PgaOptions, ScalarKernels};
     /// let samples = [GS::new(0.5)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert_eq!(pga.clone().with_kernels(ScalarKernels), pga);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -594,7 +564,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, LieGroup, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert!((pga.mean().scale() - 1.0).abs() < 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -610,7 +580,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 2] = [GS::new(0.5)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert_eq!(pga.metric(), &Metric::frobenius());
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -626,7 +596,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, LieGroup, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert_eq!(pga.components().len(), 1);
     /// assert!((pga.components()[0][0].abs() - 1.0).abs() < 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -643,7 +613,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, LieGroup, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert!((pga.eigenvalues()[0] - 2.0 * 2f64.ln().powi(2) / 3.0).abs() < 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -659,7 +629,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, LieGroup, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert!((pga.standard_deviations()[0].powi(2) - pga.eigenvalues()[0]).abs() < 1e-15);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -675,7 +645,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, LieGroup, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert!((pga.total_variance() - pga.eigenvalues()[0]).abs() < 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -691,7 +661,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
     /// use lie_groups::{GS, LieGroup, Metric};
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples: [GS<f64>; 3] = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert!((pga.explained_variance_ratios()[0] - 1.0).abs() < 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -981,6 +951,71 @@ impl Decomposition {
     }
 }
 
+/// What [`PgaBatch::synthesize`] makes of the elements of coefficient lists.
+/// The functions get list indices (`first` the block's first list's) and
+/// return the results, which come back in list order.
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::GS;
+/// use lie_stats::{Pga, PgaOptions, StatsError, Synthesis};
+/// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+/// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
+/// let lists: Vec<&[f64]> = vec![&[0.5]; 100];
+/// let blocks = pga.batch().synthesize(&lists, Synthesis::Blocks(&mut |first, lists, elements: Vec<GS>| {
+///     Ok::<_, StatsError<GS>>(vec![(first, lists.len(), elements.len())])
+/// }))?;
+/// assert_eq!(blocks, [(0, 64, 64), (64, 36, 36)]);
+/// let sizes = pga.batch().synthesize(&lists[..2], Synthesis::Tangents(&mut |_, _, tangents| {
+///     Ok::<_, StatsError<GS>>(tangents.iter().map(|x| x.len()).collect())
+/// }))?;
+/// assert_eq!(sizes, [1, 1]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub enum Synthesis<'f, G: LieGroupExt, R, E> {
+    /// Each element handed to the function with its list's index as soon as
+    /// it is made (in parallel, a block at a time), so that no element has
+    /// to be kept; [`Synthesis::elements`] keeps them.
+    #[allow(clippy::type_complexity)]
+    Each(&'f (dyn Fn(usize, G) -> Result<R, E> + Sync + Send)),
+    /// Each block of at most 64 elements (made in parallel) handed over with
+    /// the index of its first list and its lists: for work that is itself
+    /// batched over a block (a product of the block's coefficients with a
+    /// matrix of one's own, say).
+    #[allow(clippy::type_complexity)]
+    Blocks(&'f mut dyn FnMut(usize, &[&[G::Scalar]], Vec<G>) -> Result<Vec<R>, E>),
+    /// Each block's tangents `x = sum_k a_k V_k` before the exponential
+    /// (column `i` for list `first + i`, `f64` coordinates; no element is
+    /// made, [`PgaBatch::element`] of a column is its element): for callers
+    /// that go from the tangent straight to something else (a mesh's
+    /// matrices in one pass, say).
+    #[allow(clippy::type_complexity)]
+    Tangents(&'f mut dyn FnMut(usize, &[&[G::Scalar]], &[&[f64]]) -> Result<Vec<R>, E>),
+}
+
+impl<'f, G: LieGroupExt + 'f> Synthesis<'f, G, G, StatsError<G>> {
+    /// The elements themselves.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_groups::GS;
+    /// use lie_stats::{Pga, PgaOptions, Synthesis};
+    /// let samples = [GS::new(0.5)?, GS::new(2.0)?];
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
+    /// let lists: [&[f64]; 1] = [&[]];
+    /// assert_eq!(pga.batch().synthesize(&lists, Synthesis::elements())?, [pga.mean().clone()]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Panics
+    /// Never.
+    pub fn elements() -> Self {
+        Synthesis::Each(&|_, element| Ok(element))
+    }
+}
+
 /// A fitted analysis with its directions as matrices: see [`Pga::batch`].
 pub struct PgaBatch<'a, G: LieGroupExt + Factored, K: Kernels<G> = ScalarKernels> {
     pga: &'a Pga<G, K>,
@@ -1049,100 +1084,81 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
         Ok(out)
     }
 
-    /// The elements `mu exp(sum_k a_k V_k)` of each coefficient list (each
-    /// may be shorter than the number of directions).
+    /// The elements `mu exp(sum_k a_k V_k)` of coefficient lists (each may
+    /// be shorter than the number of directions), a block of 64 lists at a
+    /// time by one matrix product (one tangent buffer for every block), and
+    /// what `request` makes of them (see [`Synthesis`]): the elements
+    /// themselves ([`Synthesis::elements`]), each handed to a function as it
+    /// is made, each block of elements, or each block of tangents before the
+    /// exponential. The results in list order.
     ///
     /// # Errors
-    /// As [`Pga::synthesize`].
+    /// As [`Pga::synthesize`] (converted into `E`), naming the list: more
+    /// coefficients than directions, a non-finite one, or an element that
+    /// leaves the floating-point range (not checked for
+    /// [`Synthesis::Tangents`], which makes no element); and the request's
+    /// function's first error (in index order); no later block is made.
+    ///
+    /// # Panics
+    /// Never; a request's function that panics unwinds through it.
     ///
     /// # Example
     ///
     /// ```
     /// use approx::assert_relative_eq;
     /// use lie_groups::{GS, LieGroup};
-    /// use lie_stats::{Pga, PgaOptions};
+    /// use lie_stats::{Pga, PgaOptions, StatsError, Synthesis};
     /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
-    /// let lists: [&[f64]; 2] = [&[], &[1.0]];
-    /// let elements = pga.batch().synthesize(&lists)?;
-    /// assert_relative_eq!(elements[0].scale(), pga.mean().scale(), epsilon = 1e-15);
-    /// assert_relative_eq!(elements[1].scale(), pga.synthesize(&[1.0])?.scale(), epsilon = 1e-15);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn synthesize(&self, coefficients: &[&[G::Scalar]]) -> Result<Vec<G>, StatsError<G>> {
-        self.synthesize_each(coefficients, |_, element| Ok(element))
-    }
-
-    /// [`PgaBatch::synthesize`], handing each element to `use_element` with
-    /// its list's index as soon as it is made (in parallel, a block of 64
-    /// lists at a time), so that no element has to be kept: the results of
-    /// `use_element`, in order. One tangent buffer serves every block.
-    ///
-    /// # Errors
-    /// As [`Pga::synthesize`] (converted into `E`), naming the list, and the
-    /// first error of `use_element` (in index order).
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{GS, LieGroup};
-    /// use lie_stats::{Pga, PgaOptions, StatsError};
-    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// let lists: [&[f64]; 3] = [&[-1.0], &[], &[1.0]];
-    /// let above = pga.batch().synthesize_each(&lists, |i, element| {
+    /// let elements = pga.batch().synthesize(&lists, Synthesis::elements())?;
+    /// assert_relative_eq!(elements[1].scale(), pga.mean().scale(), epsilon = 1e-15);
+    /// assert_relative_eq!(elements[2].scale(), pga.synthesize(&[1.0])?.scale(), epsilon = 1e-15);
+    /// let above = pga.batch().synthesize(&lists, Synthesis::Each(&|i, element: GS| {
     ///     Ok::<_, StatsError<GS>>((i, element.scale() > pga.mean().scale()))
-    /// })?;
+    /// }))?;
     /// assert_eq!(above, [(0, false), (1, false), (2, true)]);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn synthesize_each<R: Send, E: From<StatsError<G>> + Send>(
+    pub fn synthesize<R: Send, E: From<StatsError<G>> + Send>(
         &self,
         coefficients: &[&[G::Scalar]],
-        use_element: impl Fn(usize, G) -> Result<R, E> + Sync + Send,
+        request: Synthesis<'_, G, R, E>,
     ) -> Result<Vec<R>, E> {
         let mut out = Vec::with_capacity(coefficients.len());
-        self.synthesize_blocks::<E>(coefficients, |first, _, elements| {
-            let indexed: Vec<(usize, G)> = (first..).zip(elements).collect();
-            out.extend(split::try_map(indexed, |_, (i, g)| use_element(i, g))?);
-            Ok(())
-        })?;
+        match request {
+            Synthesis::Each(use_element) => {
+                self.element_blocks::<E>(coefficients, |first, _, elements| {
+                    let indexed: Vec<(usize, G)> = (first..).zip(elements).collect();
+                    out.extend(split::try_map(indexed, |_, (i, g)| use_element(i, g))?);
+                    Ok(())
+                })?
+            }
+            Synthesis::Blocks(use_block) => {
+                self.element_blocks::<E>(coefficients, |first, lists, elements| {
+                    out.extend(use_block(first, lists, elements)?);
+                    Ok(())
+                })?
+            }
+            Synthesis::Tangents(use_block) => {
+                self.tangent_blocks::<E>(coefficients, |first, lists, tangents| {
+                    out.extend(use_block(first, lists, tangents)?);
+                    Ok(())
+                })?
+            }
+        }
         Ok(out)
     }
 
     /// The elements of the coefficient lists a block of at most 64 at a
-    /// time (made in parallel, one tangent buffer for all blocks), each
-    /// block handed to `use_block(first, lists, elements)` with the index of
-    /// its first list and its lists: for work that is itself batched over a
-    /// block (a product of the block's coefficients with a matrix of one's
-    /// own, say).
-    ///
-    /// # Errors
-    /// As [`Pga::synthesize`] (converted into `E`), naming the list, and
-    /// `use_block`'s first error; no later block is made.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::GS;
-    /// use lie_stats::{Pga, PgaOptions, StatsError};
-    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
-    /// let lists: Vec<&[f64]> = vec![&[0.5]; 100];
-    /// let mut blocks = Vec::new();
-    /// pga.batch().synthesize_blocks(&lists, |first, lists, elements| {
-    ///     blocks.push((first, lists.len(), elements.len()));
-    ///     Ok::<_, StatsError<GS>>(())
-    /// })?;
-    /// assert_eq!(blocks, [(0, 64, 64), (64, 36, 36)]);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn synthesize_blocks<E: From<StatsError<G>> + Send>(
+    /// time (made in parallel), each block handed to `use_block(first,
+    /// lists, elements)`.
+    fn element_blocks<E: From<StatsError<G>> + Send>(
         &self,
         coefficients: &[&[G::Scalar]],
         mut use_block: impl FnMut(usize, &[&[G::Scalar]], Vec<G>) -> Result<(), E>,
     ) -> Result<(), E> {
-        self.synthesize_tangents(coefficients, |first, lists, tangents| {
+        self.tangent_blocks(coefficients, |first, lists, tangents| {
             let elements = split::try_map(tangents.to_vec(), |i, tangent| {
                 self.element(tangent, first + i)
             })?;
@@ -1150,39 +1166,10 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
         })
     }
 
-    /// What [`PgaBatch::synthesize_blocks`] does before the exponential:
-    /// each block's tangents `x = sum_k a_k V_k` (column `i` for list
+    /// Each block's tangents `x = sum_k a_k V_k` (column `i` for list
     /// `first + i`, `f64` coordinates), handed to `use_block(first, lists,
-    /// tangents)`; [`PgaBatch::element`] of a column is its element. For
-    /// callers that go from the tangent straight to something else (a
-    /// mesh's matrices in one pass, say).
-    ///
-    /// # Errors
-    /// [`StatsError::InvalidInput`] (converted into `E`) naming the list
-    /// with more coefficients than directions or a non-finite one, and
-    /// `use_block`'s first error; no later block is made.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use approx::assert_relative_eq;
-    /// use lie_groups::{GS, LieGroup};
-    /// use lie_stats::{Pga, PgaOptions, StatsError};
-    /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
-    /// let lists: [&[f64]; 2] = [&[0.5], &[]];
-    /// let batch = pga.batch();
-    /// batch.synthesize_tangents(&lists, |first, _, tangents| {
-    ///     for (i, x) in tangents.iter().enumerate() {
-    ///         let direct = pga.synthesize(lists[first + i])?;
-    ///         assert_relative_eq!(batch.element(x, first + i)?.scale(), direct.scale(), max_relative = 1e-15);
-    ///     }
-    ///     assert_eq!(tangents[1], [0.0]);
-    ///     Ok::<_, StatsError<GS>>(())
-    /// })?;
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn synthesize_tangents<E: From<StatsError<G>>>(
+    /// tangents)`.
+    fn tangent_blocks<E: From<StatsError<G>>>(
         &self,
         coefficients: &[&[G::Scalar]],
         mut use_block: impl FnMut(usize, &[&[G::Scalar]], &[&[f64]]) -> Result<(), E>,
@@ -1224,7 +1211,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
     /// use lie_groups::GS;
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert!(pga.batch().check_coefficients(&[&[1.0], &[]], 0).is_ok());
     /// let error = pga.batch().check_coefficients(&[&[1.0], &[f64::NAN]], 10).unwrap_err();
     /// assert!(error.to_string().contains("list 11: coefficient 0 is not finite"));
@@ -1255,9 +1242,8 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
         Ok(())
     }
 
-    /// The element `mu exp(x)` of a tangent that
-    /// [`PgaBatch::synthesize_tangents`] handed out for list `index`: what
-    /// [`PgaBatch::synthesize_blocks`] makes of it.
+    /// The element `mu exp(x)` of a tangent that [`Synthesis::Tangents`]
+    /// handed out for list `index`: what [`Synthesis::Blocks`] makes of it.
     ///
     /// # Errors
     /// [`StatsError::InvalidInput`] naming list `index` when `x` has the
@@ -1269,7 +1255,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> PgaBatch<'_, G, K> {
     /// use lie_groups::GS;
     /// use lie_stats::{Pga, PgaOptions};
     /// let samples = [GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
-    /// let pga = Pga::fit(&samples, &PgaOptions::default())?;
+    /// let pga = Pga::fit(&samples, &PgaOptions::default())?.pga;
     /// assert_eq!(pga.batch().element(&[0.0], 0)?, *pga.mean());
     /// assert!(pga.batch().element(&[800.0], 3).unwrap_err().to_string().contains("list 3"));
     /// assert!(pga.batch().element(&[0.0, 0.0], 0).is_err());

@@ -14,14 +14,66 @@ pub(crate) const BATCH: usize = 64;
 /// A caller's source of samples: the samples of a range of indices.
 pub(crate) type BatchSource<'a, G, E> = dyn FnMut(Range<usize>) -> Result<Vec<G>, E> + 'a;
 
-/// The samples of a fit.
-pub(crate) enum Samples<'a, G, E> {
+/// The samples of a fit ([`crate::Pga::fit`]), saying how they are held:
+/// `&[G]` and `Vec<G>` convert into the first two (with the statistics'
+/// own error type).
+///
+/// # Example
+///
+/// ```
+/// use lie_groups::GS;
+/// use lie_stats::{Pga, PgaOptions, Samples, StatsError};
+/// let samples = vec![GS::new(0.5)?, GS::new(1.0)?, GS::new(2.0)?];
+/// let options = PgaOptions { mean: Some(GS::new(1.0)?), ..PgaOptions::default() };
+/// let borrowed = Pga::fit(&samples, &options)?.pga;
+/// let mut produce = |range: std::ops::Range<usize>| Ok::<_, StatsError<GS>>(samples[range].to_vec());
+/// let produced = Pga::fit(Samples::Batches { count: 3, produce: &mut produce }, &options)?.pga;
+/// assert_eq!(produced, borrowed);
+/// assert_eq!(Pga::fit(samples.clone(), &options)?.pga, borrowed);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub enum Samples<'a, G, E> {
+    /// Held by the caller.
     Borrowed(&'a [G]),
+    /// Handed over: a route that stores the tangents drops each sample as
+    /// soon as its tangent is stored (the samples and their tangent data
+    /// are never all held together).
     Owned(Vec<G>),
+    /// `count` samples produced a batch at a time, never held together:
+    /// `produce(range)` returns the samples of a range of indices (ranges
+    /// of at most 64, in order within a pass, asked for once per pass over
+    /// the samples); each batch is checked as it comes (its length, each
+    /// sample valid and of the mean's dimension) and dropped once used.
     Batches {
+        /// The number of samples.
         count: usize,
+        /// The samples of a range of indices, or the caller's error.
         produce: &'a mut BatchSource<'a, G, E>,
     },
+}
+
+impl<'a, G: LieGroupExt> From<&'a [G]> for Samples<'a, G, StatsError<G>> {
+    fn from(samples: &'a [G]) -> Self {
+        Samples::Borrowed(samples)
+    }
+}
+
+impl<'a, G: LieGroupExt> From<&'a Vec<G>> for Samples<'a, G, StatsError<G>> {
+    fn from(samples: &'a Vec<G>) -> Self {
+        Samples::Borrowed(samples)
+    }
+}
+
+impl<'a, G: LieGroupExt, const N: usize> From<&'a [G; N]> for Samples<'a, G, StatsError<G>> {
+    fn from(samples: &'a [G; N]) -> Self {
+        Samples::Borrowed(samples)
+    }
+}
+
+impl<G: LieGroupExt> From<Vec<G>> for Samples<'_, G, StatsError<G>> {
+    fn from(samples: Vec<G>) -> Self {
+        Samples::Owned(samples)
+    }
 }
 
 impl<G: LieGroupExt + Factored, E: From<StatsError<G>>> Samples<'_, G, E> {

@@ -1,6 +1,6 @@
 //! Principal geodesic analysis by a randomized range finder with a fixed
 //! sketch (Halko, Martinsson & Tropp 2011, Algorithms 4.3 and 4.4): the
-//! fit of [`Pga::fit_and_project_sketched`](crate::Pga::fit_and_project_sketched),
+//! fit of [`Pga::fit`](crate::Pga::fit) on [`PgaRoute::Sketched`](crate::PgaRoute::Sketched),
 //! whose memory grows with the dimension times the sketch's width, never
 //! with the dimension times the sample count (`docs/math.md` section 14a).
 //!
@@ -20,7 +20,7 @@ use faer::{Mat, MatMut, MatRef, Par};
 use lie_groups::{Factored, LieGroupExt};
 
 /// The options of the sketched fit
-/// [`Pga::fit_and_project_sketched`](crate::Pga::fit_and_project_sketched):
+/// [`Pga::fit`](crate::Pga::fit) on [`PgaRoute::Sketched`](crate::PgaRoute::Sketched):
 /// with `k` directions requested, the sketch has `l = k + oversampling`
 /// columns (at most the sample count and the dimension), and the samples
 /// are read `power_iterations + 2` times.
@@ -563,21 +563,21 @@ impl PassState {
     }
 }
 
-/// The sketched fit of [`Pga::fit_and_project_sketched`] pass by pass, for
+/// The sketched fit of [`Pga::fit`] on [`PgaRoute::Sketched`](crate::PgaRoute::Sketched) pass by pass, for
 /// a caller that sums each pass over partitions of the samples apart (in
 /// other processes, say) and merges the partial sums: [`RangeFinder::sums`]
 /// and [`RangeFinder::add`] make a partition's [`SketchSums`],
 /// [`SketchSums::merge`] adds them, [`RangeFinder::end_pass`] takes the
 /// merged sums of a range-finding pass (`power_iterations + 1` of them),
 /// and [`RangeFinder::finish`] those of the final pass. The result is
-/// `fit_and_project_sketched`'s up to the rounding of the order in which
+/// the sketched route's up to the rounding of the order in which
 /// the partial sums were added (`docs/math.md` section 14a).
 ///
 /// # Example
 ///
 /// ```
 /// use lie_groups::Rn;
-/// use lie_stats::{ComponentCount, Pga, PgaOptions, RangeFinder, SketchOptions, StatsError};
+/// use lie_stats::{ComponentCount, Pga, PgaOptions, PgaRoute, RangeFinder, Samples, SketchOptions, StatsError};
 /// use nalgebra::DVector;
 ///
 /// let sample = |i: usize| Rn::new(DVector::from_fn(40, |j, _| ((i * 7 + j * j) % 13) as f64));
@@ -603,9 +603,9 @@ impl PassState {
 /// }
 /// let merged = sums(&mut finder)?;
 /// let (pga, coefficients) = finder.finish(merged)?;
-/// let (whole, _) = Pga::fit_and_project_sketched(100, &options, &sketch, |range| {
-///     Ok::<_, StatsError<Rn>>(samples[range].to_vec())
-/// })?;
+/// let mut produce = |range: std::ops::Range<usize>| Ok::<_, StatsError<Rn>>(samples[range].to_vec());
+/// let sketched = PgaOptions { route: PgaRoute::Sketched(sketch), ..options.clone() };
+/// let whole = Pga::fit(Samples::Batches { count: 100, produce: &mut produce }, &sketched)?.pga;
 /// for (a, b) in pga.eigenvalues().iter().zip(whole.eigenvalues()) {
 ///     assert!((a - b).abs() <= 1e-12 * b);
 /// }
@@ -628,7 +628,7 @@ pub struct RangeFinder<G: LieGroupExt + Factored, K: Kernels<G> = ScalarKernels>
 
 impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
     /// A sketched fit of `count` samples about `options.mean` (see
-    /// [`Pga::fit_and_project_sketched`]), before its first pass.
+    /// [`Pga::fit`] on [`PgaRoute::Sketched`](crate::PgaRoute::Sketched)), before its first pass.
     ///
     /// # Errors
     /// [`StatsError::TooFewSamples`] below two samples;
@@ -910,7 +910,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> RangeFinder<G, K> {
     }
 
     /// The fit from the final pass's merged sums: the analysis and every
-    /// sample's coefficients (see [`Pga::fit_and_project_sketched`]).
+    /// sample's coefficients (see [`Pga::fit`] on [`PgaRoute::Sketched`](crate::PgaRoute::Sketched)).
     ///
     /// # Errors
     /// [`StatsError::InvalidInput`] when the sums are not over every sample

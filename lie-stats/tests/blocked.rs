@@ -1,6 +1,6 @@
 //! The exact PGA of produced samples a block of tangents at a time
-//! (`Pga::fit_and_project_blocked`) against the fit that holds them all
-//! (`Pga::fit_and_project_batches`): the same to rounding, in the passes
+//! (`Pga::fit` on `PgaRoute::Blocked`) against the fit that holds them all
+//! (`PgaRoute::Exact`): the same to rounding, in the passes
 //! its documentation counts.
 //!
 //! Tolerances: a Gram entry `x_i . x_j` summed in two orders differs by at
@@ -11,9 +11,11 @@
 //! eigenvectors, by at most that perturbation over the gap to the next
 //! variance, which the populations keep wide.
 
+mod common;
+
 use lie_groups::testing::SplitMix64;
 use lie_groups::{LieGroup, Power, Rn, SO3, TangentVector};
-use lie_stats::{ComponentCount, Pga, PgaOptions, StatsError, karcher_mean};
+use lie_stats::{ComponentCount, Pga, PgaOptions, PgaRoute, StatsError, karcher_mean};
 use nalgebra::{DVector, Vector3};
 use std::ops::Range;
 
@@ -23,19 +25,7 @@ const EPS: f64 = f64::EPSILON;
 /// `c_ik`, random vectors `e_k` and scales `s_k = 2^-k` (variances spread
 /// by factors of 4, so the eigenvectors are well separated), `rank` terms.
 fn population(n: usize, d: usize, rank: usize, seed: u64) -> Vec<Rn> {
-    let mut numbers = SplitMix64(seed);
-    let directions: Vec<DVector<f64>> = (0..rank)
-        .map(|_| DVector::from_fn(d, |_, _| numbers.next_signed()))
-        .collect();
-    (0..n)
-        .map(|_| {
-            let mut x = DVector::zeros(d);
-            for (k, e) in directions.iter().enumerate() {
-                x += e * (numbers.next_signed() * 3f64.sqrt() * 0.5f64.powi(k as i32));
-            }
-            Rn::new(x)
-        })
-        .collect()
+    common::low_rank_population(n, d, rank, seed, 3f64.sqrt())
 }
 
 /// The options of a fit of `samples` about their mean.
@@ -67,14 +57,20 @@ fn both<G: lie_groups::LieGroupExt + lie_groups::Factored>(
     Vec<Range<usize>>,
 ) {
     let n = samples.len();
-    let held =
-        Pga::fit_and_project_batches(n, options, |r| Ok::<_, StatsError<G>>(samples[r].to_vec()))
-            .unwrap();
-    let mut asked = Vec::new();
-    let blocked = Pga::fit_and_project_blocked(n, options, columns, |r: Range<usize>| {
-        asked.push(r.clone());
+    let held = common::fit_produced(n, options, PgaRoute::Exact, |r| {
         Ok::<_, StatsError<G>>(samples[r].to_vec())
     })
+    .unwrap();
+    let mut asked = Vec::new();
+    let blocked = common::fit_produced(
+        n,
+        options,
+        PgaRoute::Blocked { columns },
+        |r: Range<usize>| {
+            asked.push(r.clone());
+            Ok::<_, StatsError<G>>(samples[r].to_vec())
+        },
+    )
     .unwrap();
     (held, blocked, asked)
 }
@@ -195,31 +191,41 @@ fn refusals_and_errors_pass_through() {
     let samples = population(10, 50, 2, 1);
     let options = options_about_mean(&samples, ComponentCount::Count(1));
     let source = |r: Range<usize>| Ok::<_, StatsError<Rn>>(samples[r].to_vec());
-    let zero = Pga::fit_and_project_blocked(10, &options, 0, source);
+    let zero = common::fit_produced(10, &options, PgaRoute::Blocked { columns: 0 }, source);
     assert!(matches!(zero, Err(StatsError::InvalidOption(m)) if m.contains("at least one column")));
     // A sample that turns invalid on a later pass (a source that does not
     // give the same samples each time) is named by its index.
     let mut passes = 0;
-    let flaky = Pga::fit_and_project_blocked(10, &options, 4, |r: Range<usize>| {
-        passes += usize::from(r.start == 0);
-        let mut batch = samples[r.clone()].to_vec();
-        if passes == 2 && r.contains(&7) {
-            batch[7 - r.start] = Rn::new(DVector::from_element(50, f64::NAN));
-        }
-        Ok::<_, StatsError<Rn>>(batch)
-    });
+    let flaky = common::fit_produced(
+        10,
+        &options,
+        PgaRoute::Blocked { columns: 4 },
+        |r: Range<usize>| {
+            passes += usize::from(r.start == 0);
+            let mut batch = samples[r.clone()].to_vec();
+            if passes == 2 && r.contains(&7) {
+                batch[7 - r.start] = Rn::new(DVector::from_element(50, f64::NAN));
+            }
+            Ok::<_, StatsError<Rn>>(batch)
+        },
+    );
     assert!(
         matches!(flaky, Err(StatsError::InvalidSample { index: 7, .. })),
         "{flaky:?}"
     );
     // The source's own error, passed on.
-    let failing = Pga::fit_and_project_blocked(10, &options, 4, |r: Range<usize>| {
-        if r.start >= 8 {
-            Err(StatsError::InvalidInput(format!("no samples {r:?}")))
-        } else {
-            Ok(samples[r].to_vec())
-        }
-    });
+    let failing = common::fit_produced(
+        10,
+        &options,
+        PgaRoute::Blocked { columns: 4 },
+        |r: Range<usize>| {
+            if r.start >= 8 {
+                Err(StatsError::InvalidInput(format!("no samples {r:?}")))
+            } else {
+                Ok(samples[r].to_vec())
+            }
+        },
+    );
     assert!(matches!(failing, Err(StatsError::InvalidInput(m)) if m.contains("8..10")));
     // No mean given: refused as the held fit refuses it.
     let no_mean = PgaOptions::<Rn> {
@@ -227,7 +233,7 @@ fn refusals_and_errors_pass_through() {
         ..options.clone()
     };
     assert!(matches!(
-        Pga::fit_and_project_blocked(10, &no_mean, 4, source),
+        common::fit_produced(10, &no_mean, PgaRoute::Blocked { columns: 4 }, source),
         Err(StatsError::InvalidOption(_))
     ));
 }

@@ -105,7 +105,7 @@ proptest! {
             mean_options: MeanOptions { tolerance: TOLERANCE, ..MeanOptions::default() },
             ..PgaOptions::default()
         };
-        let pga = Pga::fit(&samples, &options).unwrap();
+        let pga = Pga::fit(&samples, &options).unwrap().pga;
         let count = n as f64;
         let expected_mean = a.compose(&SO3::exp(&(axis * (angle / count))));
         let mean_error = pga.mean().distance(&expected_mean);

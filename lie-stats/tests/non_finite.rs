@@ -8,9 +8,9 @@ use lie_groups::testing::strategies::{gaussian_tangent, non_finite, poisoned};
 use lie_groups::{Factored, GA, GS, GT, LieGroup, LieGroupExt, Metric, Power, SO3};
 use lie_stats::ScalarKernels;
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, StatsError, approximate_mean, ga_mean,
-    geodesic_path, gs_mean, karcher_mean, karcher_mean_of_power, pairwise_distances,
-    total_variance,
+    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, StatsError, Synthesis,
+    approximate_mean, ga_mean, geodesic_path, gs_mean, karcher_mean, karcher_mean_of_power,
+    pairwise_distances, total_variance,
 };
 use nalgebra::Vector2;
 use proptest::prelude::*;
@@ -158,7 +158,7 @@ fn check_pga<G: LieGroupExt<Scalar = f64> + Factored>(
     ] {
         assert!(is_invalid_option(&Pga::fit(samples, &options)));
     }
-    let pga = Pga::fit(samples, &options).expect("fits");
+    let pga = Pga::fit(samples, &options).expect("fits").pga;
     assert_eq!(invalid_sample(pga.project(&bad[i])), 0);
     assert_eq!(invalid_sample(pga.reconstruct(&bad[i], 1)), 0);
     let k = pga.components().len();
@@ -169,7 +169,9 @@ fn check_pga<G: LieGroupExt<Scalar = f64> + Factored>(
     assert_eq!(invalid_sample(batch.project(&bad)), i);
     let clean = vec![0.1; k];
     let lists: Vec<&[f64]> = vec![&clean, &coefficients];
-    assert!(is_invalid_input(&batch.synthesize(&lists)));
+    assert!(is_invalid_input(
+        &batch.synthesize(&lists, Synthesis::elements())
+    ));
     // From parts: each float of the mean, a direction, the variances.
     let parts = |mean: G, components: Vec<G::Tangent>, eigenvalues: Vec<f64>, total: f64| {
         Pga::from_parts(mean, Metric::frobenius(), components, eigenvalues, total)
@@ -310,7 +312,7 @@ fn overflowing_synthesis_is_an_error() {
         .iter()
         .map(|&v| GA::new(v * 3.0, v.exp()).unwrap())
         .collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     let huge = vec![1e300; pga.components().len()];
     assert!(matches!(
         pga.synthesize(&huge),
@@ -318,7 +320,7 @@ fn overflowing_synthesis_is_an_error() {
     ));
     let lists: Vec<&[f64]> = vec![&huge];
     assert!(matches!(
-        pga.batch().synthesize(&lists),
+        pga.batch().synthesize(&lists, Synthesis::elements()),
         Err(StatsError::InvalidInput(_))
     ));
     let far = geodesic_path(&samples[0], &samples[1], &[1e300]);

@@ -3,11 +3,13 @@
 //! an error or a valid record, never a panic), `RangeFinder::at_pass` and
 //! `MeanPasses` against the one-process fits.
 
+mod common;
+
 use lie_groups::testing::SplitMix64;
 use lie_groups::{LieGroup, Rn, SO3};
 use lie_stats::{
     ComponentCount, DecodeError, MeanOptions, MeanPasses, MeanStart, MeanSums, PassState, Pga,
-    PgaOptions, RangeFinder, SketchOptions, SketchSums, StatsError, karcher_mean_batches,
+    PgaOptions, PgaRoute, RangeFinder, SketchOptions, SketchSums, StatsError, karcher_mean_batches,
 };
 use nalgebra::{DVector, Vector3};
 use proptest::prelude::*;
@@ -53,7 +55,7 @@ fn partitioned_fit(
         let mut merged = finder.sums();
         for w in cuts.windows(2) {
             let mut sums = worker.sums();
-            // In batches of 64, as `fit_and_project_sketched` reads them.
+            // In batches of 64, as the sketched route reads them.
             for first in (w[0]..w[1]).step_by(64) {
                 worker.add(&mut sums, first, &samples[first..w[1].min(first + 64)])?;
             }
@@ -73,15 +75,17 @@ fn partitioned_fit(
 
 /// Partitions summed by workers built from shipped bytes give the fit of
 /// the same partitions summed in one process, bit for bit; the fit of one
-/// partition is `fit_and_project_sketched`'s bit for bit.
+/// partition is the sketched route's bit for bit.
 #[test]
 fn shipped_states_and_sums_change_no_bit() -> Result<(), Box<dyn std::error::Error>> {
     let samples = population(90, 12, 3);
     let (_, one, one_c) = partitioned_fit(&samples, &[0, 90], 3)?;
-    let (whole, whole_c) =
-        Pga::fit_and_project_sketched(90, &options(12, 3), &SketchOptions::default(), |r| {
-            Ok::<_, StatsError<Rn>>(samples[r].to_vec())
-        })?;
+    let (whole, whole_c) = common::fit_produced(
+        90,
+        &options(12, 3),
+        PgaRoute::Sketched(SketchOptions::default()),
+        |r| Ok::<_, StatsError<Rn>>(samples[r].to_vec()),
+    )?;
     assert_eq!(one.eigenvalues(), whole.eigenvalues());
     assert_eq!(one_c, whole_c);
     // Three partitions: within the rounding of the merge. The spectrum's

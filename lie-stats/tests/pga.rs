@@ -1,9 +1,11 @@
 //! Principal geodesic analysis: reconstruction, variance, PCA agreement, errors.
 
+mod common;
+
 use approx::assert_relative_eq;
 use lie_groups::testing::Sampled;
 use lie_groups::{Factored, GT, LieGroup, LieGroupExt, Metric, Power, Rn, SO3, TangentVector};
-use lie_stats::{ComponentCount, Pga, PgaOptions, StatsError, total_variance};
+use lie_stats::{ComponentCount, Pga, PgaOptions, StatsError, Synthesis, total_variance};
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
 
@@ -30,7 +32,7 @@ macro_rules! pga_laws {
 
                 #[test]
                 fn all_components_reconstruct_every_sample(samples in samples_of::<$group>(7, 0.4)) {
-                    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+                    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
                     for p in &samples {
                         let back = pga.reconstruct(p, pga.components().len()).unwrap();
                         prop_assert!(back.distance(p) < 1e-8, "{}", back.distance(p));
@@ -43,7 +45,7 @@ macro_rules! pga_laws {
 
                 #[test]
                 fn components_are_orthonormal_in_the_metric_and_sorted(samples in samples_of::<$group>(6, 0.5)) {
-                    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+                    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
                     let metric = Metric::frobenius();
                     for (i, a) in pga.components().iter().enumerate() {
                         for (j, b) in pga.components().iter().enumerate() {
@@ -58,7 +60,7 @@ macro_rules! pga_laws {
                 #[test]
                 fn the_variance_fraction_target_is_met(samples in samples_of::<$group>(8, 0.5), fraction in 0.3f64..0.999) {
                     let options = PgaOptions { components: ComponentCount::VarianceFraction(fraction), ..PgaOptions::default() };
-                    let pga = Pga::fit(&samples, &options).unwrap();
+                    let pga = Pga::fit(&samples, &options).unwrap().pga;
                     let kept: f64 = pga.explained_variance_ratios().iter().sum();
                     prop_assert!(kept >= fraction * (1.0 - 1e-12));
                     let one_fewer = kept - pga.explained_variance_ratios().last().unwrap();
@@ -88,7 +90,7 @@ fn pca_on_vectors_matches_a_direct_eigendecomposition() {
         })
         .collect();
     let samples: Vec<Rn> = data.iter().cloned().map(Rn::new).collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     let mean = data.iter().fold(DVector::zeros(4), |s, x| s + x) / 9.0;
     assert_relative_eq!(pga.mean().vector(), &mean, epsilon = 1e-12);
     let mut covariance = DMatrix::zeros(4, 4);
@@ -127,7 +129,7 @@ fn synthesis_is_mu_exp_not_exp_of_a_sum() {
             ))
         })
         .collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     let a = [0.7, -0.3];
     let synthesized = pga.synthesize(&a).unwrap();
     let step = pga.components()[0] * a[0] + pga.components()[1] * a[1];
@@ -141,7 +143,7 @@ fn synthesis_is_mu_exp_not_exp_of_a_sum() {
     let samples: Vec<Rn> = (0..5)
         .map(|i| Rn::new(DVector::from_vec(vec![i as f64, (i * i) as f64])))
         .collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     let x = pga.components()[0].clone() * 0.5;
     assert_relative_eq!(
         pga.synthesize(&[0.5]).unwrap().vector(),
@@ -155,7 +157,7 @@ fn project_then_synthesize_with_k_components_is_the_best_k_reconstruction() {
     let samples: Vec<SO3> = (0..10)
         .map(|i| SO3::exp(&Vector3::new(0.1 * i as f64, 0.05 * (i % 3) as f64, 0.02)))
         .collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     let errors: Vec<f64> = (0..=pga.components().len())
         .map(|k| {
             samples
@@ -211,7 +213,7 @@ fn bad_input_is_a_typed_error() {
         Pga::fit(&[p, nan], &default),
         Err(StatsError::InvalidSample { index: 1, .. })
     ));
-    let pga = Pga::fit(&[p, q, p], &default).unwrap();
+    let pga = Pga::fit(&[p, q, p], &default).unwrap().pga;
     assert!(matches!(
         pga.synthesize(&[1.0, 2.0, 3.0]),
         Err(StatsError::InvalidInput(_))
@@ -233,7 +235,7 @@ fn batches_give_each_projection_and_synthesis() {
             }))
         })
         .collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     let batch = pga.batch();
     let many = batch.project(&samples).unwrap();
     for (p, c) in samples.iter().zip(&many) {
@@ -248,15 +250,22 @@ fn batches_give_each_projection_and_synthesis() {
         Err(StatsError::DimensionMismatch { index: 1, .. })
     ));
     let refs: Vec<&[f64]> = many.iter().map(|c| &c[..3]).collect();
-    let synthesized = batch.synthesize(&refs).unwrap();
+    let synthesized = batch.synthesize(&refs, Synthesis::elements()).unwrap();
     for (c, g) in many.iter().zip(&synthesized) {
         assert!(pga.synthesize(&c[..3]).unwrap().distance(g) < 1e-12);
     }
-    assert!(batch.synthesize(&[&[f64::NAN][..]]).is_err());
+    assert!(
+        batch
+            .synthesize(&[&[f64::NAN][..]], Synthesis::elements())
+            .is_err()
+    );
     // Lists of different lengths in one block: each is synthesized from its
     // own prefix only (the product uses the longest list's directions).
     let mixed: Vec<&[f64]> = vec![&[], &many[1][..1], &many[2][..5], &many[3][..2]];
-    for (c, g) in mixed.iter().zip(&batch.synthesize(&mixed).unwrap()) {
+    for (c, g) in mixed
+        .iter()
+        .zip(&batch.synthesize(&mixed, Synthesis::elements()).unwrap())
+    {
         assert!(pga.synthesize(c).unwrap().distance(g) < 1e-12);
     }
     // The batch matrices are built once and kept; a clone builds its own.
@@ -405,7 +414,8 @@ fn blocked_fits_match_a_straightforward_reference() {
                     ..PgaOptions::default()
                 },
             )
-            .unwrap();
+            .unwrap()
+            .pga;
             // Storage rounding: `X~ = X + E`, `|E| <= unit |X|_F`, so
             // `|X~^T X~ - X^T X| <= (2 unit + unit^2) T` (the products in f64).
             let delta = (2.0 * unit + unit * unit) * reference.2 + rounding;
@@ -441,7 +451,7 @@ fn tangents_beyond_f32_are_an_error_in_f32_storage() {
     }
 }
 
-/// `fit_and_project` gives the fit of `fit` and, for every sample, the
+/// the fit with coefficients gives the fit of `fit` and, for every sample, the
 /// coefficients that projecting it gives, on both routes and in both
 /// storages.
 ///
@@ -489,16 +499,16 @@ proptest! {
     }
 }
 
-/// Checks `fit_and_project` against `fit` and the batch projection of every
+/// Checks the fit with coefficients against `fit` and the batch projection of every
 /// sample, within the bound derived above (`unit`: the storage's rounding).
 fn coefficients_within_the_bound<G: LieGroupExt<Scalar = f64> + Factored>(
     samples: &[G],
     options: &PgaOptions<G>,
     unit: f64,
 ) -> Result<(), String> {
-    let fitted = Pga::fit(samples, options).unwrap();
+    let fitted = Pga::fit(samples, options).unwrap().pga;
     let projected = fitted.batch().project(samples).unwrap();
-    let (pga, coefficients) = Pga::fit_and_project(samples.to_vec(), options).unwrap();
+    let (pga, coefficients) = common::fit_owned(samples.to_vec(), options).unwrap();
     if pga != fitted {
         return Err("the fit differs from `fit`'s".into());
     }
@@ -534,7 +544,7 @@ fn coefficients_within_the_bound<G: LieGroupExt<Scalar = f64> + Factored>(
 fn fit_and_project_reports_what_fit_reports() {
     let one = vec![Rn::new(DVector::from_vec(vec![1.0, 2.0]))];
     assert!(matches!(
-        Pga::fit_and_project(one, &PgaOptions::default()),
+        common::fit_owned(one, &PgaOptions::default()),
         Err(StatsError::TooFewSamples {
             needed: 2,
             found: 1
@@ -546,47 +556,56 @@ fn fit_and_project_reports_what_fit_reports() {
     ];
     let (fit, owned) = (
         Pga::fit(&mixed, &PgaOptions::default()).unwrap_err(),
-        Pga::fit_and_project(mixed, &PgaOptions::default()).unwrap_err(),
+        common::fit_owned(mixed, &PgaOptions::default()).unwrap_err(),
     );
     assert_eq!(fit.to_string(), owned.to_string());
 }
 
-/// `synthesize_blocks` hands over blocks of at most 64 lists, in order, with
-/// the elements `synthesize` makes (bit for bit), and stops at the first
-/// error of its function: no later block is made.
+/// `Synthesis::Blocks` hands over blocks of at most 64 lists, in order, with
+/// the elements `Synthesis::elements` makes (bit for bit), and stops at the
+/// first error of its function: no later block is made.
 #[test]
-fn synthesize_blocks_hands_over_each_block_once_and_stops_at_an_error() {
+fn synthesis_by_blocks_hands_over_each_block_once_and_stops_at_an_error() {
     let (samples, mean) = low_rank_meshes(5, 12);
     let options = PgaOptions {
         mean: Some(mean),
         ..PgaOptions::default()
     };
-    let pga = Pga::fit(&samples, &options).unwrap();
+    let pga = Pga::fit(&samples, &options).unwrap().pga;
     let k = pga.components().len();
     let lists: Vec<Vec<f64>> = (0..150)
         .map(|i| (0..(i % (k + 1))).map(|j| 0.1 * (i + j) as f64).collect())
         .collect();
     let slices: Vec<&[f64]> = lists.iter().map(|c| &c[..]).collect();
-    let whole = pga.batch().synthesize(&slices).unwrap();
+    let whole = pga
+        .batch()
+        .synthesize(&slices, Synthesis::elements())
+        .unwrap();
     let mut seen = Vec::new();
     pga.batch()
-        .synthesize_blocks(&slices, |first, block, elements| {
-            assert_eq!(block, &slices[first..first + block.len()]);
-            assert_eq!(elements, whole[first..first + block.len()]);
-            seen.push((first, block.len()));
-            Ok::<_, StatsError<Power<GT>>>(())
-        })
+        .synthesize(
+            &slices,
+            Synthesis::Blocks(&mut |first, block, elements| {
+                assert_eq!(block, &slices[first..first + block.len()]);
+                assert_eq!(elements, whole[first..first + block.len()]);
+                seen.push((first, block.len()));
+                Ok::<Vec<()>, StatsError<Power<GT>>>(Vec::new())
+            }),
+        )
         .unwrap();
     assert_eq!(seen, [(0, 64), (64, 64), (128, 22)]);
     let mut made = 0;
-    let stopped = pga.batch().synthesize_blocks(&slices, |first, _, _| {
-        made += 1;
-        if first == 64 {
-            Err(StatsError::InvalidInput("stop".into()))
-        } else {
-            Ok(())
-        }
-    });
+    let stopped = pga.batch().synthesize(
+        &slices,
+        Synthesis::Blocks(&mut |first, _, _| {
+            made += 1;
+            if first == 64 {
+                Err(StatsError::InvalidInput("stop".into()))
+            } else {
+                Ok(Vec::<()>::new())
+            }
+        }),
+    );
     assert_eq!(stopped, Err(StatsError::InvalidInput("stop".into())));
     assert_eq!(made, 2);
 }

@@ -120,7 +120,7 @@ fn se3_pga_recovers_known_directions() {
         .flat_map(|&(a, b)| [(a, b), (-a, -b)])
         .map(|(a, b)| mu.compose(&SE3::exp(&(v1 * a + v2 * b))))
         .collect();
-    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap();
+    let pga = Pga::fit(&samples, &PgaOptions::default()).unwrap().pga;
     assert_relative_eq!(pga.mean().matrix(), mu.matrix(), epsilon = 1e-10);
     let count = samples.len() as f64;
     let a2: f64 = coefficients.iter().map(|c| 2.0 * c.0 * c.0).sum::<f64>() / count;

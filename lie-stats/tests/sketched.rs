@@ -1,13 +1,15 @@
 //! Statistics whose memory does not grow with the population: the PGA fit
-//! by a randomized range finder (`Pga::fit_and_project_sketched`) against
+//! by a randomized range finder (`Pga::fit` on `PgaRoute::Sketched`) against
 //! the exact fit, and the Karcher mean by passes over a batch source
 //! (`karcher_mean_batches`) against `karcher_mean`. The tolerances are the
 //! bounds of `docs/math.md` section 14a.
 
+mod common;
+
 use lie_groups::testing::SplitMix64;
 use lie_groups::{LieGroup, LieGroupExt, Metric, Power, Rn, SO3};
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, RangeFinder, SketchOptions,
+    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, PgaRoute, RangeFinder, SketchOptions,
     StatsError, karcher_mean, karcher_mean_batches,
 };
 use nalgebra::DVector;
@@ -69,7 +71,12 @@ fn sketched<G: LieGroupExt<Scalar = f64> + lie_groups::Factored>(
     sketch: &SketchOptions,
 ) -> Result<Fitted<G>, StatsError<G>> {
     let mut asked = Vec::new();
-    Pga::fit_and_project_sketched(samples.len(), options, sketch, source(samples, &mut asked))
+    common::fit_produced(
+        samples.len(),
+        options,
+        PgaRoute::Sketched(*sketch),
+        source(samples, &mut asked),
+    )
 }
 
 /// Every variance of the exact fit about the same mean.
@@ -79,8 +86,13 @@ fn exact_variances(samples: &[Rn], mean: &Rn) -> (Vec<f64>, f64) {
         ..PgaOptions::default()
     };
     let mut asked = Vec::new();
-    let (pga, _) =
-        Pga::fit_and_project_batches(samples.len(), &options, source(samples, &mut asked)).unwrap();
+    let (pga, _) = common::fit_produced(
+        samples.len(),
+        &options,
+        PgaRoute::Exact,
+        source(samples, &mut asked),
+    )
+    .unwrap();
     (pga.eigenvalues().to_vec(), pga.total_variance())
 }
 
@@ -166,8 +178,13 @@ fn a_population_of_rank_r_is_found_to_rounding() {
         ..PgaOptions::default()
     };
     let mut asked = Vec::new();
-    let (reference, _) =
-        Pga::fit_and_project_batches(n, &exact_options, source(&samples, &mut asked)).unwrap();
+    let (reference, _) = common::fit_produced(
+        n,
+        &exact_options,
+        PgaRoute::Exact,
+        source(&samples, &mut asked),
+    )
+    .unwrap();
     for (oversampling, q) in [(2, 0), (2, 2), (5, 1)] {
         let sketch = SketchOptions {
             oversampling,
@@ -266,9 +283,13 @@ fn the_fit_is_deterministic_and_reads_the_samples_q_plus_2_times() {
             ..SketchOptions::default()
         };
         let mut asked = Vec::new();
-        let first =
-            Pga::fit_and_project_sketched(150, &options, &sketch, source(&samples, &mut asked))
-                .unwrap();
+        let first = common::fit_produced(
+            150,
+            &options,
+            PgaRoute::Sketched(sketch),
+            source(&samples, &mut asked),
+        )
+        .unwrap();
         let one = [0..64, 64..128, 128..150];
         assert_eq!(asked.len(), (q + 2) * 3);
         assert!(asked.chunks(3).all(|pass| pass == one));
@@ -293,7 +314,7 @@ fn a_sketched_fit_reports_bad_samples_batches_and_options() {
     let sketch = SketchOptions::default();
     // Sample 100 turns bad in the third pass (the second power iteration).
     let mut calls = 0;
-    let poisoned = Pga::fit_and_project_sketched(130, &options, &sketch, |range| {
+    let poisoned = common::fit_produced(130, &options, PgaRoute::Sketched(sketch), |range| {
         calls += 1;
         let mut batch = samples[range.clone()].to_vec();
         if calls > 6 && range.contains(&100) {
@@ -305,7 +326,7 @@ fn a_sketched_fit_reports_bad_samples_batches_and_options() {
         matches!(poisoned, Err(StatsError::InvalidSample { index: 100, .. })),
         "{poisoned:?}"
     );
-    let short = Pga::fit_and_project_sketched(130, &options, &sketch, |range| {
+    let short = common::fit_produced(130, &options, PgaRoute::Sketched(sketch), |range| {
         Ok::<_, StatsError<Rn>>(samples[range.start..range.end.min(129)].to_vec())
     });
     assert!(

@@ -1,13 +1,15 @@
 //! Statistics of samples that are produced rather than held: the PGA fit of
-//! batches (`Pga::fit_and_project_batches`) and the Karcher mean of factor
+//! batches (`PgaRoute::Exact`) and the Karcher mean of factor
 //! blocks (`karcher_mean_of_power_blocks`). Both must give what the held
 //! samples give, bit for bit, and name indices of the whole in errors.
+
+mod common;
 
 use lie_groups::{Factored, FixedLieGroup, GA, GS, GT, LieGroup, LieGroupExt, Power, Rn, SO3};
 use lie_stats::ScalarKernels;
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, StatsError, karcher_mean_of_power,
-    karcher_mean_of_power_blocks,
+    ComponentCount, MeanOptions, MeanStart, Pga, PgaOptions, PgaRoute, StatsError,
+    karcher_mean_of_power, karcher_mean_of_power_blocks,
 };
 use nalgebra::{DVector, Vector3};
 use proptest::prelude::*;
@@ -41,7 +43,7 @@ fn fit_batches<G: LieGroupExt<Scalar = f64> + Factored>(
     options: &PgaOptions<G>,
 ) -> (Fitted<G>, Vec<Range<usize>>) {
     let mut asked = Vec::new();
-    let fitted = Pga::fit_and_project_batches(samples.len(), options, |range| {
+    let fitted = common::fit_produced(samples.len(), options, PgaRoute::Exact, |range| {
         asked.push(range.clone());
         Ok(samples[range].to_vec())
     });
@@ -68,7 +70,7 @@ proptest! {
             storage: if f32 { lie_stats::TangentStorage::F32 } else { lie_stats::TangentStorage::F64 },
             ..PgaOptions::default()
         };
-        let held = Pga::fit_and_project(samples.clone(), &options).unwrap();
+        let held = common::fit_owned(samples.clone(), &options).unwrap();
         let (produced, asked) = fit_batches(&samples, &options);
         prop_assert_eq!(produced.unwrap(), held);
         prop_assert!(covers(&asked, 40, 1), "{:?}", asked);
@@ -84,7 +86,7 @@ proptest! {
             .collect();
         let mean = karcher_mean_of_power(&samples, None, &MeanOptions::default(), &ScalarKernels).unwrap().mean;
         let options = PgaOptions { mean: Some(mean), ..PgaOptions::default() };
-        let held = Pga::fit_and_project(samples.clone(), &options).unwrap();
+        let held = common::fit_owned(samples.clone(), &options).unwrap();
         let (produced, asked) = fit_batches(&samples, &options);
         prop_assert_eq!(produced.unwrap(), held);
         prop_assert!(covers(&asked, n, 2), "{:?}", asked);
@@ -189,7 +191,7 @@ fn a_source_that_fails_or_miscounts_is_reported() {
         }
     }
     let (samples, options) = vectors();
-    let failing = Pga::fit_and_project_batches(130, &options, |range| {
+    let failing = common::fit_produced(130, &options, PgaRoute::Exact, |range| {
         if range.start >= 64 {
             Err(Failure::Source(range.start))
         } else {
@@ -197,7 +199,7 @@ fn a_source_that_fails_or_miscounts_is_reported() {
         }
     });
     assert_eq!(failing.unwrap_err(), Failure::Source(64));
-    let short = Pga::fit_and_project_batches(130, &options, |range| {
+    let short = common::fit_produced(130, &options, PgaRoute::Exact, |range| {
         Ok::<_, Failure>(samples[range.start..range.end - 1].to_vec())
     });
     match short.unwrap_err() {

@@ -8,9 +8,9 @@ use crate::groups::batch::{Batch, Wrap};
 use crate::meshes::{PyMesh, gt_batch, mesh_list, power};
 use lie_groups::SO3;
 use lie_shapes::{
-    Blend, DeformationTemplate, Encoding, FactoredModel, FitRoute, MeshEncoder, ModelOptions,
-    PartLabels, Pose, Reconstructor, ShapeModel, TrianglePose, estimate_pose, repose, repose_mesh,
-    unpose,
+    Blend, DeformationTemplate, Encoding, FactoredModel, FitRoute, MeshEncoder, MeshSynthesis,
+    ModelOptions, PartLabels, Pose, Reconstructor, Samples, ShapeModel, TrianglePose,
+    estimate_pose, repose, repose_mesh, unpose,
 };
 use lie_stats::{ComponentCount, SketchOptions};
 use pyo3::exceptions::PyValueError;
@@ -88,14 +88,18 @@ impl PyShapeModel {
     ) -> PyResult<(Self, Vec<Vec<f64>>)> {
         // The mean takes the step its route takes best (Newton's for the
         // sketched route's passes), as the program's and the Dask fit's.
-        let options = ModelOptions::new(self::encoding(encoding)?, self::components(components)?)
-            .with_route(fit_route(route, sketch)?);
+        let options = ModelOptions {
+            coefficients: true,
+            ..ModelOptions::new(self::encoding(encoding)?, self::components(components)?)
+                .with_route(fit_route(route, sketch)?)
+        };
         let meshes = mesh_list(meshes)?;
         let template = Arc::clone(&template.mesh);
         let (model, coefficients) = py
             .detach(|| {
                 let encoder = MeshEncoder::new(&template, options.encoding)?;
-                ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |_| {})
+                let fit = ShapeModel::fit(encoder, Samples::streamed(&meshes), &options)?;
+                Ok::<_, lie_shapes::ModelError>((fit.model, fit.coefficients.unwrap_or_default()))
             })
             .map_err(errors::model)?;
         Ok((
@@ -218,7 +222,7 @@ impl PyShapeModel {
         }
         let meshes = mesh_list(meshes)?;
         let count = meshes.len();
-        let lists = self.run(py, move |m| m.project_many(&meshes))?;
+        let lists = self.run(py, move |m| m.batch().project(&meshes))?;
         array(py, lists.into_iter().flatten().collect(), Some(count), &[k])
     }
 
@@ -231,7 +235,7 @@ impl PyShapeModel {
             if one {
                 Ok(vec![m.synthesize(slices[0])?])
             } else {
-                m.synthesize_many(&slices)
+                m.batch().synthesize(&slices, MeshSynthesis::meshes())
             }
         })?;
         let mut meshes: Vec<PyMesh> = meshes.into_iter().map(PyMesh::new).collect();

@@ -9,8 +9,9 @@ use crate::groups::{PyGA, PyGS, PyGT, PySE2, PySE3, PySE23, PySO2, PySO3, PySim3
 use lie_groups::prelude::*;
 use lie_groups::{Power, Real, TangentVector};
 use lie_stats::{
-    ComponentCount, MeanOptions, MeanResult, MeanStart, MeanStep, Pga, PgaOptions, ScalarKernels,
-    StatsError, TangentStorage, karcher_mean, karcher_mean_of_power, pairwise_distances,
+    ComponentCount, MeanOptions, MeanResult, MeanStart, MeanStep, Pga, PgaOptions, PgaRoute,
+    ScalarKernels, StatsError, Synthesis, TangentStorage, karcher_mean, karcher_mean_of_power,
+    pairwise_distances,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -377,7 +378,7 @@ impl<G: Wrap> AnyPga for Fitted<G> {
             floats.slice().chunks(k).collect()
         };
         let elements = py
-            .detach(|| self.0.batch().synthesize(&lists))
+            .detach(|| self.0.batch().synthesize(&lists, Synthesis::elements()))
             .map_err(|e| stats_error(py, e))?;
         G::wrap(py, Batch::from_elements(&elements, batch.is_none()))
     }
@@ -439,10 +440,12 @@ fn fit_of<G: Wrap>(
         mean_options,
         storage,
         kernels: ScalarKernels,
+        route: PgaRoute::Exact,
+        coefficients: false,
     };
     let elements = samples.elements_vec(py)?;
     let pga = py
-        .detach(|| Pga::fit(&elements, &pga_options))
+        .detach(|| Pga::fit(&elements, &pga_options).map(|fit| fit.pga))
         .map_err(|e| stats_error(py, e))?;
     Ok(PyPga {
         inner: Box::new(Fitted(pga)),

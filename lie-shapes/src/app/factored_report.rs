@@ -12,9 +12,10 @@
 //! pose) against the rig's ground truth; both with the known and with the
 //! estimated pose of the bodies at hand.
 
-use super::experiment::{ExperimentError, ExperimentOptions, ExperimentSummary, Stopwatch};
+use super::error::{ExperimentError, ReproduceError};
+use super::experiment::Stopwatch;
 use super::makehuman::{Assets, BodyParameters, MakeHumanError, Pose as RigPose, Rig};
-use super::reproduce::ReproduceError;
+use super::plan::Plan;
 use super::sheet;
 use crate::{
     Blend, Encoding, FactoredModel, Mesh, MeshEncoder, MeshError, ModelOptions, PartLabels, Pose,
@@ -52,11 +53,6 @@ pub(crate) struct PosedPopulation<'a> {
 }
 
 impl PosedPopulation<'_> {
-    /// The population's size.
-    fn len(&self) -> usize {
-        self.parameters.len()
-    }
-
     /// Body `i`'s mesh, `i` in one of [`measured_bodies`]' runs.
     fn body(&self, i: usize, held: &[usize]) -> &Mesh {
         match held.first() {
@@ -66,21 +62,13 @@ impl PosedPopulation<'_> {
     }
 }
 
-/// The bodies the section looks at, two runs of a population of `count`:
+/// The bodies the section looks at, two runs of the plan's population:
 /// the first training bodies it fits on, and the main Table 1's held-out
 /// ones it measures.
-pub(crate) fn measured_bodies(
-    count: usize,
-    options: &ExperimentOptions,
-) -> [std::ops::Range<usize>; 2] {
-    let (n_train, n_test) = super::experiment::split(count, options.test_fraction);
-    let main_table_bodies = match options.table_bodies {
-        0 => n_test,
-        t => n_test.min(t),
-    };
+pub(crate) fn measured_bodies(plan: &Plan) -> [std::ops::Range<usize>; 2] {
     [
-        0..n_train.min(FIT_BODIES),
-        n_train..n_train + main_table_bodies,
+        0..plan.split.train.min(FIT_BODIES),
+        plan.table_bodies[1].clone(),
     ]
 }
 
@@ -160,61 +148,80 @@ fn transfer_errors(edges: &[(u32, u32)], mesh: &Mesh, truth: &Mesh) -> Result<Er
     ))
 }
 
-/// Runs the factored section's measurements, timing each stage on `clock`.
-///
-/// # Errors
-/// The [`ReproduceError`] of a body that cannot be rebuilt, posed, unposed
-/// or fitted, naming it.
-pub(crate) fn measure(
-    population: &PosedPopulation<'_>,
-    options: &ExperimentOptions,
-    clock: &mut Stopwatch,
-) -> Result<Factored, ReproduceError> {
-    let assets = population.assets;
-    let template = assets.base();
-    let mm = crate::LengthUnit::Decimetre.millimetres_per_unit();
-    let (n_train, _) = super::experiment::split(population.len(), options.test_fraction);
-    let [fitted, measured] = measured_bodies(population.len(), options);
-    let main_table_bodies = measured.len();
-    // Measured on the main Table 1's held-out bodies.
-    let held: Vec<usize> = measured.collect();
-    let n_fit = fitted.len();
-    let body = |i: usize| population.body(i, &held);
-    let ks: Vec<usize> = options
-        .components
-        .iter()
-        .copied()
-        .filter(|&k| k < n_fit)
-        .collect();
-    let k_max = ks.iter().copied().max().unwrap_or(1);
-    let parts = PartLabels::from_vertex_weights(
-        template,
-        &population.rig.body_weights(),
-        population.rig.len(),
-    )?;
-    let triangle_pose = |pose: &Pose| TrianglePose::new(&parts, pose, BLEND);
-    let known: Vec<Pose> = (0..n_fit)
-        .chain(held.iter().copied())
-        .collect::<Vec<_>>()
-        .par_iter()
-        .map(|&i| known_pose(population, i))
-        .collect::<Result<_, _>>()?;
-    let known_of = |i: usize| {
-        if i < n_fit {
-            &known[i]
-        } else {
-            &known[n_fit + i - held[0]]
-        }
-    };
-    clock.lap("factored: known poses");
+/// The bodies the section looks at, with their known poses: the fitting
+/// bodies `0..n_fit`, then the held-out ones `held`.
+struct Looked<'p, 'a> {
+    population: &'p PosedPopulation<'a>,
+    held: Vec<usize>,
+    n_fit: usize,
+    /// The known poses of the fitting bodies, then of the held-out ones.
+    known: Vec<Pose>,
+}
 
-    let fit_poses: Vec<TrianglePose> = known[..n_fit]
+impl Looked<'_, '_> {
+    /// Body `i`'s mesh.
+    fn body(&self, i: usize) -> &Mesh {
+        self.population.body(i, &self.held)
+    }
+
+    /// Body `i`'s known pose.
+    fn known_of(&self, i: usize) -> &Pose {
+        if i < self.n_fit {
+            &self.known[i]
+        } else {
+            &self.known[self.n_fit + i - self.held[0]]
+        }
+    }
+}
+
+/// Table 1 of the section: per k, each column's mean held-out edge RMS
+/// (mm), filled a column at a time from its cells' errors.
+struct Columns {
+    ks: Vec<usize>,
+    /// Every (held-out body, k), by k first, so that a synthesis batch's
+    /// lists have one length and its product uses only the directions they
+    /// use.
+    cells: Vec<(usize, usize)>,
+    table: Vec<[f64; 6]>,
+    /// Millimetres per unit.
+    mm: f64,
+}
+
+impl Columns {
+    fn add(&mut self, column: usize, errors: Vec<f64>) {
+        for (cell, e) in self.cells.iter().zip(errors) {
+            let row = self.ks.iter().position(|&k| k == cell.1).unwrap_or(0);
+            self.table[row][column] += e * self.mm / self.cells_per_k() as f64;
+        }
+    }
+
+    /// The held-out bodies (the cells of one k).
+    fn cells_per_k(&self) -> usize {
+        self.cells.len() / self.ks.len().max(1)
+    }
+
+    /// The cells' coefficient prefixes of per-body coefficients `c`.
+    fn prefixes<'c>(&self, c: &'c [Vec<f64>]) -> Vec<&'c [f64]> {
+        self.cells.iter().map(|&(j, k)| &c[j][..k]).collect()
+    }
+}
+
+/// The factored PGA and PCA (Lie matrices) fitted on the fitting bodies with
+/// their known poses.
+fn fit_factored(
+    looked: &Looked<'_, '_>,
+    parts: &PartLabels,
+    k_max: usize,
+    clock: &mut Stopwatch,
+) -> Result<[FactoredModel; 2], ReproduceError> {
+    let fit_poses: Vec<TrianglePose> = looked.known[..looked.n_fit]
         .par_iter()
-        .map(triangle_pose)
+        .map(|pose| TrianglePose::new(parts, pose, BLEND))
         .collect::<Result<_, _>>()?;
+    let population = looked.population;
     let fit = |encoding| {
         FactoredModel::fit(
-            template,
+            population.assets.base(),
             population.bodies[0],
             &fit_poses,
             &ModelOptions::new(encoding, ComponentCount::Count(k_max)),
@@ -223,146 +230,144 @@ pub(crate) fn measure(
     let factored_pga = fit(Encoding::Lie)?;
     clock.lap("factored: fit PGA");
     let factored_pca = fit(Encoding::LieMatrices)?;
-    drop(fit_poses);
     clock.lap("factored: fit PCA");
+    Ok([factored_pga, factored_pca])
+}
 
-    // Held-out bodies: the estimated poses, then every column's errors per k.
-    let estimated: Vec<Pose> = held
-        .par_iter()
-        .map(|&i| estimate_pose(template, body(i), &parts))
+/// The held-out bodies' Kabsch poses, with how far they are from the known
+/// ones.
+struct Kabsch {
+    estimated: Vec<Pose>,
+    /// The bones that label triangles.
+    labelled: usize,
+    /// The mean and largest angle (degrees) between the Kabsch and the
+    /// known rotations of those bones.
+    pose_angle: (f64, f64),
+}
+
+/// The held-out bodies' [`Kabsch`] poses.
+fn kabsch_poses(looked: &Looked<'_, '_>, parts: &PartLabels) -> Result<Kabsch, ReproduceError> {
+    let template = looked.population.assets.base();
+    let estimated: Vec<Pose> = (looked.held.par_iter())
+        .map(|&i| estimate_pose(template, looked.body(i), parts))
         .collect::<Result<_, _>>()?;
     let labelled: Vec<usize> = (0..parts.part_count())
         .filter(|&b| !parts.part_vertices(b).is_empty())
         .collect();
-    let angles: Vec<f64> = held
-        .iter()
-        .zip(&estimated)
+    let angles: Vec<f64> = (looked.held.iter().zip(&estimated))
         .flat_map(|(&i, e)| {
-            labelled
-                .iter()
-                .map(move |&b| e.rotations()[b].distance(&known_of(i).rotations()[b]))
+            (labelled.iter())
+                .map(move |&b| e.rotations()[b].distance(&looked.known_of(i).rotations()[b]))
         })
         .collect::<Vec<_>>();
     let pose_angle = (
         angles.iter().sum::<f64>() / angles.len().max(1) as f64 * 180.0 / std::f64::consts::PI,
         angles.iter().copied().fold(0.0, f64::max) * 180.0 / std::f64::consts::PI,
     );
-    clock.lap("factored: Kabsch poses");
-    let edges = template.edges();
-    // Every (body, k) of a column at once, so that synthesis is batched; by
-    // k first, so that a batch's lists have one length and its product
-    // uses only the directions they use.
-    let cells: Vec<(usize, usize)> = ks
-        .iter()
-        .flat_map(|&k| (0..held.len()).map(move |j| (j, k)))
-        .collect();
-    let mut table = vec![[0.0; 6]; ks.len()];
-    let mut add_column = |column: usize, errors: Vec<f64>| {
-        for (cell, e) in cells.iter().zip(errors) {
-            let row = ks.iter().position(|&k| k == cell.1).unwrap_or(0);
-            table[row][column] += e * mm / held.len() as f64;
-        }
-    };
-    // Pose transfer: A = held[j] in B = held[j + 1]'s pose, at the largest k.
-    let pairs = TRANSFER_PAIRS.min(held.len().saturating_sub(1));
-    // Per pose source (known, Kabsch): each held-out body's triangle pose,
-    // its coefficients on the factored PGA and PCA and their Table 1
-    // columns (2 s + m); then only the poses the transfers use are kept.
+    Ok(Kabsch {
+        estimated,
+        labelled: labelled.len(),
+        pose_angle,
+    })
+}
+
+/// Per pose source, the triangle poses the transfers use, and the
+/// held-out bodies' coefficients (PGA's then PCA's per source).
+type PerSource = (Vec<Vec<TrianglePose>>, Vec<Vec<Vec<f64>>>);
+
+/// Per pose source (known, Kabsch): each held-out body's triangle pose, its
+/// coefficients on the factored PGA and PCA and their Table 1 columns
+/// (2 s + m). Returns, per source, the first `keep` triangle poses (the
+/// ones the transfers use) and the coefficients (PGA then PCA per source).
+fn factored_columns(
+    looked: &Looked<'_, '_>,
+    models: &[FactoredModel; 2],
+    sources: [Vec<&Pose>; 2],
+    (parts, keep): (&PartLabels, usize),
+    columns: &mut Columns,
+    clock: &mut Stopwatch,
+) -> Result<PerSource, ReproduceError> {
+    let edges = looked.population.assets.base().edges();
     let mut poses: Vec<Vec<TrianglePose>> = Vec::with_capacity(2);
     let mut coefficients: Vec<Vec<Vec<f64>>> = Vec::with_capacity(4);
-    for (s, source) in [
-        held.iter().map(|&i| known_of(i)).collect::<Vec<_>>(),
-        estimated.iter().collect(),
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        let mut triangle_poses: Vec<TrianglePose> = source
-            .into_par_iter()
-            .map(triangle_pose)
+    for (s, source) in sources.into_iter().enumerate() {
+        let mut triangle_poses: Vec<TrianglePose> = (source.into_par_iter())
+            .map(|pose| TrianglePose::new(parts, pose, BLEND))
             .collect::<Result<_, _>>()?;
-        // A batch of shape parts at a time (as the projections batch them).
-        let (mut on_pga, mut on_pca) = (Vec::new(), Vec::new());
-        for (bodies_of, poses_of) in held
-            .chunks(crate::model::BATCH)
-            .zip(triangle_poses.chunks(crate::model::BATCH))
-        {
-            let shapes: Vec<_> = bodies_of
-                .par_iter()
-                .zip(poses_of)
-                .map(|(&i, pose)| factored_pga.shape_part(body(i), pose))
-                .collect::<Result<_, _>>()?;
-            on_pga.extend(factored_pga.project_shapes(&shapes)?);
-            on_pca.extend(factored_pca.project_shapes(&shapes)?);
-        }
+        let on = project_shapes(looked, models, &triangle_poses)?;
         clock.lap("factored: project");
-        let own: Vec<&TrianglePose> = cells.iter().map(|&(j, _)| &triangle_poses[j]).collect();
-        for (m, (model, c)) in [(&factored_pga, &on_pga), (&factored_pca, &on_pca)]
-            .into_iter()
-            .enumerate()
-        {
-            let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
-            add_column(
-                2 * s + m,
-                model.synthesize_many_with(&prefixes, &own, |cell, mesh| {
-                    Ok::<_, ReproduceError>(rms_edge_error_on(
-                        &edges,
-                        &mesh,
-                        body(held[cells[cell].0]),
-                    )?)
-                })?,
-            );
+        let own: Vec<&TrianglePose> = (columns.cells.iter())
+            .map(|&(j, _)| &triangle_poses[j])
+            .collect();
+        for (m, (model, c)) in models.iter().zip(&on).enumerate() {
+            let errors = model.synthesize_many_with(&columns.prefixes(c), &own, |cell, mesh| {
+                let truth = looked.body(looked.held[columns.cells[cell].0]);
+                Ok::<_, ReproduceError>(rms_edge_error_on(&edges, &mesh, truth)?)
+            })?;
+            columns.add(2 * s + m, errors);
         }
         clock.lap("factored: Table 1");
-        coefficients.extend([on_pga, on_pca]);
-        triangle_poses.truncate(pairs + 1);
+        coefficients.extend(on);
+        triangle_poses.truncate(keep);
         poses.push(triangle_poses);
     }
-    let deformation = factored_pga.shape_model().encoder().deformation();
-    let reconstructor = factored_pga.shape_model().reconstructor();
+    Ok((poses, coefficients))
+}
+
+/// The held-out bodies' coefficients on both factored models, a batch of
+/// shape parts at a time (as the projections batch them).
+fn project_shapes(
+    looked: &Looked<'_, '_>,
+    [pga, pca]: &[FactoredModel; 2],
+    triangle_poses: &[TrianglePose],
+) -> Result<[Vec<Vec<f64>>; 2], ReproduceError> {
+    let (mut on_pga, mut on_pca) = (Vec::new(), Vec::new());
+    for (bodies_of, poses_of) in
+        (looked.held.chunks(crate::model::BATCH)).zip(triangle_poses.chunks(crate::model::BATCH))
+    {
+        let shapes: Vec<_> = (bodies_of.par_iter().zip(poses_of))
+            .map(|(&i, pose)| pga.shape_part(looked.body(i), pose))
+            .collect::<Result<_, _>>()?;
+        on_pga.extend(pga.project_shapes(&shapes)?);
+        on_pca.extend(pca.project_shapes(&shapes)?);
+    }
+    Ok([on_pga, on_pca])
+}
+
+/// Pose transfer, A = held[j] in B = held[j + 1]'s pose for `pairs` pairs,
+/// per pose source: B's body, A's shape part reposed, the factored PGA's
+/// and PCA's, each against the rig's truth; and the sheet of the first
+/// pairs.
+fn transfers(
+    looked: &Looked<'_, '_>,
+    models: &[FactoredModel; 2],
+    (poses, coefficients): (&[Vec<TrianglePose>], &[Vec<Vec<f64>>]),
+    pairs: usize,
+    out: &Path,
+) -> Result<Vec<(Errors, Errors)>, ReproduceError> {
+    let (population, held) = (looked.population, &looked.held);
+    let edges = population.assets.base().edges();
+    let mm = crate::LengthUnit::Decimetre.millimetres_per_unit();
     let truths: Vec<Mesh> = (0..pairs)
         .into_par_iter()
         .map(|j| {
             let (a, b) = (held[j], held[j + 1]);
-            population
-                .rig
-                .pose_body(assets, &population.parameters[a], &population.poses[b], a)
+            let rig = population.rig;
+            rig.pose_body(
+                population.assets,
+                &population.parameters[a],
+                &population.poses[b],
+                a,
+            )
         })
         .collect::<Result<_, _>>()?;
-    // Per pose source: B's body, A's shape part reposed, the factored PGA's and PCA's.
     let mut transfers = vec![((0.0, 0.0), (0.0, 0.0)); TRANSFERS.len()];
     let mut shown: Vec<Vec<Mesh>> = vec![Vec::new(); pairs.min(SHEET_PAIRS)];
     for (s, source) in poses.iter().enumerate() {
-        let into: Vec<&TrianglePose> = (0..pairs).map(|j| &source[j + 1]).collect();
-        let mut candidates: Vec<Vec<Mesh>> = vec![
-            (0..pairs).map(|j| body(held[j + 1]).clone()).collect(),
-            (0..pairs)
-                .into_par_iter()
-                .map(|j| {
-                    let encoded = deformation
-                        .encode(body(held[j]))
-                        .map_err(crate::FactoringError::from)?;
-                    repose_mesh(
-                        deformation,
-                        reconstructor,
-                        &unpose(&encoded, &source[j])?,
-                        into[j],
-                    )
-                })
-                .collect::<Result<_, _>>()?,
-        ];
-        for (m, model) in [&factored_pga, &factored_pca].into_iter().enumerate() {
-            let full: Vec<&[f64]> = (0..pairs)
-                .map(|j| &coefficients[2 * s + m][j][..])
-                .collect();
-            candidates.push(model.synthesize_many_with(&full, &into, |_, mesh| {
-                Ok::<_, crate::FactoringError>(mesh)
-            })?);
-        }
+        let candidates =
+            transfer_candidates(looked, models, source, &coefficients[2 * s..], pairs)?;
         for (m, meshes) in candidates.iter().enumerate() {
-            let errors: Vec<Errors> = meshes
-                .iter()
-                .zip(&truths)
+            let errors: Vec<Errors> = (meshes.iter().zip(&truths))
                 .map(|(mesh, truth)| transfer_errors(&edges, mesh, truth))
                 .collect::<Result<_, _>>()?;
             let mean = column_means(
@@ -381,8 +386,8 @@ pub(crate) fn measure(
         for (j, row) in shown.iter_mut().enumerate() {
             if s == 0 {
                 row.extend([
-                    body(held[j]).clone(),
-                    body(held[j + 1]).clone(),
+                    looked.body(held[j]).clone(),
+                    looked.body(held[j + 1]).clone(),
                     truths[j].clone(),
                     candidates[1][j].clone(),
                 ]);
@@ -390,39 +395,94 @@ pub(crate) fn measure(
             row.push(candidates[2][j].clone());
         }
     }
-    let rows: Vec<(String, Vec<Mesh>)> = shown
-        .into_iter()
-        .enumerate()
+    transfer_sheet(shown, held, out)?;
+    Ok(transfers)
+}
+
+/// One pose source's transfers of the pairs: B's body, A's shape part
+/// reposed (no model), the factored PGA's and PCA's (from `coefficients`,
+/// PGA's then PCA's of this source).
+fn transfer_candidates(
+    looked: &Looked<'_, '_>,
+    models: &[FactoredModel; 2],
+    source: &[TrianglePose],
+    coefficients: &[Vec<Vec<f64>>],
+    pairs: usize,
+) -> Result<Vec<Vec<Mesh>>, ReproduceError> {
+    let held = &looked.held;
+    let deformation = models[0].shape_model().encoder().deformation();
+    let reconstructor = models[0].shape_model().reconstructor();
+    let into: Vec<&TrianglePose> = (0..pairs).map(|j| &source[j + 1]).collect();
+    let mut candidates: Vec<Vec<Mesh>> = vec![
+        (0..pairs)
+            .map(|j| looked.body(held[j + 1]).clone())
+            .collect(),
+        (0..pairs)
+            .into_par_iter()
+            .map(|j| {
+                let encoded = (deformation.encode(looked.body(held[j])))
+                    .map_err(crate::FactoringError::from)?;
+                repose_mesh(
+                    deformation,
+                    reconstructor,
+                    &unpose(&encoded, &source[j])?,
+                    into[j],
+                )
+            })
+            .collect::<Result<_, _>>()?,
+    ];
+    for (m, model) in models.iter().enumerate() {
+        let full: Vec<&[f64]> = (0..pairs).map(|j| &coefficients[m][j][..]).collect();
+        candidates.push(
+            model.synthesize_many_with(&full, &into, |_, mesh| {
+                Ok::<_, crate::FactoringError>(mesh)
+            })?,
+        );
+    }
+    Ok(candidates)
+}
+
+/// The sheet of the first transfers, `factored_transfer.png`.
+fn transfer_sheet(shown: Vec<Vec<Mesh>>, held: &[usize], out: &Path) -> Result<(), ReproduceError> {
+    let rows: Vec<(String, Vec<Mesh>)> = (shown.into_iter().enumerate())
         .map(|(j, row)| (format!("{} to {}", held[j], held[j + 1]), row))
         .collect();
-    if !rows.is_empty() {
-        let labels = [
-            "A",
-            "B",
-            "A posed as B (rig)",
-            "reposed, known",
-            "PGA, known",
-            "PGA, Kabsch",
-        ]
-        .map(String::from);
-        sheet(&rows, &labels, 150)
-            .save_png(&options.out.join("factored_transfer.png"))
-            .map_err(ExperimentError::from)?;
+    if rows.is_empty() {
+        return Ok(());
     }
-    let transfer_k = factored_pga.shape_model().component_count();
-    clock.lap("factored: pose transfer");
-    drop((factored_pga, factored_pca, poses));
+    let labels = [
+        "A",
+        "B",
+        "A posed as B (rig)",
+        "reposed, known",
+        "PGA, known",
+        "PGA, Kabsch",
+    ]
+    .map(String::from);
+    sheet(&rows, &labels, 150)
+        .save_png(&out.join("factored_transfer.png"))
+        .map_err(ExperimentError::from)?;
+    Ok(())
+}
 
-    // The models fitted unposed, one at a time (each dropped once its column
-    // is measured): on the training bodies' rest shapes, measured on the
-    // held-out ones'.
-    let rest_of = |i: usize| assets.body(&population.parameters[i], i);
-    let rest_fit: Vec<Mesh> = (0..n_fit)
+/// Columns 4 and 5: the models fitted unposed, one at a time (each dropped
+/// once its column is measured), on the fitting bodies' rest shapes,
+/// measured on the held-out ones'.
+fn unposed_columns(
+    looked: &Looked<'_, '_>,
+    k_max: usize,
+    columns: &mut Columns,
+    clock: &mut Stopwatch,
+) -> Result<(), ReproduceError> {
+    let population = looked.population;
+    let template = population.assets.base();
+    let edges = template.edges();
+    let rest_of = |i: usize| population.assets.body(&population.parameters[i], i);
+    let rest_fit: Vec<Mesh> = (0..looked.n_fit)
         .into_par_iter()
         .map(rest_of)
         .collect::<Result<_, _>>()?;
-    let rest: Vec<Mesh> = held
-        .par_iter()
+    let rest: Vec<Mesh> = (looked.held.par_iter())
         .map(|&i| rest_of(i))
         .collect::<Result<_, _>>()?;
     clock.lap("factored: rest bodies");
@@ -432,47 +492,122 @@ pub(crate) fn measure(
     ] {
         let options = ModelOptions::new(encoding, ComponentCount::Count(k_max));
         let encoder = MeshEncoder::new(template, encoding).map_err(ExperimentError::from)?;
-        let (model, _) = ShapeModel::fit_and_project_meshes(encoder, &rest_fit, &options, |_| {})
-            .map_err(ExperimentError::from)?;
-        let c = model.project_many(&rest).map_err(ExperimentError::from)?;
-        let prefixes: Vec<&[f64]> = cells.iter().map(|&(j, k)| &c[j][..k]).collect();
-        add_column(
-            column,
-            model.synthesize_many_with(&prefixes, |cell, _, mesh| {
-                Ok::<_, ExperimentError>(rms_edge_error_on(&edges, &mesh, &rest[cells[cell].0])?)
-            })?,
-        );
+        let model = ShapeModel::fit(encoder, crate::Samples::streamed(&rest_fit), &options)
+            .map_err(ExperimentError::from)?
+            .model;
+        let c = (model.batch().project(&rest)).map_err(ExperimentError::from)?;
+        let errors = model.batch().synthesize(
+            &columns.prefixes(&c),
+            crate::MeshSynthesis::WithMatrices(&|cell, _, mesh| {
+                let truth = &rest[columns.cells[cell].0];
+                Ok::<_, ExperimentError>(rms_edge_error_on(&edges, &mesh, truth)?)
+            }),
+        )?;
+        columns.add(column, errors);
         clock.lap(stage);
     }
+    Ok(())
+}
+
+/// Runs the factored section's measurements on the plan's bodies, timing
+/// each stage on `clock`.
+///
+/// # Errors
+/// The [`ReproduceError`] of a body that cannot be rebuilt, posed, unposed
+/// or fitted, naming it.
+pub(crate) fn measure(
+    population: &PosedPopulation<'_>,
+    plan: &Plan,
+    clock: &mut Stopwatch,
+) -> Result<Factored, ReproduceError> {
+    let [fitted, measured] = measured_bodies(plan);
+    let held: Vec<usize> = measured.collect();
+    let n_fit = fitted.len();
+    let ks: Vec<usize> = (plan.options.components.iter().copied())
+        .filter(|&k| k < n_fit)
+        .collect();
+    let k_max = ks.iter().copied().max().unwrap_or(1);
+    let rig = population.rig;
+    let parts =
+        PartLabels::from_vertex_weights(population.assets.base(), &rig.body_weights(), rig.len())?;
+    let known: Vec<Pose> = ((0..n_fit).chain(held.iter().copied()))
+        .collect::<Vec<_>>()
+        .par_iter()
+        .map(|&i| known_pose(population, i))
+        .collect::<Result<_, _>>()?;
+    clock.lap("factored: known poses");
+    let looked = Looked {
+        population,
+        held,
+        n_fit,
+        known,
+    };
+    let models = fit_factored(&looked, &parts, k_max, clock)?;
+    let Kabsch {
+        estimated,
+        labelled,
+        pose_angle,
+    } = kabsch_poses(&looked, &parts)?;
+    clock.lap("factored: Kabsch poses");
+    let held = &looked.held;
+    let mut columns = Columns {
+        cells: (ks.iter())
+            .flat_map(|&k| (0..held.len()).map(move |j| (j, k)))
+            .collect(),
+        table: vec![[0.0; 6]; ks.len()],
+        mm: crate::LengthUnit::Decimetre.millimetres_per_unit(),
+        ks,
+    };
+    // Pose transfer: A = held[j] in B = held[j + 1]'s pose, at the largest k.
+    let pairs = TRANSFER_PAIRS.min(held.len().saturating_sub(1));
+    let sources = [
+        held.iter().map(|&i| looked.known_of(i)).collect(),
+        estimated.iter().collect(),
+    ];
+    let (poses, coefficients) = factored_columns(
+        &looked,
+        &models,
+        sources,
+        (&parts, pairs + 1),
+        &mut columns,
+        clock,
+    )?;
+    let transfers = transfers(
+        &looked,
+        &models,
+        (&poses, &coefficients),
+        pairs,
+        &plan.options.out,
+    )?;
+    let transfer_k = models[0].shape_model().component_count();
+    clock.lap("factored: pose transfer");
+    drop((models, poses));
+    unposed_columns(&looked, k_max, &mut columns, clock)?;
     Ok(Factored {
         fit_bodies: n_fit,
-        train_bodies: n_train,
+        train_bodies: plan.split.train,
         table_bodies: held.len(),
-        main_table_bodies,
-        ks,
-        table,
+        main_table_bodies: held.len(),
+        ks: columns.ks,
+        table: columns.table,
         transfers,
         pairs,
         transfer_k,
         pose_angle,
-        parts: labelled.len(),
+        parts: labelled,
     })
 }
 
-/// Appends the factored section to the report, beside the unfactored PGA
-/// and PCA (Lie matrices) held-out numbers of the main Table 1.
-///
-/// # Errors
-/// The [`ExperimentError`] of reading or writing the report.
-pub(crate) fn append(
+/// The report's factored section, beside the unfactored PGA and PCA (Lie
+/// matrices) held-out numbers of the main Table 1 (`table`, of `methods`).
+pub(crate) fn section(
     factored: &Factored,
-    summary: &ExperimentSummary,
-    report: &Path,
-) -> Result<(), ExperimentError> {
-    let column = |e: Encoding| summary.methods.iter().position(|&m| m == e);
+    methods: &[Encoding],
+    table: &[(usize, Vec<(f64, f64)>)],
+) -> String {
+    let column = |e: Encoding| methods.iter().position(|&m| m == e);
     let main = |k: usize, e: Encoding| -> String {
-        let cell = summary
-            .table
+        let cell = table
             .iter()
             .find(|(row_k, _)| *row_k == k)
             .zip(column(e))
@@ -548,5 +683,5 @@ pub(crate) fn append(
     text.push_str(
         "\n![pose transfers: A, B, the rig's A in B's pose, A's shape part reposed, factored PGA with the known and the Kabsch pose](factored_transfer.png)\n",
     );
-    super::posed_report::append_to_report(report, &text)
+    text
 }

@@ -10,19 +10,24 @@
 
 mod canvas;
 pub mod cli;
+mod csv_table;
 pub mod data;
+pub mod error;
 pub mod experiment;
 mod factored_report;
 pub mod limits;
 pub mod makehuman;
 mod measure;
 pub mod output;
+pub mod pipeline;
+pub mod plan;
 mod plot;
 pub mod pose_sweep;
 mod posed_measures;
 mod posed_report;
 mod regression;
 mod render;
+mod report;
 pub mod reproduce;
 mod sizes;
 

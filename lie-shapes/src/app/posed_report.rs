@@ -1,9 +1,10 @@
-//! The posed-bodies part of the report: halfway between two held-out posed
+//! The posed-bodies halfway stage and its report section: halfway between two held-out posed
 //! bodies, geodesic in `GT^N` against linear in each Euclidean encoding.
 
-use super::experiment::{ExperimentError, Population};
-use super::{halfway_meshes, midpoint_change, sheet};
-use crate::{Encoding, MeshError};
+use super::error::ExperimentError;
+use super::experiment::Population;
+use super::{MidpointChange, halfway_meshes, midpoint_change, sheet};
+use crate::Encoding;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -15,17 +16,22 @@ const HALFWAY: [Encoding; 4] = [
     Encoding::Regularized,
 ];
 
-/// Appends the halfway comparison of the population's last two meshes (both
-/// held out) to the report, with the picture `halfway.png` (the two ends and
-/// each method's midpoint).
+/// What the halfway comparison measured: per encoding of [`HALFWAY`], the
+/// midpoint's change against the two ends.
+pub(crate) struct Halfway {
+    changes: Vec<(Encoding, MidpointChange)>,
+}
+
+/// The halfway comparison of the population's last two meshes (both held
+/// out), with the picture `halfway.png` (the two ends and each method's
+/// midpoint).
 ///
 /// # Errors
 /// The [`ExperimentError`] of encoding, reconstructing or writing.
-pub(crate) fn append_halfway(
+pub(crate) fn measure_halfway(
     population: &Population,
-    report: &Path,
     out: &Path,
-) -> Result<(), ExperimentError> {
+) -> Result<Halfway, ExperimentError> {
     let n = population.meshes.len();
     let ends = population
         .meshes
@@ -33,6 +39,22 @@ pub(crate) fn append_halfway(
         .map_err(ExperimentError::Model)?;
     let (a, b) = (&ends[0], &ends[1]);
     let middles = halfway_meshes(&population.template, a, b, &HALFWAY)?;
+    let changes = (HALFWAY.iter().zip(&middles))
+        .map(|(&encoding, middle)| Ok((encoding, midpoint_change(a, b, middle)?)))
+        .collect::<Result<_, ExperimentError>>()?;
+    let mut row = vec![a.clone()];
+    row.extend(middles);
+    row.push(b.clone());
+    let labels: Vec<String> = std::iter::once("end a".to_string())
+        .chain(HALFWAY.iter().map(|e| e.name().to_string()))
+        .chain(std::iter::once("end b".to_string()))
+        .collect();
+    sheet(&[("halfway".to_string(), row)], &labels, 150).save_png(&out.join("halfway.png"))?;
+    Ok(Halfway { changes })
+}
+
+/// The report's halfway section.
+pub(crate) fn halfway_section(halfway: &Halfway) -> String {
     let mut text = String::from(
         "\n## Posed bodies: halfway between two held-out bodies\n\n\
          Geodesic in G_T^N against the mean of the two ends' matrices in each Euclidean encoding \
@@ -41,8 +63,7 @@ pub(crate) fn append_halfway(
          | midpoint | mean edge change | mean absolute edge change | smallest edge ratio | volume change |\n\
          |---|---|---|---|---|\n",
     );
-    for (encoding, middle) in HALFWAY.iter().zip(&middles) {
-        let c = midpoint_change(a, b, middle)?;
+    for (encoding, c) in &halfway.changes {
         let _ = writeln!(
             text,
             "| {} | {:+.4} | {:.4} | {:.4} | {:+.4} |",
@@ -54,27 +75,5 @@ pub(crate) fn append_halfway(
         );
     }
     text.push_str("\n![halfway](halfway.png)\n");
-    let mut row = vec![a.clone()];
-    row.extend(middles);
-    row.push(b.clone());
-    let labels: Vec<String> = std::iter::once("end a".to_string())
-        .chain(HALFWAY.iter().map(|e| e.name().to_string()))
-        .chain(std::iter::once("end b".to_string()))
-        .collect();
-    sheet(&[("halfway".to_string(), row)], &labels, 150).save_png(&out.join("halfway.png"))?;
-    append_to_report(report, &text)
-}
-
-/// Appends a section to the report file.
-///
-/// # Errors
-/// The [`MeshError::Io`] of reading or writing it.
-pub(crate) fn append_to_report(report: &Path, text: &str) -> Result<(), ExperimentError> {
-    let mut body = std::fs::read_to_string(report).map_err(|source| MeshError::Io {
-        path: report.to_path_buf(),
-        source,
-    })?;
-    body.push_str(text);
-    crate::io::write_atomically(report, body.as_bytes())?;
-    Ok(())
+    text
 }

@@ -1,23 +1,22 @@
-//! The paper's Section 4 on a MakeHuman population: the population is
+//! The MakeHuman side of a run: the options of `reproduce`, the population
 //! synthesized from the CC0 assets, its bodies measured (landmarks and plane
-//! slices) for Figure 6, and then the generic [`super::experiment`] runs on
-//! it.
+//! slices) for Figure 6, the memory and disk a run would take, and the
+//! population folders `lie-bodies population` writes. The run itself is
+//! [`super::pipeline`]'s.
 
-use super::experiment::{
-    self, ExperimentError, ExperimentOptions, ExperimentSummary, Population, PopulationMeshes,
-    Route, Stopwatch, Targets,
-};
+use super::error::{ExperimentError, ReproduceError};
+use super::experiment::{self, ExperimentSummary, Population, PopulationMeshes, Targets};
 use super::makehuman::{
-    Assets, BODY_TRIANGLES, BodyParameters, GeneratedBodies, MakeHumanError, Pose, Rig,
-    posed_population, sample_parameters, sample_poses, write_parameters, write_pose_table,
+    Assets, BODY_TRIANGLES, BodyParameters, CHUNK, GeneratedBodies, MakeHumanError, Pose, Rig,
+    posed_population, sample_parameters, sample_posing, write_parameters, write_pose_table,
 };
+use super::plan::{ExperimentOptions, Plan, PopulationSource, Route, Split, largest_components};
 use super::{Landmarks, MEASUREMENT_NAMES};
 use crate::{LengthUnit, Mesh};
 use rayon::prelude::*;
 use std::borrow::Cow;
 use std::path::PathBuf;
 use std::sync::Arc;
-use thiserror::Error;
 
 /// What `reproduce` does: the population, then the experiment's options.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,143 +46,87 @@ impl Default for ReproduceOptions {
     }
 }
 
-/// What went wrong in `reproduce`.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum ReproduceError {
-    /// Reading the assets or building bodies failed.
-    #[error(transparent)]
-    MakeHuman(#[from] MakeHumanError),
-    /// The experiment failed (or its options are out of range).
-    #[error(transparent)]
-    Experiment(#[from] ExperimentError),
-    /// Measuring a body failed.
-    #[error(transparent)]
-    Mesh(#[from] crate::MeshError),
-    /// Unposing, reposing or the factored models failed (posed bodies).
-    #[error(transparent)]
-    Factoring(#[from] crate::FactoringError),
-}
-
 /// The headline numbers of a run.
 pub type ReproduceSummary = ExperimentSummary;
 
-/// Runs the whole reproduction and writes every output into
-/// `options.experiment.out`.
+/// The MakeHuman population of a plan ([`PopulationSource::MakeHuman`]:
+/// the parameter table written to `population.csv`, and for posed bodies
+/// the pose table), made on demand, and the population view of it the
+/// experiment reads (held when the plan's route is).
 ///
 /// # Errors
-/// [`ReproduceError`] naming the step and the input that failed; the options
-/// are checked before any work.
-pub fn reproduce(options: &ReproduceOptions) -> Result<ReproduceSummary, ReproduceError> {
-    experiment::check_options(&options.experiment, options.bodies)?;
-    let out = &options.experiment.out;
-    let route = check_sizes(options, &[1.0])?;
-    let mut clock = Stopwatch::new();
+/// The [`ReproduceError`] of loading the assets or the rig, writing the
+/// tables, or making a body (held); [`ExperimentError::Option`] for a plan
+/// of another source.
+pub(crate) fn generated_population(
+    plan: &Plan,
+) -> Result<(Arc<GeneratedBodies>, Population), ReproduceError> {
+    let PopulationSource::MakeHuman {
+        data,
+        bodies,
+        seed,
+        pose_spread,
+    } = &plan.source
+    else {
+        let why = "a plan of given meshes has no MakeHuman population".to_string();
+        return Err(ExperimentError::Option(why).into());
+    };
+    let (bodies, seed, out) = (*bodies, *seed, &plan.options.out);
     // The assets first: a run that cannot read them makes nothing.
-    let assets = Assets::load(&options.data)?;
+    let assets = Assets::load(data)?;
     std::fs::create_dir_all(out).map_err(|source| crate::MeshError::Io {
         path: out.clone(),
         source,
     })?;
-    let parameters = sample_parameters(options.bodies, options.seed, &assets.measure_names());
+    let parameters = sample_parameters(bodies, seed, &assets.measure_names());
     write_parameters(&out.join("population.csv"), &parameters)?;
-    let (posing, posed) = match options.pose_spread {
+    let (posing, posed) = match *pose_spread {
         Some(spread) => {
-            let rig = Rig::load(&options.data).map_err(MakeHumanError::from)?;
-            let poses =
-                sample_poses(options.bodies, options.seed, spread).map_err(MakeHumanError::from)?;
-            write_pose_table(&out.join(POSE_TABLE), &poses).map_err(MakeHumanError::from)?;
+            let posing = sample_posing(data, bodies, seed, spread)?;
+            write_pose_table(&out.join(POSE_TABLE), &posing.1).map_err(MakeHumanError::from)?;
             let posed = format!(
                 ", posed with spread {spread} (poses: `{POSE_TABLE}`; Figure 6's targets measured on each body at rest, the shape its coefficients should predict)"
             );
-            (Some((rig, poses)), posed)
+            (Some(posing), posed)
         }
         None => (None, String::new()),
     };
     let template = assets.base().clone();
     let generated = Arc::new(GeneratedBodies::new(assets, parameters, posing)?);
-    let mut population = Population {
+    let population = Population {
         template,
-        names: body_file_names(options.bodies, crate::io::MeshFormat::Obj),
+        names: body_file_names(bodies, crate::io::MeshFormat::Obj),
         meshes: PopulationMeshes::Generated(Arc::clone(&generated)),
         targets: None,
         unit: LengthUnit::Decimetre,
-        template_name: format!("the base mesh of {}", options.data.display()),
+        template_name: format!("the base mesh of {}", data.display()),
         files: Vec::new(),
         source: format!(
-            "a MakeHuman population from `{}` ({}), seed {} (parameters: `population.csv`){posed}",
-            options.data.display(),
-            super::data::asset_source(&options.data),
-            options.seed
+            "a MakeHuman population from `{}` ({}), seed {seed} (parameters: `population.csv`){posed}",
+            data.display(),
+            super::data::asset_source(data),
         ),
     };
-    if route.0 == Route::Held {
-        population = population.hold()?;
-    }
-    clock.lap("population");
-    let factored = match generated.posing() {
-        Some((rig, poses)) => Some(measure_factored(
-            &generated,
-            rig,
-            poses,
-            &population,
-            options,
-            &mut clock,
-        )?),
-        None => None,
-    };
-    // Figure 6 predicts shape: a posed body is measured at rest (folded arms
-    // would make its arm span a measure of pose).
-    population.targets = Some(if generated.posing().is_some() {
-        measured_targets(&population.template, generated.parameters(), |range| {
-            Ok(Cow::Owned(generated.rest_bodies(range)?))
-        })?
-    } else {
-        body_targets(&population, generated.parameters())?
-    });
-    clock.lap("measurements");
-    // A held population no longer needs the assets (about 350 MB of
-    // targets) and the rig; a streamed one makes its bodies of them.
-    drop(generated);
-    let experiment = ExperimentOptions {
-        route: route.0,
-        route_note: route.1,
-        ..options.experiment.clone()
-    };
-    let summary = experiment::run_timed(&population, &experiment, clock)?;
-    if options.pose_spread.is_some() {
-        super::posed_report::append_halfway(&population, &summary.report, out)?;
-    }
-    if let Some(factored) = &factored {
-        super::factored_report::append(factored, &summary, &summary.report)?;
-    }
-    Ok(summary)
+    let held = plan.options.route == Route::Held;
+    let population = if held { population.hold()? } else { population };
+    Ok((generated, population))
 }
 
-/// The factored section's measures of a posed population, on the bodies it
-/// looks at (made now if the population is not held).
-fn measure_factored(
+/// Figure 6's targets of a generated population: a posed body is measured
+/// at rest (folded arms would make its arm span a measure of pose).
+///
+/// # Errors
+/// The [`ReproduceError`] of a body that cannot be made or measured.
+pub(crate) fn generated_targets(
     generated: &GeneratedBodies,
-    rig: &Rig,
-    poses: &[Pose],
     population: &Population,
-    options: &ReproduceOptions,
-    clock: &mut Stopwatch,
-) -> Result<super::factored_report::Factored, ReproduceError> {
-    let runs =
-        super::factored_report::measured_bodies(population.meshes.len(), &options.experiment);
-    let [first, held] = runs.map(|run| population.meshes.get(&population.template, run));
-    let posed = super::factored_report::PosedPopulation {
-        assets: generated.assets(),
-        rig,
-        parameters: generated.parameters(),
-        poses,
-        bodies: [
-            &first.map_err(ExperimentError::from)?,
-            &held.map_err(ExperimentError::from)?,
-        ],
-    };
-    super::factored_report::measure(&posed, &options.experiment, clock)
+) -> Result<Targets, ReproduceError> {
+    match generated.posing() {
+        Some(_) => measured_targets(&population.template, generated.parameters(), |range| {
+            Ok(Cow::Owned(generated.rest_bodies(range)?))
+        }),
+        None => body_targets(population, generated.parameters()),
+    }
 }
 
 /// The route of a run (of the pose spreads `spreads`: one, or a sweep's),
@@ -201,15 +144,8 @@ pub(crate) fn check_sizes(
 ) -> Result<(Route, String), ReproduceError> {
     let refuse = |m: String| ReproduceError::Experiment(ExperimentError::Option(m));
     let experiment = &options.experiment;
-    let (train, _) = experiment::split(options.bodies, experiment.test_fraction);
-    let components = experiment
-        .components
-        .iter()
-        .copied()
-        .max()
-        .unwrap_or(1)
-        .max(experiment.regression_components)
-        .min(train.saturating_sub(1));
+    let split = Split::of(options.bodies, experiment.test_fraction);
+    let (train, components) = (split.train, largest_components(experiment, split));
     let posed = options.pose_spread.is_some();
     let measures =
         std::fs::read_dir(options.data.join("targets/measure")).map_or(0, Iterator::count);
@@ -280,8 +216,8 @@ fn measured_targets<'a>(
 ) -> Result<Targets, ReproduceError> {
     let count = parameters.len();
     let mut values: Vec<Vec<f64>> = Vec::with_capacity(count);
-    for first in (0..count).step_by(super::cli::CHUNK) {
-        let range = first..count.min(first + super::cli::CHUNK);
+    for first in (0..count).step_by(CHUNK) {
+        let range = first..count.min(first + CHUNK);
         let bodies = meshes(range.clone())?;
         values.extend(measure_bodies(template, &bodies, &parameters[range])?);
     }
@@ -435,8 +371,8 @@ fn write_bodies(
         names: target_names(),
         values: Vec::with_capacity(parameters.len()),
     };
-    for (chunk, rows) in parameters.chunks(super::cli::CHUNK).enumerate() {
-        let first = chunk * super::cli::CHUNK;
+    for (chunk, rows) in parameters.chunks(CHUNK).enumerate() {
+        let first = chunk * CHUNK;
         let bodies = make(first, rows)?;
         let rest = match posed {
             true => Cow::Owned(

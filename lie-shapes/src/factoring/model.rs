@@ -56,10 +56,10 @@ pub struct FactoredModel {
 impl FactoredModel {
     /// Fits a model to posed bodies: each is encoded against the template
     /// and unposed with its pose ([`unpose`]), then the statistics of the
-    /// shape parts are fitted as [`ShapeModel::fit_encoded`] does (with
+    /// shape parts are fitted as [`ShapeModel::fit`] fits [`crate::Samples::Encoded`] (with
     /// `options`' metric, components and mean iteration). The shape parts
     /// are made as the fit needs them, as in
-    /// [`ShapeModel::fit_and_project_meshes`] (for the Lie mean a block of
+    /// [`crate::Samples::Streamed`] (for the Lie mean a block of
     /// triangles of every body at a time, then a batch of bodies at a time
     /// for the tangents), so they are never all held; the model is the fit
     /// of the held shape parts bit for bit.
@@ -209,7 +209,7 @@ impl FactoredModel {
     }
 
     /// The coefficients of shape parts (points of `GT^N`, e.g. from
-    /// [`unpose`]), batched as [`ShapeModel::project_encoded`].
+    /// [`unpose`]), batched as [`crate::ModelBatch::project`].
     ///
     /// # Errors
     /// [`ModelError::Deformation`] naming a shape part that cannot be decoded
@@ -231,7 +231,8 @@ impl FactoredModel {
             let vectors = try_map_each(chunk, |i, shape| shape_vector(encoder, shape, first + i))?;
             out.extend(
                 self.shape
-                    .project_encoded(&EncodedMeshes::Euclidean(vectors))?,
+                    .batch()
+                    .project(EncodedMeshes::Euclidean(vectors))?,
             );
         }
         Ok(out)

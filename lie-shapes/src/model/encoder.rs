@@ -223,6 +223,23 @@ impl MeshEncoder {
         self.encode_from(meshes, 0)
     }
 
+    /// The Lie encodings of `triangles` of `mesh`, the mesh at `index` of the
+    /// population (for the error's index): what a sample source gives for
+    /// the mean a block of triangles at a time.
+    pub(crate) fn triangles_of(
+        &self,
+        mesh: &Mesh,
+        index: usize,
+        triangles: std::ops::Range<usize>,
+    ) -> Result<Vec<GT>, ModelError> {
+        (self.deformation())
+            .encode_triangles(lie_groups::batch::Backend::best(), mesh, triangles)
+            .map_err(|source| ModelError::Deformation {
+                mesh: index,
+                source,
+            })
+    }
+
     /// [`MeshEncoder::encode_all`] of meshes that start at index `first` of a
     /// longer list (for the indices in errors).
     pub(crate) fn encode_from(

@@ -398,7 +398,7 @@ impl ShapeModel {
     /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
     /// # let meshes = vec![template.clone(), template.with_vertices(template.vertices().iter().map(|v| 2.0 * v).collect())?];
     /// use lie_shapes::{Encoding, ShapeModel};
-    /// let model = ShapeModel::fit(&template, &meshes, Encoding::Lie, lie_stats::ComponentCount::All)?;
+    /// let model = ShapeModel::fit(lie_shapes::MeshEncoder::new(&template, Encoding::Lie)?, &meshes, &lie_shapes::ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::All))?.model;
     /// let size = ShapeModel::saved_size(Encoding::Lie, model.metric(), 3, 1, model.component_count());
     /// assert_eq!(size, model.to_bytes().len() as u128);
     /// # Ok::<(), Box<dyn std::error::Error>>(())

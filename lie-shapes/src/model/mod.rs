@@ -2,21 +2,25 @@
 //! registered meshes, in the Lie encoding or a Euclidean one, with the same
 //! reconstruction for all.
 
+mod batch;
 mod encoder;
 mod error;
 mod file;
 mod linear;
 mod partitioned;
 mod paths;
+mod samples;
 mod streamed;
 pub(crate) use streamed::{Meshes, SampleSource};
 
+pub use batch::{MeshSynthesis, ModelBatch};
 pub(crate) use encoder::matrices_vector;
 pub use encoder::{EncodedMeshes, MeshEncoder};
 pub use error::{ModelError, ModelFileError};
 pub use file::model_file_checksum;
 pub use partitioned::{PartialSums, PartitionedFit, PassTask};
 pub use paths::{GeodesicPath, geodesic_distance, interpolate_meshes};
+pub use samples::{ModelFit, Samples};
 
 use crate::MeshKernels;
 use crate::parallel::{try_map_each, try_map_indices};
@@ -26,7 +30,7 @@ use lie_groups::batch::{GtBatch, So3Batch};
 use lie_groups::{Factored, GT, LieGroupExt, Metric, Power, Rn, SO3};
 use lie_stats::{
     ComponentCount, Kernels, MeanOptions, MeanStep, Pga, PgaOptions, ScalarKernels, SketchOptions,
-    TangentStorage,
+    Synthesis, TangentStorage,
 };
 use nalgebra::Matrix3;
 
@@ -151,9 +155,12 @@ pub struct ModelOptions {
     /// halves the fit's memory, see [`TangentStorage`]).
     pub storage: TangentStorage,
     /// Exact with the tangent data held, or sketched in bounded memory (the
-    /// streamed fits, [`ShapeModel::fit_and_project_meshes`], take either;
-    /// the fits of held encodings are exact).
+    /// streamed fits, of [`Samples::Streamed`] and [`Samples::Files`], take
+    /// every route; the fits of held encodings are exact).
     pub route: FitRoute,
+    /// Whether [`ModelFit::coefficients`] holds every fitted mesh's
+    /// coefficients (false by default: the model alone).
+    pub coefficients: bool,
 }
 
 /// How a streamed fit reaches its statistics.
@@ -169,20 +176,19 @@ pub struct ModelOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum FitRoute {
     /// Every sample's tangent held: the exact PGA (memory: samples times
-    /// dimension). The mean as [`ShapeModel::fit_and_project_meshes`]
-    /// describes.
+    /// dimension). The mean as [`ShapeModel::fit`] describes.
     #[default]
     Held,
     /// The mean by passes over the samples (one a Karcher iteration, or one
     /// pass for a Euclidean encoding), then PGA by a randomized range finder
-    /// with a fixed sketch ([`lie_stats::Pga::fit_and_project_sketched`]):
+    /// with a fixed sketch ([`lie_stats::PgaRoute::Sketched`]):
     /// memory grows with the dimension times the sketch's width, never with
     /// the sample count (`docs/math.md`, the sketched PGA). The component
     /// count must be a count.
     Sketched(SketchOptions),
     /// The exact fit in bounded memory, for populations small enough that
     /// it takes no more passes than the sketch: PGA with `columns` samples'
-    /// tangents held at a time ([`lie_stats::Pga::fit_and_project_blocked`]:
+    /// tangents held at a time ([`lie_stats::PgaRoute::Blocked`]:
     /// the Gram matrix in `ceil(n / columns)` passes, the directions in one
     /// more) and, for the Lie encoding, the Karcher mean a block of
     /// triangles of every sample at a time, each block holding about as
@@ -291,6 +297,7 @@ impl ModelOptions {
             mean: MeanOptions::default(),
             storage: TangentStorage::F64,
             route: FitRoute::Held,
+            coefficients: false,
         }
     }
 
@@ -337,6 +344,8 @@ macro_rules! with_statistics {
         }
     };
 }
+// For the child modules (declared above the macro).
+use with_statistics;
 
 /// What the statistics' groups have in common here: their elements come from
 /// meshes through an encoder and go back to per-triangle matrices.
@@ -404,7 +413,7 @@ pub(crate) const BATCH: usize = 64;
 /// let meshes: Vec<Mesh> = (0..5)
 ///     .map(|k| template.with_vertices(template.vertices().iter().map(|v| v * (1.0 + 0.1 * k as f64)).collect()))
 ///     .collect::<Result<_, _>>()?;
-/// let model = ShapeModel::fit(&template, &meshes, Encoding::Lie, ComponentCount::All)?;
+/// let model = ShapeModel::fit(lie_shapes::MeshEncoder::new(&template, Encoding::Lie)?, &meshes, &lie_shapes::ModelOptions::new(Encoding::Lie, ComponentCount::All))?.model;
 /// let rebuilt = model.reconstruct(&meshes[3], model.component_count())?;
 /// assert!(lie_shapes::rms_edge_error(&rebuilt, &meshes[3])? < 1e-9);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -421,143 +430,148 @@ pub struct ShapeModel {
 
 /// # Fitting
 impl ShapeModel {
-    /// Fits a model with the default options ([`ModelOptions::new`]): encodes
-    /// every mesh against the template, computes the mean (Karcher in
-    /// `GT^N_t`, arithmetic in `R^(9 N_t)`) and the principal directions (PGA,
-    /// or PCA by the same code on `Rn`).
+    /// Fits a model of `samples` (see [`Samples`]: meshes, encoded all at
+    /// once or a batch at a time as the fit goes, mesh files, or encodings)
+    /// against the encoder's template, by `options.route`: the mean
+    /// (Karcher in `GT^N_t`, each triangle converging on its own;
+    /// arithmetic in `R^(9 N_t)`) and the principal directions (PGA, or PCA
+    /// by the same code on `Rn`), with every mesh's coefficients when
+    /// `options.coefficients` asks for them.
+    ///
+    /// Held samples ([`Samples::Meshes`], [`Samples::Encoded`],
+    /// [`Samples::Owned`]) fit exactly ([`FitRoute::Held`]). Streamed ones
+    /// ([`Samples::Streamed`], [`Samples::Files`]) take every route: the
+    /// mean from a first pass (for the Lie encoding one block of triangles
+    /// of every mesh at a time, converged triangle by triangle as
+    /// [`lie_stats::karcher_mean_of_power`] does; the arithmetic mean of each
+    /// batch's vectors for the Euclidean ones), then the fit of batches
+    /// encoded again; their model and coefficients are those of the held
+    /// samples, bit for bit (a Euclidean mean is summed in mesh order both
+    /// ways). With [`FitRoute::Sketched`], nothing grows with the mesh count
+    /// but the coefficients: the Lie mean takes one pass over the meshes
+    /// per Karcher iteration, and the PGA is the sketched one
+    /// ([`lie_stats::PgaRoute::Sketched`], `power_iterations + 2` more
+    /// passes), which approximates the exact fit within the bound of
+    /// `docs/math.md` (the sketched PGA). [`FitRoute::Blocked`] is exact in
+    /// bounded memory.
     ///
     /// # Errors
-    /// As [`ShapeModel::fit_with`].
-    pub fn fit(
-        template: &Mesh,
-        meshes: &[Mesh],
-        encoding: Encoding,
-        components: ComponentCount,
-    ) -> Result<Self, ModelError> {
-        Self::fit_with(template, meshes, &ModelOptions::new(encoding, components))
-    }
-
-    /// Fits a model with the given options.
+    /// [`ModelError::EncodingMismatch`] when the encoder's encoding or the
+    /// samples' space is not `options.encoding`'s,
+    /// [`ModelError::MetricWeights`] for a metric of the wrong size,
+    /// [`ModelError::Deformation`] naming the mesh that cannot be encoded
+    /// (for a streamed Lie fit, the first in the first block of triangles
+    /// that has one), [`ModelError::Mesh`] for a file that cannot be read
+    /// or parsed and [`ModelError::MeshFile`] for one that cannot be
+    /// encoded, the statistics' [`lie_stats::StatsError::InvalidOption`]
+    /// for a route the samples cannot take (`options.route` sketched or
+    /// blocked on held samples), a mean step the route does not take, or a
+    /// sketched fit without a count of components, and the statistics'
+    /// errors (fewer than two meshes, too many components, a mean that does
+    /// not converge).
     ///
-    /// # Errors
-    /// [`ModelError::Template`] for a degenerate template,
-    /// [`ModelError::Deformation`] naming the mesh that cannot be encoded, or
-    /// the statistics' error (fewer than two meshes, too many components, a
-    /// mean that does not converge).
+    /// # Panics
+    /// Never on valid input; a [`Samples::Streamed`] function of the
+    /// batches that panics unwinds through it.
     ///
     /// # Example
     ///
     /// ```
-    /// use lie_shapes::{Encoding, ModelOptions, ShapeModel};
+    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
     /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
     /// # let meshes: Vec<_> = (1..4).map(|k| template.with_vertices(template.vertices().iter().map(|v| v * k as f64).collect())).collect::<Result<_, _>>()?;
     /// let options = ModelOptions {
     ///     metric: lie_groups::Metric::coordinate(),
     ///     ..ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::Count(1))
     /// };
-    /// let model = ShapeModel::fit_with(&template, &meshes, &options)?;
+    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
+    /// let model = ShapeModel::fit(encoder.clone(), &meshes, &options)?.model;
     /// // Scales 1, 2, 3: the Karcher mean is their geometric mean, 6^(1/3).
     /// let mean = model.mean_mesh()?;
     /// assert!((mean.size() / template.size() - 6f64.cbrt()).abs() < 1e-9);
+    /// // Encodings handed over, with every mesh's coefficients.
+    /// let with = ModelOptions { coefficients: true, ..options };
+    /// let fit = ShapeModel::fit(encoder.clone(), encoder.encode_all(&meshes)?, &with)?;
+    /// assert_eq!(fit.model.eigenvalues(), model.eigenvalues());
+    /// let coefficients = fit.coefficients.expect("asked for");
+    /// approx::assert_relative_eq!(coefficients[2][0], model.project(&meshes[2])?[0], epsilon = 1e-12);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
-    pub fn fit_with(
-        template: &Mesh,
-        meshes: &[Mesh],
-        options: &ModelOptions,
-    ) -> Result<Self, ModelError> {
-        let encoder = MeshEncoder::new(template, options.encoding)?;
-        // Refused before every mesh is encoded.
-        check_held_route(options)?;
-        let samples = encoder.encode_all(meshes)?;
-        Self::fit_encoded(encoder, &samples, options)
-    }
-
-    /// Fits a model on meshes already encoded by `encoder` (so that a caller
-    /// who needs the encodings for more than the fit encodes each mesh once).
-    ///
-    /// # Errors
-    /// As [`ShapeModel::fit_with`]; [`ModelError::EncodingMismatch`] when the
-    /// encoder's encoding or the samples' space is not `options.encoding`'s.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
-    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
-    /// # let meshes: Vec<_> = (1..4).map(|k| template.with_vertices(template.vertices().iter().map(|v| v * k as f64).collect())).collect::<Result<_, _>>()?;
-    /// let encoder = MeshEncoder::new(&template, Encoding::SumnerPopovic)?;
-    /// let samples = encoder.encode_all(&meshes)?;
-    /// let options = ModelOptions::new(Encoding::SumnerPopovic, lie_stats::ComponentCount::All);
-    /// let model = ShapeModel::fit_encoded(encoder, &samples, &options)?;
-    /// assert_eq!(model.project_encoded(&samples)?, model.project_many(&meshes)?);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn fit_encoded(
+    pub fn fit<'a>(
         encoder: MeshEncoder,
-        samples: &EncodedMeshes,
+        samples: impl Into<Samples<'a>>,
         options: &ModelOptions,
-    ) -> Result<Self, ModelError> {
-        check_encodings(&encoder, samples, options)?;
-        let statistics = match samples {
-            EncodedMeshes::Lie(samples) => {
-                let mean = lie_mean(samples, options)?;
-                ModelStatistics::Lie(Pga::fit(samples, &pga_options(options, Some(mean)))?)
+    ) -> Result<ModelFit, ModelError> {
+        // Held samples' coefficients are computed only when asked for; the
+        // streamed fits compute them always, and drop them when not asked.
+        let (model, coefficients) = match samples.into() {
+            Samples::Meshes(meshes) => {
+                // Refused before every mesh is encoded.
+                check_encoder(&encoder, options)?;
+                check_held_route(options)?;
+                let samples = encoder.encode_all(meshes)?;
+                return Self::fit_held(encoder, Held::Borrowed(&samples), options);
             }
-            EncodedMeshes::Euclidean(samples) => {
-                let mean = euclidean_mean(samples)?;
-                ModelStatistics::Euclidean(Pga::fit(samples, &pga_options(options, mean))?)
+            Samples::Encoded(samples) => {
+                return Self::fit_held(encoder, Held::Borrowed(samples), options);
+            }
+            Samples::Owned(samples) => {
+                return Self::fit_held(encoder, Held::Owned(samples), options);
+            }
+            Samples::Streamed { meshes, each_batch } => {
+                let mut ignore = |_: &EncodedMeshes| {};
+                let each_batch = each_batch.unwrap_or(&mut ignore);
+                let (model, c) =
+                    Self::fit_and_project_source(encoder, &Meshes(meshes), options, each_batch)?;
+                (model, Some(c))
+            }
+            Samples::Files(paths) => {
+                let files = streamed::Files(paths);
+                let (model, c) = Self::fit_and_project_source(encoder, &files, options, |_| {})?;
+                (model, Some(c))
             }
         };
-        Self::from_parts(encoder, statistics)
+        Ok(ModelFit {
+            model,
+            coefficients: coefficients.filter(|_| options.coefficients),
+        })
     }
 
-    /// [`ShapeModel::fit_encoded`], taking the encoded meshes and dropping
-    /// each one as soon as the fit has stored its tangent (the encodings and
-    /// the fit's tangent data are not held together: about half the memory
-    /// of fitting and projecting apart), and returning with the model every
-    /// mesh's coefficients, those [`ShapeModel::project_encoded`] gives, up
-    /// to rounding (see [`lie_stats::Pga::fit_and_project`]).
-    ///
-    /// # Errors
-    /// As [`ShapeModel::fit_encoded`].
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
-    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
-    /// # let meshes: Vec<_> = (1..5).map(|k| template.with_vertices(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x() * k as f64, nalgebra::Vector3::new(0.1 * (k * k) as f64, 1.0, 0.0)])).collect::<Result<_, _>>()?;
-    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
-    /// let samples = encoder.encode_all(&meshes)?;
-    /// let options = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::All);
-    /// let projected = ShapeModel::fit_encoded(encoder.clone(), &samples, &options)?.project_encoded(&samples)?;
-    /// let (model, coefficients) = ShapeModel::fit_and_project(encoder, samples, &options)?;
-    /// assert_eq!(model.component_count(), coefficients[0].len());
-    /// for (a, b) in coefficients.iter().flatten().zip(projected.iter().flatten()) {
-    ///     approx::assert_relative_eq!(a, b, epsilon = 1e-12);
-    /// }
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn fit_and_project(
+    /// The exact fit of held encodings (each owned one dropped once its
+    /// tangent is stored), with their coefficients when asked for.
+    fn fit_held(
         encoder: MeshEncoder,
-        samples: EncodedMeshes,
+        samples: Held<'_>,
         options: &ModelOptions,
-    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
-        check_encodings(&encoder, &samples, options)?;
+    ) -> Result<ModelFit, ModelError> {
+        check_encodings(&encoder, samples.encodings(), options)?;
         let (statistics, coefficients) = match samples {
-            EncodedMeshes::Lie(samples) => {
-                let mean = lie_mean(&samples, options)?;
-                let (pga, c) = Pga::fit_and_project(samples, &pga_options(options, Some(mean)))?;
-                (ModelStatistics::Lie(pga), c)
+            Held::Borrowed(EncodedMeshes::Lie(samples)) => {
+                let mean = lie_mean(samples, options)?;
+                let fit = Pga::fit(&samples[..], &pga_options(options, Some(mean)))?;
+                (ModelStatistics::Lie(fit.pga), fit.coefficients)
             }
-            EncodedMeshes::Euclidean(samples) => {
+            Held::Borrowed(EncodedMeshes::Euclidean(samples)) => {
+                let mean = euclidean_mean(samples)?;
+                let fit = Pga::fit(&samples[..], &pga_options(options, mean))?;
+                (ModelStatistics::Euclidean(fit.pga), fit.coefficients)
+            }
+            Held::Owned(EncodedMeshes::Lie(samples)) => {
+                let mean = lie_mean(&samples, options)?;
+                let fit = Pga::fit(samples, &pga_options(options, Some(mean)))?;
+                (ModelStatistics::Lie(fit.pga), fit.coefficients)
+            }
+            Held::Owned(EncodedMeshes::Euclidean(samples)) => {
                 let mean = euclidean_mean(&samples)?;
-                let (pga, c) = Pga::fit_and_project(samples, &pga_options(options, mean))?;
-                (ModelStatistics::Euclidean(pga), c)
+                let fit = Pga::fit(samples, &pga_options(options, mean))?;
+                (ModelStatistics::Euclidean(fit.pga), fit.coefficients)
             }
         };
-        Ok((Self::from_parts(encoder, statistics)?, coefficients))
+        let model = Self::from_parts(encoder, statistics)?;
+        Ok(ModelFit {
+            model,
+            coefficients,
+        })
     }
 
     /// A model from its encoder and fitted statistics (the fits and the
@@ -584,7 +598,7 @@ impl ShapeModel {
     /// ```
     /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
     /// # let meshes = vec![template.clone(), template.with_vertices(template.vertices().iter().map(|v| 2.0 * v).collect())?];
-    /// let model = lie_shapes::ShapeModel::fit(&template, &meshes, lie_shapes::Encoding::Lie, lie_stats::ComponentCount::All)?;
+    /// let model = lie_shapes::ShapeModel::fit(lie_shapes::MeshEncoder::new(&template, lie_shapes::Encoding::Lie)?, &meshes, &lie_shapes::ModelOptions::new(lie_shapes::Encoding::Lie, lie_stats::ComponentCount::All))?.model;
     /// assert_eq!(model.encoding(), lie_shapes::Encoding::Lie);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
@@ -615,7 +629,7 @@ impl ShapeModel {
     /// use lie_shapes::ModelStatistics;
     /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
     /// # let meshes = vec![template.clone(), template.with_vertices(template.vertices().iter().map(|v| 2.0 * v).collect())?];
-    /// let model = lie_shapes::ShapeModel::fit(&template, &meshes, lie_shapes::Encoding::Lie, lie_stats::ComponentCount::All)?;
+    /// let model = lie_shapes::ShapeModel::fit(lie_shapes::MeshEncoder::new(&template, lie_shapes::Encoding::Lie)?, &meshes, &lie_shapes::ModelOptions::new(lie_shapes::Encoding::Lie, lie_stats::ComponentCount::All))?.model;
     /// let ModelStatistics::Lie(pga) = model.statistics() else { panic!("a Lie model has PGA") };
     /// assert_eq!(pga.mean().factors().len(), 1);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -650,7 +664,23 @@ impl ShapeModel {
     }
 }
 
-/// The PGA options of a model's options (with the mean, when computed apart).
+/// Held encodings: borrowed, or owned (each dropped once fitted).
+enum Held<'a> {
+    Borrowed(&'a EncodedMeshes),
+    Owned(EncodedMeshes),
+}
+
+impl Held<'_> {
+    fn encodings(&self) -> &EncodedMeshes {
+        match self {
+            Held::Borrowed(samples) => samples,
+            Held::Owned(samples) => samples,
+        }
+    }
+}
+
+/// The PGA options of a model's options for held samples (with the mean,
+/// when computed apart): the exact route, the coefficients when asked for.
 fn pga_options<G: ModelSpace>(
     options: &ModelOptions,
     mean: Option<G>,
@@ -662,6 +692,8 @@ fn pga_options<G: ModelSpace>(
         mean_options: MeanOptions::default(),
         storage: options.storage,
         kernels: G::Kernels::default(),
+        route: lie_stats::PgaRoute::Exact,
+        coefficients: options.coefficients,
     }
 }
 
@@ -688,8 +720,8 @@ fn check_held_route(options: &ModelOptions) -> Result<(), ModelError> {
         FitRoute::Held => Ok(()),
         FitRoute::Sketched(_) | FitRoute::Blocked { .. } => Err(invalid_option(
             options.encoding,
-            "the sketched and blocked routes are for samples streamed by \
-             ShapeModel::fit_and_project_meshes; held encodings fit exactly (FitRoute::Held)"
+            "options.route: the sketched and blocked routes are for samples streamed \
+             (Samples::Streamed, Samples::Files); held encodings fit exactly (FitRoute::Held)"
                 .to_string(),
         )),
     }
@@ -852,39 +884,33 @@ impl ShapeModel {
         })
     }
 
-    /// The coefficients of many meshes (batched matrix products; the same
-    /// numbers as [`ShapeModel::project`] of each).
+    /// The model's maps of many meshes at once, by matrix products over
+    /// blocks of meshes ([`ModelBatch::project`], [`ModelBatch::synthesize`]:
+    /// the same numbers as [`ShapeModel::project`] and
+    /// [`ShapeModel::synthesize`] of each, up to rounding, far faster for
+    /// many meshes).
     ///
-    /// # Errors
-    /// [`ModelError::Deformation`] naming the first mesh that cannot be encoded.
-    pub fn project_many(&self, meshes: &[Mesh]) -> Result<Vec<Vec<f64>>, ModelError> {
-        let mut out = Vec::with_capacity(meshes.len());
-        with_statistics!(&self.statistics, p => {
-            let batch = p.batch();
-            for (b, chunk) in meshes.chunks(BATCH).enumerate() {
-                let encoded = encode_as(p, &self.encoder, chunk, b * BATCH)?;
-                out.extend(batch.project(&encoded)?);
-            }
-        });
-        Ok(out)
+    /// # Example
+    ///
+    /// ```
+    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
+    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
+    /// # let meshes: Vec<_> = (1..4).map(|k| template.with_vertices(template.vertices().iter().map(|v| v * k as f64).collect())).collect::<Result<_, _>>()?;
+    /// let encoder = MeshEncoder::new(&template, Encoding::SumnerPopovic)?;
+    /// let samples = encoder.encode_all(&meshes)?;
+    /// let options = ModelOptions::new(Encoding::SumnerPopovic, lie_stats::ComponentCount::All);
+    /// let model = ShapeModel::fit(encoder, &samples, &options)?.model;
+    /// assert_eq!(model.batch().project(&samples)?, model.batch().project(&meshes)?);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Panics
+    /// Never.
+    pub fn batch(&self) -> ModelBatch<'_> {
+        ModelBatch { model: self }
     }
 
-    /// The coefficients of meshes already encoded by this model's encoder.
-    ///
-    /// # Errors
-    /// [`ModelError::EncodingMismatch`] for samples of the other space; the
-    /// statistics' error for samples of another size.
-    pub fn project_encoded(&self, samples: &EncodedMeshes) -> Result<Vec<Vec<f64>>, ModelError> {
-        match (&self.statistics, samples) {
-            (ModelStatistics::Lie(p), EncodedMeshes::Lie(s)) => project_in_batches(p, s),
-            (ModelStatistics::Euclidean(p), EncodedMeshes::Euclidean(s)) => {
-                project_in_batches(p, s)
-            }
-            (_, samples) => Err(mismatch(self.encoding(), samples)),
-        }
-    }
-
-    /// [`ShapeModel::project_encoded`] of Lie samples held elsewhere,
+    /// [`ModelBatch::project`] of Lie samples held elsewhere,
     /// without a copy into [`EncodedMeshes`].
     pub(crate) fn project_lie(&self, samples: &[Power<GT>]) -> Result<Vec<Vec<f64>>, ModelError> {
         match &self.statistics {
@@ -915,50 +941,10 @@ impl ShapeModel {
             .reconstruct(&self.matrices(coefficients)?)?)
     }
 
-    /// The meshes of many coefficient lists (batched: [`ShapeModel::synthesize`]
-    /// of each), reconstructed in parallel; a Euclidean model's from its vertex
-    /// fields, with no element made.
-    ///
-    /// # Errors
-    /// As [`ShapeModel::synthesize`].
-    pub fn synthesize_many(&self, coefficients: &[&[f64]]) -> Result<Vec<Mesh>, ModelError> {
-        self.synthesize_meshes_with(coefficients, |_, mesh| Ok::<_, ModelError>(mesh))
-    }
-
-    /// [`ShapeModel::synthesize_many`], handing each mesh to `measure` with
-    /// its index and its per-triangle matrices as it is made, so that what
-    /// needs both (an orientation check, say) decodes nothing twice and no
-    /// mesh has to be kept.
-    ///
-    /// # Errors
-    /// The first error in index order: of the synthesis (as
-    /// [`ShapeModel::synthesize`], converted into `E`) or of `measure`.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::{Encoding, Mesh, ModelError, ModelOptions, ShapeModel};
-    /// use lie_stats::ComponentCount;
-    /// use nalgebra::Vector3;
-    /// let template = Mesh::new(
-    ///     vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
-    ///     vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
-    /// )?;
-    /// let stretched = |s: f64| template.with_vertices(
-    ///     template.vertices().iter().map(|v| Vector3::new(s * v.x, v.y, v.z)).collect(),
-    /// );
-    /// let meshes = vec![stretched(1.0)?, stretched(1.5)?, stretched(2.0)?];
-    /// let options = ModelOptions::new(Encoding::Lie, ComponentCount::Count(1));
-    /// let model = ShapeModel::fit_with(&template, &meshes, &options)?;
-    /// let lists: [&[f64]; 2] = [&[], &[1.0]];
-    /// let triangles = model.synthesize_many_with(&lists, |i, matrices, mesh| {
-    ///     assert_eq!(matrices.len(), mesh.triangle_count());
-    ///     Ok::<_, ModelError>((i, mesh.triangle_count()))
-    /// })?;
-    /// assert_eq!(triangles, [(0, 4), (1, 4)]);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn synthesize_many_with<R: Send, E: From<ModelError> + Send>(
+    /// The meshes of many coefficient lists, each handed to `measure` with
+    /// its index and its per-triangle matrices as it is made (see
+    /// [`MeshSynthesis::WithMatrices`]).
+    fn meshes_with_matrices<R: Send, E: From<ModelError> + Send>(
         &self,
         coefficients: &[&[f64]],
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
@@ -969,7 +955,7 @@ impl ShapeModel {
         self.meshes_many_with(coefficients, |_, _| Ok(()), measure)
     }
 
-    /// [`ShapeModel::synthesize_many_with`] of a Euclidean model: each mesh
+    /// [`ShapeModel::meshes_with_matrices`] of a Euclidean model: each mesh
     /// from the mean's mesh and the directions' vertex fields by one matrix
     /// product per block (`model/linear.rs`), without a solve.
     fn synthesize_linear<R: Send, E: From<ModelError> + Send>(
@@ -979,38 +965,34 @@ impl ShapeModel {
         measure: impl Fn(usize, &[Matrix3<f64>], Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
         let linear = self.linear_meshes(pca)?;
-        let mut out = Vec::with_capacity(coefficients.len());
         let mut vertices = faer::Mat::<f64>::zeros(0, 0);
-        let made = pca
-            .batch()
-            .synthesize_blocks(coefficients, |first, lists, elements| {
+        let made = pca.batch().synthesize(
+            coefficients,
+            Synthesis::Blocks(&mut |first, lists, elements| {
                 linear.vertices_into(lists, &mut vertices);
                 let vertices = &vertices;
-                out.extend(try_map_each(&elements, |i, g| {
+                try_map_each(&elements, |i, g| {
                     let matrices = g.matrices(&self.encoder).map_err(Failure::Model)?;
                     let mesh = self.vertex_mesh(vertices, i).map_err(Failure::Model)?;
                     measure(first + i, &matrices, mesh).map_err(Failure::Use)
-                })?);
-                Ok(())
-            });
-        made.map_err(Failure::into_error)?;
-        Ok(out)
+                })
+            }),
+        );
+        made.map_err(Failure::into_error)
     }
 
-    /// [`ShapeModel::synthesize_many_with`] for a measure that needs no
-    /// matrices: a Euclidean model's meshes then come from its vertex fields
-    /// alone, with no element synthesized (a third of the work of a
-    /// held-out Table 1 cell's). The same meshes, bit for bit.
-    ///
-    /// # Errors
-    /// As [`ShapeModel::synthesize_many_with`].
-    pub(crate) fn synthesize_meshes_with<R: Send, E: From<ModelError> + Send>(
+    /// [`ShapeModel::meshes_with_matrices`] for a measure that needs no
+    /// matrices ([`MeshSynthesis::Each`]): a Euclidean model's meshes then
+    /// come from its vertex fields alone, with no element synthesized (a
+    /// third of the work of a held-out Table 1 cell's). The same meshes,
+    /// bit for bit.
+    fn meshes_only<R: Send, E: From<ModelError> + Send>(
         &self,
         coefficients: &[&[f64]],
         measure: impl Fn(usize, Mesh) -> Result<R, E> + Sync + Send,
     ) -> Result<Vec<R>, E> {
         let ModelStatistics::Euclidean(pca) = &self.statistics else {
-            return self.synthesize_many_with(coefficients, |i, _, mesh| measure(i, mesh));
+            return self.meshes_with_matrices(coefficients, |i, _, mesh| measure(i, mesh));
         };
         let linear = self.linear_meshes(pca)?;
         let batch = pca.batch();
@@ -1052,7 +1034,7 @@ impl ShapeModel {
     }
 
     /// The meshes of many coefficient lists (batched by matrix products, as
-    /// [`ShapeModel::synthesize_many_with`]): each list's per-triangle
+    /// [`ModelBatch::synthesize`]): each list's per-triangle
     /// matrices, changed in place by `adjust(i, matrices)` (a pose, say),
     /// reconstructed four side by side ([`Reconstructor::reconstruct_many`])
     /// and handed to `measure(i, matrices, mesh)`, in parallel; the results
@@ -1105,37 +1087,37 @@ impl ShapeModel {
         ModelError: From<lie_stats::StatsError<G>>,
     {
         let side = crate::reconstruction::SIDE_BY_SIDE;
-        let mut out = Vec::with_capacity(coefficients.len());
-        let made = batch.synthesize_tangents(coefficients, |first, _, tangents| {
-            let groups: Vec<&[&[f64]]> = tangents.chunks(side).collect();
-            let measured = try_map_each(&groups, |g, group| {
-                let start = first + g * side;
-                let mut lists = Vec::with_capacity(group.len());
-                for (k, x) in group.iter().enumerate() {
-                    let mut q = Vec::new();
-                    if !fast(x, &mut q) {
-                        q = batch
-                            .element(x, start + k)?
-                            .matrices(&self.encoder)
-                            .map_err(Failure::Model)?;
+        let made = batch.synthesize(
+            coefficients,
+            Synthesis::Tangents(&mut |first, _, tangents| {
+                let groups: Vec<&[&[f64]]> = tangents.chunks(side).collect();
+                let measured = try_map_each(&groups, |g, group| {
+                    let start = first + g * side;
+                    let mut lists = Vec::with_capacity(group.len());
+                    for (k, x) in group.iter().enumerate() {
+                        let mut q = Vec::new();
+                        if !fast(x, &mut q) {
+                            q = batch
+                                .element(x, start + k)?
+                                .matrices(&self.encoder)
+                                .map_err(Failure::Model)?;
+                        }
+                        adjust(start + k, &mut q).map_err(Failure::Use)?;
+                        lists.push(q);
                     }
-                    adjust(start + k, &mut q).map_err(Failure::Use)?;
-                    lists.push(q);
-                }
-                let views: Vec<&[Matrix3<f64>]> = lists.iter().map(|q| &q[..]).collect();
-                let meshes = self.reconstructor.reconstruct_many(&views);
-                let mut results = Vec::with_capacity(lists.len());
-                for (k, (mesh, q)) in meshes.into_iter().zip(&lists).enumerate() {
-                    let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
-                    results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
-                }
-                Ok::<_, Failure<E>>(results)
-            })?;
-            out.extend(measured.into_iter().flatten());
-            Ok(())
-        });
-        made.map_err(Failure::into_error)?;
-        Ok(out)
+                    let views: Vec<&[Matrix3<f64>]> = lists.iter().map(|q| &q[..]).collect();
+                    let meshes = self.reconstructor.reconstruct_many(&views);
+                    let mut results = Vec::with_capacity(lists.len());
+                    for (k, (mesh, q)) in meshes.into_iter().zip(&lists).enumerate() {
+                        let mesh = mesh.map_err(|e| Failure::Model(e.into()))?;
+                        results.push(measure(start + k, q, mesh).map_err(Failure::Use)?);
+                    }
+                    Ok::<_, Failure<E>>(results)
+                })?;
+                Ok(measured.into_iter().flatten().collect())
+            }),
+        );
+        made.map_err(Failure::into_error)
     }
 
     /// The Lie model's mean with each triangle's canonical frame, as
@@ -1239,7 +1221,9 @@ mod tests {
     fn meshes_without_matrices_are_the_meshes_with_them() {
         let (template, meshes) = tetrahedra();
         for encoding in [Encoding::LieMatrices, Encoding::Lie] {
-            let model = ShapeModel::fit(&template, &meshes, encoding, ComponentCount::All).unwrap();
+            let encoder = MeshEncoder::new(&template, encoding).unwrap();
+            let options = ModelOptions::new(encoding, ComponentCount::All);
+            let model = ShapeModel::fit(encoder, &meshes, &options).unwrap().model;
             let k = model.component_count();
             let lists: Vec<Vec<f64>> = (0..70)
                 .map(|i| {
@@ -1254,24 +1238,21 @@ mod tests {
                 coordinates.map(f64::to_bits).collect()
             };
             let with = model
-                .synthesize_many_with(&slices, |i, _, mesh| {
+                .meshes_with_matrices(&slices, |i, _, mesh| {
                     Ok::<_, ModelError>((i, vertices(mesh)))
                 })
                 .unwrap();
             let without = model
-                .synthesize_meshes_with(&slices, |i, mesh| Ok::<_, ModelError>((i, vertices(mesh))))
+                .meshes_only(&slices, |i, mesh| Ok::<_, ModelError>((i, vertices(mesh))))
                 .unwrap();
             assert_eq!(with, without, "{encoding:?}");
             let mut bad = slices.clone();
             let too_long = vec![0.0; k + 1];
             bad[65] = &too_long;
             let named = |result: Result<Vec<()>, ModelError>| result.unwrap_err().to_string();
-            let expected = named(model.synthesize_many_with(&bad, |_, _, _| Ok(())));
+            let expected = named(model.meshes_with_matrices(&bad, |_, _, _| Ok(())));
             assert!(expected.contains("list 65"), "{expected}");
-            assert_eq!(
-                named(model.synthesize_meshes_with(&bad, |_, _| Ok(()))),
-                expected
-            );
+            assert_eq!(named(model.meshes_only(&bad, |_, _| Ok(()))), expected);
         }
     }
 }

@@ -1,4 +1,4 @@
-//! The streamed (sketched) fit of [`ShapeModel::fit_and_project_files`]
+//! The streamed (sketched) fit of [`ShapeModel::fit`] of [`super::Samples::Files`]
 //! driven pass by pass by a client over partitions of the population that
 //! other processes encode (workers of a Dask cluster, say).
 //!
@@ -14,7 +14,7 @@
 //! finder's `power_iterations + 2` ([`lie_stats::RangeFinder`]).
 //!
 //! With one partition the model and coefficients are
-//! [`ShapeModel::fit_and_project_files`]' (route [`FitRoute::Sketched`]) bit
+//! [`ShapeModel::fit`]'s of the files (route [`FitRoute::Sketched`]) bit
 //! for bit. With several, the partial sums of a pass are added in the order
 //! merged, where the one-process fit adds sample after sample: the result
 //! differs from it by that rounding (eigenvalues and coefficients within
@@ -82,7 +82,9 @@ const TASK_TAG: &[u8; 4] = b"LSPT";
 ///     }
 ///     fit.end_pass(merged)?;
 /// };
-/// let (whole, whole_coefficients) = ShapeModel::fit_and_project_files(encoder, &paths, &options)?;
+/// let with = lie_shapes::ModelOptions { coefficients: true, ..options.clone() };
+/// let fit = ShapeModel::fit(encoder, lie_shapes::Samples::Files(&paths), &with)?;
+/// let (whole, whole_coefficients) = (fit.model, fit.coefficients.expect("asked for"));
 /// for (a, b) in model.eigenvalues().iter().zip(whole.eigenvalues()) {
 ///     assert!((a - b).abs() <= 1e-12 * b);
 /// }
@@ -102,8 +104,9 @@ pub struct PartitionedFit {
 enum Stage {
     /// The Lie mean's iteration.
     Mean(MeanPasses<Power<GT>>),
-    /// The sketch's passes about the converged mean.
-    Sketch(RangeFinder<Power<GT>, MeshKernels>, Power<GT>),
+    /// The sketch's passes about the converged mean (boxed: the finder is
+    /// twice the mean's iteration, made once per fit).
+    Sketch(Box<RangeFinder<Power<GT>, MeshKernels>>, Power<GT>),
 }
 
 impl PartitionedFit {
@@ -253,7 +256,7 @@ impl PartitionedFit {
                     let mean = mean.estimate().clone();
                     let options = pga_options(&self.options, Some(mean.clone()));
                     let finder = RangeFinder::new(self.count, &options, &self.sketch)?;
-                    self.stage = Stage::Sketch(finder, mean);
+                    self.stage = Stage::Sketch(Box::new(finder), mean);
                 }
                 Ok(())
             }

@@ -9,9 +9,10 @@ use super::{
 };
 use crate::Mesh;
 use crate::parallel::try_map_indices;
-use lie_groups::batch::Backend;
 use lie_groups::{GT, LieGroup, Power, Rn};
-use lie_stats::{Pga, PgaOptions, StatsError, karcher_mean_batches, karcher_mean_of_power_blocks};
+use lie_stats::{
+    Pga, PgaOptions, PgaRoute, StatsError, karcher_mean_batches, karcher_mean_of_power_blocks,
+};
 use nalgebra::DVector;
 use std::ops::Range;
 
@@ -25,61 +26,10 @@ const MEAN_BATCH: usize = 64;
 
 /// # Fitting without holding the encodings
 impl ShapeModel {
-    /// [`ShapeModel::fit_and_project`] of `meshes`, encoding them as it
-    /// goes instead of taking their encodings: the mean from a first pass
-    /// (for the Lie encoding one block of triangles of every mesh at a time,
-    /// converged triangle by triangle as [`lie_stats::karcher_mean_of_power`]
-    /// does; the arithmetic mean of each batch's vectors for the Euclidean
-    /// ones), then the fit of batches encoded again. Only the fit's tangent
-    /// data and one batch of encodings are held: about half the memory of
-    /// [`ShapeModel::fit_and_project`] with its encodings. `each_batch` sees
-    /// every mesh's encoding once, batch by batch in order (for a statistic
-    /// of one's own without a third encoding). The model and coefficients
-    /// are [`ShapeModel::fit_and_project`]'s bit for bit (a Euclidean mean is
-    /// summed in mesh order both ways).
-    ///
-    /// With [`FitRoute::Sketched`] in `options.route`, nothing grows with
-    /// the mesh count but the coefficients: the Lie mean takes one pass over
-    /// the meshes per Karcher iteration (whole meshes, not blocks of
-    /// triangles of every mesh), and the PGA is the sketched one
-    /// ([`lie_stats::Pga::fit_and_project_sketched`], `power_iterations + 2`
-    /// more passes), which approximates the exact fit within the bound of
-    /// `docs/math.md` (the sketched PGA).
-    ///
-    /// # Errors
-    /// As [`ShapeModel::fit_and_project`]: [`ModelError::EncodingMismatch`]
-    /// when the encoder's encoding is not `options.encoding`'s,
-    /// [`ModelError::Deformation`] naming a mesh that cannot be encoded (for
-    /// the Lie encoding, the first in the first block of triangles that has
-    /// one), and the statistics' errors.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
-    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
-    /// # let meshes: Vec<_> = (1..5).map(|k| template.with_vertices(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x() * k as f64, nalgebra::Vector3::new(0.1 * (k * k) as f64, 1.0, 0.0)])).collect::<Result<_, _>>()?;
-    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
-    /// let options = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::All);
-    /// let held = ShapeModel::fit_and_project(encoder.clone(), encoder.encode_all(&meshes)?, &options)?;
-    /// let mut seen = 0;
-    /// let (model, coefficients) = ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |batch| seen += batch.len())?;
-    /// assert_eq!((seen, &coefficients), (meshes.len(), &held.1));
-    /// assert_eq!(model.eigenvalues(), held.0.eigenvalues());
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn fit_and_project_meshes(
-        encoder: MeshEncoder,
-        meshes: &[Mesh],
-        options: &ModelOptions,
-        each_batch: impl FnMut(&EncodedMeshes),
-    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
-        Self::fit_and_project_source(encoder, &Meshes(meshes), options, each_batch)
-    }
-
-    /// [`ShapeModel::fit_and_project_meshes`] of any [`SampleSource`]: the
-    /// samples produced twice (for the mean, then for the tangents), never
-    /// all held.
+    /// The streamed fit of [`ShapeModel::fit`] ([`super::Samples::Streamed`],
+    /// [`super::Samples::Files`]) of any [`SampleSource`]: the samples
+    /// produced twice (for the mean, then for the tangents), never all held;
+    /// the model and every sample's coefficients.
     pub(crate) fn fit_and_project_source(
         encoder: MeshEncoder,
         source: &impl SampleSource,
@@ -108,13 +58,13 @@ impl ShapeModel {
                 }
                 FitRoute::Sketched(_) => lie_mean_by_passes(&encoder, source, options)?,
             };
-            let options = pga_options(options, Some(mean));
-            let (pga, c) = fit_batches(&encoder, source, &options, route, &mut each_batch)?;
+            let options = streamed_options(options, mean);
+            let (pga, c) = fit_batches(&encoder, source, &options, &mut each_batch)?;
             (ModelStatistics::Lie(pga), c)
         } else {
             let mean = euclidean_mean(&encoder, source, &mut each_batch)?;
-            let options = pga_options(options, Some(mean));
-            let (pga, c) = fit_batches(&encoder, source, &options, route, &mut |_| {})?;
+            let options = streamed_options(options, mean);
+            let (pga, c) = fit_batches(&encoder, source, &options, &mut |_| {})?;
             (ModelStatistics::Euclidean(pga), c)
         };
         Ok((Self::from_parts(encoder, statistics)?, coefficients))
@@ -144,56 +94,6 @@ pub(crate) trait SampleSource: Sync {
     ) -> Result<EncodedMeshes, ModelError>;
 }
 
-/// # Fitting on mesh files read as the fit goes
-impl ShapeModel {
-    /// [`ShapeModel::fit_and_project_meshes`] of the meshes in `paths`
-    /// (OBJ or PLY, each of the template's topology), read in this order on
-    /// every pass and never all held: with [`FitRoute::Sketched`], what the
-    /// fit holds does not grow with the number of files. The model and
-    /// coefficients are those of [`ShapeModel::fit_and_project_meshes`] of
-    /// the same meshes read into memory, bit for bit.
-    ///
-    /// # Errors
-    /// [`ModelError::Mesh`] for a file that cannot be read or parsed (its
-    /// error names the file and line), [`ModelError::MeshFile`] for one that
-    /// cannot be encoded (naming the file), and otherwise as
-    /// [`ShapeModel::fit_and_project_meshes`].
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::{Encoding, MeshEncoder, ModelOptions, ShapeModel};
-    /// # let template = lie_shapes::Mesh::new(vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x(), nalgebra::Vector3::y()], vec![[0, 1, 2]])?;
-    /// let folder = std::env::temp_dir().join(format!("lie-shapes-doc-files-{}", std::process::id()));
-    /// std::fs::create_dir_all(&folder)?;
-    /// let mut paths = Vec::new();
-    /// let mut meshes = Vec::new();
-    /// for k in 1..5 {
-    ///     let v = vec![nalgebra::Vector3::zeros(), nalgebra::Vector3::x() * k as f64, nalgebra::Vector3::new(0.1 * (k * k) as f64, 1.0, 0.0)];
-    ///     let mesh = template.with_vertices(v)?;
-    ///     let path = folder.join(format!("body{k}.obj"));
-    ///     lie_shapes::io::write_mesh(&path, &mesh)?;
-    ///     meshes.push(lie_shapes::io::read_mesh(&path)?); // as the fit reads it
-    ///     paths.push(path);
-    /// }
-    /// let encoder = MeshEncoder::new(&template, Encoding::Lie)?;
-    /// let options = ModelOptions::new(Encoding::Lie, lie_stats::ComponentCount::Count(1));
-    /// let from_files = ShapeModel::fit_and_project_files(encoder.clone(), &paths, &options)?;
-    /// let held = ShapeModel::fit_and_project_meshes(encoder, &meshes, &options, |_| {})?;
-    /// assert_eq!(from_files.0.to_bytes(), held.0.to_bytes());
-    /// assert_eq!(from_files.1, held.1);
-    /// std::fs::remove_dir_all(&folder)?;
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    pub fn fit_and_project_files(
-        encoder: MeshEncoder,
-        paths: &[std::path::PathBuf],
-        options: &ModelOptions,
-    ) -> Result<(Self, Vec<Vec<f64>>), ModelError> {
-        Self::fit_and_project_source(encoder, &Files(paths), options, |_| {})
-    }
-}
-
 /// Mesh files, read on every pass (never held), encoded against the
 /// encoder's template.
 pub(crate) struct Files<'a>(pub(crate) &'a [std::path::PathBuf]);
@@ -204,12 +104,15 @@ impl Files<'_> {
         Ok(crate::io::read_mesh(&self.0[index])?)
     }
 
-    /// An encoding error of file `mesh`, naming it.
-    fn named(&self, mesh: usize, source: crate::DeformationError) -> ModelError {
-        ModelError::MeshFile {
-            mesh,
-            path: self.0[mesh].clone(),
-            source,
+    /// A mesh's encoding error named by its file.
+    fn renamed(&self, error: ModelError) -> ModelError {
+        match error {
+            ModelError::Deformation { mesh, source } => ModelError::MeshFile {
+                mesh,
+                path: self.0[mesh].clone(),
+                source,
+            },
+            other => other,
         }
     }
 }
@@ -225,10 +128,8 @@ impl SampleSource for Files<'_> {
         mesh: usize,
         triangles: Range<usize>,
     ) -> Result<Vec<GT>, ModelError> {
-        encoder
-            .deformation()
-            .encode_triangles(Backend::best(), &self.read(mesh)?, triangles)
-            .map_err(|source| self.named(mesh, source))
+        let read = self.read(mesh)?;
+        (encoder.triangles_of(&read, mesh, triangles)).map_err(|error| self.renamed(error))
     }
 
     fn batch(
@@ -237,12 +138,7 @@ impl SampleSource for Files<'_> {
         range: Range<usize>,
     ) -> Result<EncodedMeshes, ModelError> {
         let meshes = try_map_indices(range.len(), |k| self.read(range.start + k))?;
-        encoder
-            .encode_from(&meshes, range.start)
-            .map_err(|error| match error {
-                ModelError::Deformation { mesh, source } => self.named(mesh, source),
-                other => other,
-            })
+        (encoder.encode_from(&meshes, range.start)).map_err(|error| self.renamed(error))
     }
 }
 
@@ -260,10 +156,7 @@ impl SampleSource for Meshes<'_> {
         mesh: usize,
         triangles: Range<usize>,
     ) -> Result<Vec<GT>, ModelError> {
-        encoder
-            .deformation()
-            .encode_triangles(Backend::best(), &self.0[mesh], triangles)
-            .map_err(|source| ModelError::Deformation { mesh, source })
+        encoder.triangles_of(&self.0[mesh], mesh, triangles)
     }
 
     fn batch(
@@ -275,14 +168,27 @@ impl SampleSource for Meshes<'_> {
     }
 }
 
+/// The PGA options of a streamed fit about `mean`: the model's route, every
+/// sample's coefficients.
+fn streamed_options<G: ModelSpace>(options: &ModelOptions, mean: G) -> PgaOptions<G, G::Kernels> {
+    PgaOptions {
+        route: match options.route {
+            FitRoute::Held => PgaRoute::Exact,
+            FitRoute::Blocked { columns } => PgaRoute::Blocked { columns },
+            FitRoute::Sketched(sketch) => PgaRoute::Sketched(sketch),
+        },
+        coefficients: true,
+        ..pga_options(options, Some(mean))
+    }
+}
+
 /// The fit of the source's samples, batch by batch about the given mean, by
-/// `route`; `each_batch` sees the batches of the first pass only.
+/// `options.route`; `each_batch` sees the batches of the first pass only.
 #[allow(clippy::type_complexity)]
 fn fit_batches<G: ModelSpace>(
     encoder: &MeshEncoder,
     source: &impl SampleSource,
     options: &PgaOptions<G, G::Kernels>,
-    route: FitRoute,
     each_batch: &mut dyn FnMut(&EncodedMeshes),
 ) -> Result<(Pga<G, G::Kernels>, Vec<Vec<f64>>), ModelError>
 where
@@ -291,7 +197,7 @@ where
     // Every sample's first encoding is shown: the first pass asks for them
     // in order from index 0 (later ones may start anywhere).
     let mut shown = 0;
-    let produce = |range: Range<usize>| {
+    let mut produce = |range: Range<usize>| {
         let encoded = source.batch(encoder, range.clone())?;
         if range.start == shown {
             each_batch(&encoded);
@@ -299,12 +205,12 @@ where
         }
         G::take(encoded)
     };
-    let n = source.len();
-    match route {
-        FitRoute::Held => Pga::fit_and_project_batches(n, options, produce),
-        FitRoute::Blocked { columns } => Pga::fit_and_project_blocked(n, options, columns, produce),
-        FitRoute::Sketched(sketch) => Pga::fit_and_project_sketched(n, options, &sketch, produce),
-    }
+    let samples = lie_stats::Samples::Batches {
+        count: source.len(),
+        produce: &mut produce,
+    };
+    let fit = Pga::fit(samples, options)?;
+    Ok((fit.pga, fit.coefficients.unwrap_or_default()))
 }
 
 /// That a sketched fit asks for a count of components (checked before the

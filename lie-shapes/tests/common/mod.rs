@@ -299,3 +299,61 @@ impl AsRef<std::path::Path> for Scratch {
         &self.0
     }
 }
+
+/// `ShapeModel::fit` of held meshes with the default options of `encoding`
+/// and `components` (the encoder made from `template`).
+pub fn fit_meshes(
+    template: &Mesh,
+    meshes: &[Mesh],
+    encoding: lie_shapes::Encoding,
+    components: lie_stats::ComponentCount,
+) -> Result<lie_shapes::ShapeModel, lie_shapes::ModelError> {
+    fit_with(
+        template,
+        meshes,
+        &lie_shapes::ModelOptions::new(encoding, components),
+    )
+}
+
+/// `ShapeModel::fit` of held meshes with `options` (the encoder made from
+/// `template`).
+pub fn fit_with(
+    template: &Mesh,
+    meshes: &[Mesh],
+    options: &lie_shapes::ModelOptions,
+) -> Result<lie_shapes::ShapeModel, lie_shapes::ModelError> {
+    let encoder = lie_shapes::MeshEncoder::new(template, options.encoding)?;
+    Ok(lie_shapes::ShapeModel::fit(encoder, meshes, options)?.model)
+}
+
+/// `ShapeModel::fit` of `samples` with every mesh's coefficients.
+pub fn fit_and_project<'a>(
+    encoder: lie_shapes::MeshEncoder,
+    samples: impl Into<lie_shapes::Samples<'a>>,
+    options: &lie_shapes::ModelOptions,
+) -> Result<(lie_shapes::ShapeModel, Vec<Vec<f64>>), lie_shapes::ModelError> {
+    let options = lie_shapes::ModelOptions {
+        coefficients: true,
+        ..options.clone()
+    };
+    let fit = lie_shapes::ShapeModel::fit(encoder, samples, &options)?;
+    Ok((
+        fit.model,
+        fit.coefficients.expect("coefficients were asked for"),
+    ))
+}
+
+/// [`fit_and_project`] of meshes streamed (encoded a batch at a time),
+/// each batch's encodings shown to `each_batch`.
+pub fn fit_streamed(
+    encoder: lie_shapes::MeshEncoder,
+    meshes: &[Mesh],
+    options: &lie_shapes::ModelOptions,
+    mut each_batch: impl FnMut(&lie_shapes::EncodedMeshes),
+) -> Result<(lie_shapes::ShapeModel, Vec<Vec<f64>>), lie_shapes::ModelError> {
+    let samples = lie_shapes::Samples::Streamed {
+        meshes,
+        each_batch: Some(&mut each_batch),
+    };
+    fit_and_project(encoder, samples, options)
+}

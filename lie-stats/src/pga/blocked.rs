@@ -11,82 +11,46 @@ use crate::split;
 use crate::whiten::{Whitener, add_squares, whitening_scale};
 use faer::{Mat, MatRef};
 use lie_groups::{Factored, LieGroupExt, Real};
-use std::ops::Range;
 
 /// # Fitting exactly, a block of tangents at a time
 impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
-    /// [`Pga::fit_and_project_batches`]' exact fit of `count` produced
-    /// samples about a given mean, holding at most `columns` samples'
-    /// tangents at a time instead of all of them: the Gram matrix
-    /// `X^T X` of the whitened tangents, `columns` of its columns per pass
-    /// (`ceil(count / columns)` passes, the pass of columns `s..` reading
-    /// the samples from `s` on), then the directions `X a_k`: the last
-    /// block's part from the block still held, the rest by one more pass
-    /// over the samples before it (none when one block holds them all).
-    /// It holds `columns` tangents, the
-    /// `count x count` Gram matrix, one batch and the directions. Where the
-    /// dimension is at most the sample count, the covariance route of
-    /// [`Pga::fit_and_project_batches`] already holds no tangents, and runs
-    /// as it is.
-    ///
-    /// The result is [`Pga::fit_and_project_batches`]' to rounding: the
-    /// same decomposition of a Gram matrix whose entries are the same dot
-    /// products summed in another order (about `d` roundings of each term's
-    /// size apart, `d` the dimension). `produce` is asked for ranges of at
-    /// most 64 samples, in order within each pass; `options.storage` plays
-    /// no part (the block is held in f64).
-    ///
-    /// # Errors
-    /// `produce`'s own error, passed on; [`StatsError::InvalidOption`]
-    /// (converted into `E`) for `columns` of 0, and otherwise as
-    /// [`Pga::fit_and_project_batches`] (the mean must be given).
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_groups::{LieGroup, Rn};
-    /// use lie_stats::{Pga, PgaOptions, StatsError};
-    /// use nalgebra::DVector;
-    ///
-    /// let sample = |i: usize| Rn::new(DVector::from_fn(200, |j, _| ((i * 7 + j * 3) % 5) as f64 + (i * j) as f64 * 1e-3));
-    /// let samples: Vec<Rn> = (0..100).map(sample).collect();
-    /// let options = PgaOptions { mean: Some(lie_stats::karcher_mean(&samples, None, &Default::default())?.mean), ..PgaOptions::default() };
-    /// let source = |range: std::ops::Range<usize>| Ok::<_, StatsError<Rn>>(range.map(sample).collect());
-    /// let (held, held_coefficients) = Pga::fit_and_project_batches(100, &options, source)?;
-    /// // 30 tangents at a time: 4 passes for the Gram matrix, one over
-    /// // samples 0..90 for the directions.
-    /// let (blocked, coefficients) = Pga::fit_and_project_blocked(100, &options, 30, source)?;
-    /// for (a, b) in blocked.eigenvalues().iter().zip(held.eigenvalues()) {
-    ///     assert!((a - b).abs() <= 1e-12 * held.eigenvalues()[0]);
-    /// }
-    /// assert!((coefficients[17][0] - held_coefficients[17][0]).abs() < 1e-10);
-    /// # Ok::<(), Box<dyn std::error::Error>>(())
-    /// ```
-    ///
-    /// # Panics
-    /// Never on valid input; a `produce` that panics unwinds through it.
+    /// The blocked route of [`Pga::fit`] ([`super::PgaRoute::Blocked`]):
+    /// the exact fit holding at most `columns` samples' tangents at a time
+    /// instead of all of them: the Gram matrix `X^T X` of the whitened
+    /// tangents, `columns` of its columns per pass (`ceil(count / columns)`
+    /// passes, the pass of columns `s..` reading the samples from `s` on),
+    /// then the directions `X a_k`: the last block's part from the block
+    /// still held, the rest by one more pass over the samples before it
+    /// (none when one block holds them all). It holds `columns` tangents,
+    /// the `count x count` Gram matrix, one batch and the directions. Where
+    /// the dimension is at most the sample count, the exact route's
+    /// covariance already holds no tangents, and runs as it is (its
+    /// coefficients when `project`); otherwise the coefficients come from
+    /// the Gram matrix, always.
     #[allow(clippy::type_complexity)]
-    pub fn fit_and_project_blocked<E: From<StatsError<G>>>(
-        count: usize,
+    pub(super) fn fit_blocked<E: From<StatsError<G>>>(
+        mut samples: Samples<'_, G, E>,
         options: &PgaOptions<G, K>,
         columns: usize,
-        mut produce: impl FnMut(Range<usize>) -> Result<Vec<G>, E>,
-    ) -> Result<(Self, Vec<Vec<G::Scalar>>), E> {
+        project: bool,
+    ) -> Result<(Self, Option<Vec<Vec<G::Scalar>>>), E> {
         if columns == 0 {
             return Err(StatsError::InvalidOption(
-                "a blocked fit needs blocks of at least one column".to_string(),
+                "a blocked fit needs blocks of at least one column (PgaRoute::Blocked { columns: 0 })"
+                    .to_string(),
             )
             .into());
         }
-        let mut samples = Samples::Batches {
-            count,
-            produce: &mut produce,
-        };
+        let count = samples.count();
         let mean = Self::checked_mean(&samples, options)?;
         let d = mean.dim();
         if d <= count {
-            drop(samples);
-            return Self::fit_and_project_batches(count, options, produce);
+            // The mean passed on, so that held samples' is not computed again.
+            let options = PgaOptions {
+                mean: Some(mean),
+                ..options.clone()
+            };
+            return Self::fit_samples(samples, &options, project);
         }
         let scale = whitening_scale(&options.metric, &mean);
         let logs = options.kernels.relative_logs(&mean);
@@ -117,7 +81,7 @@ impl<G: LieGroupExt + Factored, K: Kernels<G>> Pga<G, K> {
             kernels: options.kernels.clone(),
             batch: BatchCache::default(),
         };
-        Ok((pga, coefficients))
+        Ok((pga, Some(coefficients)))
     }
 }
 

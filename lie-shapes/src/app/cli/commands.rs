@@ -3,20 +3,20 @@
 //! path, the memory and disk the run would need; then it reads, works into
 //! a staged output and commits it (see [`crate::app::output`]).
 
-use super::{CHUNK, Command, ExperimentArgs};
-use crate::app::experiment::{self, ExperimentOptions, ExperimentSummary, Population, Route};
+use super::{Command, ExperimentArgs};
+use crate::app::experiment::{self, ExperimentSummary, Population};
 use crate::app::limits::{fits_in_memory, fits_on_disk, times};
 use crate::app::makehuman::{
-    Assets, BodyParameters, Rig, read_parameters, sample_parameters, sample_poses,
+    Assets, BodyParameters, read_parameters, sample_parameters, sample_posing,
 };
 use crate::app::output::{
     StagedFile, StagedFolder, check_output_file, check_output_folder, folder_inputs,
     refuse_overwriting_inputs,
 };
+use crate::app::pipeline::{reproduce_plan, run_experiment, run_reproduce};
+use crate::app::plan::{ExperimentOptions, Plan, Route, Split, check_options, largest_components};
 use crate::app::pose_sweep::{SWEEP_SPREADS, pose_spread_sweep};
-use crate::app::reproduce::{
-    ReproduceOptions, check_sizes, reproduce, write_population, write_posed_population,
-};
+use crate::app::reproduce::{ReproduceOptions, write_population, write_posed_population};
 use crate::app::sizes;
 use crate::{
     DeformationTemplate, Encoding, GeodesicPath, Mesh, MeshEncoder, MeshError, ModelError,
@@ -192,17 +192,9 @@ pub(super) fn execute(
             pose_sweep,
             experiment: args,
         } => {
-            // The sizes before the assets are looked for.
             let experiment = args.options(command_line);
-            experiment::check_options(&experiment, bodies).map_err(text)?;
-            let options = ReproduceOptions {
-                data: find_assets(data)?,
-                bodies,
-                seed,
-                experiment,
-                pose_spread: posed.then_some(pose_spread),
-            };
-            reproduce_command(options, pose_sweep, args.force, out)
+            let population = (bodies, seed, posed.then_some(pose_spread));
+            reproduce_arguments(data, population, experiment, (pose_sweep, args.force), out)
         }
         Command::Experiment {
             dir,
@@ -242,13 +234,7 @@ pub(super) fn execute(
             output,
             force,
         } => synthesize_command(&model, &coefficients, &output, force, out),
-        Command::Distance { a, b, template } => {
-            let pair = read_pair(&a, &b, template.as_deref())?;
-            let d = geodesic_distance(&pair.prepared, &pair.a, &pair.b)
-                .map_err(|e| name_files(e, &[&a, &b], &pair.template_path))?;
-            let _ = writeln!(out, "{d}");
-            Ok(())
-        }
+        Command::Distance { a, b, template } => distance_command(&a, &b, template.as_deref(), out),
         Command::Interpolate {
             a,
             b,
@@ -258,12 +244,15 @@ pub(super) fn execute(
             template,
             force,
         } => {
-            let mut inputs: Vec<&Path> = vec![&a, &b];
-            inputs.extend(template.as_deref());
-            refuse_overwriting_inputs(&output, &inputs)?;
-            check_output_folder(&output, force)?;
-            let pair = read_pair(&a, &b, template.as_deref())?;
-            interpolate_command(&pair, [&a, &b], steps, extrapolate, &output, force, out)
+            let ends = [a.as_path(), b.as_path()];
+            interpolate_arguments(
+                ends,
+                template.as_deref(),
+                (steps, extrapolate),
+                &output,
+                force,
+                out,
+            )
         }
         Command::Population {
             posed,
@@ -277,24 +266,72 @@ pub(super) fn execute(
             force,
         } => {
             let data = find_assets(data)?;
-            let mut inputs = folder_inputs(&data);
-            inputs.extend(parameters.clone());
-            refuse_overwriting_inputs(&output, &refs(&inputs))?;
-            check_output_folder(&output, force)?;
-            let given = parameters.as_deref().map(checked_parameters).transpose()?;
-            let count = given.as_ref().map_or(n.unwrap_or(0), Vec::len);
-            if count == 0 {
-                return Err("no bodies to write (expected --n of at least 1, or a parameter table with rows)".into());
-            }
             let body = PopulationBody {
                 data: &data,
                 posed: posed.then_some(pose_spread),
                 seed,
                 format,
             };
-            population_command(&body, given, count, &output, force, out)
+            population_arguments(&body, (n, parameters.as_deref()), &output, force, out)
         }
     }
+}
+
+/// `interpolate`'s checks (no output over an input, the output folder),
+/// the two meshes read, then the path written.
+fn interpolate_arguments(
+    [a, b]: [&Path; 2],
+    template: Option<&Path>,
+    path: (usize, f64),
+    output: &Path,
+    force: bool,
+    out: &mut String,
+) -> Result<(), String> {
+    let mut inputs: Vec<&Path> = vec![a, b];
+    inputs.extend(template);
+    refuse_overwriting_inputs(output, &inputs)?;
+    check_output_folder(output, force)?;
+    let pair = read_pair(a, b, template)?;
+    interpolate_command(&pair, [a, b], path, output, force, out)
+}
+
+/// `distance`: the geodesic distance of two meshes.
+fn distance_command(
+    a: &Path,
+    b: &Path,
+    template: Option<&Path>,
+    out: &mut String,
+) -> Result<(), String> {
+    let pair = read_pair(a, b, template)?;
+    let d = geodesic_distance(&pair.prepared, &pair.a, &pair.b)
+        .map_err(|e| name_files(e, &[a, b], &pair.template_path))?;
+    let _ = writeln!(out, "{d}");
+    Ok(())
+}
+
+/// `population`'s checks before the assets are read: no output over an
+/// input, the output folder, the parameter table (if given) and the count
+/// (`--n`, or the table's rows).
+fn population_arguments(
+    body: &PopulationBody<'_>,
+    (n, parameters): (Option<usize>, Option<&Path>),
+    output: &Path,
+    force: bool,
+    out: &mut String,
+) -> Result<(), String> {
+    let mut inputs = folder_inputs(body.data);
+    inputs.extend(parameters.map(Path::to_path_buf));
+    refuse_overwriting_inputs(output, &refs(&inputs))?;
+    check_output_folder(output, force)?;
+    let given = parameters.map(checked_parameters).transpose()?;
+    let count = given.as_ref().map_or(n.unwrap_or(0), Vec::len);
+    if count == 0 {
+        return Err(
+            "no bodies to write (expected --n of at least 1, or a parameter table with rows)"
+                .into(),
+        );
+    }
+    population_command(body, given, count, output, force, out)
 }
 
 /// `project`: each mesh's coefficients in the model, one line per mesh.
@@ -323,34 +360,48 @@ fn checked_parameters(path: &Path) -> Result<Vec<BodyParameters>, String> {
     Ok(table)
 }
 
-/// `reproduce`: the checks, then the experiment (or the sweep) staged.
+/// `reproduce`'s options: the sizes checked before the assets are looked
+/// for, then the run.
+fn reproduce_arguments(
+    data: Option<PathBuf>,
+    (bodies, seed, pose_spread): (usize, u64, Option<f64>),
+    experiment: ExperimentOptions,
+    (pose_sweep, force): (bool, bool),
+    out: &mut String,
+) -> Result<(), String> {
+    check_options(&experiment, bodies).map_err(text)?;
+    let options = ReproduceOptions {
+        data: find_assets(data)?,
+        bodies,
+        seed,
+        experiment,
+        pose_spread,
+    };
+    reproduce_command(options, pose_sweep, force, out)
+}
+
+/// `reproduce`: the output checks, the plan (which checks the options, the
+/// memory and the disk), then the plan (or the sweep's) run staged.
 fn reproduce_command(
     options: ReproduceOptions,
     pose_sweep: bool,
     force: bool,
     out: &mut String,
 ) -> Result<(), String> {
-    experiment::check_options(&options.experiment, options.bodies).map_err(text)?;
     let target = options.experiment.out.clone();
     let inputs = folder_inputs(&options.data);
     refuse_overwriting_inputs(&target, &refs(&inputs))?;
     check_output_folder(&target, force)?;
     let spreads: &[f64] = if pose_sweep { &SWEEP_SPREADS } else { &[1.0] };
-    check_sizes(&options, spreads).map_err(text)?;
+    let plan = reproduce_plan(&options, spreads).map_err(text)?;
     if !pose_sweep {
-        return staged_experiment(
-            options.experiment.clone(),
-            force,
-            &refs(&inputs),
-            out,
-            |staged| {
-                let options = ReproduceOptions {
-                    experiment: staged.clone(),
-                    ..options
-                };
-                reproduce(&options).map_err(text)
-            },
-        );
+        return staged_experiment(plan.options.clone(), force, &refs(&inputs), out, |staged| {
+            let staged_plan = Plan {
+                options: staged.clone(),
+                ..plan
+            };
+            run_reproduce(&staged_plan).map_err(text)
+        });
     }
     let staged = StagedFolder::new(&target, force)?;
     let mut staged_options = options;
@@ -399,8 +450,8 @@ fn experiment_command(
         population.template.vertex_count(),
         population.template.triangle_count(),
     );
-    let components = largest_count(&options, n);
-    let (train, _) = experiment::split(n, options.test_fraction);
+    let split = Split::of(n, options.test_fraction);
+    let (train, components) = (split.train, largest_components(&options, split));
     let held = sizes::experiment_memory(n, vertices, triangles, components)
         .saturating_add(sizes::held_tangents(train, triangles, options.storage));
     let (route, route_note) = options.route.resolve(Some(held));
@@ -427,7 +478,7 @@ fn experiment_command(
         Route::Streamed => population,
         _ => population.hold().map_err(text)?,
     };
-    experiment::check_options(&options, n).map_err(|e| format!("{}: {e}", dir.display()))?;
+    check_options(&options, n).map_err(|e| format!("{}: {e}", dir.display()))?;
     let options = ExperimentOptions {
         route,
         route_note,
@@ -440,21 +491,8 @@ fn experiment_command(
         &options.out,
     )?;
     staged_experiment(options, args.force, &refs(&inputs), out, |staged| {
-        experiment::run(&population, staged).map_err(text)
+        run_experiment(&population, staged).map_err(text)
     })
-}
-
-/// The largest component count an experiment on `meshes` meshes fits.
-fn largest_count(options: &ExperimentOptions, meshes: usize) -> usize {
-    let (train, _) = experiment::split(meshes, options.test_fraction);
-    options
-        .components
-        .iter()
-        .copied()
-        .max()
-        .unwrap_or(1)
-        .max(options.regression_components)
-        .min(train.saturating_sub(1))
 }
 
 /// `fit`: the registered meshes, the checks, the fit, the model staged.
@@ -523,19 +561,23 @@ fn fit_command(
     // Streamed (the encodings are never all held), each batch checked for
     // values out of range, so that the mesh is named.
     let (mut seen, mut overflow) = (0, None);
-    let fitted = ShapeModel::fit_and_project_meshes(encoder, &set.meshes, &options, |batch| {
-        if overflow.is_none() {
-            overflow = experiment::first_overflow(batch).map(|i| seen + i);
-        }
-        seen += batch.len();
-    });
+    let samples = crate::Samples::Streamed {
+        meshes: &set.meshes,
+        each_batch: Some(&mut |batch| {
+            if overflow.is_none() {
+                overflow = experiment::first_overflow(batch).map(|i| seen + i);
+            }
+            seen += batch.len();
+        }),
+    };
+    let fitted = ShapeModel::fit(encoder, samples, &options);
     if let Some(i) = overflow {
         return Err(experiment::overflow_message(
             &set.paths[i].display().to_string(),
             encoding,
         ));
     }
-    let (model, _) = fitted.map_err(failed)?;
+    let model = fitted.map_err(failed)?.model;
     let mut staged = StagedFile::new(output, force)?;
     staged.write(&model.to_bytes())?;
     staged.commit()?;
@@ -605,8 +647,7 @@ fn synthesize_command(
 fn interpolate_command(
     pair: &Pair,
     [a, b]: [&Path; 2],
-    steps: usize,
-    extrapolate: f64,
+    (steps, extrapolate): (usize, f64),
     output: &Path,
     force: bool,
     out: &mut String,
@@ -677,7 +718,12 @@ fn population_command(
         + measures * (32 + std::mem::size_of::<(String, f64)>());
     fits_in_memory(
         &format!("{count} bodies: the assets, the parameter table and the bodies being made"),
-        Some(sizes::population_memory(body.data, count, row_bytes, CHUNK)),
+        Some(sizes::population_memory(
+            body.data,
+            count,
+            row_bytes,
+            crate::app::makehuman::CHUNK,
+        )),
     )?;
     let assets = Assets::load(body.data).map_err(text)?;
     let names = assets.measure_names();
@@ -706,8 +752,8 @@ fn population_command(
     let staged = StagedFolder::new(output, force)?;
     match body.posed {
         Some(spread) => {
-            let rig = Rig::load(body.data).map_err(text)?;
-            let poses = sample_poses(table.len(), body.seed, spread).map_err(text)?;
+            let (rig, poses) =
+                sample_posing(body.data, table.len(), body.seed, spread).map_err(text)?;
             write_posed_population(&assets, &rig, &table, &poses, staged.path(), body.format)
         }
         None => write_population(&assets, &table, staged.path(), body.format),

@@ -5,7 +5,7 @@
 
 mod commands;
 
-use super::experiment::{ExperimentOptions, Route};
+use super::plan::{ExperimentOptions, Route};
 use super::reproduce::ReproduceOptions;
 use crate::{Encoding, LengthUnit};
 use clap::{CommandFactory, Parser, Subcommand};
@@ -17,10 +17,6 @@ use std::path::PathBuf;
 /// The most meshes `interpolate` writes: a path is for looking at, and more
 /// steps than this is a mistyped command line, not a wish for that many files.
 pub const MAX_STEPS: usize = 10_000;
-
-/// Bodies made at once by `population` before they are
-/// written (memory stays bounded however many are asked for).
-pub(crate) const CHUNK: usize = 16;
 
 #[derive(Parser)]
 #[command(

@@ -4,12 +4,10 @@
 //! them kept within a budget: the streamed route, whose fits' memory does
 //! not grow with the population).
 
-use super::ExperimentError;
 use crate::app::makehuman::GeneratedBodies;
 use crate::model::{EncodedMeshes, MeshEncoder, ModelError, SampleSource};
 use crate::{Mesh, io};
 use lie_groups::GT;
-use lie_groups::batch::Backend;
 use std::borrow::Cow;
 use std::ops::Range;
 use std::path::PathBuf;
@@ -189,10 +187,7 @@ impl SampleSource for Training<'_> {
         triangles: Range<usize>,
     ) -> Result<Vec<GT>, ModelError> {
         let meshes = self.meshes.get(mesh..mesh + 1)?;
-        encoder
-            .deformation()
-            .encode_triangles(Backend::best(), &meshes[0], triangles)
-            .map_err(|source| ModelError::Deformation { mesh, source })
+        encoder.triangles_of(&meshes[0], mesh, triangles)
     }
 
     fn batch(
@@ -202,96 +197,5 @@ impl SampleSource for Training<'_> {
     ) -> Result<EncodedMeshes, ModelError> {
         let meshes = self.meshes.get(range.clone())?;
         encoder.encode_from(&meshes, range.start)
-    }
-}
-
-/// How the fits hold their population.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Route {
-    /// Held when the held route's estimated memory fits the machine, else
-    /// streamed.
-    #[default]
-    Auto,
-    /// Every mesh and the fits' tangent data in memory: the exact PGA.
-    Held,
-    /// The meshes made or read again on every pass (the first of them, up
-    /// to 512 MB, kept from the first), and fits of bounded memory
-    /// ([`crate::FitRoute::bounded`]): exact in blocks for populations small
-    /// enough, else the sketched PGA
-    /// ([`lie_stats::Pga::fit_and_project_sketched`]) and the Karcher mean
-    /// by passes. Nothing that grows with the population is held but the
-    /// coefficients (and, for small populations, the Gram matrix).
-    Streamed,
-}
-
-impl Route {
-    /// The route's name on the command line (`auto`, `held`, `streamed`).
-    pub fn key(self) -> &'static str {
-        match self {
-            Route::Auto => "auto",
-            Route::Held => "held",
-            Route::Streamed => "streamed",
-        }
-    }
-
-    /// The route of a name on the command line.
-    ///
-    /// # Errors
-    /// [`ExperimentError::Option`] naming the three routes.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::app::experiment::Route;
-    /// assert_eq!(Route::parse("streamed")?, Route::Streamed);
-    /// assert!(Route::parse("fast").is_err());
-    /// # Ok::<(), lie_shapes::app::experiment::ExperimentError>(())
-    /// ```
-    pub fn parse(key: &str) -> Result<Route, ExperimentError> {
-        [Route::Auto, Route::Held, Route::Streamed]
-            .into_iter()
-            .find(|r| r.key() == key)
-            .ok_or_else(|| {
-                ExperimentError::Option(format!("route `{key}`: expected auto, held or streamed"))
-            })
-    }
-
-    /// `Auto` resolved by the held route's memory (`held_bytes`, an
-    /// estimate): streamed when that does not fit the machine's memory (see
-    /// [`crate::app::limits::fits_in_memory`]), with the sentence the report
-    /// gives for the choice.
-    ///
-    /// # Panics
-    /// Never.
-    ///
-    /// # Example
-    ///
-    /// ```
-    /// use lie_shapes::app::experiment::Route;
-    /// assert_eq!(Route::Auto.resolve(Some(u128::MAX)).0, Route::Streamed);
-    /// assert_eq!(Route::Auto.resolve(Some(1 << 20)).0, Route::Held);
-    /// assert_eq!(Route::Held.resolve(Some(u128::MAX)).0, Route::Held);
-    /// ```
-    pub fn resolve(self, held_bytes: Option<u128>) -> (Route, String) {
-        let estimate = held_bytes.map_or_else(
-            || "more than this machine can count".to_string(),
-            crate::app::limits::show_bytes,
-        );
-        match self {
-            Route::Held => (Route::Held, "held (asked for with --route held)".into()),
-            Route::Streamed => (
-                Route::Streamed,
-                format!(
-                    "streamed (asked for with --route streamed; the held route would need about {estimate})"
-                ),
-            ),
-            Route::Auto => match crate::app::limits::fits_in_memory("the held route", held_bytes) {
-                Ok(()) => (
-                    Route::Held,
-                    format!("held (chosen: it needs about {estimate}, which fits)"),
-                ),
-                Err(why) => (Route::Streamed, format!("streamed (chosen: {why})")),
-            },
-        }
     }
 }

@@ -13,25 +13,24 @@
 
 mod meshes;
 mod report;
+mod stages;
 mod targets;
 mod variance;
 
+pub use meshes::PopulationMeshes;
 pub(crate) use meshes::{KEPT_MESH_BYTES, KeptMeshes, Training};
-pub use meshes::{PopulationMeshes, Route};
+pub(crate) use report::{ReportData, Variance, sections as report_sections, timings_section};
+use stages::{Flips, MethodResult, Stage};
 pub use targets::{Targets, parse_targets, read_targets, write_targets};
 pub use variance::VarianceAccumulator;
 
-use super::{Panel, Scale, Series, panel_chart, sheet};
-use crate::{
-    EncodedMeshes, Encoding, FitRoute, LengthUnit, Mesh, MeshEncoder, MeshError, ModelError,
-    ModelOptions, Reconstructor, ShapeModel, rms_edge_error_on,
-};
+use crate::app::error::ExperimentError;
+use crate::app::plan::{ExperimentOptions, Plan};
+use crate::{EncodedMeshes, Encoding, LengthUnit, Mesh, MeshError, ModelError, ShapeModel};
 use indicatif::{ProgressBar, ProgressStyle};
-use lie_stats::{ComponentCount, SketchOptions, TangentStorage};
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
-use thiserror::Error;
 
 /// A population of registered meshes of one topology, with what the report
 /// says of it.
@@ -274,131 +273,6 @@ impl Population {
     }
 }
 
-/// What the experiment does.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ExperimentOptions {
-    /// Where the outputs go.
-    pub out: PathBuf,
-    /// The share of meshes held out (not used for fitting).
-    pub test_fraction: f64,
-    /// Table 1's component counts.
-    pub components: Vec<usize>,
-    /// Meshes per split on which Table 1 is measured (0: all).
-    pub table_bodies: usize,
-    /// Figure 6's largest coefficient count.
-    pub regression_components: usize,
-    /// Figure 4's multiple of the standard deviation.
-    pub sigmas: f64,
-    /// The compared methods, in the tables' order.
-    pub methods: Vec<Encoding>,
-    /// How the fits store the tangent data (f32 halves their memory).
-    pub storage: TangentStorage,
-    /// How the fits hold the population: a population whose meshes are not
-    /// held is always streamed.
-    pub route: Route,
-    /// Why the route was chosen, for the report (empty: the route's name).
-    pub route_note: String,
-    /// The command line, for the report.
-    pub command: String,
-}
-
-impl Default for ExperimentOptions {
-    fn default() -> Self {
-        ExperimentOptions {
-            out: PathBuf::from("lie-bodies-out"),
-            test_fraction: 0.5,
-            components: vec![5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 100],
-            table_bodies: 100,
-            regression_components: 40,
-            sigmas: 3.0,
-            methods: Encoding::ALL.to_vec(),
-            storage: TangentStorage::F64,
-            route: Route::Auto,
-            route_note: String::new(),
-            command: String::new(),
-        }
-    }
-}
-
-/// What went wrong in an experiment.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum ExperimentError {
-    /// A model step failed.
-    #[error(transparent)]
-    Model(#[from] ModelError),
-    /// Reading a mesh or writing an output failed.
-    #[error(transparent)]
-    Mesh(#[from] MeshError),
-    /// An option is out of range.
-    #[error("invalid option: {0}")]
-    Option(String),
-    /// An input file or folder holds what the run cannot use (a unit that is
-    /// none, a template folder without exactly one mesh).
-    #[error("{0}")]
-    Input(String),
-    /// The targets table is malformed.
-    #[error("{}{}: {message}", path.display(), location.after_name())]
-    Targets {
-        /// The table.
-        path: PathBuf,
-        /// Where in the table (a 1-based line, or the table as a whole).
-        location: crate::error::Location,
-        /// What is wrong.
-        message: String,
-    },
-    /// The template cannot carry deformations (a degenerate triangle).
-    #[error("template {template}: {source}")]
-    Template {
-        /// The template's file (or name).
-        template: String,
-        /// Why.
-        #[source]
-        source: crate::DeformationError,
-    },
-    /// A mesh cannot be encoded (a degenerate triangle, say).
-    #[error("{mesh}: {source}")]
-    Deformation {
-        /// The mesh's file name.
-        mesh: String,
-        /// Why.
-        #[source]
-        source: crate::DeformationError,
-    },
-    /// A mesh of a population made when asked for (a generated body) could
-    /// not be made.
-    #[error("{mesh}: {source}")]
-    Made {
-        /// The mesh's file name.
-        mesh: String,
-        /// Why.
-        #[source]
-        source: Box<dyn std::error::Error + Send + Sync>,
-    },
-    /// A number of the run leaves the floating-point range; the message
-    /// names the mesh or the column and the quantity.
-    #[error("{0}")]
-    NonFinite(String),
-    /// A file cannot be read.
-    #[error("{}: {source}", path.display())]
-    Read {
-        /// The file.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// Figure 6's least-squares fit has no finite solution.
-    #[error("Figure 6: no finite least-squares fit of {target} from {k} coefficients of {method}")]
-    Regression {
-        /// The target quantity.
-        target: String,
-        /// The coefficient count.
-        k: usize,
-        /// The method.
-        method: &'static str,
-    },
-}
-
 /// The headline numbers of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExperimentSummary {
@@ -489,97 +363,100 @@ const VARIANCE_ENCODINGS: [Encoding; 3] = [
 /// Held-out meshes encoded at a time (bounds the memory of the encodings).
 const ENCODE_BATCH: usize = 64;
 
-/// Checks the options against the population size, before any work.
-///
-/// # Errors
-/// [`ExperimentError::Option`] saying which option is out of range and why.
-///
-/// # Example
-///
-/// ```
-/// use lie_shapes::app::experiment::{ExperimentOptions, check_options};
-/// assert!(check_options(&ExperimentOptions::default(), 986).is_ok());
-/// let few = check_options(&ExperimentOptions::default(), 3).unwrap_err();
-/// assert!(few.to_string().contains("3 meshes"));
-/// ```
-pub fn check_options(options: &ExperimentOptions, meshes: usize) -> Result<(), ExperimentError> {
-    let bad = |m: String| Err(ExperimentError::Option(m));
-    if !(options.test_fraction > 0.0 && options.test_fraction < 1.0) {
-        return bad(format!(
-            "test fraction {} is not in (0, 1)",
-            crate::io::number_text(options.test_fraction)
-        ));
-    }
-    if !(options.sigmas.is_finite() && options.sigmas > 0.0) {
-        return bad(format!(
-            "sigmas {} must be finite and > 0",
-            crate::io::number_text(options.sigmas)
-        ));
-    }
-    if options.methods.is_empty() {
-        return bad("no methods to compare".into());
-    }
-    if options.components.contains(&0) || options.regression_components == 0 {
-        return bad("component counts must be at least 1".into());
-    }
-    let (train, test) = split(meshes, options.test_fraction);
-    if train < 3 || test < 2 {
-        return bad(format!(
-            "{meshes} meshes with test fraction {} give {train} for fitting and {test} held out: at least 3 and 2 are needed (a model needs 3 to fit; the geodesic path runs between 2 held-out meshes)",
-            options.test_fraction
-        ));
-    }
-    // Table 1 keeps the counts a model of `train` meshes has (at most train - 1).
-    let smallest = options.components.iter().copied().min().unwrap_or(1);
-    if smallest > train - 1 {
-        return bad(format!(
-            "{meshes} meshes with test fraction {} give {train} for fitting: a model of them has at most {} components, fewer than Table 1's smallest count {smallest}, so Table 1 would be empty (expected more meshes or smaller --components)",
-            options.test_fraction,
-            train - 1
-        ));
-    }
-    Ok(())
+/// What the experiment's stages measured, for the report builder.
+pub(crate) struct Measured {
+    /// Per method, in the tables' order.
+    pub(crate) results: Vec<MethodResult>,
+    /// The methods of the tables' columns, in order.
+    pub(crate) methods: Vec<Encoding>,
+    /// Table 1: per component count, the mean edge RMS (mm) per method,
+    /// training then held out.
+    pub(crate) table: Vec<(usize, Vec<(f64, f64)>)>,
+    /// Per component count and method, the held-out flips.
+    pub(crate) flips: Vec<(usize, Vec<Flips>)>,
+    /// The three encodings' total variances.
+    pub(crate) variance: Variance,
+    /// Figure 6's errors, `[method][k - 1][target]`, with targets.
+    pub(crate) regression: Option<Vec<Vec<Vec<f64>>>>,
+    /// Meshes the streamed route kept in memory from their first making.
+    pub(crate) kept_meshes: usize,
 }
 
-/// The training and held-out counts of `n` meshes.
-pub(crate) fn split(n: usize, test_fraction: f64) -> (usize, usize) {
-    let test = ((n as f64) * test_fraction).round().clamp(0.0, n as f64) as usize;
-    (n - test, test)
+impl Measured {
+    /// The methods' results gathered into the tables, by Table 1's counts
+    /// (`ks`), once.
+    fn new(
+        results: Vec<MethodResult>,
+        ks: &[usize],
+        variance: Variance,
+        regression: Option<Vec<Vec<Vec<f64>>>>,
+        kept_meshes: usize,
+    ) -> Measured {
+        let table = by_count(&results, ks, |r| &r.rows);
+        let flips = by_count(&results, ks, |r| &r.flips);
+        Measured {
+            methods: results.iter().map(|r| r.encoding).collect(),
+            table,
+            flips,
+            results,
+            variance,
+            regression,
+            kept_meshes,
+        }
+    }
+
+    /// The Lie model, if PGA (Lie) is among the methods.
+    pub(crate) fn lie(&self) -> Option<&ShapeModel> {
+        self.results.iter().find_map(|r| r.model.as_ref())
+    }
+
+    /// The headline numbers, with the report's path and the run's timings.
+    pub(crate) fn summary(
+        &self,
+        report: PathBuf,
+        timings: Vec<(String, f64)>,
+        peak_memory_mb: Option<f64>,
+    ) -> ExperimentSummary {
+        let v = self.variance;
+        ExperimentSummary {
+            variance_ratios: vec![
+                (Encoding::Regularized, v.regularized / v.lie),
+                (Encoding::SumnerPopovic, v.sumner_popovic / v.lie),
+            ],
+            methods: self.methods.clone(),
+            table: self.table.clone(),
+            flips: self.flips.clone(),
+            report,
+            timings,
+            peak_memory_mb,
+        }
+    }
 }
 
-/// What one method's pass over the population leaves.
-/// Flipped triangles and triangles looked at.
-type Flips = (usize, usize);
-
-struct MethodResult {
-    encoding: Encoding,
-    coefficients: Vec<Vec<f64>>,
-    rows: Vec<(f64, f64)>,
-    /// Per component count, the held-out reconstructions' flipped triangles.
-    flips: Vec<Flips>,
-    eigen_share: f64,
-    model: Option<ShapeModel>,
+/// Per Table 1 count `ks[row]`, every method's `row`-th cell of `cells`.
+fn by_count<T: Copy>(
+    results: &[MethodResult],
+    ks: &[usize],
+    cells: impl Fn(&MethodResult) -> &[T],
+) -> Vec<(usize, Vec<T>)> {
+    (ks.iter().enumerate())
+        .map(|(row, &k)| (k, results.iter().map(|r| cells(r)[row]).collect()))
+        .collect()
 }
 
-/// Runs the whole experiment and writes every output into `options.out`.
+/// Runs the experiment's stages on a population by `plan`, writing their
+/// meshes and pictures into the plan's output folder (the report is the
+/// report builder's); model errors that give a mesh's index are given its
+/// file name instead.
 ///
 /// # Errors
 /// [`ExperimentError`] naming the step and the input that failed.
-pub fn run(
+pub(crate) fn measure(
     population: &Population,
-    options: &ExperimentOptions,
-) -> Result<ExperimentSummary, ExperimentError> {
-    run_timed(population, options, Stopwatch::new())
-}
-
-/// [`run`], continuing a stopwatch that already timed the population; model
-/// errors that give a mesh's index are given its file name instead.
-pub(crate) fn run_timed(
-    population: &Population,
-    options: &ExperimentOptions,
-    clock: Stopwatch,
-) -> Result<ExperimentSummary, ExperimentError> {
-    run_steps(population, options, clock).map_err(|e| match e {
+    plan: &Plan,
+    clock: &mut Stopwatch,
+) -> Result<Measured, ExperimentError> {
+    measure_stages(population, plan, clock).map_err(|e| match e {
         ExperimentError::Model(e) => name_meshes(e, population),
         other => other,
     })
@@ -587,7 +464,7 @@ pub(crate) fn run_timed(
 
 /// A model error with the mesh it names by index named by its file, the
 /// template by its file, and too few shape directions explained.
-fn name_meshes(e: ModelError, population: &Population) -> ExperimentError {
+pub(crate) fn name_meshes(e: ModelError, population: &Population) -> ExperimentError {
     use lie_stats::StatsError;
     let too_few = |requested: usize, available: usize| {
         ExperimentError::Input(format!(
@@ -632,338 +509,65 @@ fn name_meshes(e: ModelError, population: &Population) -> ExperimentError {
     }
 }
 
-fn run_steps(
+/// The stages in order: per method (fit, project, Table 1), the remaining
+/// variances, Figure 6, Figure 4, the geodesic, the plots.
+fn measure_stages(
     population: &Population,
-    options: &ExperimentOptions,
-    mut clock: Stopwatch,
-) -> Result<ExperimentSummary, ExperimentError> {
-    let meshes = &population.meshes;
-    let template = &population.template;
-    check_options(options, meshes.len())?;
-    if population.names.len() != meshes.len() {
+    plan: &Plan,
+    clock: &mut Stopwatch,
+) -> Result<Measured, ExperimentError> {
+    if population.names.len() != population.meshes.len() || plan.meshes != population.meshes.len() {
         return Err(ExperimentError::Option(format!(
-            "{} names for {} meshes",
+            "{} names for {} meshes (a plan of {})",
             population.names.len(),
-            meshes.len()
+            population.meshes.len(),
+            plan.meshes
         )));
     }
-    let out = &options.out;
+    let out = &plan.options.out;
     std::fs::create_dir_all(out.join("meshes")).map_err(|e| MeshError::Io {
         path: out.clone(),
         source: e,
     })?;
-    let (n_train, n_test) = split(meshes.len(), options.test_fraction);
-    let max_components = options
-        .components
-        .iter()
-        .copied()
-        .max()
-        .unwrap_or(1)
-        .max(options.regression_components)
-        .min(n_train - 1);
-    let fit_route = match (meshes.is_held(), options.route) {
-        (true, Route::Held | Route::Auto) => FitRoute::Held,
-        _ => FitRoute::bounded(n_train, max_components, &SketchOptions::default()),
-    };
-    let ks: Vec<usize> = options
-        .components
-        .iter()
-        .copied()
-        .filter(|&k| k <= max_components)
-        .collect();
-    let limit = |len: usize| match options.table_bodies {
-        0 => len,
-        t => len.min(t),
-    };
-    let splits = [
-        (0..limit(n_train)).collect::<Vec<_>>(),
-        (n_train..n_train + limit(n_test)).collect::<Vec<_>>(),
-    ];
     // The streamed route keeps what it can of the population from the
     // first making or reading (a held population is only borrowed).
-    let kept = KeptMeshes::new(meshes, template, KEPT_MESH_BYTES)?;
+    let kept = KeptMeshes::new(&population.meshes, &population.template, KEPT_MESH_BYTES)?;
     if kept.kept() > 0 {
         clock.lap("meshes kept in memory");
     }
-    // Table 1's meshes, each split's a run of the population (made once).
-    let table_meshes = [
-        kept.get(0..splits[0].len())?,
-        kept.get(n_train..n_train + splits[1].len())?,
-    ];
-    let table_mesh = |i: usize| match i.checked_sub(n_train) {
-        Some(held_out) => &table_meshes[1][held_out],
-        None => &table_meshes[0][i],
+    let stage = Stage {
+        population,
+        plan,
+        kept: &kept,
+        table_meshes: [
+            kept.get(plan.table_bodies[0].clone())?,
+            kept.get(plan.table_bodies[1].clone())?,
+        ],
     };
-    let mm = population.unit.millimetres_per_unit();
-    let edges = population.template.edges();
     let mut variances: Vec<(Encoding, VarianceAccumulator)> = Vec::new();
-
-    // 1-3. Per method: encode, fit, project, Table 1.
-    let mut results: Vec<MethodResult> = Vec::new();
-    for &encoding in &options.methods {
-        let name = encoding.name();
-        let encoder = MeshEncoder::new(&population.template, encoding)?;
-        let mut variance = VARIANCE_ENCODINGS
-            .contains(&encoding)
-            .then(VarianceAccumulator::default);
-        let model_options = ModelOptions {
-            storage: options.storage,
-            ..ModelOptions::new(encoding, ComponentCount::Count(max_components))
-                .with_route(fit_route)
-        };
-        // The fit encodes the training meshes as it goes (never all held),
-        // shows each batch to the variance, and returns the training
-        // coefficients with the model.
-        let progress = bar(1, &format!("encoding and fitting {name}"));
-        // A mesh whose encoding overflows is named (the fit would only
-        // say which sample failed, or nothing).
-        let (mut seen, mut overflow) = (0, None);
-        let training = Training {
-            meshes: &kept,
-            count: n_train,
-        };
-        let fitted =
-            ShapeModel::fit_and_project_source(encoder, &training, &model_options, |batch| {
-                if overflow.is_none() {
-                    overflow = accumulate(&mut variance, batch, seen, population, encoding).err();
-                }
-                seen += batch.len();
-            });
-        if let Some(e) = overflow {
-            return Err(e);
-        }
-        let (model, mut coefficients) = fitted?;
-        progress.finish_and_clear();
-        clock.lap(&format!("fit {name}"));
-        let progress = bar(n_test, &format!("projecting on {name}"));
-        for first in (n_train..meshes.len()).step_by(ENCODE_BATCH) {
-            let chunk = kept.get(first..meshes.len().min(first + ENCODE_BATCH))?;
-            let encoded = model.encoder().encode_from(&chunk, first)?;
-            accumulate(&mut variance, &encoded, first, population, encoding)?;
-            coefficients.extend(model.project_encoded(&encoded)?);
-            progress.inc(chunk.len() as u64);
-        }
-        progress.finish_and_clear();
-        clock.lap(&format!("project {name}"));
-        if let Some(v) = variance {
-            variances.push((encoding, v));
-        }
-        // Every cell (k, split) of a split in one synthesis, k by k (one
-        // tangent buffer for all, and each block of lists uses about one
-        // k's directions): list `j` of split `s` is mesh `lists[s][j].1`'s
-        // first `ks[lists[s][j].0]` coefficients, reconstructed and measured
-        // against the original (mean edge error in mm). Held-out meshes are
-        // also checked for triangles that flip orientation (det Q <= 0 or a
-        // reversed normal) from the same synthesized matrices; training
-        // meshes need no matrices (a linear model then makes none).
-        let lists: Vec<Vec<(usize, usize)>> = splits
-            .iter()
-            .map(|split| {
-                (0..ks.len())
-                    .flat_map(|c| split.iter().map(move |&i| (c, i)))
-                    .collect()
-            })
-            .collect();
-        let prefixes = |lists: &[(usize, usize)]| -> Vec<&[f64]> {
-            lists
-                .iter()
-                .map(|&(c, i)| &coefficients[i][..ks[c]])
-                .collect()
-        };
-        let progress = bar(
-            lists[0].len() + lists[1].len(),
-            &format!("Table 1 of {name}"),
-        );
-        // A cell's error, refused when it leaves the floating-point range.
-        let cell_error = |(c, i): (usize, usize), mesh: &Mesh| {
-            let error = rms_edge_error_on(&edges, mesh, table_mesh(i))?;
-            if !error.is_finite() {
-                return Err(ExperimentError::NonFinite(format!(
-                    "Table 1 (k = {}, {name}): the edge error of {}'s reconstruction leaves the floating-point range",
-                    ks[c], population.names[i]
-                )));
-            }
-            progress.inc(1);
-            Ok(error)
-        };
-        let train_errors = model.synthesize_meshes_with(&prefixes(&lists[0]), |j, mesh| {
-            Ok::<_, ExperimentError>((cell_error(lists[0][j], &mesh)?, (0, 0)))
-        })?;
-        let test_errors = model.synthesize_many_with(&prefixes(&lists[1]), |j, q, mesh| {
-            let original = table_mesh(lists[1][j].1);
-            let flips = super::orientation_flips(original, &mesh, Some(q))?;
-            let error = cell_error(lists[1][j], &mesh)?;
-            Ok::<_, ExperimentError>((error, (flips.flipped, flips.triangles)))
-        })?;
-        // Back in the order (k, split, mesh).
-        let (n0, n1) = (splits[0].len(), splits[1].len());
-        let per_list: Vec<(f64, Flips)> = (0..ks.len())
-            .flat_map(|c| {
-                let train = train_errors[c * n0..(c + 1) * n0].iter();
-                train.chain(&test_errors[c * n1..(c + 1) * n1]).copied()
-            })
-            .collect();
-        let mut rows = Vec::with_capacity(ks.len());
-        let mut flips = Vec::with_capacity(ks.len());
-        // Both splits hold at least one mesh (`check_options`).
-        for cell in per_list.chunks((splits[0].len() + splits[1].len()).max(1)) {
-            let (train, test) = cell.split_at(splits[0].len());
-            let mean = |part: &[(f64, Flips)]| {
-                part.iter().map(|m| m.0).sum::<f64>() / part.len() as f64 * mm
-            };
-            rows.push((mean(train), mean(test)));
-            flips.push(test.iter().fold((0, 0), |(f, t), m| (f + m.1.0, t + m.1.1)));
-        }
-        progress.finish_and_clear();
-        clock.lap(&format!("Table 1 {name}"));
-        let eigen_share = model.eigenvalues().iter().take(10).sum::<f64>() / model.total_variance();
-        results.push(MethodResult {
-            encoding,
-            coefficients,
-            rows,
-            flips,
-            eigen_share,
-            model: (encoding == Encoding::Lie).then_some(model),
-        });
-    }
-
-    // The variance of the encodings the methods did not cover, alone.
-    for encoding in VARIANCE_ENCODINGS {
-        if variances.iter().any(|(e, _)| *e == encoding) {
-            continue;
-        }
-        let encoder = MeshEncoder::new(&population.template, encoding)?;
-        let mut variance = Some(VarianceAccumulator::default());
-        let progress = bar(meshes.len(), &format!("variance of {}", encoding.name()));
-        for first in (0..meshes.len()).step_by(ENCODE_BATCH) {
-            let chunk = kept.get(first..meshes.len().min(first + ENCODE_BATCH))?;
-            let encoded = encoder.encode_from(&chunk, first)?;
-            accumulate(&mut variance, &encoded, first, population, encoding)?;
-            progress.inc(chunk.len() as u64);
-        }
-        progress.finish_and_clear();
-        variances.extend(variance.map(|v| (encoding, v)));
-        clock.lap(&format!("variance {}", encoding.name()));
-    }
-    let variance_of = |encoding| {
-        variances
-            .iter()
-            .find(|(e, _)| *e == encoding)
-            .and_then(|(_, v)| v.total_variance())
-            .unwrap_or(f64::NAN)
-    };
-    let variance = report::Variance {
-        lie: variance_of(Encoding::LieMatrices),
-        regularized: variance_of(Encoding::Regularized),
-        sumner_popovic: variance_of(Encoding::SumnerPopovic),
-    };
-    let flips: Vec<(usize, Vec<Flips>)> = ks
-        .iter()
-        .enumerate()
-        .map(|(row, &k)| (k, results.iter().map(|r| r.flips[row]).collect()))
-        .collect();
-    let table: Vec<(usize, Vec<(f64, f64)>)> = ks
-        .iter()
-        .enumerate()
-        .map(|(row, &k)| (k, results.iter().map(|r| r.rows[row]).collect()))
-        .collect();
-
-    // 4. Figure 6: regression from coefficients to the targets.
-    let regression_ks: Vec<usize> =
-        (1..=options.regression_components.min(max_components)).collect();
-    let regression = population
-        .targets
-        .as_ref()
-        .map(|targets| regression_errors(targets, &results, &regression_ks, n_train))
+    let results = (plan.options.methods.iter())
+        .map(|&encoding| stages::measure_method(&stage, encoding, &mut variances, clock))
+        .collect::<Result<Vec<_>, _>>()?;
+    let variance = stages::remaining_variances(&stage, variances, clock)?;
+    let regression = (population.targets.as_ref())
+        .map(|targets| regression_errors(targets, &results, plan))
         .transpose()?;
     clock.lap("Figure 6");
-
-    // 5. Figure 4: the mean and +-sigmas along the first five Lie directions.
-    let lie = results.iter().find_map(|r| r.model.as_ref());
-    if let Some(lie) = lie {
-        figure4(lie, options)?;
+    let ks = &plan.table_components;
+    let measured = Measured::new(results, ks, variance, regression, kept.kept());
+    if let Some(lie) = measured.lie() {
+        stages::figure4(lie, plan)?;
     }
     clock.lap("Figure 4");
-
-    // 6. A geodesic between two held-out meshes, extrapolated both ways.
-    let ts = [-0.5, 0.0, 0.25, 0.5, 0.75, 1.0, 1.5];
-    let deformation = MeshEncoder::new(&population.template, Encoding::Lie)?;
-    let reconstructor = match lie {
-        Some(model) => model.reconstructor().clone(),
-        None => Reconstructor::new(&population.template).map_err(ModelError::from)?,
-    };
-    let ends = kept.get(n_train..n_train + 2)?;
-    let path = crate::GeodesicPath::new(deformation.deformation(), &ends[0], &ends[1]).map_err(
-        |e| match e {
-            // The path's two meshes are held-out meshes 0 and 1.
-            ModelError::Deformation { mesh, source } => ModelError::Deformation {
-                mesh: n_train + mesh,
-                source,
-            },
-            other => other,
-        },
-    )?;
-    let mut strip = Vec::with_capacity(ts.len());
-    for t in ts {
-        let mesh = path.mesh_at(t, &reconstructor)?;
-        crate::io::write_obj(&out.join(format!("meshes/geodesic_t{t:+.2}.obj")), &mesh)?;
-        strip.push(mesh);
-    }
-    sheet(
-        &[("geodesic".to_string(), strip)],
-        &ts.map(|t| format!("t={t}")),
-        150,
-    )
-    .save_png(&out.join("geodesic_path.png"))?;
+    stages::geodesic(&stage, measured.lie())?;
     clock.lap("geodesic path");
-
-    // Plots.
-    plot_table(&table, &results, out)?;
-    if let Some(errors) = &regression {
-        plot_regression(errors, &results, &regression_ks, population, out)?;
+    let methods = &measured.methods;
+    stages::plot_table(&measured.table, methods, out)?;
+    if let (Some(errors), Some(targets)) = (&measured.regression, &population.targets) {
+        stages::plot_regression(errors, methods, plan, &targets.names)?;
     }
     clock.lap("plots");
-
-    let methods: Vec<Encoding> = results.iter().map(|r| r.encoding).collect();
-    let peak = peak_memory_mb();
-    let report = report::write(
-        options,
-        &report::ReportData {
-            population,
-            n_train,
-            variance,
-            methods: &methods,
-            table: &table,
-            flips: &flips,
-            splits: (splits[0].len(), splits[1].len()),
-            requested_components: &options.components,
-            route: fit_route,
-            kept_meshes: kept.kept(),
-            max_components,
-            regression: regression.as_deref(),
-            regression_ks: &regression_ks,
-            geodesic_ends: (&population.names[n_train], &population.names[n_train + 1]),
-            figure4_directions: lie.map_or(0, |m| m.component_count().min(5)),
-            timings: &clock.stages,
-            peak,
-            eigen_share: results.iter().map(|r| r.eigen_share).collect(),
-        },
-    )?;
-    Ok(ExperimentSummary {
-        variance_ratios: vec![
-            (Encoding::Regularized, variance.regularized / variance.lie),
-            (
-                Encoding::SumnerPopovic,
-                variance.sumner_popovic / variance.lie,
-            ),
-        ],
-        methods,
-        table,
-        flips,
-        report,
-        timings: clock.stages,
-        peak_memory_mb: peak,
-    })
+    Ok(measured)
 }
 
 /// Checks encoded meshes (meshes `first..` of the population) for values out
@@ -1030,10 +634,10 @@ pub(crate) fn overflow_message(name: &str, encoding: Encoding) -> String {
 fn regression_errors(
     targets: &Targets,
     results: &[MethodResult],
-    regression_ks: &[usize],
-    n_train: usize,
+    plan: &Plan,
 ) -> Result<Vec<Vec<Vec<f64>>>, ExperimentError> {
-    let n = targets.values.len();
+    let (n, n_train) = (targets.values.len(), plan.split.train);
+    let regression_ks = &plan.regression_components;
     results
         .iter()
         .map(|result| {
@@ -1089,126 +693,6 @@ fn root_mean_square(xs: &[f64]) -> Option<f64> {
     let largest = xs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let squares: f64 = xs.iter().map(|x| (x / largest).powi(2)).sum();
     Some(largest * (squares / n).sqrt())
-}
-
-/// Figure 4: the mean and `+-sigmas` standard deviations along the first
-/// five directions of the Lie model, as meshes and a sheet.
-fn figure4(lie: &ShapeModel, options: &ExperimentOptions) -> Result<(), ExperimentError> {
-    let out = &options.out;
-    let sd = lie.standard_deviations();
-    let mean_mesh = lie.mean_mesh()?;
-    crate::io::write_obj(&out.join("meshes/mean.obj"), &mean_mesh)?;
-    let mut rows = Vec::new();
-    for d in 0..5.min(sd.len()) {
-        let mut row = Vec::new();
-        for sign in [-1.0, 1.0] {
-            let mut a = vec![0.0; d + 1];
-            a[d] = sign * options.sigmas * sd[d];
-            let mesh = lie.synthesize(&a)?;
-            let name = format!(
-                "direction{}_{}{}sigma.obj",
-                d + 1,
-                if sign < 0.0 { "minus" } else { "plus" },
-                options.sigmas
-            );
-            crate::io::write_obj(&out.join("meshes").join(name), &mesh)?;
-            row.push(mesh);
-        }
-        row.insert(1, mean_mesh.clone());
-        rows.push((format!("PGA {}", d + 1), row));
-    }
-    let labels = [
-        format!("-{}sd", options.sigmas),
-        "mean".to_string(),
-        format!("+{}sd", options.sigmas),
-    ];
-    sheet(&rows, &labels, 150).save_png(&out.join("figure4_directions.png"))?;
-    Ok(())
-}
-
-fn plot_table(
-    table: &[(usize, Vec<(f64, f64)>)],
-    results: &[MethodResult],
-    out: &std::path::Path,
-) -> Result<(), ExperimentError> {
-    let panel = |split: usize, caption: &str| Panel {
-        caption: caption.to_string(),
-        series: results
-            .iter()
-            .enumerate()
-            .map(|(m, r)| Series {
-                name: r.encoding.name().to_string(),
-                points: table
-                    .iter()
-                    .map(|(k, row)| (*k as f64, if split == 0 { row[m].0 } else { row[m].1 }))
-                    .collect(),
-            })
-            .collect(),
-    };
-    panel_chart(
-        "Table 1: mean edge RMS reconstruction error",
-        "components",
-        "error (mm, log scale)",
-        Scale::Log,
-        &[panel(0, "training meshes"), panel(1, "held-out meshes")],
-        960,
-        440,
-    )
-    .save_png(&out.join("table1.png"))?;
-    Ok(())
-}
-
-fn plot_regression(
-    errors: &[Vec<Vec<f64>>],
-    results: &[MethodResult],
-    regression_ks: &[usize],
-    population: &Population,
-    out: &std::path::Path,
-) -> Result<(), ExperimentError> {
-    let names = &population
-        .targets
-        .as_ref()
-        .map_or(&[][..], |t| &t.names[..]);
-    // The mean over the targets in millimetres when there are any, else all.
-    let in_mm = names.iter().any(|n| n.ends_with("(mm)"));
-    let shown: Vec<usize> = (0..names.len())
-        .filter(|&t| !in_mm || names[t].ends_with("(mm)"))
-        .collect();
-    let series: Vec<Series> = results
-        .iter()
-        .enumerate()
-        .map(|(m, r)| Series {
-            name: r.encoding.name().to_string(),
-            points: regression_ks
-                .iter()
-                .enumerate()
-                .map(|(j, &k)| {
-                    let mean =
-                        shown.iter().map(|&t| errors[m][j][t]).sum::<f64>() / shown.len() as f64;
-                    (k as f64, mean)
-                })
-                .collect(),
-        })
-        .collect();
-    let unit = if in_mm {
-        "mean RMS error (mm, log scale)"
-    } else {
-        "mean RMS error (log scale)"
-    };
-    panel_chart(
-        "Figure 6: prediction error of the targets",
-        "coefficients",
-        unit,
-        Scale::Log,
-        &[Panel {
-            caption: "held-out meshes".to_string(),
-            series,
-        }],
-        720,
-        440,
-    )
-    .save_png(&out.join("figure6.png"))?;
-    Ok(())
 }
 
 #[cfg(test)]

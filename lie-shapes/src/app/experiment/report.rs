@@ -4,39 +4,36 @@ use super::{ExperimentError, ExperimentOptions, Population};
 use crate::Encoding;
 use lie_stats::TangentStorage;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// The total variance of each encoding's matrices over all meshes.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct Variance {
-    pub(super) lie: f64,
-    pub(super) regularized: f64,
-    pub(super) sumner_popovic: f64,
+pub(crate) struct Variance {
+    pub(crate) lie: f64,
+    pub(crate) regularized: f64,
+    pub(crate) sumner_popovic: f64,
 }
 
-pub(super) struct ReportData<'a> {
-    pub(super) population: &'a Population,
-    pub(super) n_train: usize,
-    pub(super) variance: Variance,
-    pub(super) methods: &'a [Encoding],
-    pub(super) table: &'a [(usize, Vec<(f64, f64)>)],
-    pub(super) flips: &'a [(usize, Vec<(usize, usize)>)],
-    pub(super) splits: (usize, usize),
-    pub(super) requested_components: &'a [usize],
+pub(crate) struct ReportData<'a> {
+    pub(crate) population: &'a Population,
+    pub(crate) n_train: usize,
+    pub(crate) variance: Variance,
+    pub(crate) methods: &'a [Encoding],
+    pub(crate) table: &'a [(usize, Vec<(f64, f64)>)],
+    pub(crate) flips: &'a [(usize, Vec<(usize, usize)>)],
+    pub(crate) splits: (usize, usize),
+    pub(crate) requested_components: &'a [usize],
     /// How the fits held the population.
-    pub(super) route: crate::FitRoute,
+    pub(crate) route: crate::FitRoute,
     /// Meshes the streamed route kept in memory from their first making or
     /// reading.
-    pub(super) kept_meshes: usize,
-    pub(super) max_components: usize,
-    pub(super) regression: Option<&'a [Vec<Vec<f64>>]>,
-    pub(super) regression_ks: &'a [usize],
-    pub(super) geodesic_ends: (&'a str, &'a str),
+    pub(crate) kept_meshes: usize,
+    pub(crate) max_components: usize,
+    pub(crate) regression: Option<&'a [Vec<Vec<f64>>]>,
+    pub(crate) regression_ks: &'a [usize],
+    pub(crate) geodesic_ends: (&'a str, &'a str),
     /// Figure 4's directions (at most five; none without PGA (Lie)).
-    pub(super) figure4_directions: usize,
-    pub(super) timings: &'a [(String, f64)],
-    pub(super) peak: Option<f64>,
-    pub(super) eigen_share: Vec<f64>,
+    pub(crate) figure4_directions: usize,
+    pub(crate) eigen_share: Vec<f64>,
 }
 
 /// `x` with `decimals` decimals, or in exponent form beyond 1e15 (where the
@@ -143,10 +140,15 @@ fn route_text(options: &ExperimentOptions, route: crate::FitRoute, kept: usize) 
     }
 }
 
-pub(super) fn write(
+/// The report's header and sections 1 to 5, refused if a number in them
+/// is not finite.
+///
+/// # Errors
+/// [`ExperimentError::NonFinite`] naming the first number out of range.
+pub(crate) fn sections(
     options: &ExperimentOptions,
     d: &ReportData<'_>,
-) -> Result<PathBuf, ExperimentError> {
+) -> Result<String, ExperimentError> {
     if let Some(what) = d.first_non_finite() {
         return Err(ExperimentError::NonFinite(format!(
             "the report would hold a number out of the floating-point range: {what}"
@@ -172,17 +174,27 @@ pub(super) fn write(
     variance_section(&mut r, d, n);
     table_section(&mut r, d);
     regression_section(&mut r, d);
+    figure4_section(&mut r, options, d.figure4_directions);
+    let _ = writeln!(
+        r,
+        "## 5. A geodesic between two held-out meshes, `{}` and `{}` (t < 0 and t > 1 extrapolate)\n\n![geodesic](geodesic_path.png)\n\nMeshes: `meshes/geodesic_t*.obj`.\n",
+        d.geodesic_ends.0, d.geodesic_ends.1
+    );
+    Ok(r)
+}
+
+fn figure4_section(r: &mut String, options: &ExperimentOptions, directions: usize) {
     let _ = writeln!(
         r,
         "## 4. Figure 4: the mean and +-{} standard deviations along the first {} PGA directions\n",
         options.sigmas,
-        match d.figure4_directions {
+        match directions {
             0 | 5 => "five".to_string(),
             1 => "one".to_string(),
             n => n.to_string(),
         }
     );
-    if d.figure4_directions > 0 {
+    if directions > 0 {
         let _ = writeln!(
             r,
             "![Figure 4](figure4_directions.png)\n\nMeshes: `meshes/mean.obj`, `meshes/direction*_*.obj`.\n"
@@ -193,26 +205,25 @@ pub(super) fn write(
             "Skipped: PGA (Lie) is not among the methods (`--methods`).\n"
         );
     }
-    let _ = writeln!(
-        r,
-        "## 5. A geodesic between two held-out meshes, `{}` and `{}` (t < 0 and t > 1 extrapolate)\n\n![geodesic](geodesic_path.png)\n\nMeshes: `meshes/geodesic_t*.obj`.\n",
-        d.geodesic_ends.0, d.geodesic_ends.1
-    );
+}
+
+/// The report's last section: seconds per stage, the peak memory and the
+/// threads.
+pub(crate) fn timings_section(timings: &[(String, f64)], peak: Option<f64>) -> String {
+    let mut r = String::new();
     let _ = writeln!(r, "## Timings\n\n| stage | seconds |\n|---|---|");
-    for (stage, s) in d.timings {
+    for (stage, s) in timings {
         let _ = writeln!(r, "| {stage} | {s:.2} |");
     }
-    let total: f64 = d.timings.iter().map(|t| t.1).sum();
+    let total: f64 = timings.iter().map(|t| t.1).sum();
     let _ = writeln!(r, "| **total** | **{total:.2}** |");
     let _ = writeln!(
         r,
         "\nPeak memory: {}; threads: {}.",
-        d.peak.map_or("unknown".into(), |p| format!("{p:.0} MB")),
+        peak.map_or("unknown".into(), |p| format!("{p:.0} MB")),
         rayon::current_num_threads()
     );
-    let path = options.out.join("report.md");
-    crate::io::write_atomically(&path, r.as_bytes())?;
-    Ok(path)
+    r
 }
 
 fn variance_section(r: &mut String, d: &ReportData<'_>, n: usize) {
@@ -421,8 +432,10 @@ mod tests {
     /// the steps before refuse first, so only this test shows it works).
     #[test]
     fn a_report_with_a_non_finite_number_is_not_written() {
-        use super::{ReportData, Variance, write};
-        use crate::app::experiment::{ExperimentError, ExperimentOptions, Population};
+        use super::{ReportData, Variance, sections};
+        use crate::app::error::ExperimentError;
+        use crate::app::experiment::Population;
+        use crate::app::plan::ExperimentOptions;
         use nalgebra::Vector3;
         let triangle = vec![Vector3::zeros(), Vector3::x(), Vector3::y()];
         let mesh = crate::Mesh::new(triangle, vec![[0, 1, 2]]).unwrap();
@@ -462,11 +475,9 @@ mod tests {
             regression_ks: &[],
             geodesic_ends: ("a.obj", "b.obj"),
             figure4_directions: 0,
-            timings: &[],
-            peak: None,
             eigen_share: vec![0.5],
         };
-        let refused = write(&options, &data);
+        let refused = sections(&options, &data);
         assert!(
             matches!(&refused, Err(ExperimentError::NonFinite(m)) if m.contains("Table 1, k = 1, PGA (Lie) (held out) is inf")),
             "{refused:?}"

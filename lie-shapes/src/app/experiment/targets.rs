@@ -2,6 +2,7 @@
 //! table with one row per mesh file and named numeric columns.
 
 use super::ExperimentError;
+use crate::app::csv_table::{TableError, parse_table};
 use crate::error::Location;
 use std::path::{Path, PathBuf};
 
@@ -33,7 +34,7 @@ pub struct Targets {
 /// assert_eq!(t.names, ["height (mm)"]);
 /// assert_eq!(t.values, [[1650.5], [1700.0]]);
 /// assert!(parse_targets("file,h\na.obj,x\n", "t.csv".as_ref(), &files).is_err());
-/// # Ok::<(), lie_shapes::app::experiment::ExperimentError>(())
+/// # Ok::<(), lie_shapes::app::error::ExperimentError>(())
 /// ```
 pub fn parse_targets(
     text: &str,
@@ -45,32 +46,24 @@ pub fn parse_targets(
         location,
         message,
     };
-    let text = crate::io::strip_byte_order_mark(text);
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (header_index, header) = lines
-        .next()
-        .ok_or_else(|| bad(Location::File, "the table is empty".into()))?;
-    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    let table_error = |e: TableError| {
+        let location = e.line().map_or(Location::File, Location::Line);
+        bad(location, e.message("cells"))
+    };
+    let table = parse_table(text).map_err(table_error)?;
+    let columns = table.header.clone();
     if columns.first() != Some(&"file") || columns.len() < 2 {
+        let header = table.header_text;
         return Err(bad(
-            Location::Line(header_index + 1),
+            Location::Line(table.header_line),
             format!("the header must be `file,NAME,...`, found `{header}`"),
         ));
     }
     let names: Vec<String> = columns[1..].iter().map(|s| s.to_string()).collect();
     let mut rows: Vec<Option<Vec<f64>>> = vec![None; files.len()];
-    for (index, line) in lines {
-        let number = Location::Line(index + 1);
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() != columns.len() {
-            return Err(bad(
-                number,
-                format!("{} cells, the header has {}", cells.len(), columns.len()),
-            ));
-        }
+    for row in table {
+        let (line, cells) = row.map_err(table_error)?;
+        let number = Location::Line(line);
         let mesh = files
             .iter()
             .position(|f| f == cells[0])

@@ -38,6 +38,31 @@ impl std::fmt::Debug for GeneratedBodies {
     }
 }
 
+/// The posing of `count` bodies: the asset folder's rig and the poses of
+/// seed `seed` with `spread` ([`sample_poses`]; pose `i` depends only on the
+/// seed and `i`). The one place a run loads its rig and samples its poses.
+///
+/// # Errors
+/// The [`MakeHumanError`] of loading the rig, or of a spread outside
+/// `[0, 1]`.
+///
+/// # Example
+///
+/// ```no_run
+/// let data = std::path::Path::new("../shared/data/makehuman");
+/// let (rig, poses) = lie_shapes::app::makehuman::sample_posing(data, 3, 1, 0.5)?;
+/// assert_eq!((poses.len(), rig.len() > 0), (3, true));
+/// # Ok::<(), lie_shapes::app::makehuman::MakeHumanError>(())
+/// ```
+pub fn sample_posing(
+    data: &std::path::Path,
+    count: usize,
+    seed: u64,
+    spread: f64,
+) -> Result<(Rig, Vec<Pose>), MakeHumanError> {
+    Ok((Rig::load(data)?, sample_poses(count, seed, spread)?))
+}
+
 impl GeneratedBodies {
     /// The bodies of `parameters`, each in `poses[i]` if poses are given.
     ///
@@ -81,10 +106,9 @@ impl GeneratedBodies {
     ) -> Result<Self, MakeHumanError> {
         let assets = Assets::load(data)?;
         let parameters = sample_parameters(count, seed, &assets.measure_names());
-        let posing = match pose_spread {
-            Some(spread) => Some((Rig::load(data)?, sample_poses(count, seed, spread)?)),
-            None => None,
-        };
+        let posing = pose_spread
+            .map(|spread| sample_posing(data, count, seed, spread))
+            .transpose()?;
         Self::new(assets, parameters, posing)
     }
 

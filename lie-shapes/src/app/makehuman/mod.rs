@@ -25,7 +25,12 @@ mod rig;
 mod skinning;
 
 pub use assets::{Assets, MakeHumanError, Target};
-pub use generated::GeneratedBodies;
+
+/// Bodies made at once where a population is made a chunk at a time (by
+/// `population` before they are written, by the measurements of Figure 6):
+/// memory stays bounded however many are asked for.
+pub(crate) const CHUNK: usize = 16;
+pub use generated::{GeneratedBodies, sample_posing};
 pub use parameters::{
     BodyParameters, parse_parameters, read_parameters, sample_parameters, write_parameters,
 };

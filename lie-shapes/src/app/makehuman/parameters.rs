@@ -2,6 +2,7 @@
 //! their token weights, sampling, and the CSV table format.
 
 use super::MakeHumanError;
+use crate::app::csv_table::{TableError, parse_table};
 use crate::io::number_text;
 use std::path::Path;
 
@@ -333,20 +334,14 @@ pub fn read_parameters(path: &Path) -> Result<Vec<BodyParameters>, MakeHumanErro
 /// # Ok::<(), lie_shapes::app::makehuman::MakeHumanError>(())
 /// ```
 pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, MakeHumanError> {
-    let text = crate::io::strip_byte_order_mark(text);
     let error = |line: usize, message: String| MakeHumanError::Parse {
         path: path.to_path_buf(),
         line,
         message,
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| error(1, "the table is empty".into()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let table_error = |e: TableError| error(e.line().unwrap_or(1), e.message("fields"));
+    let mut rows = parse_table(text).map_err(table_error)?;
+    let names = rows.header.clone();
     let position = |column: &str| names.iter().position(|n| *n == column);
     let mut macro_positions = [0usize; 12];
     for (k, column) in COLUMNS.iter().enumerate() {
@@ -360,25 +355,19 @@ pub fn parse_parameters(text: &str, path: &Path) -> Result<Vec<BodyParameters>, 
         .map(|(i, n)| (n.to_string(), i))
         .collect();
     let mut table = Vec::new();
-    for (number, line) in lines {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != names.len() {
-            return Err(error(
-                number + 1,
-                format!("{} fields, the header has {}", fields.len(), names.len()),
-            ));
-        }
+    for row in rows.by_ref() {
+        let (line, fields) = row.map_err(table_error)?;
         let value = |i: usize| -> Result<f64, MakeHumanError> {
             let v: f64 = fields[i].parse().map_err(|_| {
                 error(
-                    number + 1,
+                    line,
                     format!("'{}' ({}) is not a number", fields[i], names[i]),
                 )
             })?;
             if v.is_finite() {
                 Ok(v)
             } else {
-                Err(error(number + 1, format!("{} is not finite", names[i])))
+                Err(error(line, format!("{} is not finite", names[i])))
             }
         };
         let m: Vec<f64> = macro_positions

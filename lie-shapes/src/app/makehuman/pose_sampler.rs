@@ -6,6 +6,7 @@
 
 use super::parameters::Stream;
 use super::{Pose, RigError};
+use crate::app::csv_table::{TableError, parse_table};
 use std::path::Path;
 
 /// One joint's range of motion about its bone's local axes, in degrees,
@@ -252,19 +253,13 @@ pub fn read_pose_table(path: &Path) -> Result<Vec<Pose>, RigError> {
 /// # Ok::<(), lie_shapes::app::makehuman::RigError>(())
 /// ```
 pub fn parse_pose_table(text: &str, path: &Path) -> Result<Vec<Pose>, RigError> {
-    let text = crate::io::strip_byte_order_mark(text);
     let error = |line: usize, message: String| RigError::Format {
         path: path.to_path_buf(),
         message: format!("line {line}: {message}"),
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| error(1, "the table is empty".into()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let table_error = |e: TableError| error(e.line().unwrap_or(1), e.message("fields"));
+    let rows = parse_table(text).map_err(table_error)?;
+    let names = rows.header.clone();
     if names.first() != Some(&"id") || !(names.len() - 1).is_multiple_of(3) {
         return Err(error(
             1,
@@ -292,21 +287,15 @@ pub fn parse_pose_table(text: &str, path: &Path) -> Result<Vec<Pose>, RigError> 
         bones.push(bone.to_string());
     }
     let mut poses = Vec::new();
-    for (number, line) in lines {
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != names.len() {
-            return Err(error(
-                number + 1,
-                format!("{} fields, the header has {}", fields.len(), names.len()),
-            ));
-        }
+    for row in rows {
+        let (line, fields) = row.map_err(table_error)?;
         let mut pose = Pose::default();
         for (bone, values) in bones.iter().zip(fields[1..].chunks(3)) {
             let mut angles = [0.0; 3];
             for (angle, text) in angles.iter_mut().zip(values) {
                 *angle = text
                     .parse()
-                    .map_err(|_| error(number + 1, format!("'{text}' ({bone}) is not a number")))?;
+                    .map_err(|_| error(line, format!("'{text}' ({bone}) is not a number")))?;
             }
             pose.rotations.insert(bone.clone(), angles);
         }

@@ -2,7 +2,7 @@
 //! place that can hold it, and what is there already.
 
 use super::inputs::resolve;
-use super::staging::remove_stale_staging;
+use super::stale::remove_stale_staging;
 use crate::io::temporary::parent_folder;
 use std::io::ErrorKind;
 use std::path::Path;

@@ -8,10 +8,12 @@
 mod checks;
 mod inputs;
 mod staging;
+mod stale;
 
 pub use checks::{check_output_file, check_output_folder};
 pub use inputs::{folder_inputs, refuse_overwriting_inputs};
-pub use staging::{StagedFile, StagedFolder, remove_staging_on_signals, remove_stale_staging};
+pub use staging::{StagedFile, StagedFolder, remove_staging_on_signals};
+pub use stale::remove_stale_staging;
 
 #[cfg(test)]
 mod tests;

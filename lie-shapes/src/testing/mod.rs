@@ -1,6 +1,8 @@
 //! Meshes for tests, benchmarks and fuzz targets (feature `testing`): small
 //! families whose shapes are known, so that a test of this crate, of a
-//! crate built on it, or a fuzz target starts from the same scenes.
+//! crate built on it, or a fuzz target starts from the same scenes; and
+//! ([`scene`]) the crafted input folders the program's hostile tests and its
+//! command-line fuzz target both run in.
 //!
 //! # Example
 //!
@@ -10,6 +12,8 @@
 //! assert_eq!(family.len(), 4);
 //! assert_eq!(family[0], octahedron(1.0));
 //! ```
+
+pub mod scene;
 
 use crate::Mesh;
 use nalgebra::Vector3;
@@ -113,4 +117,26 @@ pub fn grid(side: usize) -> Mesh {
         }
     }
     Mesh::new(vertices, triangles).expect("a valid grid")
+}
+
+/// The template and target edges a fuzz input of numbers gives (12 numbers:
+/// the template's two edges, then the target's; a missing number is 1), as
+/// the `deformation` fuzz target reads its inputs and its regression tests
+/// replay them.
+///
+/// # Example
+///
+/// ```
+/// use nalgebra::Vector3;
+/// let (template, target) = lie_shapes::testing::edge_pairs(&[2.0, 0.0, 0.0]);
+/// assert_eq!(template[0], Vector3::new(2.0, 0.0, 0.0));
+/// assert_eq!(target[1], Vector3::new(1.0, 1.0, 1.0));
+/// ```
+///
+/// # Panics
+/// Never.
+pub fn edge_pairs(x: &[f64]) -> ([Vector3<f64>; 2], [Vector3<f64>; 2]) {
+    let at = |i: usize| x.get(i).copied().unwrap_or(1.0);
+    let edge = |first: usize| Vector3::new(at(first), at(first + 1), at(first + 2));
+    ([edge(0), edge(3)], [edge(6), edge(9)])
 }
