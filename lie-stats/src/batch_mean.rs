@@ -264,13 +264,7 @@ impl MeanSums {
         w.usize(self.fit.1);
         w.usize(self.pass);
         w.ranges(&self.covered);
-        match &self.refused {
-            None => w.u64(0),
-            Some(why) => {
-                w.u64(1);
-                w.text(why);
-            }
-        }
+        w.optional_text(self.refused.as_deref());
         w.f64s(&self.sum);
         w.usize(self.blocks.len());
         w.f64s(&self.blocks);
@@ -294,11 +288,7 @@ impl MeanSums {
         let dim = r.usize("dimension")?;
         let pass = r.usize("pass")?;
         let covered = r.ranges(count)?;
-        let refused = match r.u64()? {
-            0 => None,
-            1 => Some(r.text("refusal")?),
-            other => return Err(r.invalid(format!("refusal flag {other}"))),
-        };
+        let refused = r.optional_text("refusal")?;
         let sum = r.f64s(dim, "sum")?;
         let block_count = r.usize("Jacobian block count")?;
         let blocks = r.f64s(block_count, "Jacobian blocks")?;

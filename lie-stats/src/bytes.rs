@@ -129,6 +129,18 @@ impl Writer {
         self.bytes(text.as_bytes());
     }
 
+    /// Text that may be absent (a refusal, say): a flag, 0 or 1, then the
+    /// text when there is one; read by [`Reader::optional_text`].
+    pub fn optional_text(&mut self, text: Option<&str>) {
+        match text {
+            None => self.u64(0),
+            Some(text) => {
+                self.u64(1);
+                self.text(text);
+            }
+        }
+    }
+
     /// Bytes (another record, say): their length, then them.
     pub fn bytes(&mut self, bytes: &[u8]) {
         self.usize(bytes.len());
@@ -262,6 +274,36 @@ impl<'a> Reader<'a> {
     pub fn text(&mut self, field: &str) -> Result<String, DecodeError> {
         let bytes = self.bytes(field)?;
         String::from_utf8(bytes.to_vec()).map_err(|_| self.invalid(format!("{field} is not UTF-8")))
+    }
+
+    /// Text of [`Writer::optional_text`].
+    ///
+    /// # Errors
+    /// [`DecodeError::Truncated`]; [`DecodeError::Invalid`] for a flag other
+    /// than 0 or 1, or text that is not UTF-8.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use lie_stats::bytes::{Reader, Writer};
+    /// let mut w = Writer::new(b"DEMO");
+    /// w.optional_text(None);
+    /// w.optional_text(Some("stale pass"));
+    /// w.u64(2);
+    /// let bytes = w.into_bytes();
+    /// let mut r = Reader::new(&bytes, b"DEMO", "demo record")?;
+    /// assert_eq!(r.optional_text("refusal")?, None);
+    /// assert_eq!(r.optional_text("refusal")?.as_deref(), Some("stale pass"));
+    /// let error = r.optional_text("refusal").unwrap_err().to_string();
+    /// assert!(error.contains("refusal flag 2"), "{error}");
+    /// # Ok::<(), lie_stats::DecodeError>(())
+    /// ```
+    pub fn optional_text(&mut self, field: &str) -> Result<Option<String>, DecodeError> {
+        match self.u64()? {
+            0 => Ok(None),
+            1 => self.text(field).map(Some),
+            other => Err(self.invalid(format!("{field} flag {other}"))),
+        }
     }
 
     /// Bytes of [`Writer::bytes`].

@@ -383,13 +383,7 @@ impl SketchSums {
         w.u64(seed);
         w.usize(self.pass);
         w.ranges(&self.covered);
-        match &self.refused {
-            None => w.u64(0),
-            Some(why) => {
-                w.u64(1);
-                w.text(why);
-            }
-        }
+        w.optional_text(self.refused.as_deref());
         w.matrix(&self.product);
         w.usize(self.rows.len());
         for (first, rows) in &self.rows {
@@ -421,11 +415,7 @@ impl SketchSums {
         let seed = r.u64()?;
         let pass = r.usize("pass")?;
         let covered = r.ranges(count)?;
-        let refused = match r.u64()? {
-            0 => None,
-            1 => Some(r.text("refusal")?),
-            other => return Err(r.invalid(format!("refusal flag {other}"))),
-        };
+        let refused = r.optional_text("refusal")?;
         let product = r.matrix("product")?;
         if product.shape() != (dim, width) && product.shape() != (0, 0) {
             return Err(r.invalid(format!(

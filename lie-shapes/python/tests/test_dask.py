@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import lie_shapes as ls
+from meshes import grid
 
 distributed = pytest.importorskip("distributed")
 
@@ -25,24 +26,13 @@ COUNT = 40
 COMPONENTS = 4
 
 
-def grid(n=5):
-    """A bumpy n x n grid of 2 (n - 1)^2 triangles."""
-    u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
-    vertices = np.stack([u.ravel(), v.ravel(), 0.1 * np.sin(3 * u.ravel()) * np.cos(2 * v.ravel())], axis=1)
-    faces = []
-    for i in range(n - 1):
-        for j in range(n - 1):
-            a, b, c, d = i * n + j, i * n + j + 1, (i + 1) * n + j, (i + 1) * n + j + 1
-            faces += [[a, b, d], [a, d, c]]
-    return ls.Mesh(vertices, np.array(faces))
-
 
 @pytest.fixture(scope="module")
 def population(tmp_path_factory):
     """The template and COUNT files of it with every vertex moved by up to
     0.03 (a population of full rank), and the meshes read back."""
     folder = tmp_path_factory.mktemp("population")
-    template = grid()
+    template = grid(5)
     rng = np.random.default_rng(29)
     paths = []
     for k in range(COUNT):

@@ -518,17 +518,30 @@ impl<G: Wrap> Batch<G> {
         let batch = broadcast(self.batch, other.batch, &Self::operation(name))?;
         let (first, second) = (self.numbers(py)?, other.numbers(py)?);
         let (a, b) = (self.elements(&first)?, other.elements(&second)?);
+        Self::elements_of(py, name, batch, jacobians, |i| f(&a.get(i), &b.get(i)))
+    }
+
+    /// The elements `f(i)` of a result of `batch` elements (broadcast) and,
+    /// when `jacobians`, the two Jacobians `f` gives with each; an element
+    /// out of range is an error of the operation `name` naming its index.
+    fn elements_of<'py>(
+        py: Python<'py>,
+        name: &str,
+        batch: Option<usize>,
+        jacobians: bool,
+        f: impl Fn(usize) -> (G, Option<(G::Jacobian, G::Jacobian)>) + Sync,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (d, p) = (Self::D, Self::P);
         let width = if jacobians { d * d } else { 0 };
-        let [out, ja, jb] = parallel::fill_arrays(
+        let [out, j_first, j_second] = parallel::fill_arrays(
             py,
             batch.unwrap_or(1),
             [p, width, width],
-            |i, [out, ja, jb]| {
-                let (value, js) = f(&a.get(i), &b.get(i));
-                if let Some((j_a, j_b)) = js {
-                    write_square(&j_a, ja);
-                    write_square(&j_b, jb);
+            |i, [out, j_first, j_second]| {
+                let (value, js) = f(i);
+                if let Some((first, second)) = js {
+                    write_square(&first, j_first);
+                    write_square(&second, j_second);
                 }
                 value.validate_computed().map_err(|e| e.to_string())?;
                 value.write_parameters(out);
@@ -537,7 +550,13 @@ impl<G: Wrap> Batch<G> {
         )
         .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
         let g = Self::wrap_new(py, out, batch)?;
-        with_jacobians(py, g, batch, jacobians, [(ja, &[d, d]), (jb, &[d, d])])
+        with_jacobians(
+            py,
+            g,
+            batch,
+            jacobians,
+            [(j_first, &[d, d]), (j_second, &[d, d])],
+        )
     }
 
     /// `self other`, optionally with `(J_self, J_other)`.
@@ -588,26 +607,9 @@ impl<G: Wrap> Batch<G> {
         let batch = broadcast(self.batch, n, &Self::operation(name))?;
         let numbers = self.numbers(py)?;
         let (a, rows) = (self.elements(&numbers)?, Rows::new(x.slice(), Self::D, n));
-        let (d, p) = (Self::D, Self::P);
-        let width = if jacobians { d * d } else { 0 };
-        let [out, ja, jx] = parallel::fill_arrays(
-            py,
-            batch.unwrap_or(1),
-            [p, width, width],
-            |i, [out, ja, jx]| {
-                let (value, js) = f(&a.get(i), &tangent::<G>(rows.row(i)));
-                if let Some((j_a, j_x)) = js {
-                    write_square(&j_a, ja);
-                    write_square(&j_x, jx);
-                }
-                value.validate_computed().map_err(|e| e.to_string())?;
-                value.write_parameters(out);
-                Ok(())
-            },
-        )
-        .map_err(|f| failed(&Self::operation(name), "element", batch, f))?;
-        let g = Self::wrap_new(py, out, batch)?;
-        with_jacobians(py, g, batch, jacobians, [(ja, &[d, d]), (jx, &[d, d])])
+        Self::elements_of(py, name, batch, jacobians, |i| {
+            f(&a.get(i), &tangent::<G>(rows.row(i)))
+        })
     }
 
     /// `self exp(x)`, optionally with `(J_self, J_x)`.
@@ -718,14 +720,9 @@ impl<G: Wrap> Batch<G> {
             other.elements(&second)?,
             Rows::new(t.slice(), 1, n),
         );
-        let [out] = parallel::fill_arrays(py, batch.unwrap_or(1), [Self::P], |i, [out]| {
-            let point = a.get(i).interpolate(&b.get(i), ts.row(i)[0]);
-            point.validate_computed().map_err(|e| e.to_string())?;
-            point.write_parameters(out);
-            Ok(())
+        Self::elements_of(py, "interpolate", batch, false, |i| {
+            (a.get(i).interpolate(&b.get(i), ts.row(i)[0]), None)
         })
-        .map_err(|f| failed(&operation, "element", batch, f))?;
-        Self::wrap_new(py, out, batch)
     }
 
     /// `|log(self^-1 other)|` in `metric`, `(N,)` or a float.

@@ -20,6 +20,18 @@ macro_rules! each {
 }
 pub(crate) use each;
 
+/// Calls `Batch::<$Group<S>>::$f` with `S` the scalar type `$dtype` (an
+/// [`arrays::Dtype`](crate::arrays::Dtype)) names.
+macro_rules! by_scalar {
+    ($dtype:expr, $Group:ident :: $f:ident($($arg:expr),*)) => {
+        match $dtype {
+            $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::$f($($arg),*),
+            $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::$f($($arg),*),
+        }
+    };
+}
+pub(crate) use by_scalar;
+
 /// Defines the Python class `$Class` (named `$name`) of the group `$Group`
 /// in both scalar types, with the group's own `$extra` methods.
 macro_rules! group_class {
@@ -111,10 +123,7 @@ macro_rules! group_class {
             #[staticmethod]
             #[pyo3(signature = (x, jacobian = false))]
             fn exp<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, jacobian: bool) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::of(x) {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::exp(py, x, jacobian),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::exp(py, x, jacobian),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::of(x), $Group::exp(py, x, jacobian))
             }
 
             /// The elements with matrices m, shape (N, n, n) or (n, n),
@@ -125,10 +134,7 @@ macro_rules! group_class {
             /// bad matrix and what is wrong with it.
             #[staticmethod]
             fn from_matrix<'py>(py: Python<'py>, m: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::of(m) {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::from_matrix(py, m),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::from_matrix(py, m),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::of(m), $Group::from_matrix(py, m))
             }
 
             /// The elements stored as these numbers, shape (N, parameter_count)
@@ -136,10 +142,7 @@ macro_rules! group_class {
             /// without changing a bit: pickling goes through it.
             #[staticmethod]
             fn from_parameters<'py>(py: Python<'py>, p: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::of(p) {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::from_parameters(py, p),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::from_parameters(py, p),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::of(p), $Group::from_parameters(py, p))
             }
 
             /// n identity elements (n=None: one element), of dtype float64
@@ -147,10 +150,7 @@ macro_rules! group_class {
             #[staticmethod]
             #[pyo3(signature = (n = None, dtype = None))]
             fn identity<'py>(py: Python<'py>, n: Option<usize>, dtype: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::named(dtype)? {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::identity(py, n),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::identity(py, n),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::named(dtype)?, $Group::identity(py, n))
             }
 
             /// One batch of the elements of every batch (or single element)
@@ -175,20 +175,14 @@ macro_rules! group_class {
             /// The algebra matrices hat(x), (N, n, n), of tangents (N, d).
             #[staticmethod]
             fn hat<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::of(x) {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::hat(py, x),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::hat(py, x),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::of(x), $Group::hat(py, x))
             }
 
             /// The tangent coordinates vee(m), (N, d), of algebra matrices
             /// (N, n, n) (entries outside the algebra's pattern are ignored).
             #[staticmethod]
             fn vee<'py>(py: Python<'py>, m: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::of(m) {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::vee(py, m),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::vee(py, m),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::of(m), $Group::vee(py, m))
             }
 
             /// The right Jacobians J_r(x), (N, d, d):
@@ -382,10 +376,7 @@ macro_rules! group_class {
 
         impl $Class {
             fn jacobian_of<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, which: $crate::groups::batch::Jacobian) -> PyResult<Bound<'py, PyAny>> {
-                match $crate::arrays::Dtype::of(x) {
-                    $crate::arrays::Dtype::F32 => $crate::groups::batch::Batch::<$Group<f32>>::jacobian(py, x, which),
-                    $crate::arrays::Dtype::F64 => $crate::groups::batch::Batch::<$Group<f64>>::jacobian(py, x, which),
-                }
+                $crate::groups::class::by_scalar!($crate::arrays::Dtype::of(x), $Group::jacobian(py, x, which))
             }
         }
     };
