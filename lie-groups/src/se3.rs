@@ -95,7 +95,9 @@ fn q_block<T: Real>(rho: &Vector3<T>, w: &Vector3<T>) -> Matrix3<T> {
 }
 
 /// [`q_block`] from the already computed `alpha = (1 - cos t)/t^2` and
-/// `c2 = beta = (t - sin t)/t^3`.
+/// `c2 = beta = (t - sin t)/t^3`. (Inlined: as a call it cost SE(3)'s
+/// `exp_with_jacobian` 14 % more instructions.)
+#[inline(always)]
 fn q_block_with<T: Real>(rho: &Vector3<T>, w: &Vector3<T>, alpha: T, c2: T) -> Matrix3<T> {
     let t2 = w.norm_squared();
     let (c3, c4) = if t2 < T::JACOBIAN_SERIES_ANGLE * T::JACOBIAN_SERIES_ANGLE {

@@ -120,23 +120,34 @@ pub(crate) fn log<S: Arch>(m: [F<S>; 9]) -> Checked<S, 3> {
     let skew = [m[7] - m[5], m[2] - m[6], m[3] - m[1]];
     let (s01, s02, s12) = (m[1] + m[3], m[2] + m[6], m[5] + m[7]);
     // The pivot: the trace, else the largest diagonal entry.
+    // A register whose lanes all take the trace (every rotation below
+    // pi/2, the usual mesh) skips the selects: the same values.
     let by_trace = trace.ge(m00) & trace.ge(m11) & trace.ge(m22);
-    let first = m00.ge(m11) & m00.ge(m22);
-    let second = m11.ge(m22);
-    let choose = |t: F<S>, k0: F<S>, k1: F<S>, k2: F<S>| {
-        t.or_where(by_trace, k0.or_where(first, k1.or_where(second, k2)))
+    let (scalar, vector) = if (!by_trace).any() {
+        let first = m00.ge(m11) & m00.ge(m22);
+        let second = m11.ge(m22);
+        let choose = |t: F<S>, k0: F<S>, k1: F<S>, k2: F<S>| {
+            t.or_where(by_trace, k0.or_where(first, k1.or_where(second, k2)))
+        };
+        (
+            choose(one + trace, skew[0], skew[1], skew[2]),
+            [
+                choose(skew[0], one + m00 - m11 - m22, s01, s02),
+                choose(skew[1], s01, one + m11 - m00 - m22, s12),
+                choose(skew[2], s02, s12, one + m22 - m00 - m11),
+            ],
+        )
+    } else {
+        (one + trace, skew)
     };
-    let scalar = choose(one + trace, skew[0], skew[1], skew[2]);
-    let vector = [
-        choose(skew[0], one + m00 - m11 - m22, s01, s02),
-        choose(skew[1], s01, one + m11 - m00 - m22, s12),
-        choose(skew[2], s02, s12, one + m22 - m00 - m11),
-    ];
     // The scalar part is at least 1 on the trace's pivot, so the flip
     // happens on the diagonal's only, as in the scalar code.
     let flip = scalar.lt(c(0.0));
     let cw = (-scalar).or_where(flip, scalar);
-    let v = vector.map(|x| (-x).or_where(flip, x));
+    // Written out: `[T; N]::map` is a function of its own, compiled outside
+    // the target features (it made the kernel 2.2x slower).
+    let flipped = |x: F<S>| (-x).or_where(flip, x);
+    let v = [flipped(vector[0]), flipped(vector[1]), flipped(vector[2])];
     let s2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     let s = s2.sqrt();
     // A non-finite entry makes the quaternion's scalar part or its vector's

@@ -6,11 +6,11 @@ use crate::arrays::{Floats, array};
 use crate::errors;
 use crate::groups::batch::{Batch, Wrap};
 use crate::meshes::{PyMesh, gt_batch, mesh_list, power};
-use lie_groups::SO3;
+use lie_groups::{GT, Power, SO3};
 use lie_shapes::{
-    Blend, DeformationTemplate, Encoding, FactoredModel, FitRoute, MeshEncoder, MeshSynthesis,
-    ModelOptions, PartLabels, Pose, Reconstructor, Samples, ShapeModel, TrianglePose,
-    estimate_pose, repose, repose_mesh, unpose,
+    Blend, DeformationTemplate, Encoding, FactoredModel, FactoringError, FitRoute, MeshEncoder,
+    MeshSynthesis, ModelOptions, PartLabels, Pose, Reconstructor, Samples, ShapeModel,
+    TrianglePose, estimate_pose, repose, repose_mesh, unpose,
 };
 use lie_stats::{ComponentCount, SketchOptions};
 use pyo3::exceptions::PyValueError;
@@ -484,11 +484,7 @@ fn py_unpose<'py>(
     deformation: &Bound<'py, PyAny>,
     rotations: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (deformation, pose) = (power(deformation)?, triangle_pose(rotations)?);
-    let shape = py
-        .detach(|| unpose(&deformation, &pose))
-        .map_err(errors::factoring)?;
-    gt_batch(py, &shape)
+    turned(py, deformation, rotations, unpose)
 }
 
 /// The posed deformation of a shape part: (R, A, S) -> (R_t R, A, S).
@@ -498,11 +494,22 @@ fn py_repose<'py>(
     shape: &Bound<'py, PyAny>,
     rotations: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (shape, pose) = (power(shape)?, triangle_pose(rotations)?);
-    let posed = py
-        .detach(|| repose(&shape, &pose))
+    turned(py, shape, rotations, repose)
+}
+
+/// `turn` (unpose or repose) of a GT batch by an SO3 batch of triangle
+/// rotations, with the GIL released.
+fn turned<'py>(
+    py: Python<'py>,
+    deformation: &Bound<'py, PyAny>,
+    rotations: &Bound<'py, PyAny>,
+    turn: fn(&Power<GT>, &TrianglePose) -> Result<Power<GT>, FactoringError>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (deformation, pose) = (power(deformation)?, triangle_pose(rotations)?);
+    let turned = py
+        .detach(|| turn(&deformation, &pose))
         .map_err(errors::factoring)?;
-    gt_batch(py, &posed)
+    gt_batch(py, &turned)
 }
 
 /// The mesh of a shape part reposed: repose, decode and reconstruct against

@@ -241,19 +241,9 @@ fn partition_sums<'py>(
     mean: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyBytes>> {
     let options = self::options(encoding, components, sketch, mean)?;
-    let template: Arc<Mesh> = Arc::clone(&template.mesh);
-    let task = task.as_bytes();
-    let bytes = py
-        .detach(|| {
-            let encoder = MeshEncoder::new(&template, options.encoding)?;
-            let task = PassTask::from_bytes(task)?;
-            Ok::<_, ModelError>(
-                task.sums_of_files(&encoder, &options, first, &files)?
-                    .to_bytes(),
-            )
-        })
-        .map_err(|e| error(py, e))?;
-    Ok(PyBytes::new(py, &bytes))
+    worker_sums(py, &template, task, &options, |task, encoder| {
+        task.sums_of_files(encoder, &options, first, &files)
+    })
 }
 
 /// A worker's sums of one pass over the generated bodies start..stop (each
@@ -275,16 +265,28 @@ fn generated_partition_sums<'py>(
     mean: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyBytes>> {
     let options = self::options(encoding, components, sketch, mean)?;
-    let template: Arc<Mesh> = Arc::clone(&template.mesh);
     let bodies = PopulationMeshes::Generated(Arc::clone(&bodies.bodies));
+    worker_sums(py, &template, task, &options, |task, encoder| {
+        task.sums_of_population(encoder, &options, &bodies, start..stop.max(start))
+    })
+}
+
+/// A worker's sums as bytes: the task decoded, the template's encoder made
+/// and `sums` run with the GIL released.
+fn worker_sums<'py>(
+    py: Python<'py>,
+    template: &PyMesh,
+    task: &Bound<'py, PyBytes>,
+    options: &ModelOptions,
+    sums: impl FnOnce(&PassTask, &MeshEncoder) -> Result<PartialSums, ModelError> + Send,
+) -> PyResult<Bound<'py, PyBytes>> {
+    let template: Arc<Mesh> = Arc::clone(&template.mesh);
     let task = task.as_bytes();
     let bytes = py
         .detach(|| {
             let encoder = MeshEncoder::new(&template, options.encoding)?;
             let task = PassTask::from_bytes(task)?;
-            let range = start..stop.max(start);
-            let sums = task.sums_of_population(&encoder, &options, &bodies, range)?;
-            Ok::<_, ModelError>(sums.to_bytes())
+            Ok::<_, ModelError>(sums(&task, &encoder)?.to_bytes())
         })
         .map_err(|e| error(py, e))?;
     Ok(PyBytes::new(py, &bytes))

@@ -51,28 +51,31 @@ fn log<G: LieGroupExt + Factored>(case: &Case<'_, G>) -> Result<(), Failure> {
 
 /// `a b` and `a^-1 b`, with respect to each argument.
 fn compose_and_between<G: LieGroupExt + Factored>(case: &Case<'_, G>) -> Result<(), Failure> {
+    binary(case, "compose", G::compose, G::compose_with_jacobians)?;
+    binary(case, "between", G::between, G::between_with_jacobians)
+}
+
+/// A product-like operation `op(a, b)`: its value with Jacobians is `op`,
+/// and each Jacobian matches finite differences in its argument.
+fn binary<G: LieGroupExt + Factored>(
+    case: &Case<'_, G>,
+    name: &str,
+    op: impl Fn(&G, &G) -> G,
+    op_with_jacobians: impl Fn(&G, &G) -> (G, G::Jacobian, G::Jacobian),
+) -> Result<(), Failure> {
     let (a, b) = (case.a, case.b);
     let n = a.dim();
     let kab = times(&case.ka, &case.kb);
-    let ab = a.compose(b);
-    let (value, ja, jb) = a.compose_with_jacobians(b);
-    case.same_elements(&value, &ab, "compose_with_jacobians value = compose")?;
-    let fd = case.element_differences(n, |i, s| nudge(a, n, i, s).compose(b), &ab);
-    let law = "compose Jacobian wrt a = finite differences";
-    case.jacobian(&to_f64(&ja.to_dmatrix()), &fd, &kab, law)?;
-    let fd = case.element_differences(n, |i, s| a.compose(&nudge(b, n, i, s)), &ab);
-    let law = "compose Jacobian wrt b = finite differences";
-    case.jacobian(&to_f64(&jb.to_dmatrix()), &fd, &kab, law)?;
-
-    let between = a.between(b);
-    let (value, ja, jb) = a.between_with_jacobians(b);
-    case.same_elements(&value, &between, "between_with_jacobians value = between")?;
-    let fd = case.element_differences(n, |i, s| nudge(a, n, i, s).between(b), &between);
-    let law = "between Jacobian wrt a = finite differences";
-    case.jacobian(&to_f64(&ja.to_dmatrix()), &fd, &kab, law)?;
-    let fd = case.element_differences(n, |i, s| a.between(&nudge(b, n, i, s)), &between);
-    let law = "between Jacobian wrt b = finite differences";
-    case.jacobian(&to_f64(&jb.to_dmatrix()), &fd, &kab, law)
+    let output = op(a, b);
+    let (value, ja, jb) = op_with_jacobians(a, b);
+    let law = format!("{name}_with_jacobians value = {name}");
+    case.same_elements(&value, &output, &law)?;
+    let fd = case.element_differences(n, |i, s| op(&nudge(a, n, i, s), b), &output);
+    let law = format!("{name} Jacobian wrt a = finite differences");
+    case.jacobian(&to_f64(&ja.to_dmatrix()), &fd, &kab, &law)?;
+    let fd = case.element_differences(n, |i, s| op(a, &nudge(b, n, i, s)), &output);
+    let law = format!("{name} Jacobian wrt b = finite differences");
+    case.jacobian(&to_f64(&jb.to_dmatrix()), &fd, &kab, &law)
 }
 
 fn inverse<G: LieGroupExt + Factored>(case: &Case<'_, G>) -> Result<(), Failure> {
