@@ -3,6 +3,7 @@
 use crate::error::{check_finite, check_tangent_finite};
 use crate::{ClosedForms, Factored, FixedLieGroup, FrobeniusMetric, LieError, LieGroup, Real};
 use nalgebra::{Matrix3, Vector3};
+use std::ops::{Add, Mul, Sub};
 
 /// A rotation of R^3: an orthonormal 3x3 matrix with determinant +1.
 ///
@@ -650,10 +651,22 @@ pub(crate) fn atan_of_ratio<T: Real>(y: T, x: T) -> T {
 /// Rodrigues' formula with `c = cos`, `s = sin`, `d = 1 - cos`).
 #[inline]
 pub(crate) fn rodrigues<T: Real>(n: &Vector3<T>, s: T, d: T, c: T) -> Matrix3<T> {
-    let (x, y, z) = (n[0], n[1], n[2]);
+    let e = rodrigues_entries([n[0], n[1], n[2]], s, d, c);
+    Matrix3::new(e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8])
+}
+
+/// [`rodrigues`]' entries, row by row, for any number type with `+ - *`:
+/// the scalar code and the SIMD lanes (`batch::so3`) share them, and so
+/// their order of operations (the lanes match the scalar code bit for bit).
+#[inline(always)]
+pub(crate) fn rodrigues_entries<X>(n: [X; 3], s: X, d: X, c: X) -> [X; 9]
+where
+    X: Copy + Add<Output = X> + Sub<Output = X> + Mul<Output = X>,
+{
+    let [x, y, z] = n;
     let (dx, dy, dz) = (d * x, d * y, d * z);
     let (sx, sy, sz) = (s * x, s * y, s * z);
-    Matrix3::new(
+    [
         c + dx * x,
         dx * y - sz,
         dx * z + sy,
@@ -663,7 +676,7 @@ pub(crate) fn rodrigues<T: Real>(n: &Vector3<T>, s: T, d: T, c: T) -> Matrix3<T>
         dx * z - sy,
         dy * z + sx,
         c + dz * z,
-    )
+    ]
 }
 
 /// The skew part `s = sin(theta) n` and `cos(theta) = (tr R - 1)/2`.

@@ -55,15 +55,7 @@ const COS: [f64; 6] = [
 pub(crate) fn sin_cos<S: Arch>(x: F<S>) -> (F<S>, F<S>) {
     let simd = x.simd();
     let c = |v: f64| x.constant(v);
-    let t = x.mul_add(c(std::f64::consts::FRAC_2_PI), c(ROUNDING_MAGIC));
-    let n = t - c(ROUNDING_MAGIC);
-    // x - n PIO2_1 is exact (n PIO2_1 has at most 53 bits and lies within a
-    // factor 2 of x); subtracting n PIO2_1T is a two-sum, exact with its error.
-    let r = (-n).mul_add(c(PIO2_1), x);
-    let w = n * c(PIO2_1T);
-    let w_error = n.mul_add(c(PIO2_1T), -w);
-    let (y, sum_error) = two_sum(r, -w);
-    let y_lo = sum_error - w_error;
+    let (t, y, y_lo) = reduce(x, std::f64::consts::FRAC_2_PI, (PIO2_1, PIO2_1T));
 
     let z = y * y;
     let zw = z * z;
@@ -89,6 +81,23 @@ pub(crate) fn sin_cos<S: Arch>(x: F<S>) -> (F<S>, F<S>) {
         (-s).or_where(is(2) | is(3), s),
         (-k).or_where(is(1) | is(2), k),
     )
+}
+
+/// Cody and Waite's reduction `x = n step + (y + y_lo)`, `n = round(x /
+/// step)`, with `step = hi + lo` and `1/step` rounded: `(t, y, y_lo)`, `t`
+/// holding `n` in its mantissa's low bits (`t = x/step + ROUNDING_MAGIC`).
+/// `x - n hi` is exact (`hi` has few enough bits, and `n hi` lies within a
+/// factor 2 of `x`); subtracting `n lo` is a two-sum, exact with its error.
+#[inline(always)]
+fn reduce<S: Arch>(x: F<S>, inverse_step: f64, (hi, lo): (f64, f64)) -> (F<S>, F<S>, F<S>) {
+    let c = |v: f64| x.constant(v);
+    let t = x.mul_add(c(inverse_step), c(ROUNDING_MAGIC));
+    let n = t - c(ROUNDING_MAGIC);
+    let r = (-n).mul_add(c(hi), x);
+    let w = n * c(lo);
+    let w_error = n.mul_add(c(lo), -w);
+    let (y, sum_error) = two_sum(r, -w);
+    (t, y, sum_error - w_error)
 }
 
 /// `a + b = s + e` exactly (Knuth's two-sum).
@@ -184,16 +193,7 @@ const EXPM1_TAIL_HIGH: [f64; 6] = [
 #[inline(always)]
 pub(crate) fn exp_reduced<S: Arch>(x: F<S>) -> (F<S>, F<S>) {
     let simd = x.simd();
-    let c = |v: f64| x.constant(v);
-    let t = x.mul_add(c(std::f64::consts::LOG2_E), c(ROUNDING_MAGIC));
-    let k = t - c(ROUNDING_MAGIC);
-    // r + r_lo = x - k ln 2: the first step is exact (Cody and Waite), the
-    // second a two-sum with the product's exact error.
-    let hi = (-k).mul_add(c(LN2_HI), x);
-    let lo = k * c(LN2_LO);
-    let lo_error = k.mul_add(c(LN2_LO), -lo);
-    let (r, sum_error) = two_sum(hi, -lo);
-    let r_lo = sum_error - lo_error;
+    let (t, r, r_lo) = reduce(x, std::f64::consts::LOG2_E, (LN2_HI, LN2_LO));
     // expm1(r + r_lo) = expm1(r) + r_lo (1 + r) + O(r_lo r^2).
     // The tail in two halves (r^6 apart) to halve the dependency chain.
     let r2 = r * r;

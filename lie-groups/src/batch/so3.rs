@@ -10,6 +10,7 @@
 use super::dispatch::LaneKernel;
 use super::elementary::{SIN_COS_LIMIT, atan_of_ratio, sin_cos};
 use super::lanes::{Arch, Checked, F};
+use crate::so3::rodrigues_entries;
 use crate::{LieGroup, Real, SO3};
 use nalgebra::{Matrix3, Vector3};
 
@@ -85,27 +86,8 @@ pub(crate) fn exp<S: Arch>(w: [F<S>; 3]) -> Checked<S, 9> {
     }
     Checked {
         valid,
-        values: rodrigues(n, s, d, cosine),
+        values: rodrigues_entries(n, s, d, cosine),
     }
-}
-
-/// `R = c I + s [n]x + d n n^T`, in the order of the scalar `rodrigues`.
-#[inline(always)]
-fn rodrigues<S: Arch>(n: [F<S>; 3], s: F<S>, d: F<S>, c: F<S>) -> [F<S>; 9] {
-    let [x, y, z] = n;
-    let (dx, dy, dz) = (d * x, d * y, d * z);
-    let (sx, sy, sz) = (s * x, s * y, s * z);
-    [
-        c + dx * x,
-        dx * y - sz,
-        dx * z + sy,
-        dx * y + sz,
-        c + dy * y,
-        dy * z - sx,
-        dx * z - sy,
-        dy * z + sx,
-        c + dz * z,
-    ]
 }
 
 /// The rotation vectors of row-major rotation matrices, valid where every
