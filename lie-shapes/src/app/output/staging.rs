@@ -64,7 +64,14 @@ pub fn remove_staging_on_signals() -> Result<(), String> {
                 // no entry is created or committed from now on.
                 let entries = live();
                 for path in entries.iter() {
-                    remove_entry(path);
+                    // The main thread may still be writing into the entry, so
+                    // one removal can race a new file; remove until it is gone.
+                    for _ in 0..100 {
+                        remove_entry(path);
+                        if std::fs::symlink_metadata(path).is_err() {
+                            break;
+                        }
+                    }
                 }
                 let _ = signal_hook::low_level::emulate_default_handler(signal);
                 std::process::exit(128 + signal);
